@@ -95,3 +95,32 @@ TEST_CASE("Ghost selections and back ends parse with helpful errors", "[polyflar
   o.ghost_list = {{2, 40}};
   CHECK_THROWS_WITH(load_flare_lens(kTessar, o), Catch::Contains("surfaces 1..8"));
 }
+
+TEST_CASE("Tessar: per-ghost degrees raise the slow ghost and render like exact tracing", "[polyflare]") {
+  // Ghost 1-8 (between the outer surfaces) puts ~30 % too much light on the film at degree 3,
+  // ~1.5 % at degree 9; ghost 2-5 is right at degree 3 (bench_flare/compare.sh, docs/flare.md).
+  FlareLensOptions o;
+  o.ghost_list = {{1, 8}, {2, 5}};
+  o.light = light();
+  o.max_degree = 9;
+  o.backend = Backend::interpreted;
+  auto chosen = load_flare_lens(kTessar, o);
+  REQUIRE(chosen->systems.size() == 2);
+  CHECK(chosen->systems[0].degree >= 7);
+  CHECK(chosen->systems[1].degree == 3);
+  CHECK(chosen->max_degree == chosen->systems[0].degree);
+  CHECK_THAT(chosen->degree_report, Catch::Contains("ghost_1_8") && Catch::Contains("d3 +29"));
+  o.max_degree = 0;
+  auto fixed = load_flare_lens(kTessar, o);
+  o.backend = Backend::reference;
+  auto exact = load_flare_lens(kTessar, o);
+  const auto flux = [&](const FlareLens& l) {
+    return FlareRenderer(*l.evaluator, small(l, 16384)).render({0}, light()).paths[0].flux;
+  };
+  const double e = flux(*exact);
+  CHECK(flux(*fixed) / e == Approx(1.29).margin(0.04));
+  CHECK(flux(*chosen) / e == Approx(1.0).margin(0.03));
+  o.backend = Backend::interpreted;
+  o.max_degree = 2;
+  CHECK_THROWS_WITH(load_flare_lens(kTessar, o), Catch::Contains("below --degree"));
+}

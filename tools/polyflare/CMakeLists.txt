@@ -1,6 +1,6 @@
 # polyflare: the lens-flare renderer's command line. polyflare_lens is the glue from a lens file
 # to a PathEvaluator (frontend → paths → codegen, or exact tracing), shared with bench/.
-add_library(polyflare_lens STATIC flare_lens.cpp exact_evaluator.cpp)
+add_library(polyflare_lens STATIC flare_lens.cpp exact_evaluator.cpp ghost_degree.cpp)
 target_include_directories(polyflare_lens PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(polyflare_lens PUBLIC polyc_flare polyc_paths polyc_codegen polyc_fit polyc_frontend
                       PRIVATE polyc_warnings)

@@ -6,6 +6,7 @@
 #include "runtime/flare/module_evaluator.h"
 #include "runtime/flare/poly_system_evaluator.h"
 #include "tools/polyflare/exact_evaluator.h"
+#include "tools/polyflare/ghost_degree.h"
 #ifdef POLYFLARE_HAVE_OPENCL
 #include "tools/polyflare/opencl_evaluator.h"
 #endif
@@ -100,6 +101,10 @@ Iris FlareLens::iris() const {
   return Iris(stop.semi_aperture, stop.iris.blades, stop.iris.rotation_deg);
 }
 
+double FlareLens::iris_radius(const FlareLensOptions& o) const {
+  return o.iris_radius > 0 ? o.iris_radius : iris().radius();
+}
+
 EntranceDisc FlareLens::front_aperture(double dx, double dy) const {
   const double dz = std::sqrt(std::max(1e-12, 1.0 - dx * dx - dy * dy));
   double r = file.lens.surfaces.empty() ? 0.0 : file.lens.surfaces.front().semi_aperture;
@@ -135,7 +140,14 @@ std::unique_ptr<FlareLens> load_flare_lens(const std::string& lens_path,
   scene.out_jacobian = false;
   scene.tolerance = 0;
   scene.ghost_threshold = 0;
-  f->setup = paths::make_setup(lens, scene, o.degree);
+  if (o.max_degree > 0 && o.max_degree < o.degree)
+    throw std::invalid_argument("--max-degree " + std::to_string(o.max_degree) + " is below --degree " +
+                                std::to_string(o.degree));
+  const bool choose = o.max_degree > o.degree && o.backend != Backend::reference;
+  f->min_degree = o.degree;
+  f->max_degree = choose ? o.max_degree : o.degree;
+  // Chosen degrees are truncations of the expansion at the highest one.
+  f->setup = paths::make_setup(lens, scene, f->max_degree);
 
   const auto t0 = std::chrono::steady_clock::now();
   std::vector<paths::LightPath> all = paths::enumerate_paths(lens, scene, f->setup.path_options);
@@ -173,7 +185,28 @@ std::unique_ptr<FlareLens> load_flare_lens(const std::string& lens_path,
     }
     f->expand_seconds = seconds_since(t0);
     log("expanded " + std::to_string(f->systems.size()) + " paths at degree " +
-        std::to_string(o.degree) + " in " + std::to_string(f->expand_seconds) + " s");
+        std::to_string(f->setup.degree) + " in " + std::to_string(f->expand_seconds) + " s");
+  }
+
+  if (choose) {
+    const auto t3 = std::chrono::steady_clock::now();
+    DegreeChoiceOptions dc;
+    dc.min_degree = o.degree;
+    dc.max_degree = o.max_degree;
+    dc.flux_tolerance = o.degree_tolerance;
+    dc.light = o.light;
+    dc.iris_radius = f->iris_radius(o);
+    const double width = o.sensor_width_mm > 0 ? o.sensor_width_mm : lens.sensor.width;
+    dc.film_half_width = 0.5 * width;
+    dc.film_half_height = 0.5 * width * lens.sensor.height / lens.sensor.width;
+    dc.threads = o.threads > 0 ? o.threads : 2;
+    const std::vector<DegreeChoice> choices = choose_ghost_degrees(f->paths, f->setup, f->systems, dc);
+    f->degree_report = format_degree_choices(choices, o.degree);
+    int top = o.degree;
+    for (const DegreeChoice& c : choices) top = std::max(top, c.degree);
+    f->max_degree = top;
+    log("chose per-ghost degrees " + std::to_string(o.degree) + ".." + std::to_string(top) + " in " +
+        std::to_string(seconds_since(t3)) + " s");
   }
 
   if (!o.fit.empty() && o.backend != Backend::reference) {
@@ -183,6 +216,8 @@ std::unique_ptr<FlareLens> load_flare_lens(const std::string& lens_path,
     lfo.path.fit.threads = o.threads > 0 ? o.threads : 2;
     lfo.path.domain.threads = o.threads > 0 ? o.threads : 2;
     lfo.path.training = lfo.path.test = o.fit_rays;
+    // The domain the renderer samples: rays the housing would block pass, the iris clips.
+    lfo.path.domain.iris_radius = f->iris_radius(o);
     const auto report = fit::fit_lens_systems(lens, f->setup.scene, f->systems, lfo);
     f->fit_report = fit::format_accuracy(report);
     f->fit_seconds = seconds_since(t2);

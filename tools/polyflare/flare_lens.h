@@ -6,6 +6,7 @@
 #include "compiler/paths/expand.h"
 #include "frontend/lens_system.h"
 #include "runtime/flare/iris.h"
+#include "runtime/flare/light.h"
 #include "runtime/flare/path_evaluator.h"
 #include "runtime/flare/renderer.h"
 
@@ -38,6 +39,14 @@ struct FlareLensOptions {
   // domain (compiler/fit: "lsq" or "minimax"; empty: keep Taylor), with this many rays.
   std::string fit;
   std::size_t fit_rays = 20000;
+  // The scene, for what is modelled from it (the --fit domain, the degree choice): the light,
+  // the iris radius (0: the stop's semi-aperture) and the sensor width (0: the lens file's).
+  Light light;
+  double iris_radius = 0, sensor_width_mm = 0;
+  // > degree: each ghost gets the lowest degree from `degree` to max_degree whose film flux from
+  // the light agrees with exact tracing within degree_tolerance (ghost_degree.h).
+  int max_degree = 0;
+  double degree_tolerance = 0.02;
   std::string opencl_device; // executor device spec for Backend::opencl ("" the first device)
   std::function<void(const std::string&)> log; // progress notes (may be empty)
 };
@@ -51,10 +60,14 @@ struct FlareLens {
   std::unique_ptr<PathEvaluator> evaluator;
   double expand_seconds = 0, fit_seconds = 0, compile_seconds = 0;
   std::string fit_report; // per path accuracy, Taylor vs fitted (when fitted)
+  std::string degree_report; // the ghosts that needed more than `degree` (with max_degree)
+  int min_degree = 0, max_degree = 0; // of the compiled paths
   codegen::CompileReport compile_report;
 
   // The stop's opening as the lens file gives it (semi-aperture, blades, rotation).
   Iris iris() const;
+  // options.iris_radius, or the stop's semi-aperture.
+  double iris_radius(const FlareLensOptions& options) const;
   // The front element's clear aperture projected along a light direction onto the entrance
   // plane: every ray that can enter the lens crosses the entrance plane inside it.
   EntranceDisc front_aperture(double dx, double dy) const;

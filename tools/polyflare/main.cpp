@@ -56,6 +56,8 @@ int main(int argc, char** argv) {
   std::string band = "380,780";
   double light_distance = 0, illuminance = 1.0, exposure = 0, iris_radius = 0, iris_rotation = NAN;
   double sensor_width = 0, lambda_fixed = 0;
+  int max_degree = 0;
+  double degree_tolerance = 0.02;
   int degree = 3, width = 1024, height = 0, threads = 0, blades = -1, zoom = 0, pilot = 48;
   std::uint64_t samples = 1u << 18, seed = 1;
   bool reference = false, direct = false, no_ghosts = false, no_png = false, half = false;
@@ -81,6 +83,12 @@ int main(int argc, char** argv) {
                  "rays per light path (pupil samples × wavelengths per sample)")
       ->capture_default_str();
   app.add_option("--degree,-d", degree, "polynomial degree")->capture_default_str();
+  app.add_option("--max-degree", max_degree,
+                 "per ghost the lowest degree from --degree up to this one whose film flux from the "
+                 "light matches exact tracing (0: --degree everywhere)");
+  app.add_option("--degree-tolerance", degree_tolerance,
+                 "relative film-flux tolerance of --max-degree's choice")
+      ->capture_default_str();
   app.add_option("--width", width, "image width, pixels")->capture_default_str();
   app.add_option("--height", height, "image height, pixels (default: the sensor's aspect)");
   app.add_option("--sensor-width", sensor_width, "sensor width, mm (default: the lens file's)");
@@ -191,11 +199,17 @@ int main(int argc, char** argv) {
     lo.fit = fit;
     lo.opencl_device = opencl_device;
     lo.fit_rays = fit_rays;
+    lo.light = light;
+    lo.iris_radius = iris_radius;
+    lo.sensor_width_mm = sensor_width;
+    lo.max_degree = max_degree;
+    lo.degree_tolerance = degree_tolerance;
     if (!quiet) lo.log = [](const std::string& s) { std::cerr << "polyflare: " << s << "\n"; };
 
     std::unique_ptr<FlareLens> lens = load_flare_lens(lens_path, lo);
     for (const std::string& w : lens->file.warnings) std::cerr << w << "\n";
     if (fit_report) std::cerr << lens->fit_report;
+    if (!quiet && !lens->degree_report.empty()) std::cerr << "polyflare: " << lens->degree_report;
 
     RenderSettings rs;
     rs.film.sensor_width_mm = sensor_width > 0 ? sensor_width : lens->file.lens.sensor.width;
@@ -247,7 +261,9 @@ int main(int argc, char** argv) {
     meta["samples"] = std::to_string(samples) + " per path";
     meta["paths"] = std::to_string(chosen.size()) + (direct ? " (with the image path)" : " ghosts");
     meta["evaluator"] = lens->evaluator->describe();
-    meta["degree"] = std::to_string(degree) + (fit.empty() ? " (Taylor)" : " (fitted, " + fit + ")");
+    meta["degree"] = (lens->max_degree > lens->min_degree
+                          ? std::to_string(lens->min_degree) + ".." + std::to_string(lens->max_degree) + " per ghost"
+                          : std::to_string(degree)) + (fit.empty() ? " (Taylor)" : " (fitted, " + fit + ")");
     meta["seed"] = std::to_string(seed);
     meta["iris"] = iris.describe();
     meta["filter"] = rs.filter.describe() +

@@ -1,0 +1,147 @@
+// Film flux of each ghost on a grid of entrance rays: exact tracing against the Taylor
+// polynomial truncated to each candidate degree.
+#include "tools/polyflare/ghost_degree.h"
+
+#include "compiler/passes/prune.h"
+#include "runtime/flare/poly_system_evaluator.h"
+#include "tools/polyflare/exact_evaluator.h"
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <cstdio>
+#include <thread>
+
+namespace polyc::flare::tool {
+namespace {
+
+// The grid rays of one path (the same for every evaluator) and their irradiance factors.
+struct GridRays {
+  std::vector<float> x, y, dx, dy, lambda;
+  std::vector<double> irradiance;
+  RayBatch batch() const { return {x.size(), x.data(), y.data(), dx.data(), dy.data(), lambda.data()}; }
+};
+
+GridRays grid_rays(const EntranceDisc& disc, const paths::ExpansionSetup& setup, const DegreeChoiceOptions& o) {
+  GridRays g;
+  std::vector<double> nm;
+  if (setup.layout.lambda >= 0)
+    for (int l = 0; l < o.wavelengths; ++l)
+      nm.push_back(setup.scene.lambda_min_nm +
+                   (l + 0.5) / o.wavelengths * (setup.scene.lambda_max_nm - setup.scene.lambda_min_nm));
+  else
+    nm.push_back(setup.scene.lambda_nm);
+  for (int j = 0; j < o.grid; ++j)
+    for (int i = 0; i < o.grid; ++i) {
+      const double u = (i + 0.5) / o.grid * 2 - 1, v = (j + 0.5) / o.grid * 2 - 1;
+      if (u * u + v * v > 1) continue;
+      const double x = disc.center_x + u * disc.radius, y = disc.center_y + v * disc.radius;
+      const Light::EntranceRay r = o.light.ray_at(x, y);
+      for (double l : nm) {
+        g.x.push_back(float(x)), g.y.push_back(float(y));
+        g.dx.push_back(float(r.dx)), g.dy.push_back(float(r.dy));
+        g.lambda.push_back(float(l));
+        g.irradiance.push_back(r.irradiance_factor);
+      }
+    }
+  return g;
+}
+
+// Σ T · irradiance over the rays that are valid, pass every stop pass inside the iris circle and
+// land on the film.
+double film_flux(const PathEvaluator& e, std::size_t index, const GridRays& g, const DegreeChoiceOptions& o) {
+  const std::size_t n = g.x.size();
+  std::vector<float> sx(n), sy(n), t(n), stops[2 * kMaxStopPasses];
+  std::vector<std::uint8_t> valid(n);
+  PathOutputs out{sx.data(), sy.data(), t.data(), {}, {}, valid.data()};
+  const int passes = e.path(index).stop_passes;
+  for (int s = 0; s < passes; ++s) {
+    stops[2 * s].resize(n), stops[2 * s + 1].resize(n);
+    out.stop_x[s] = stops[2 * s].data(), out.stop_y[s] = stops[2 * s + 1].data();
+  }
+  e.evaluate(index, g.batch(), out);
+  const double r2 = o.iris_radius * o.iris_radius;
+  double flux = 0;
+  for (std::size_t r = 0; r < n; ++r) {
+    if (!valid[r] || !(std::abs(sx[r]) <= o.film_half_width && std::abs(sy[r]) <= o.film_half_height)) continue;
+    bool through = true;
+    for (int s = 0; s < passes && through; ++s)
+      through = double(out.stop_x[s][r]) * out.stop_x[s][r] + double(out.stop_y[s][r]) * out.stop_y[s][r] <= r2;
+    if (through) flux += std::max(0.0f, t[r]) * g.irradiance[r];
+  }
+  return flux;
+}
+
+} // namespace
+
+std::vector<DegreeChoice> choose_ghost_degrees(const std::vector<paths::LightPath>& paths,
+                                               const paths::ExpansionSetup& setup,
+                                               std::vector<poly::PolySystem>& systems,
+                                               const DegreeChoiceOptions& o) {
+  const ExactPathEvaluator exact(paths, setup);
+  const GridRays rays = grid_rays(exact.entrance(0), setup, o);
+  std::vector<DegreeChoice> choices(paths.size());
+  auto parallel = [&](auto&& body) {
+    std::atomic<std::size_t> next{0};
+    std::vector<std::thread> pool;
+    for (int t = 0; t < std::max(1, o.threads); ++t)
+      pool.emplace_back([&] {
+        for (std::size_t k; (k = next++) < paths.size();) body(k);
+      });
+    for (std::thread& t : pool) t.join();
+  };
+  parallel([&](std::size_t k) {
+    choices[k].path = systems[k].name;
+    choices[k].degree = o.min_degree;
+    choices[k].exact_flux = film_flux(exact, k, rays, o);
+  });
+  double brightest = 0;
+  for (const DegreeChoice& c : choices) brightest = std::max(brightest, c.exact_flux);
+  parallel([&](std::size_t k) {
+    DegreeChoice& c = choices[k];
+    if (!paths[k].ghost || c.exact_flux < 1e-3 * brightest) {
+      c.met = true;
+      systems[k] = paths::truncate_degree(systems[k], o.min_degree);
+      return;
+    }
+    poly::PolySystem best;
+    double best_error = 0;
+    for (int d = o.min_degree; d <= o.max_degree && !c.met; ++d) {
+      poly::PolySystem candidate = paths::truncate_degree(systems[k], d);
+      const double f = film_flux(PolySystemEvaluator({candidate}), 0, rays, o);
+      const double e = (f - c.exact_flux) / c.exact_flux;
+      c.error.push_back(e);
+      c.met = std::abs(e) <= o.flux_tolerance;
+      // A higher degree costs FLOPs on every ray: take it only for a clear gain.
+      if (c.met || d == o.min_degree || std::abs(e) < 0.8 * best_error) {
+        best = std::move(candidate), best_error = std::abs(e), c.degree = d;
+      }
+    }
+    systems[k] = std::move(best);
+  });
+  return choices;
+}
+
+std::string format_degree_choices(const std::vector<DegreeChoice>& choices, int min_degree) {
+  std::string s;
+  char line[256];
+  int raised = 0, unmet = 0;
+  for (const DegreeChoice& c : choices) {
+    if (c.error.empty() || (c.degree == min_degree && c.met)) continue;
+    ++raised;
+    unmet += !c.met;
+    std::string errors;
+    for (std::size_t i = 0; i < c.error.size(); ++i) {
+      std::snprintf(line, sizeof line, "%s d%d %+.1f%%", i ? "," : "", min_degree + int(i), 100 * c.error[i]);
+      errors += line;
+    }
+    std::snprintf(line, sizeof line, "  %-12s degree %d%s (film flux vs exact:%s)\n", c.path.c_str(), c.degree,
+                  c.met ? "" : ", tolerance not met", errors.c_str());
+    s += line;
+  }
+  std::snprintf(line, sizeof line, "%d of %zu paths above degree %d (%d not within the tolerance)\n", raised,
+                choices.size(), min_degree, unmet);
+  return line + s;
+}
+
+} // namespace polyc::flare::tool

@@ -1,0 +1,44 @@
+// Per-ghost degree for a flare render. Most ghosts are right at a low degree, but a few have
+// Taylor series that converge slowly over the pupil (on the tessar, the double reflection between
+// its outer surfaces puts 30 % too much light on the film at degree 3). Each ghost gets the lowest
+// degree whose render of the scene's light delivers the flux exact tracing delivers to the film.
+#pragma once
+#include "compiler/paths/expand.h"
+#include "runtime/flare/light.h"
+
+#include <string>
+#include <vector>
+
+namespace polyc::flare::tool {
+
+struct DegreeChoiceOptions {
+  int min_degree = 3, max_degree = 9;
+  double flux_tolerance = 0.02; // relative to the ghost's own film flux
+  int grid = 64;                // entrance rays per side of the entrance disc
+  int wavelengths = 3;          // spread over the band when λ is a variable
+  Light light;                  // direction (and distance) of the scene's light
+  double iris_radius = 0;       // mm; the circle through the iris's corners
+  double film_half_width = 18, film_half_height = 12; // mm
+  int threads = 2;
+};
+
+struct DegreeChoice {
+  std::string path;
+  int degree = 0;
+  bool met = false;          // false: no degree up to max_degree is within the tolerance
+  double exact_flux = 0;     // film flux of the grid rays (relative units)
+  std::vector<double> error; // [d - min_degree]: (polynomial − exact) / exact flux
+};
+
+// `systems` (one per path, in the same order) are expanded at max_degree; each is replaced by its
+// truncation to the chosen degree. Ghosts whose exact flux is below 1e-3 of the brightest one's
+// (invisible next to it) and the image path keep min_degree.
+std::vector<DegreeChoice> choose_ghost_degrees(const std::vector<paths::LightPath>& paths,
+                                               const paths::ExpansionSetup& setup,
+                                               std::vector<poly::PolySystem>& systems,
+                                               const DegreeChoiceOptions& options);
+
+// One line per ghost that needed more than min_degree (and a summary line).
+std::string format_degree_choices(const std::vector<DegreeChoice>& choices, int min_degree);
+
+} // namespace polyc::flare::tool
