@@ -15,17 +15,6 @@ namespace {
 
 constexpr std::size_t kChunk = 2048; // candidates per RNG stream: the unit of work and of determinism
 
-// Every stop pass (outputs stopK_x, stopK_y after x, y[, dx, dy]) within the iris radius.
-bool inside_iris(const std::vector<double>& values, const paths::ExpansionSetup& setup, int passes, double radius) {
-  if (!setup.stop_passes) return true;
-  const std::size_t base = setup.sensor_direction ? 4 : 2;
-  for (int s = 0; s < passes; ++s) {
-    const double x = values[base + 2 * std::size_t(s)], y = values[base + 2 * std::size_t(s) + 1];
-    if (x * x + y * y > radius * radius) return false;
-  }
-  return true;
-}
-
 struct Chunk {
   std::vector<double> inputs, values;
   SamplingStats stats;
@@ -68,7 +57,7 @@ Chunk trace_chunk(const paths::LightPath& path, const paths::ExpansionSetup& set
       ++c.stats.failed;
       continue;
     }
-    if (!e.status.vignetted.ok() && !d.keep_vignetted && !(d.iris_radius > 0)) {
+    if (!e.status.vignetted.ok() && !d.keep_vignetted) {
       ++c.stats.vignetted;
       continue;
     }
@@ -80,10 +69,6 @@ Chunk trace_chunk(const paths::LightPath& path, const paths::ExpansionSetup& set
     for (double v : e.values) finite &= std::isfinite(v);
     if (!finite) {
       ++c.stats.failed;
-      continue;
-    }
-    if (d.iris_radius > 0 && !inside_iris(e.values, setup, path.stop_passes, d.iris_radius)) {
-      ++c.stats.vignetted;
       continue;
     }
     ++c.stats.accepted;

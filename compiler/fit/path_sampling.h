@@ -23,10 +23,6 @@ struct DomainOptions {
   double field_scale = 1.0;  // share of the field (1: the whole frame)
   double pupil_scale = 1.0;  // share of the position range (1: every ray that passes)
   bool keep_vignetted = false; // true: keep rays that are vignetted but traced (never missed/TIR)
-  // > 0: the domain of a flare render, which (like the paper) models no housing and clips only at
-  // the iris: rays vignetted by other semi-apertures are kept, rays that cross any stop plane
-  // farther than this from the axis are not.
-  double iris_radius = 0;
   int threads = 1;
   std::size_t max_candidates = 50'000'000; // give up (with an error) beyond this many draws
 };

@@ -216,8 +216,6 @@ std::unique_ptr<FlareLens> load_flare_lens(const std::string& lens_path,
     lfo.path.fit.threads = o.threads > 0 ? o.threads : 2;
     lfo.path.domain.threads = o.threads > 0 ? o.threads : 2;
     lfo.path.training = lfo.path.test = o.fit_rays;
-    // The domain the renderer samples: rays the housing would block pass, the iris clips.
-    lfo.path.domain.iris_radius = f->iris_radius(o);
     const auto report = fit::fit_lens_systems(lens, f->setup.scene, f->systems, lfo);
     f->fit_report = fit::format_accuracy(report);
     f->fit_seconds = seconds_since(t2);
