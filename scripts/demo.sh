@@ -13,7 +13,8 @@ echo "== polyc info $lens"
 "$bin/polyc/polyc" info "$lens"
 echo "== polyc compile $lens -o out/brendel-tessar.so (image path + all two-bounce ghosts, degree 3)"
 "$bin/polyc/polyc" compile "$lens" -o out/brendel-tessar.so --emit-header --time-passes
-echo "== polyflare $lens: all ghosts of a light at (0.12, 0.07), 6-blade iris stopped down to 8 mm"
+echo "== polyflare $lens: all ghosts of a light at (0.12, 0.07), 6-blade iris stopped down to 8 mm,"
+echo "   degree 3, raised per ghost up to 9 where exact tracing says degree 3 is off"
 "$bin/polyflare/polyflare" "$lens" --out out/flare.exr --light-dir 0.12,0.07 --blades 6 --iris-radius 8 \
-  --samples 2000000
+  --samples 2000000 --max-degree 9
 echo "wrote out/brendel-tessar.so, out/brendel-tessar.h, out/flare.exr and its preview out/flare.png"

@@ -96,10 +96,14 @@ std::vector<DegreeChoice> choose_ghost_degrees(const std::vector<paths::LightPat
     choices[k].exact_flux = film_flux(exact, k, rays, o);
   });
   double brightest = 0;
-  for (const DegreeChoice& c : choices) brightest = std::max(brightest, c.exact_flux);
+  for (std::size_t k = 0; k < paths.size(); ++k)
+    if (paths[k].ghost) brightest = std::max(brightest, choices[k].exact_flux);
+  // Ghosts fainter than this, exactly and at the lowest degree, are invisible next to the
+  // brightest one; it is also the floor of the flux a relative error is taken against.
+  const double faint = 1e-3 * brightest;
   parallel([&](std::size_t k) {
     DegreeChoice& c = choices[k];
-    if (!paths[k].ghost || c.exact_flux < 1e-3 * brightest) {
+    if (!paths[k].ghost) {
       c.met = true;
       systems[k] = paths::truncate_degree(systems[k], o.min_degree);
       return;
@@ -109,7 +113,12 @@ std::vector<DegreeChoice> choose_ghost_degrees(const std::vector<paths::LightPat
     for (int d = o.min_degree; d <= o.max_degree && !c.met; ++d) {
       poly::PolySystem candidate = paths::truncate_degree(systems[k], d);
       const double f = film_flux(PolySystemEvaluator({candidate}), 0, rays, o);
-      const double e = (f - c.exact_flux) / c.exact_flux;
+      if (d == o.min_degree && std::max(f, c.exact_flux) < faint) {
+        c.met = true;
+        best = std::move(candidate);
+        break;
+      }
+      const double e = (f - c.exact_flux) / std::max(c.exact_flux, faint);
       c.error.push_back(e);
       c.met = std::abs(e) <= o.flux_tolerance;
       // A higher degree costs FLOPs on every ray: take it only for a clear gain.
@@ -128,7 +137,7 @@ std::string format_degree_choices(const std::vector<DegreeChoice>& choices, int 
   int raised = 0, unmet = 0;
   for (const DegreeChoice& c : choices) {
     if (c.error.empty() || (c.degree == min_degree && c.met)) continue;
-    ++raised;
+    raised += c.degree > min_degree;
     unmet += !c.met;
     std::string errors;
     for (std::size_t i = 0; i < c.error.size(); ++i) {
@@ -139,8 +148,8 @@ std::string format_degree_choices(const std::vector<DegreeChoice>& choices, int 
                   c.met ? "" : ", tolerance not met", errors.c_str());
     s += line;
   }
-  std::snprintf(line, sizeof line, "%d of %zu paths above degree %d (%d not within the tolerance)\n", raised,
-                choices.size(), min_degree, unmet);
+  std::snprintf(line, sizeof line, "%d of %zu paths above degree %d; %d not within the tolerance at any degree\n",
+                raised, choices.size(), min_degree, unmet);
   return line + s;
 }
 

@@ -27,12 +27,13 @@ struct DegreeChoice {
   int degree = 0;
   bool met = false;          // false: no degree up to max_degree is within the tolerance
   double exact_flux = 0;     // film flux of the grid rays (relative units)
-  std::vector<double> error; // [d - min_degree]: (polynomial − exact) / exact flux
+  // [d - min_degree]: (polynomial − exact) / exact flux (at least 1e-3 of the brightest ghost's)
+  std::vector<double> error;
 };
 
 // `systems` (one per path, in the same order) are expanded at max_degree; each is replaced by its
-// truncation to the chosen degree. Ghosts whose exact flux is below 1e-3 of the brightest one's
-// (invisible next to it) and the image path keep min_degree.
+// truncation to the chosen degree. The image path, and ghosts whose flux (exact and at min_degree)
+// is below 1e-3 of the brightest ghost's (invisible next to it), keep min_degree.
 std::vector<DegreeChoice> choose_ghost_degrees(const std::vector<paths::LightPath>& paths,
                                                const paths::ExpansionSetup& setup,
                                                std::vector<poly::PolySystem>& systems,
