@@ -11,11 +11,37 @@ render() { # name, lens, options...
   "$polyflare" "$lens" --out "$out/$name.exr" --png "docs/images/$name.png" "$@"
 }
 # Tessar stopped down with a 6-blade iris: its ghosts show the hexagon (bent by distortion).
+# Degree 3, raised per ghost where exact tracing says it is off (--max-degree, docs/flare.md).
 render flare-tessar lenses/brendel-tessar.lens --light-dir 0.12,0.07 --blades 6 \
-  --iris-radius 8 --samples 4000000 --width 768
+  --iris-radius 8 --samples 4000000 --width 768 --max-degree 9
 # Canon 70-200 mm zoom, wide open at the short end: 528 ghosts along the line through the centre.
-render flare-canon-zoom lenses/canon-zoom.lens --light-dir 0.05,0.03 --samples 1000000 --width 768
+render flare-canon-zoom lenses/canon-zoom.lens --light-dir 0.05,0.03 --samples 1000000 --width 768 \
+  --max-degree 7
 # The 42-surface Canon anamorphic, 820 ghosts, square frame (its sensor plane is a virtual
 # image plane as transcribed: a demonstration of the ghost count, not a photograph).
 render flare-canon-anamorphic lenses/canon-anamorphic-42.lens --light-dir 0.05,0.03 \
   --samples 262144 --width 768 --height 768
+# Degree 3 vs per-ghost degrees vs exact tracing on the tessar scene above (1M samples each;
+# docs/images/flare-tessar-degrees.png, composed with Python's PIL when it is installed).
+for tag in d3:"" auto:"--max-degree 9" ref:"--reference"; do
+  # shellcheck disable=SC2086
+  "$polyflare" lenses/brendel-tessar.lens --light-dir 0.12,0.07 --blades 6 --iris-radius 8 \
+    --samples 1000000 --width 768 -q --out "$out/tessar-${tag%%:*}.exr" ${tag#*:}
+done
+for tag in d3 auto; do
+  "$build/tools/polyflare/flarediff" "$out/tessar-$tag.exr" "$out/tessar-ref.exr" | tail -1
+done
+python3 - "$out" <<'PY' || echo "(no PIL: the three renders are in $out/tessar-{d3,auto,ref}.png)"
+import sys
+from PIL import Image, ImageDraw
+out = sys.argv[1]
+tiles = [Image.open(f"{out}/tessar-{t}.png").convert("RGB") for t in ("d3", "auto", "ref")]
+tiles = [t.resize((t.width // 2, t.height // 2), Image.LANCZOS) for t in tiles]
+w, h = tiles[0].size
+sheet = Image.new("RGB", (3 * w + 8, h + 22), (255, 255, 255))
+draw = ImageDraw.Draw(sheet)
+for i, (t, label) in enumerate(zip(tiles, ["degree 3 (Taylor)", "degree 3..9 per ghost", "exact tracing (--reference)"])):
+    sheet.paste(t, (i * (w + 4), 22))
+    draw.text((i * (w + 4) + 4, 5), label, fill=(0, 0, 0))
+sheet.save("docs/images/flare-tessar-degrees.png", optimize=True)
+PY
