@@ -6,6 +6,7 @@ add_library(polyc_flare STATIC
   iris.cpp
   light.cpp
   module_evaluator.cpp
+  path_binding.cpp
   poly_system_evaluator.cpp
   progress.cpp
   pupil_density.cpp

@@ -2,6 +2,7 @@
 // end. Only the C ABI is used, so this works with any module a polyc compiler produced.
 #pragma once
 #include "polyc/module.h"
+#include "runtime/flare/path_binding.h"
 #include "runtime/flare/path_evaluator.h"
 
 #include <map>
@@ -21,20 +22,15 @@ public:
                   std::map<std::string, double> fixed_inputs = {});
 
   std::size_t path_count() const override { return paths_.size(); }
-  const PathInfo& path(std::size_t index) const override { return paths_[index].info; }
-  EntranceDisc entrance(std::size_t index) const override { return paths_[index].disc; }
+  const PathInfo& path(std::size_t index) const override { return paths_[index].binding.info; }
+  EntranceDisc entrance(std::size_t index) const override { return paths_[index].binding.disc; }
   void evaluate(std::size_t index, const RayBatch& rays, const PathOutputs& out) const override;
   std::string describe() const override;
 
 private:
   struct Bound {
     const polyc_path* path = nullptr;
-    PathInfo info;
-    EntranceDisc disc;
-    std::vector<int> input_source; // 0..4 = x, y, dx, dy, lambda; -1: fixed
-    std::vector<float> input_fixed;
-    int out_x = -1, out_y = -1, out_t = -1;
-    int out_stop_x[kMaxStopPasses] = {-1, -1, -1}, out_stop_y[kMaxStopPasses] = {-1, -1, -1};
+    PathBinding binding;
   };
   runtime::Module module_;
   std::vector<Bound> paths_;

@@ -2,6 +2,7 @@
 // reference the JIT kernels are checked against, and the renderer's back end before they exist.
 #pragma once
 #include "compiler/poly/poly_system.h"
+#include "runtime/flare/path_binding.h"
 #include "runtime/flare/path_evaluator.h"
 
 #include <map>
@@ -20,8 +21,8 @@ public:
                                std::map<std::string, double> fixed_inputs = {});
 
   std::size_t path_count() const override { return paths_.size(); }
-  const PathInfo& path(std::size_t index) const override { return paths_[index].info; }
-  EntranceDisc entrance(std::size_t index) const override { return paths_[index].disc; }
+  const PathInfo& path(std::size_t index) const override { return paths_[index].binding.info; }
+  EntranceDisc entrance(std::size_t index) const override { return paths_[index].binding.disc; }
   void evaluate(std::size_t index, const RayBatch& rays, const PathOutputs& out) const override;
   std::string describe() const override;
 
@@ -30,18 +31,9 @@ public:
 private:
   struct Compiled {
     poly::PolySystem system;
-    PathInfo info;
-    EntranceDisc disc;
-    // Where each input comes from: 0..4 = x, y, dx, dy, lambda; -1 = fixed value.
-    std::vector<int> input_source;
-    std::vector<double> input_fixed;
-    int out_x = -1, out_y = -1, out_t = -1;
-    int out_stop_x[kMaxStopPasses] = {-1, -1, -1}, out_stop_y[kMaxStopPasses] = {-1, -1, -1};
+    PathBinding binding;
   };
   std::vector<Compiled> paths_;
 };
-
-// Parses "ghost_I_J" into its surfaces I and J; false for other names.
-bool parse_ghost_name(const std::string& name, int& i, int& j);
 
 } // namespace polyc::flare

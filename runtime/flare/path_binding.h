@@ -1,0 +1,42 @@
+// How one compiled path's named inputs and outputs meet the renderer's ray batches. Shared by the
+// interpreted, JIT and OpenCL evaluators, which differ only in what evaluates the polynomial.
+#pragma once
+#include "runtime/flare/path_evaluator.h"
+
+#include <map>
+#include <string>
+#include <vector>
+
+namespace polyc::flare {
+
+struct PathBinding {
+  struct Input {
+    std::string name;
+    double offset = 0, scale = 1; // the polynomial's normalization (the entrance disc for x, y)
+  };
+  PathInfo info;
+  EntranceDisc disc;                // x, y normalization: where the path was expanded
+  std::vector<int> input_source;    // per input: 0..4 = x, y, dx, dy, lambda; -1: a fixed value
+  std::vector<double> input_fixed;  // the value where input_source is -1
+  std::size_t outputs = 0;
+  int out_x = -1, out_y = -1, out_t = -1;
+  int out_stop_x[kMaxStopPasses] = {-1, -1, -1}, out_stop_y[kMaxStopPasses] = {-1, -1, -1};
+
+  // Inputs x, y, dx, dy, optionally lambda (nm), others from `fixed`; outputs x, y (sensor),
+  // stopK_x / stopK_y (K = 1..3) and optionally T. Throws std::invalid_argument naming the path
+  // and what it cannot map.
+  static PathBinding bind(const std::string& path, const std::vector<Input>& inputs,
+                          const std::vector<std::string>& outputs,
+                          const std::map<std::string, double>& fixed = {});
+
+  // One pointer per output: the renderer's arrays for what it reads, `scratch` (n floats per
+  // output) for the rest.
+  std::vector<float*> route(const PathOutputs& out, float* scratch, std::size_t n) const;
+  // After an evaluation: T = 1 where the path has none; valid = every output read is finite.
+  void finish(const PathOutputs& out, std::size_t n) const;
+};
+
+// Parses "ghost_I_J" into its surfaces I and J; false for other names.
+bool parse_ghost_name(const std::string& name, int& i, int& j);
+
+} // namespace polyc::flare
