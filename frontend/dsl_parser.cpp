@@ -711,12 +711,8 @@ class Parser {
 }  // namespace
 
 LensFile parse_dsl(std::string_view text, const std::string& filename) {
+  check_file_size(filename, text.size());
   DiagnosticEngine diag(filename, text);
-  if (text.size() > kMaxFileBytes) {
-    diag.error(0, 0, "file too large (" + std::to_string(text.size()) + " bytes; a lens is at most " +
-                         std::to_string(kMaxFileBytes) + ")");
-    diag.throw_if_errors();
-  }
   Parser parser(lex_dsl(text, diag), diag, filename);
   SourceMap map;
   LensFile file = parser.parse(map);

@@ -49,11 +49,8 @@ std::string_view strip_comment(std::string_view line, std::string_view* aspheric
 }  // namespace
 
 LensFile import_fx(std::string_view text, const std::string& filename) {
+  check_file_size(filename, text.size());
   DiagnosticEngine diag(filename, text);
-  if (text.size() > kMaxFileBytes) {
-    diag.error(0, 0, "file too large (" + std::to_string(text.size()) + " bytes; at most " + std::to_string(kMaxFileBytes) + ")");
-    diag.throw_if_errors();
-  }
   LensFile file;
   LensSystem& lens = file.lens;
   SourceMap map;

@@ -60,11 +60,7 @@ struct ZmxSurface {
 }  // namespace
 
 LensFile import_zmx(std::string_view bytes, const std::string& filename) {
-  if (bytes.size() > 2 * kMaxFileBytes) {
-    DiagnosticEngine diag(filename, "");
-    diag.error(0, 0, "file too large (" + std::to_string(bytes.size()) + " bytes)");
-    diag.throw_if_errors();
-  }
+  check_file_size(filename, bytes.size(), 2 * kMaxFileBytes); // UTF-16 doubles the bytes
   const std::string text = decode_zmx_bytes(bytes);
   DiagnosticEngine diag(filename, text);
   LensFile file;

@@ -30,6 +30,13 @@ LensFile parse_lens_string(std::string_view text, const std::string& filename, s
   return {};
 }
 
+void check_file_size(const std::string& filename, std::size_t size, std::size_t limit) {
+  if (size <= limit) return;
+  DiagnosticEngine diag(filename, "");
+  diag.error(0, 0, "file too large for a lens (more than " + std::to_string(limit) + " bytes)");
+  diag.throw_if_errors();
+}
+
 LensFile load_lens(const std::string& path, std::string_view format) {
   std::string fmt = format.empty() ? format_for_path(path) : lower(format);
   if (format.empty() && fmt.empty()) {
@@ -49,11 +56,7 @@ LensFile load_lens(const std::string& path, std::string_view format) {
   text.resize(limit);
   in.read(text.data(), std::streamsize(limit));
   text.resize(size_t(in.gcount()));
-  if (text.size() >= limit || (fmt != "zmx" && text.size() > kMaxFileBytes)) {
-    DiagnosticEngine diag(path, "");
-    diag.error(0, 0, "file too large for a lens (at most " + std::to_string(kMaxFileBytes) + " bytes)");
-    diag.throw_if_errors();
-  }
+  check_file_size(path, text.size(), fmt == "zmx" ? limit - 1 : kMaxFileBytes);
   return parse_lens_string(text, path, fmt);
 }
 

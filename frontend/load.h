@@ -15,6 +15,9 @@ inline constexpr std::size_t kMaxFileBytes = 4u << 20;  // 4 MiB
 inline constexpr int kMaxSurfaces = 512;
 inline constexpr int kMaxZoomPositions = 64;
 
+// Throws DiagnosticError "file too large" (at the file, no position) when `size` > `limit` bytes.
+void check_file_size(const std::string& filename, std::size_t size, std::size_t limit = kMaxFileBytes);
+
 // format: "lens", "fx", "dat", "zmx", or "" to choose by the file's extension.
 LensFile load_lens(const std::string& path, std::string_view format = "");
 

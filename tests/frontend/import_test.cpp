@@ -218,3 +218,13 @@ TEST_CASE("the default lens and the Edmund achromats", "[library]") {
   ParaxialData q = paraxial_data(nt49.lens);
   CHECK(q.bfl == Approx(nt49.lens.surfaces.back().thickness[0]).margin(1e-3));
 }
+
+TEST_CASE("every format refuses a file larger than a lens can be", "[import][errors]") {
+  const std::string big(polyc::frontend::kMaxFileBytes + 1, '#');
+  for (const char* format : {"lens", "fx", "dat"})
+    CHECK_THROWS_WITH(polyc::frontend::parse_lens_string(big, "big", format),
+                      Catch::Contains("big: error: file too large for a lens (more than 4194304 bytes)"));
+  const std::string utf16_big(2 * polyc::frontend::kMaxFileBytes + 2, ' ');
+  CHECK_THROWS_WITH(polyc::frontend::parse_lens_string(utf16_big, "big.zmx", "zmx"),
+                    Catch::Contains("more than 8388608 bytes"));
+}
