@@ -63,26 +63,21 @@ POLYC_COMMAND("eval", "Evaluate the degree-N polynomial of a lens (image path) o
       std::cerr << "polyc eval: error: unknown device '" << *device << "' (cpu, opencl, opencl:SPEC)\n";
       return cli::kUsage;
     }
-    const auto file = cli::load_lens_for(*o);
-    if (!file) return cli::kError;
-    const int zoom = cli::zoom_index_for(file->lens, o->zoom, "eval");
-    if (zoom < 0) return cli::kUsage;
-    optics::RayTable table;
-    try {
-      table = optics::read_ray_csv_file(o->rays);
-    } catch (const optics::RayCsvError& e) {
-      std::cerr << e.what() << "\n";
-      return cli::kError;
-    }
+    int status = cli::kOk;
+    const auto input = cli::load_ray_input(*o, "eval", status);
+    if (!input) return status;
+    const LensSystem& lens = input->file.lens;
+    const int zoom = input->zoom;
+    const optics::RayTable& table = input->table;
     if (!path_name->empty()) { // the paths stage: any path, with T and the stop passes
       const paths::LightPath selected =
-          cli::selected_path(file->lens, *o, zoom, paths::parse_path_selector(*path_name, file->lens));
+          cli::selected_path(lens, *o, zoom, paths::parse_path_selector(*path_name, lens));
       cli::OutputStream out(o->output);
-      return cli::eval_path_rows(file->lens, selected, *o, zoom, *degree, table, out.get(),
+      return cli::eval_path_rows(lens, selected, *o, zoom, *degree, table, out.get(),
                                  choice->opencl ? &choice->spec : nullptr);
     }
-    const paths::LightPath path = cli::image_path_for(file->lens, *o, zoom);
-    const optics::ExpansionSpace space = space_for(file->lens, *o, *degree, table);
+    const paths::LightPath path = cli::image_path_for(lens, *o, zoom);
+    const optics::ExpansionSpace space = space_for(lens, *o, *degree, table);
     optics::PathExpansion expansion;
     try {
       expansion = optics::expand_path(path.path, space);

@@ -24,25 +24,20 @@ POLYC_COMMAND("trace", "Trace rays exactly through a lens (image path) from a CS
              "tir:K (total internal reflection) | bad-input (dx^2+dy^2 >= 1); K counts surfaces 1..N as in the "
              "lens file, the stop included. Rays that cannot continue have nan components.");
   return [o, path]() -> int {
-    const auto file = cli::load_lens_for(*o);
-    if (!file) return cli::kError;
-    const int zoom = cli::zoom_index_for(file->lens, o->zoom, "trace");
-    if (zoom < 0) return cli::kUsage;
-    optics::RayTable table;
-    try {
-      table = optics::read_ray_csv_file(o->rays);
-    } catch (const optics::RayCsvError& e) {
-      std::cerr << e.what() << "\n";
-      return cli::kError;
-    }
+    int status = cli::kOk;
+    const auto input = cli::load_ray_input(*o, "trace", status);
+    if (!input) return status;
+    const LensSystem& lens = input->file.lens;
+    const int zoom = input->zoom;
+    const optics::RayTable& table = input->table;
     if (!path->empty()) {
       const paths::LightPath selected =
-          cli::selected_path(file->lens, *o, zoom, paths::parse_path_selector(*path, file->lens));
+          cli::selected_path(lens, *o, zoom, paths::parse_path_selector(*path, lens));
       cli::OutputStream out(o->output);
       cli::trace_path_rows(selected, table, o->lambda_nm, out.get());
       return cli::kOk;
     }
-    const paths::LightPath path = cli::image_path_for(file->lens, *o, zoom);
+    const paths::LightPath path = cli::image_path_for(lens, *o, zoom);
     cli::OutputStream out(o->output);
     optics::RayCsvWriter writer(out.get());
     for (const optics::RayRow& row : table.rows) {

@@ -69,6 +69,33 @@ inline int zoom_index_for(const LensSystem& lens, const std::string& zoom, const
   return -1;
 }
 
+// What trace and eval start from: the lens, its zoom position and the ray table.
+struct RayInput {
+  LensFile file;
+  int zoom = 0;
+  optics::RayTable table;
+};
+
+// Loads all three; on failure prints the diagnostic and returns the exit code in `status`.
+inline std::optional<RayInput> load_ray_input(const RayCommandOptions& o, const char* command, int& status) {
+  auto file = load_lens_for(o);
+  status = kError;
+  if (!file) return std::nullopt;
+  RayInput in{std::move(*file), 0, {}};
+  in.zoom = zoom_index_for(in.file.lens, o.zoom, command);
+  status = kUsage;
+  if (in.zoom < 0) return std::nullopt;
+  status = kError;
+  try {
+    in.table = optics::read_ray_csv_file(o.rays);
+  } catch (const optics::RayCsvError& e) {
+    std::cerr << e.what() << "\n";
+    return std::nullopt;
+  }
+  status = kOk;
+  return in;
+}
+
 // The image path from the input plane to the sensor.
 inline paths::LightPath image_path_for(const LensSystem& lens, const RayCommandOptions& o, int zoom) {
   paths::PathOptions options;
