@@ -6,11 +6,6 @@
 
 namespace polyc::codegen {
 
-std::string kernel_symbol(const KernelSpec& k) { return "polyc_" + k.name; }
-std::string chunk_symbol(const KernelSpec& k, std::size_t chunk) {
-  return "polyc_" + k.name + ".c" + std::to_string(chunk);
-}
-
 llvm::Function* declare_cpu_kernel(llvm::Module& m, const KernelSpec& k) {
   std::string name = kernel_symbol(k);
   if (llvm::Function* f = m.getFunction(name)) return f;
@@ -167,24 +162,8 @@ llvm::Function* emit_cpu_kernel(llvm::Module& m, const TargetDescription& t, con
   }
   std::vector<llvm::Value*> physical;
   for (int k2 = 0; k2 < n_in; ++k2) physical.push_back(b.CreateAlignedLoad(lane, src[k2], elem_align));
-  std::vector<llvm::Value*> u = body.normalize(b, physical, source);
-  std::vector<llvm::Value*> slots = body.start(b, source);
-  if (!chunked) {
-    body.accumulate(b, u, {0, k.tree.depth_first().size()}, source, slots);
-  } else {
-    for (int k2 = 0; k2 < n_in; ++k2)
-      b.CreateAlignedStore(u[k2], b.CreateConstInBoundsGEP1_64(lane, u_mem, k2), lane_align);
-    for (std::size_t s = 0; s < slots.size(); ++s)
-      b.CreateAlignedStore(slots[s], b.CreateConstInBoundsGEP1_64(lane, slot_mem, s), lane_align);
-    for (std::size_t c = 0; c < chunks.size(); ++c) {
-      llvm::Function* chunk = body.declare_chunk_function(m, chunk_symbol(k, c));
-      llvm::CallInst* call = b.CreateCall(chunk, {u_mem, slot_mem, table_arg});
-      call->setCallingConv(chunk->getCallingConv());
-    }
-    for (std::size_t s = 0; s < slots.size(); ++s)
-      slots[s] = b.CreateAlignedLoad(lane, b.CreateConstInBoundsGEP1_64(lane, slot_mem, s), lane_align);
-  }
-  std::vector<llvm::Value*> results = body.finish(b, slots);
+  const std::vector<llvm::Value*> results =
+      body.evaluate(b, m, physical, source, chunks, u_mem, slot_mem, table_arg);
   for (int o = 0; o < n_out; ++o) b.CreateAlignedStore(results[o], dst[o], elem_align);
   if (W > 1)
     b.CreateCondBr(is_tail, tail_out, latch);

@@ -11,9 +11,6 @@
 
 namespace polyc::codegen {
 
-std::string kernel_symbol(const KernelSpec& k);
-std::string chunk_symbol(const KernelSpec& k, std::size_t chunk);
-
 // void <kernel_symbol>(ptr inputs, ptr outputs, i64 count, ptr table): the polyc_kernel_fn of
 // the ABI. With more than one chunk the body calls the chunk functions (declared here, defined
 // wherever emit_chunk_function put them).

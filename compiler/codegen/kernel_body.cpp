@@ -223,6 +223,37 @@ std::vector<NodeRange> KernelBody::chunks(unsigned max_ops) const {
   return ranges;
 }
 
+std::string kernel_symbol(const KernelSpec& k) { return "polyc_" + k.name; }
+std::string chunk_symbol(const KernelSpec& k, std::size_t chunk) {
+  return "polyc_" + k.name + ".c" + std::to_string(chunk);
+}
+
+std::vector<llvm::Value*> KernelBody::evaluate(llvm::IRBuilder<>& b, llvm::Module& m,
+                                               std::span<llvm::Value* const> physical, CoefficientSource& c,
+                                               const std::vector<NodeRange>& chunks, llvm::Value* u_mem,
+                                               llvm::Value* slot_mem, llvm::Value* table) const {
+  std::vector<llvm::Value*> u = normalize(b, physical, c);
+  std::vector<llvm::Value*> slots = start(b, c);
+  if (chunks.size() <= 1) {
+    accumulate(b, u, {0, kernel_.tree.depth_first().size()}, c, slots);
+    return finish(b, slots);
+  }
+  llvm::Type* lane = lane_type(m.getContext(), target_);
+  const llvm::Align align(scalar_bytes(target_.precision) * std::max(1u, target_.vector_width));
+  for (std::size_t v = 0; v < u.size(); ++v)
+    b.CreateAlignedStore(u[v], b.CreateConstInBoundsGEP1_64(lane, u_mem, v), align);
+  for (std::size_t s = 0; s < slots.size(); ++s)
+    b.CreateAlignedStore(slots[s], b.CreateConstInBoundsGEP1_64(lane, slot_mem, s), align);
+  for (std::size_t k = 0; k < chunks.size(); ++k) {
+    llvm::Function* chunk = declare_chunk_function(m, chunk_symbol(kernel_, k));
+    llvm::CallInst* call = b.CreateCall(chunk, {u_mem, slot_mem, table});
+    call->setCallingConv(chunk->getCallingConv());
+  }
+  for (std::size_t s = 0; s < slots.size(); ++s)
+    slots[s] = b.CreateAlignedLoad(lane, b.CreateConstInBoundsGEP1_64(lane, slot_mem, s), align);
+  return finish(b, slots);
+}
+
 llvm::Function* KernelBody::declare_chunk_function(llvm::Module& m, const std::string& name) const {
   if (llvm::Function* f = m.getFunction(name)) return f;
   llvm::LLVMContext& ctx = m.getContext();

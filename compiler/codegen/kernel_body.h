@@ -53,6 +53,10 @@ private:
 // A contiguous range [begin, end) of the depth-first node order.
 using NodeRange = std::pair<std::size_t, std::size_t>;
 
+// Symbols: the kernel entry and its chunk functions (shared by the CPU and OpenCL forms).
+std::string kernel_symbol(const KernelSpec& k);
+std::string chunk_symbol(const KernelSpec& k, std::size_t chunk);
+
 class KernelBody {
 public:
   KernelBody(const TargetDescription& t, const KernelSpec& kernel, unsigned accumulators)
@@ -83,6 +87,14 @@ public:
   std::vector<bool> outputs_in(NodeRange range) const;
   // Depth-first ranges with at most `max_monomials` monomials each.
   std::vector<NodeRange> monomial_blocks(unsigned max_monomials) const;
+
+  // The outputs for one vector of rays from their physical inputs: normalize, then the monomial
+  // tree inline (one chunk) or through the chunk functions, with u and the slots spilled to
+  // u_mem / slot_mem (arrays of <W x T> the caller allocates; `table` is passed to the chunks),
+  // then the sums. What the CPU loop and the OpenCL work item share.
+  std::vector<llvm::Value*> evaluate(llvm::IRBuilder<>& b, llvm::Module& m, std::span<llvm::Value* const> physical,
+                                     CoefficientSource& c, const std::vector<NodeRange>& chunks,
+                                     llvm::Value* u_mem, llvm::Value* slot_mem, llvm::Value* table) const;
 
   // Sum the partial accumulators of each output.
   std::vector<llvm::Value*> finish(llvm::IRBuilder<>& b,

@@ -146,24 +146,7 @@ llvm::Function* emit_work_item_kernel(llvm::Module& m, const TargetDescription& 
   TableCoefficients from_table(t, table);
   FoldedCoefficients folded(t, folded_table);
   CoefficientSource& source = k.folded ? static_cast<CoefficientSource&>(folded) : from_table;
-  std::vector<llvm::Value*> u = body.normalize(b, physical, source);
-  std::vector<llvm::Value*> slots = body.start(b, source);
-  if (!chunked) {
-    body.accumulate(b, u, {0, k.tree.depth_first().size()}, source, slots);
-  } else {
-    for (int v = 0; v < n_in; ++v)
-      b.CreateAlignedStore(u[v], b.CreateConstInBoundsGEP1_64(lane, u_mem, v), lane_align);
-    for (std::size_t s = 0; s < slots.size(); ++s)
-      b.CreateAlignedStore(slots[s], b.CreateConstInBoundsGEP1_64(lane, slot_mem, s), lane_align);
-    for (std::size_t c = 0; c < chunks.size(); ++c) {
-      llvm::Function* chunk = body.declare_chunk_function(m, chunk_symbol(k, c));
-      llvm::CallInst* call = b.CreateCall(chunk, {u_mem, slot_mem, table});
-      call->setCallingConv(chunk->getCallingConv());
-    }
-    for (std::size_t s = 0; s < slots.size(); ++s)
-      slots[s] = b.CreateAlignedLoad(lane, b.CreateConstInBoundsGEP1_64(lane, slot_mem, s), lane_align);
-  }
-  std::vector<llvm::Value*> results = body.finish(b, slots);
+  const std::vector<llvm::Value*> results = body.evaluate(b, m, physical, source, chunks, u_mem, slot_mem, table);
   for (int o = 0; o < n_out; ++o) b.CreateAlignedStore(results[o], element(out, o), elem_align);
   b.CreateRetVoid();
   return f;
