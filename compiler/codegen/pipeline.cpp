@@ -222,24 +222,6 @@ void set_function_attributes(llvm::Module& m, const ResolvedTarget& t, const Opt
   }
 }
 
-void optimize(llvm::Module& m, llvm::TargetMachine& tm, int level) {
-  if (level <= 0) return;
-  llvm::LoopAnalysisManager lam;
-  llvm::FunctionAnalysisManager fam;
-  llvm::CGSCCAnalysisManager cgam;
-  llvm::ModuleAnalysisManager mam;
-  llvm::PassBuilder pb(&tm);
-  pb.registerModuleAnalyses(mam);
-  pb.registerCGSCCAnalyses(cgam);
-  pb.registerFunctionAnalyses(fam);
-  pb.registerLoopAnalyses(lam);
-  pb.crossRegisterProxies(lam, fam, cgam, mam);
-  llvm::OptimizationLevel ol = level == 1   ? llvm::OptimizationLevel::O1
-                               : level == 2 ? llvm::OptimizationLevel::O2
-                                            : llvm::OptimizationLevel::O3;
-  llvm::ModulePassManager mpm = pb.buildPerModuleDefaultPipeline(ol);
-  mpm.run(m, mam);
-}
 
 // Build, verify, optimize one module; then hand it to `lower` (object or text).
 void compile_module(const std::string& name, bool keep_names,
@@ -261,7 +243,7 @@ void compile_module(const std::string& name, bool keep_names,
     throw CodegenError("internal error: generated IR does not verify: " + os.str().substr(0, 2000));
   double ir = cpu_seconds_since(t0);
   t0 = thread_cpu_ns();
-  optimize(*m, *tm, options.ir_opt_level);
+  optimize(*m, tm.get(), options.ir_opt_level);
   double opt = cpu_seconds_since(t0);
   std::size_t instructions = 0, functions = 0;
   for (const llvm::Function& f : *m)
@@ -287,6 +269,25 @@ void emit_file(llvm::Module& m, llvm::TargetMachine& tm, llvm::CodeGenFileType t
 }
 
 } // namespace
+
+void optimize(llvm::Module& m, llvm::TargetMachine* tm, int level) {
+  if (level <= 0) return;
+  llvm::LoopAnalysisManager lam;
+  llvm::FunctionAnalysisManager fam;
+  llvm::CGSCCAnalysisManager cgam;
+  llvm::ModuleAnalysisManager mam;
+  llvm::PassBuilder pb(tm);
+  pb.registerModuleAnalyses(mam);
+  pb.registerCGSCCAnalyses(cgam);
+  pb.registerFunctionAnalyses(fam);
+  pb.registerLoopAnalyses(lam);
+  pb.crossRegisterProxies(lam, fam, cgam, mam);
+  llvm::OptimizationLevel ol = level == 1   ? llvm::OptimizationLevel::O1
+                               : level == 2 ? llvm::OptimizationLevel::O2
+                                            : llvm::OptimizationLevel::O3;
+  llvm::ModulePassManager mpm = pb.buildPerModuleDefaultPipeline(ol);
+  mpm.run(m, mam);
+}
 
 std::vector<llvm::SmallVector<char, 0>> Pipeline::objects(std::size_t partitions) {
   std::uint64_t wall = now_ns();

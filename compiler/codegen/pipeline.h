@@ -12,6 +12,7 @@
 #include <vector>
 
 namespace llvm {
+class Module;
 class TargetMachine;
 }
 
@@ -51,6 +52,10 @@ private:
   CompileReport own_report_;
   CompileReport* report_;
 };
+
+// LLVM's default -O<level> IR pipeline (nothing at 0). tm: the target's cost model, or null for
+// target-independent IR (SPIR for PoCL, which optimizes it again).
+void optimize(llvm::Module& m, llvm::TargetMachine* tm, int level);
 
 // Seconds since `start` on the steady clock (wall time).
 double seconds_since(std::uint64_t start_ns);

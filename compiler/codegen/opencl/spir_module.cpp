@@ -3,11 +3,11 @@
 #include "compiler/codegen/opencl/spir_module.h"
 
 #include "compiler/codegen/cpu_kernel.h"
+#include "compiler/codegen/pipeline.h"
 #include "compiler/codegen/opencl/work_item_kernel.h"
 
 #include <llvm/IR/Constants.h>
 #include <llvm/IR/Metadata.h>
-#include <llvm/Passes/PassBuilder.h>
 
 namespace polyc::codegen::opencl {
 
@@ -79,22 +79,6 @@ std::unique_ptr<llvm::Module> build_spir_module(llvm::LLVMContext& ctx, const Mo
   return m;
 }
 
-void optimize_spir_module(llvm::Module& m, int level) {
-  if (level <= 0) return;
-  llvm::LoopAnalysisManager lam;
-  llvm::FunctionAnalysisManager fam;
-  llvm::CGSCCAnalysisManager cgam;
-  llvm::ModuleAnalysisManager mam;
-  llvm::PassBuilder pb;
-  pb.registerModuleAnalyses(mam);
-  pb.registerCGSCCAnalyses(cgam);
-  pb.registerFunctionAnalyses(fam);
-  pb.registerLoopAnalyses(lam);
-  pb.crossRegisterProxies(lam, fam, cgam, mam);
-  llvm::OptimizationLevel ol = level == 1   ? llvm::OptimizationLevel::O1
-                               : level == 2 ? llvm::OptimizationLevel::O2
-                                            : llvm::OptimizationLevel::O3;
-  pb.buildPerModuleDefaultPipeline(ol).run(m, mam);
-}
+void optimize_spir_module(llvm::Module& m, int level) { optimize(m, nullptr, level); }
 
 } // namespace polyc::codegen::opencl
