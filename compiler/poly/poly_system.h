@@ -31,11 +31,23 @@ struct Output {
   std::vector<Term> terms; // graded order (total degree, then the Tps monomial order)
 };
 
+// How well the system reproduces the exact tracer, measured on test rays drawn over the path's
+// plausible domain (compiler/fit): the metadata every compiled path carries into its module.
+struct Accuracy {
+  std::string method = "taylor"; // how the coefficients were made: taylor | lsq | minimax
+  double max_error = -1.0;       // sensor position |(dx, dy)| over the test rays, mm; < 0: not measured
+  double rms_error = -1.0;       // the same, root mean square
+  std::uint64_t rays = 0;        // test rays measured; 0: not measured
+
+  bool measured() const { return rays > 0 && max_error >= 0.0; }
+};
+
 struct PolySystem {
   std::string name; // "image", "ghost_3_7", ...
   std::vector<Variable> inputs;
   std::vector<Output> outputs;
   int degree = 0; // truncation degree the system was built at
+  Accuracy accuracy;
 
   int total_terms() const {
     int n = 0;

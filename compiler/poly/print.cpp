@@ -9,6 +9,7 @@
 #include <ostream>
 #include <sstream>
 #include <stdexcept>
+#include <utility>
 
 namespace polyc::poly {
 namespace {
@@ -28,6 +29,18 @@ std::string monomial_text(const Exponents& e, const std::vector<std::string>& na
   return s;
 }
 
+// Accuracy figures are in mm; the text form shows µm with 4 significant digits.
+std::string format_error_um(double mm) {
+  char buffer[64];
+  std::snprintf(buffer, sizeof buffer, "%.4g", mm * 1e3);
+  return buffer;
+}
+
+// Carried in CSV only when there is something to say: a measurement or a non-Taylor method.
+bool has_accuracy(const PolySystem& s) { return s.accuracy.measured() || s.accuracy.method != "taylor"; }
+
+constexpr const char* kAccuracyTag = "# accuracy,";
+
 std::string json_escape(const std::string& s) {
   std::string out;
   for (char ch : s) {
@@ -35,6 +48,33 @@ std::string json_escape(const std::string& s) {
     out += ch;
   }
   return out;
+}
+
+// `# accuracy,<path>,<method>,<max_error_mm>,<rms_error_mm>,<rays>` split at the commas.
+template <class Fail>
+std::pair<std::string, Accuracy> read_accuracy(const std::vector<std::string>& f, Fail fail) {
+  if (f.size() != 6) fail("expected `# accuracy,path,method,max_error_mm,rms_error_mm,rays`");
+  Accuracy a;
+  a.method = f[2];
+  if (a.method.empty()) fail("accuracy of `" + f[1] + "` names no method");
+  auto number = [&](const std::string& x, const char* what) {
+    char* end = nullptr;
+    const double v = std::strtod(x.c_str(), &end);
+    if (x.empty() || end != x.c_str() + x.size() || std::isnan(v))
+      fail(std::string(what) + " `" + x + "` is not a number");
+    return v;
+  };
+  a.max_error = number(f[3], "max_error_mm");
+  a.rms_error = number(f[4], "rms_error_mm");
+  auto [p, ec] = std::from_chars(f[5].data(), f[5].data() + f[5].size(), a.rays);
+  if (ec != std::errc() || p != f[5].data() + f[5].size() || f[5].empty())
+    fail("rays `" + f[5] + "` is not a count");
+  return {f[1], std::move(a)};
+}
+
+// JSON has no infinity (a polynomial that overflows on some ray): null, as for "not measured".
+std::string json_number(bool present, double v) {
+  return present && std::isfinite(v) ? format_coefficient(v, 16) : "null";
 }
 
 } // namespace
@@ -87,7 +127,13 @@ PolySystem to_poly_system(const TpsSystem& system, std::string name, std::vector
 
 std::string to_text(const PolySystem& system) {
   std::ostringstream out;
-  out << "system " << system.name << " degree " << system.degree << "\n";
+  out << "system " << system.name << " degree " << system.degree;
+  if (system.accuracy.measured())
+    out << ", " << system.accuracy.method << ": max " << format_error_um(system.accuracy.max_error) << " um, rms "
+        << format_error_um(system.accuracy.rms_error) << " um over " << system.accuracy.rays << " test rays";
+  else if (system.accuracy.method != "taylor")
+    out << ", " << system.accuracy.method << " (not measured)";
+  out << "\n";
   std::vector<std::string> names;
   for (const Variable& v : system.inputs) {
     names.push_back(v.name);
@@ -115,6 +161,16 @@ void write_csv(std::ostream& out, const std::vector<PolySystem>& systems, bool h
         for (std::size_t v = 0; v < s.inputs.size(); ++v) out << "," << int(t.exponents[v]);
         out << "," << format_coefficient(t.coefficient, 16) << "\n";
       }
+  // Comment lines after the terms, so readers that skip '#' lines (and the term rows' layout)
+  // are unchanged; read_csv reads them back.
+  bool described = false;
+  for (const PolySystem& s : systems) {
+    if (!has_accuracy(s)) continue;
+    if (!described && header) out << "# accuracy: path,method,max_error_mm,rms_error_mm,rays\n";
+    described = true;
+    out << kAccuracyTag << s.name << "," << s.accuracy.method << "," << format_coefficient(s.accuracy.max_error, 16)
+        << "," << format_coefficient(s.accuracy.rms_error, 16) << "," << s.accuracy.rays << "\n";
+  }
 }
 
 void write_json(std::ostream& out, const std::vector<PolySystem>& systems) {
@@ -126,7 +182,10 @@ void write_json(std::ostream& out, const std::vector<PolySystem>& systems) {
       out << (v ? ", " : "") << "{\"name\": \"" << json_escape(s.inputs[v].name)
           << "\", \"offset\": " << format_coefficient(s.inputs[v].offset, 16)
           << ", \"scale\": " << format_coefficient(s.inputs[v].scale, 16) << "}";
-    out << "],\n   \"outputs\": [\n";
+    out << "],\n   \"accuracy\": {\"method\": \"" << json_escape(s.accuracy.method) << "\", \"max_error_mm\": "
+        << json_number(s.accuracy.measured(), s.accuracy.max_error) << ", \"rms_error_mm\": "
+        << json_number(s.accuracy.measured(), s.accuracy.rms_error) << ", \"rays\": " << s.accuracy.rays << "},";
+    out << "\n   \"outputs\": [\n";
     for (std::size_t k = 0; k < s.outputs.size(); ++k) {
       const Output& o = s.outputs[k];
       out << "    {\"name\": \"" << json_escape(o.name) << "\", \"terms\": [";
@@ -165,10 +224,16 @@ std::vector<PolySystem> read_csv(std::istream& in, const std::string& filename) 
   if (V > static_cast<std::size_t>(kMaxVariables)) fail(1, "more than " + std::to_string(kMaxVariables) + " inputs");
   std::vector<PolySystem> systems;
   std::map<std::string, std::size_t> by_name;
+  std::vector<std::pair<int, std::pair<std::string, Accuracy>>> accuracies; // line, path, figures
   while (std::getline(in, line)) {
     ++lineno;
     if (!line.empty() && line.back() == '\r') line.pop_back();
     if (line.empty()) continue;
+    if (line.rfind(kAccuracyTag, 0) == 0) {
+      accuracies.emplace_back(lineno, read_accuracy(split(line), [&](const std::string& w) { fail(lineno, w); }));
+      continue;
+    }
+    if (line.front() == '#') continue; // a comment
     auto f = split(line);
     if (f.size() != header.size())
       fail(lineno, "expected " + std::to_string(header.size()) + " fields, found " + std::to_string(f.size()));
@@ -206,6 +271,11 @@ std::vector<PolySystem> read_csv(std::istream& in, const std::string& filename) 
       fail(lineno, "coefficient `" + c + "` is not a finite number");
     s.degree = std::max(s.degree, degree);
     out->terms.push_back(term);
+  }
+  for (auto& [at, named] : accuracies) {
+    auto it = by_name.find(named.first);
+    if (it == by_name.end()) fail(at, "accuracy of path `" + named.first + "`, which has no terms in this file");
+    systems[it->second].accuracy = std::move(named.second);
   }
   return systems;
 }

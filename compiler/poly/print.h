@@ -21,13 +21,19 @@ std::string to_text(const Tps& series, const std::vector<std::string>& names = {
 PolySystem to_poly_system(const TpsSystem& system, std::string name, std::vector<Variable> inputs,
                           const std::vector<std::string>& output_names);
 
+// The header line shows the measured accuracy (µm) when there is one.
 std::string to_text(const PolySystem& system);
 // CSV with header `path,output,<input names...>,coefficient`; coefficients with 17 digits so that
-// reading them back is exact.
+// reading them back is exact. After the term rows, one comment line per system whose accuracy is
+// measured (or whose method is not Taylor):
+//   # accuracy,<path>,<method>,<max_error_mm>,<rms_error_mm>,<rays>
 void write_csv(std::ostream& out, const std::vector<PolySystem>& systems, bool header = true);
+// One object per system: path, degree, inputs, accuracy (errors null when not measured), outputs.
 void write_json(std::ostream& out, const std::vector<PolySystem>& systems);
 // Reads what write_csv writes (input scaling is not part of the CSV: offsets 0, scales 1).
-// Throws std::runtime_error naming `filename:line` on malformed input.
+// Other lines starting with '#' are comments; a file without accuracy lines (older polyc) loads
+// with every system "taylor, not measured". Throws std::runtime_error naming `filename:line` on
+// malformed input.
 std::vector<PolySystem> read_csv(std::istream& in, const std::string& filename);
 
 } // namespace polyc::poly

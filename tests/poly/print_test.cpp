@@ -53,3 +53,52 @@ TEST_CASE("malformed CSV is reported with file:line") {
   std::stringstream big("path,output,x,coefficient\nimage,X,99,1\n");
   CHECK_THROWS_WITH(read_csv(big, "f.csv"), Catch::Contains("exponent"));
 }
+
+TEST_CASE("accuracy survives the CSV round trip; JSON and text show it") {
+  Tps x = Tps::variable(2, 3, 0), y = Tps::variable(2, 3, 1);
+  PolySystem fitted = to_poly_system(TpsSystem({x + 0.25 * x * y * y, y}), "image", {{"x"}, {"y"}}, {"x", "y"});
+  fitted.accuracy = {"minimax", 8.4990123456789e-04, 4.507e-04, 20000};
+  PolySystem ghost = to_poly_system(TpsSystem({2.0 * x, y}), "ghost_1_2", {{"x"}, {"y"}}, {"x", "y"});
+  ghost.accuracy = {"taylor", 0.3134, 0.1217, 2000};
+  PolySystem unmeasured = to_poly_system(TpsSystem({x, -y}), "ghost_6_7", {{"x"}, {"y"}}, {"x", "y"});
+  std::stringstream csv;
+  write_csv(csv, {fitted, ghost, unmeasured});
+  // Term rows first (unchanged layout), then one line per measured system.
+  CHECK_THAT(csv.str(), Catch::Contains("\n# accuracy,image,minimax,+8.49901234567") &&
+                            Catch::Contains(",20000\n") && !Catch::Contains("ghost_6_7,taylor"));
+  auto back = read_csv(csv, "acc.csv");
+  REQUIRE(back.size() == 3);
+  CHECK(back[0].accuracy.method == "minimax");
+  CHECK(back[0].accuracy.max_error == fitted.accuracy.max_error); // 17 digits: exact
+  CHECK(back[0].accuracy.rms_error == fitted.accuracy.rms_error);
+  CHECK(back[0].accuracy.rays == 20000);
+  CHECK(back[1].accuracy.method == "taylor");
+  CHECK(back[1].accuracy.max_error == 0.3134);
+  CHECK(back[1].accuracy.measured());
+  CHECK_FALSE(back[2].accuracy.measured());
+  CHECK(back[2].accuracy.method == "taylor");
+
+  std::ostringstream json;
+  write_json(json, {fitted, unmeasured});
+  CHECK_THAT(json.str(), Catch::Contains("\"accuracy\": {\"method\": \"minimax\", \"max_error_mm\": +8.499") &&
+                             Catch::Contains("\"rays\": 20000}") &&
+                             Catch::Contains("{\"method\": \"taylor\", \"max_error_mm\": null, \"rms_error_mm\": null, \"rays\": 0}"));
+  CHECK_THAT(to_text(fitted), Catch::StartsWith("system image degree 3, minimax: max 0.8499 um, rms 0.4507 um over 20000 test rays\n"));
+  CHECK_THAT(to_text(unmeasured), Catch::StartsWith("system ghost_6_7 degree 3\n"));
+}
+
+TEST_CASE("a CSV without accuracy lines (older polyc) loads as Taylor, not measured") {
+  std::stringstream old("path,output,x,coefficient\nimage,X,1,+2.0e+00\n# a comment\nghost_1_2,X,0,1\n");
+  auto systems = read_csv(old, "old.csv");
+  REQUIRE(systems.size() == 2);
+  for (const PolySystem& s : systems) {
+    CHECK(s.accuracy.method == "taylor");
+    CHECK_FALSE(s.accuracy.measured());
+    CHECK(s.accuracy.max_error < 0);
+    CHECK(s.accuracy.rays == 0);
+  }
+  std::stringstream unknown("path,output,x,coefficient\nimage,X,1,1\n# accuracy,ghost_9_9,taylor,1e-3,1e-4,10\n");
+  CHECK_THROWS_WITH(read_csv(unknown, "u.csv"), Catch::Contains("u.csv:3:") && Catch::Contains("ghost_9_9"));
+  std::stringstream bad("path,output,x,coefficient\nimage,X,1,1\n# accuracy,image,taylor,1e-3,oops,10\n");
+  CHECK_THROWS_WITH(read_csv(bad, "b.csv"), Catch::Contains("b.csv:3:") && Catch::Contains("rms_error_mm"));
+}
