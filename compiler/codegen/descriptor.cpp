@@ -20,10 +20,12 @@ public:
   DescriptorBuilder(llvm::Module& m) : m_(m), ctx_(m.getContext()) {
     ptr_ = llvm::PointerType::get(ctx_, 0);
     i32_ = llvm::Type::getInt32Ty(ctx_);
+    i64_ = llvm::Type::getInt64Ty(ctx_);
     f64_ = llvm::Type::getDoubleTy(ctx_);
     input_ty_ = llvm::StructType::create(ctx_, {ptr_, f64_, f64_}, "polyc_input");
     path_ty_ = llvm::StructType::create(
-        ctx_, {ptr_, ptr_, ptr_, ptr_, ptr_, i32_, i32_, i32_, i32_, i32_, i32_}, "polyc_path");
+        ctx_, {ptr_, ptr_, ptr_, ptr_, ptr_, i32_, i32_, i32_, i32_, i32_, i32_, ptr_, f64_, f64_, i64_},
+        "polyc_path");
     kernel_ty_ = llvm::StructType::create(
         ctx_, {ptr_, ptr_, ptr_, ptr_, ptr_, i32_, i32_, i32_, i32_, i32_, i32_}, "polyc_kernel");
     module_ty_ = llvm::StructType::create(
@@ -64,7 +66,7 @@ public:
 
   llvm::Module& m_;
   llvm::LLVMContext& ctx_;
-  llvm::Type *ptr_, *i32_, *f64_;
+  llvm::Type *ptr_, *i32_, *i64_, *f64_;
   llvm::StructType *input_ty_, *path_ty_, *kernel_ty_, *module_ty_;
   llvm::StringMap<llvm::Constant*> strings_;
 
@@ -176,11 +178,16 @@ void emit_descriptor(llvm::Module& m, std::span<const poly::PolySystem> systems,
                                                                   : f64        ? sizeof(double)
                                                                                : sizeof(float)))});
     std::string name = s.name.empty() ? "path" + std::to_string(p) : s.name;
+    const poly::Accuracy& acc = s.accuracy;
+    const bool measured = acc.measured();
     paths.push_back(llvm::ConstantStruct::get(
         d.path_ty_,
         {d.string(name), inputs, outputs, declare_cpu_kernel(m, k), table, d.u32(s.inputs.size()),
          d.u32(s.outputs.size()), d.u32(pp.kernel), d.u32(std::max(s.degree, k.pattern.degree)),
-         d.u32(pp.nonzero_terms), d.u32(flops_per_ray(k))}));
+         d.u32(pp.nonzero_terms), d.u32(flops_per_ray(k)), d.string(acc.method.empty() ? "taylor" : acc.method),
+         llvm::ConstantFP::get(d.f64_, measured ? acc.max_error : -1.0),
+         llvm::ConstantFP::get(d.f64_, measured ? acc.rms_error : -1.0),
+         llvm::ConstantInt::get(d.i64_, measured ? acc.rays : 0)}));
   }
 
   llvm::Constant* path_array = d.private_array(d.path_ty_, paths, "polyc.paths");
@@ -196,10 +203,10 @@ void emit_descriptor(llvm::Module& m, std::span<const poly::PolySystem> systems,
                                               "polyc.module");
   descriptor->setAlignment(llvm::Align(8));
 
-  // const polyc_module* polyc_module_v1(void): the one exported symbol.
+  // const polyc_module* polyc_module_v2(void): the one exported symbol.
   auto* fn_type = llvm::FunctionType::get(d.ptr_, false);
   llvm::Function* entry = llvm::Function::Create(fn_type, llvm::Function::ExternalLinkage,
-                                                 "polyc_module_v1", m);
+                                                 POLYC_MODULE_SYMBOL, m);
   entry->addFnAttr(llvm::Attribute::NoUnwind);
   llvm::IRBuilder<> b(llvm::BasicBlock::Create(ctx, "entry", entry));
   b.CreateRet(descriptor);

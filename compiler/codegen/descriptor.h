@@ -1,5 +1,5 @@
 // The module descriptor in IR: coefficient tables, names, scaling and the function table laid out
-// exactly as the structs of polyc/polyc.h, returned by the exported polyc_module_v1(). The same
+// exactly as the structs of polyc/polyc.h, returned by the exported polyc_module_v2(). The same
 // globals serve the JIT and the shared object, so both describe themselves identically.
 #pragma once
 #include "compiler/codegen/kernel_plan.h"

@@ -12,6 +12,17 @@ const OutputError* Accuracy::find(const std::string& name) const {
   return nullptr;
 }
 
+poly::Accuracy path_accuracy(const Accuracy& measured, std::string method) {
+  poly::Accuracy a;
+  a.method = std::move(method);
+  if (measured.has_position && measured.samples > 0) {
+    a.max_error = measured.position_max;
+    a.rms_error = measured.position_rms;
+    a.rays = measured.samples;
+  }
+  return a;
+}
+
 Accuracy measure(const poly::PolySystem& system, const SampleSet& samples) {
   std::vector<std::string> inputs, outputs;
   for (const auto& v : system.inputs) inputs.push_back(v.name);

@@ -25,6 +25,10 @@ struct Accuracy {
   const OutputError* find(const std::string& name) const;
 };
 
+// The figures a PolySystem carries: the position error of `measured` (not measured when the
+// system has no x and y outputs or no sample was measured), labelled with `method`.
+poly::Accuracy path_accuracy(const Accuracy& measured, std::string method);
+
 // Evaluates `system` (poly::evaluate, the reference semantics) at every sample. Throws
 // std::invalid_argument when the sample set's inputs do not match the system's.
 Accuracy measure(const poly::PolySystem& system, const SampleSet& samples);

@@ -42,9 +42,15 @@ std::vector<PathAccuracy> fit_lens_systems(const LensSystem& lens, const Scene& 
     check_inputs(system, setup);
     const paths::LightPath path = light_path_of(lens, system.name, setup.path_options);
     acc.taylor_flops = cost_of(system).flops;
+    system.accuracy = {}; // Taylor, not measured, until a measurement says otherwise
+    const bool fitting = options.fit && (options.ghosts || !path.ghost);
+    if (!fitting && path.ghost && !options.measure_ghosts) {
+      report.push_back(std::move(acc));
+      continue;
+    }
     try {
-      if (!options.fit || (!options.ghosts && path.ghost)) {
-        acc.taylor = measure(system, test_rays(path, setup, options.path));
+      if (!fitting) {
+        acc.taylor = measure(system, test_rays(path, setup, options.measure.value_or(options.path)));
       } else {
         const PathFit f = fit_path(path, setup, system, options.path);
         acc.taylor = f.taylor;
@@ -56,45 +62,61 @@ std::vector<PathAccuracy> fit_lens_systems(const LensSystem& lens, const Scene& 
           system = f.fit.system;
           acc.fitted = true;
           acc.method = norm_name(options.path.fit.norm);
+          system.accuracy = path_accuracy(f.fitted, acc.method);
         } else {
           acc.note = "kept Taylor: the fit measured worse on the test rays";
         }
       }
     } catch (const FitError& e) {
-      acc.note = std::string("kept Taylor: ") + e.what();
-      try { // the fit failed, the domain may still be measurable
-        acc.taylor = measure(system, test_rays(path, setup, options.path));
-      } catch (const FitError&) {
-      }
+      acc.note = std::string(fitting ? "kept Taylor: " : "not measured: ") + e.what();
+      if (fitting) try { // the fit failed, the domain may still be measurable
+          acc.taylor = measure(system, test_rays(path, setup, options.path));
+        } catch (const FitError&) {
+          acc.note += " (not measured)";
+        }
     }
+    if (!acc.fitted) system.accuracy = path_accuracy(acc.taylor, "taylor");
     acc.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     report.push_back(std::move(acc));
   }
   return report;
 }
 
-std::string format_accuracy(const std::vector<PathAccuracy>& report) {
+std::string format_accuracy(const std::vector<poly::PolySystem>& systems, const std::vector<PathAccuracy>& comparison) {
+  const bool compare = comparison.size() == systems.size() && !systems.empty();
   std::ostringstream o;
   char line[256];
   o << "# sensor-position error |(dx, dy)| over each path's plausible domain, um (max / rms), on test rays\n";
-  std::snprintf(line, sizeof line, "%-12s %-8s %9s %9s %6s %9s %9s %6s %7s\n", "path", "method", "tay_max",
-                "tay_rms", "flops", "max", "rms", "flops", "time_s");
+  std::snprintf(line, sizeof line, "%-12s %-8s %9s %9s %7s %6s", "path", "method", "max", "rms", "rays", "flops");
   o << line;
-  for (const PathAccuracy& a : report) {
-    if (a.fitted || a.fitted_accuracy.samples)
-      std::snprintf(line, sizeof line, "%-12s %-8s %9.4g %9.4g %6zu %9.4g %9.4g %6zu %7.2f\n", a.path.c_str(),
-                    a.method.c_str(), 1e3 * a.taylor.position_max, 1e3 * a.taylor.position_rms, a.taylor_flops,
-                    1e3 * a.fitted_accuracy.position_max, 1e3 * a.fitted_accuracy.position_rms, a.fitted_flops,
-                    a.seconds);
-    else if (a.taylor.samples)
-      std::snprintf(line, sizeof line, "%-12s %-8s %9.4g %9.4g %6zu %9s %9s %6s %7.2f\n", a.path.c_str(),
-                    a.method.c_str(), 1e3 * a.taylor.position_max, 1e3 * a.taylor.position_rms, a.taylor_flops, "-",
-                    "-", "-", a.seconds);
-    else
-      std::snprintf(line, sizeof line, "%-12s %-8s %9s %9s %6zu %9s %9s %6s %7.2f\n", a.path.c_str(),
-                    a.method.c_str(), "-", "-", a.taylor_flops, "-", "-", "-", a.seconds);
+  if (compare) {
+    std::snprintf(line, sizeof line, " %9s %9s %6s %7s", "tay_max", "tay_rms", "flops", "time_s");
     o << line;
-    if (!a.note.empty()) o << "#   " << a.path << ": " << a.note << "\n";
+  }
+  o << "\n";
+  auto um = [](bool known, double mm) {
+    char b[32];
+    if (known) std::snprintf(b, sizeof b, "%9.4g", 1e3 * mm);
+    else std::snprintf(b, sizeof b, "%9s", "-");
+    return std::string(b);
+  };
+  for (std::size_t p = 0; p < systems.size(); ++p) {
+    const poly::PolySystem& s = systems[p];
+    const poly::Accuracy& a = s.accuracy;
+    const std::string rays = a.measured() ? std::to_string(a.rays) : "-";
+    std::snprintf(line, sizeof line, "%-12s %-8s %s %s %7s %6zu", s.name.c_str(), a.method.c_str(),
+                  um(a.measured(), a.max_error).c_str(), um(a.measured(), a.rms_error).c_str(), rays.c_str(),
+                  cost_of(s).flops);
+    o << line;
+    if (compare) {
+      const PathAccuracy& c = comparison[p];
+      const bool taylor = c.taylor.has_position && c.taylor.samples > 0;
+      std::snprintf(line, sizeof line, " %s %s %6zu %7.2f", um(taylor, c.taylor.position_max).c_str(),
+                    um(taylor, c.taylor.position_rms).c_str(), c.taylor_flops, c.seconds);
+      o << line;
+    }
+    o << "\n";
+    if (compare && !comparison[p].note.empty()) o << "#   " << s.name << ": " << comparison[p].note << "\n";
   }
   return o.str();
 }

@@ -6,13 +6,14 @@
 #include "compiler/fit/path_fit.h"
 #include "frontend/lens_system.h"
 
+#include <optional>
 #include <string>
 #include <vector>
 
 namespace polyc::fit {
 
-// The measured accuracy of one compiled path. Until PolySystem carries it (see docs/fitting.md),
-// this is where it lives.
+// The Taylor-vs-fit comparison of one compiled path: what the fit was measured against. The
+// compiled system's own figures travel in its PolySystem::accuracy.
 struct PathAccuracy {
   std::string path;
   std::string method = "taylor"; // what the compiled system is: taylor, lsq, minimax
@@ -28,15 +29,23 @@ struct LensFitOptions {
   bool fit = true;       // false: only measure the Taylor systems
   bool keep_better = true; // keep Taylor where the fit measures worse on the test rays
   bool ghosts = true;      // false: fit the image path only, measure the ghosts' Taylor systems
+  // Paths that are only measured (not fitted) sample their test rays with these options (test,
+  // seed, domain); unset: `path`'s. A small test count and max_candidates keep measuring cheap.
+  std::optional<PathFitOptions> measure;
+  bool measure_ghosts = true; // false: ghosts that are not fitted stay "not measured"
 };
 
-// Fits (or measures) `systems` in place. Paths whose domain yields too few rays keep their Taylor
-// system, with the reason in the note; a system whose name matches no path of the lens or whose
-// inputs differ from the scene's throws std::invalid_argument.
+// Fits (or measures) `systems` in place and sets each one's `accuracy` (method and its figures on
+// the test rays). Paths whose domain yields too few rays keep their Taylor system, with the reason
+// in the note, and are marked not measured; a system whose name matches no path of the lens or
+// whose inputs differ from the scene's throws std::invalid_argument.
 std::vector<PathAccuracy> fit_lens_systems(const LensSystem& lens, const Scene& scene,
                                            std::vector<poly::PolySystem>& systems, const LensFitOptions& options);
 
-// One line per path: max and RMS sensor-position error in µm of Taylor and of the fit, FLOPs.
-std::string format_accuracy(const std::vector<PathAccuracy>& report);
+// The accuracy table, one line per system from its metadata: method, max and RMS sensor-position
+// error in µm, test rays ("-" when not measured), FLOPs. With `comparison` (fit_lens_systems'
+// report for the same systems) also the Taylor figures on the same rays, the time and the notes.
+std::string format_accuracy(const std::vector<poly::PolySystem>& systems,
+                            const std::vector<PathAccuracy>& comparison = {});
 
 } // namespace polyc::fit

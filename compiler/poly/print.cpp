@@ -125,14 +125,16 @@ PolySystem to_poly_system(const TpsSystem& system, std::string name, std::vector
   return p;
 }
 
+std::string to_text(const Accuracy& a) {
+  if (!a.measured()) return a.method + ", not measured";
+  return a.method + ": max " + format_error_um(a.max_error) + " um, rms " + format_error_um(a.rms_error) + " um over " +
+         std::to_string(a.rays) + " test rays";
+}
+
 std::string to_text(const PolySystem& system) {
   std::ostringstream out;
   out << "system " << system.name << " degree " << system.degree;
-  if (system.accuracy.measured())
-    out << ", " << system.accuracy.method << ": max " << format_error_um(system.accuracy.max_error) << " um, rms "
-        << format_error_um(system.accuracy.rms_error) << " um over " << system.accuracy.rays << " test rays";
-  else if (system.accuracy.method != "taylor")
-    out << ", " << system.accuracy.method << " (not measured)";
+  if (has_accuracy(system)) out << ", " << to_text(system.accuracy);
   out << "\n";
   std::vector<std::string> names;
   for (const Variable& v : system.inputs) {

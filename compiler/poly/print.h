@@ -21,7 +21,10 @@ std::string to_text(const Tps& series, const std::vector<std::string>& names = {
 PolySystem to_poly_system(const TpsSystem& system, std::string name, std::vector<Variable> inputs,
                           const std::vector<std::string>& output_names);
 
-// The header line shows the measured accuracy (µm) when there is one.
+// One line, errors in µm: "minimax: max 0.8499 um, rms 0.4507 um over 20000 test rays", or
+// "taylor, not measured" (what the text form, `polyc stats` notes and the C header say).
+std::string to_text(const Accuracy& accuracy);
+// The header line shows the accuracy when it is measured (or the method is not Taylor).
 std::string to_text(const PolySystem& system);
 // CSV with header `path,output,<input names...>,coefficient`; coefficients with 17 digits so that
 // reading them back is exact. After the term rows, one comment line per system whose accuracy is

@@ -51,6 +51,10 @@ struct PathImage {
   std::uint32_t degree = 0, nonzero_terms = 0;
   std::vector<std::string> input_names, output_names;
   std::vector<double> input_offsets, input_scales;
+  // Measured accuracy, as polyc_path carries it: sensor position vs the exact tracer, mm.
+  std::string method = "taylor";
+  double max_error = -1.0, rms_error = -1.0; // < 0: not measured
+  std::uint64_t error_rays = 0;              // 0: not measured
   // {1/scale, -offset/scale} per input, then one coefficient per kernel term (the layout of
   // polyc_kernel tables); kept in double and narrowed to the image's scalar type on upload.
   std::vector<double> table;

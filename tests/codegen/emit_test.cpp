@@ -16,7 +16,7 @@ TEST_CASE("emit llvm shows explicit <W x T> vectors and fmuladd", "[codegen][emi
   std::string ir = emit(ghosts, o, EmitKind::llvm);
   CHECK_THAT(ir, Catch::Contains("<8 x float>"));
   CHECK_THAT(ir, Catch::Contains("@llvm.fmuladd.v8f32"));
-  CHECK_THAT(ir, Catch::Contains("define ptr @polyc_module_v1()"));
+  CHECK_THAT(ir, Catch::Contains("define ptr @polyc_module_v2()"));
   CHECK_THAT(ir, Catch::Contains("define hidden void @polyc_k0(ptr %inputs, ptr %outputs, i64 %count, ptr %table)"));
   CHECK_THAT(ir, !Catch::Contains("nsz"));
   o.precision = Precision::f64;
@@ -48,7 +48,7 @@ TEST_CASE("the C header names paths, inputs and outputs", "[codegen][emit]") {
   CHECK_THAT(h, Catch::Contains("#define TESSAR_IN_LAMBDA 4"));
   CHECK_THAT(h, Catch::Contains("#define TESSAR_OUT_T 8"));
   CHECK_THAT(h, Catch::Contains("typedef float tessar_scalar;") || Catch::Contains("typedef float TESSAR_scalar;"));
-  CHECK_THAT(h, Catch::Contains("const polyc_module* polyc_module_v1(void);"));
+  CHECK_THAT(h, Catch::Contains("const polyc_module* polyc_module_v2(void);"));
 }
 
 TEST_CASE("the target follows the host or the options", "[codegen][emit]") {

@@ -150,11 +150,40 @@ TEST_CASE("the JIT module describes itself through the C ABI", "[codegen][jit]")
   CHECK(k.output_begin[9] == 144);
   CHECK(p.flops_per_ray == k.flops_per_ray);
   CHECK(polyc_find_output(&p, "stop2_y") == 7);
+  // Systems that carry no measurement describe themselves as Taylor, not measured.
+  CHECK(std::string(p.method) == "taylor");
+  CHECK(p.max_error < 0);
+  CHECK(p.rms_error < 0);
+  CHECK(p.error_rays == 0);
+  CHECK_FALSE(polyc_path_measured(&p));
+  CHECK_FALSE(runtime::accuracy(p).measured());
   CHECK_THROWS_WITH(m.path("ghost_99_100"), Catch::Contains("no path 'ghost_99_100'"));
   // A module evaluates one precision; the wrong buffers are refused, not reinterpreted.
   std::vector<const double*> in(5, nullptr);
   std::vector<double*> out(9, nullptr);
   CHECK_THROWS_WITH(m.eval(p, in.data(), out.data(), 0), Catch::Contains("module evaluates float"));
+}
+
+TEST_CASE("each path's measured accuracy travels into the module", "[codegen][jit]") {
+  auto ghosts = testing::ghost_family(3, {5, 3, 9}, 7);
+  ghosts[0].accuracy = {"minimax", 8.4990123456789e-04, 4.507e-04, 20000};
+  ghosts[2].accuracy = {"taylor", 0.3134, 0.1217, 2000};
+  for (Precision precision : {Precision::f32, Precision::f64}) {
+    runtime::Module m = compile_jit(ghosts, options(precision));
+    const polyc_path& p0 = m.paths()[0];
+    CHECK(std::string(p0.method) == "minimax");
+    CHECK(p0.max_error == 8.4990123456789e-04); // doubles in any module precision: exact
+    CHECK(p0.rms_error == 4.507e-04);
+    CHECK(p0.error_rays == 20000);
+    CHECK(polyc_path_measured(&p0));
+    CHECK_FALSE(polyc_path_measured(&m.paths()[1]));
+    const runtime::PathAccuracy a2 = runtime::accuracy(m.paths()[2]);
+    CHECK(a2.method == "taylor");
+    CHECK(a2.measured());
+    CHECK(a2.max_error == 0.3134);
+    CHECK(a2.rms_error == 0.1217);
+    CHECK(a2.rays == 2000);
+  }
 }
 
 TEST_CASE("a host can refit: its own table for a kernel's pattern", "[codegen][jit]") {

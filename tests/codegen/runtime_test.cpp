@@ -4,12 +4,18 @@
 
 #include <catch2/catch.hpp>
 
+#include <cstddef>
 #include <thread>
 
 using namespace polyc;
 
 static_assert(sizeof(polyc_input) == 24);
-static_assert(sizeof(polyc_path) == 64);
+static_assert(sizeof(polyc_path) == 96); // version 2: + method, max_error, rms_error, error_rays
+static_assert(offsetof(polyc_path, flops_per_ray) == 60); // the version-1 fields keep their offsets
+static_assert(offsetof(polyc_path, method) == 64);
+static_assert(offsetof(polyc_path, max_error) == 72);
+static_assert(offsetof(polyc_path, rms_error) == 80);
+static_assert(offsetof(polyc_path, error_rays) == 88);
 static_assert(sizeof(polyc_kernel) == 64);
 static_assert(sizeof(polyc_module) == 64);
 

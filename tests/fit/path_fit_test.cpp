@@ -155,14 +155,24 @@ TEST_CASE("every compiled path of a lens is fitted or measured, and reported", "
   CHECK(report[0].method == "minimax");
   CHECK(report[0].fitted_accuracy.position_max < 0.2 * report[0].taylor.position_max);
   CHECK(report[0].fitted_flops == report[0].taylor_flops);
+  // The fitted system carries the fit's figures on the test rays.
+  CHECK(systems[0].accuracy.method == "minimax");
+  CHECK(systems[0].accuracy.max_error == report[0].fitted_accuracy.position_max);
+  CHECK(systems[0].accuracy.rms_error == report[0].fitted_accuracy.position_rms);
+  CHECK(systems[0].accuracy.rays == 2000);
   for (std::size_t k = 1; k < 3; ++k) { // ghosts measured, not fitted
     CHECK_FALSE(report[k].fitted);
     CHECK(report[k].taylor.samples == 2000);
     CHECK(report[k].taylor.position_max > 0);
     CHECK(systems[k].outputs[0].terms[0].coefficient == model.systems[k].outputs[0].terms[0].coefficient);
+    CHECK(systems[k].accuracy.method == "taylor");
+    CHECK(systems[k].accuracy.max_error == report[k].taylor.position_max);
+    CHECK(systems[k].accuracy.rays == 2000);
   }
-  const std::string text = format_accuracy(report);
-  CHECK_THAT(text, Catch::Contains("image") && Catch::Contains("minimax") && Catch::Contains("ghost_1_2"));
+  const std::string text = format_accuracy(systems, report);
+  CHECK_THAT(text, Catch::Contains("image") && Catch::Contains("minimax") && Catch::Contains("ghost_1_2") &&
+                       Catch::Contains("tay_max"));
+  CHECK_THAT(format_accuracy(systems), Catch::Contains("rays") && !Catch::Contains("tay_max"));
 
   std::vector<poly::PolySystem> bad = {model.systems[0]};
   bad[0].name = "ghost_1_99";
@@ -170,4 +180,45 @@ TEST_CASE("every compiled path of a lens is fitted or measured, and reported", "
   bad[0].name = "image";
   bad[0].inputs[0].scale *= 2;
   CHECK_THROWS_WITH(fit_lens_systems(file.lens, model.setup.scene, bad, o), Catch::Contains("inputs"));
+}
+
+TEST_CASE("measuring only: the Taylor systems carry their measured error", "[fit][path][lens]") {
+  const LensFile file = frontend::load_lens(std::string(POLYC_SOURCE_DIR) + "/lenses/brendel-tessar.lens");
+  Scene scene = file.scene;
+  scene.degree = 3;
+  const paths::Model model = paths::build_model(file.lens, scene);
+  std::vector<poly::PolySystem> systems(model.systems.begin(), model.systems.begin() + 2); // image, ghost_1_2
+  REQUIRE(systems[0].name == "image");
+  LensFitOptions o;
+  o.fit = false;
+  o.path.test = 3000;
+  o.path.domain.threads = 1;
+  SECTION("every path") {
+    fit_lens_systems(file.lens, model.setup.scene, systems, o);
+    const poly::Accuracy& a = systems[0].accuracy;
+    CHECK(a.method == "taylor");
+    CHECK(a.measured());
+    CHECK(a.rays == 3000);
+    // docs/fitting.md: degree-3 Taylor of the tessar's image path, 526 um at the rim of its
+    // domain (100 000 rays); fewer rays see a little less of the rim.
+    CHECK(a.max_error == Approx(0.526).margin(0.06));
+    CHECK(a.rms_error == Approx(0.158).margin(0.02));
+    CHECK(a.rms_error < a.max_error);
+    CHECK(systems[1].accuracy.measured());
+    // The coefficients are untouched.
+    CHECK(systems[0].outputs[0].terms[0].coefficient == model.systems[0].outputs[0].terms[0].coefficient);
+  }
+  SECTION("ghosts left out, and a separate, smaller measurement") {
+    PathFitOptions m = o.path;
+    m.test = 500;
+    o.measure = m;
+    o.measure_ghosts = false;
+    systems[1].accuracy = {"taylor", 1.0, 1.0, 5}; // stale figures are cleared
+    const auto report = fit_lens_systems(file.lens, model.setup.scene, systems, o);
+    CHECK(systems[0].accuracy.rays == 500);
+    CHECK_FALSE(systems[1].accuracy.measured());
+    CHECK(systems[1].accuracy.max_error < 0);
+    CHECK(report[1].taylor.samples == 0);
+    CHECK_THAT(format_accuracy(systems), Catch::Contains("ghost_1_2    taylor           -         -       -"));
+  }
 }

@@ -14,6 +14,8 @@ config.excludes = ["Inputs", "lit.cfg.py", "lit.site.cfg.py.in"]
 bin_root = config.polyc_binary_root
 config.substitutions.append(("%polyc", os.path.join(bin_root, "tools", "polyc", "polyc")))
 config.substitutions.append(("%polyflare", os.path.join(bin_root, "tools", "polyflare", "polyflare")))
+# The plain-C example host (tests/codegen/examples): loads a .so knowing only polyc.h.
+config.substitutions.append(("%dlopen_host", os.path.join(bin_root, "tests", "codegen", "examples", "example_dlopen_host")))
 config.substitutions.append(("%lenses", os.path.join(config.polyc_source_root, "lenses")))
 config.substitutions.append(("%inputs", os.path.join(config.test_source_root, "Inputs")))
 config.substitutions.append(("FileCheck", config.filecheck))

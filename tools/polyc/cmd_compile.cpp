@@ -2,7 +2,7 @@
 // per-stage times (--time-passes), -O levels, precision, code shape and target options.
 #include "commands.h"
 #include "lens_systems.h"
-#include "fit_options.h" // --fit: domain-fitted polynomials (compiler/fit)
+#include "fit_options.h" // --fit: domain-fitted polynomials, --measure: their accuracy (compiler/fit)
 
 #include "compiler/codegen/codegen.h"
 #include "compiler/codegen/derivatives.h"
@@ -117,8 +117,10 @@ POLYC_COMMAND("compile", "Compile a lens (or polynomial systems) to a shared obj
   sub.add_flag("-q,--quiet", a->quiet, "no progress bar");
   auto fit = std::make_shared<cli::FitCliOptions>();
   cli::add_fit_options(sub, *fit);
+  auto measure = std::make_shared<cli::MeasureCliOptions>();
+  cli::add_measure_options(sub, *measure);
 
-  return [a, fit]() -> int {
+  return [a, fit, measure]() -> int {
     using clock = std::chrono::steady_clock;
     auto start = clock::now();
     if (a->lens.empty() == a->from_poly.empty()) {
@@ -152,10 +154,16 @@ POLYC_COMMAND("compile", "Compile a lens (or polynomial systems) to a shared obj
         cli::LensSystems built = cli::build_systems(a->lens, a->degree, bound, stages);
         systems = std::move(built.systems);
         if (!built.report.empty()) std::cerr << built.report;
-        if (!fit->norm.empty()) { // replace each path's Taylor system by its fit; report both errors
+        // Every compiled path carries its measured error (PolySystem::accuracy → polyc_path);
+        // --fit replaces the Taylor systems it fits by the fits and reports both errors.
+        if (cli::measures(*fit, *measure)) {
+          const auto t0 = clock::now();
           const LensFile file = frontend::load_lens(a->lens);
-          std::cerr << fit::format_accuracy(
-              fit::fit_lens_systems(file.lens, file.scene, systems, cli::lens_fit_options(*fit)));
+          const auto comparison =
+              fit::fit_lens_systems(file.lens, file.scene, systems, cli::lens_measure_options(*fit, *measure));
+          if (fit->norm == "taylor") std::cerr << fit::format_accuracy(systems);
+          else if (!fit->norm.empty()) std::cerr << fit::format_accuracy(systems, comparison);
+          stages.measure = std::chrono::duration<double>(clock::now() - t0).count();
         }
         if (built.use_double && a->precision == "float") {
           std::cerr << "  (switching to double precision: float rounding would exceed the bound)\n";
@@ -201,7 +209,7 @@ POLYC_COMMAND("compile", "Compile a lens (or polynomial systems) to a shared obj
       return cli::compile_device_code_file(
           systems, o,
           {*device_format, a->emit, output, a->width, a->header, a->time_passes,
-           stages.parse + stages.paths + stages.expansion + stages.passes});
+           stages.parse + stages.paths + stages.expansion + stages.passes + stages.measure});
 
     codegen::CompileReport report;
     if (a->emit == "so") {
@@ -245,6 +253,7 @@ POLYC_COMMAND("compile", "Compile a lens (or polynomial systems) to a shared obj
       line("paths", stages.paths);
       line("expansion", stages.expansion);
       line("passes", stages.passes);
+      line("measure", stages.measure);
       line("plan", t.plan);
       line("IR build", t.ir_build);
       line("optimization", t.optimization);

@@ -40,7 +40,7 @@ POLYC_COMMAND("fit", "Fit each path's polynomial to exact traces over its whole 
       options.fit = !a->measure_only;
       const std::vector<fit::PathAccuracy> report =
           fit::fit_lens_systems(file->lens, model.setup.scene, model.systems, options);
-      std::cout << fit::format_accuracy(report);
+      std::cout << fit::format_accuracy(model.systems, report);
       if (!a->output.empty()) {
         std::ofstream out(a->output);
         if (!out) {

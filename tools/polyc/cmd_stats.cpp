@@ -3,7 +3,7 @@
 //   lens mode:    polyc stats LENS ...  (paths stage: lens_stats() below)
 #include "commands.h"
 #include "scene_options.h"
-#include "fit_options.h" // --fit: measured accuracy over the domain (compiler/fit)
+#include "fit_options.h" // --measure, --fit: measured accuracy over the domain (compiler/fit)
 
 #include "compiler/optics/elements.h"
 #include "compiler/paths/report.h"
@@ -23,7 +23,8 @@ struct StatsOptions {
   cli::SceneOptions scene; // lens mode: what to model (paths stage)
   bool summary = false;    // lens mode: totals only
   bool degree_given = false;
-  cli::FitCliOptions fit;  // lens mode: --fit taylor|lsq|minimax adds the measured error per path
+  cli::FitCliOptions fit;  // lens mode: --fit taylor|lsq|minimax compares Taylor and the fit per path
+  cli::MeasureCliOptions measure; // lens mode: the measured error per path (as compile records it)
 };
 
 // Element mode: one element expanded at the axis over (x, y, dx, dy).
@@ -50,10 +51,12 @@ int lens_stats(const StatsOptions& o) {
   if (!file) return cli::kError;
   const paths::Model model = paths::build_model(file->lens, cli::effective_scene(*file, scene), cli::model_options(scene));
   std::cout << paths::format_stats(model, file->lens, !o.summary, o.tolerance);
-  if (!o.fit.norm.empty()) {
+  if (cli::measures(o.fit, o.measure)) { // the accuracy each compiled path would carry
     std::vector<poly::PolySystem> systems = model.systems;
-    std::cout << fit::format_accuracy(
-        fit::fit_lens_systems(file->lens, model.setup.scene, systems, cli::lens_fit_options(o.fit)));
+    const auto comparison =
+        fit::fit_lens_systems(file->lens, model.setup.scene, systems, cli::lens_measure_options(o.fit, o.measure));
+    const bool fitted = !o.fit.norm.empty() && o.fit.norm != "taylor";
+    std::cout << fit::format_accuracy(systems, fitted ? comparison : std::vector<fit::PathAccuracy>{});
   }
   return cli::kOk;
 }
@@ -82,6 +85,7 @@ POLYC_COMMAND("stats", "Nonzero Taylor term counts per output and degree (paper 
       ->capture_default_str()->check(CLI::NonNegativeNumber);
   cli::add_scene_options(sub, o->scene, /*with_lens=*/false, /*with_degree=*/false);
   cli::add_fit_options(sub, o->fit);
+  cli::add_measure_options(sub, o->measure);
   sub.add_flag("--summary", o->summary, "lens mode: only the path counts and the totals");
   sub.footer("Lens mode: `paths:`, `image:`, `ghosts:` counts, then per path and output the terms per total "
              "degree 0..N and in all (--summary: totals only).\n"

@@ -1,5 +1,6 @@
 // Command-line options of domain-fitted polynomials (compiler/fit), shared by `polyc fit`,
-// `polyc compile --fit` and `polyc stats --fit`. Header-only.
+// `polyc compile --fit` and `polyc stats --fit`, and of measuring the compiled systems' accuracy
+// (`--measure`, `--measure-rays` of compile and stats). Header-only.
 #pragma once
 #include "commands.h"
 
@@ -70,6 +71,44 @@ inline fit::LensFitOptions lens_fit_options(const FitCliOptions& o) {
   l.path.exchange.rounds = 8;
   l.ghosts = o.paths == "all";
   return l;
+}
+
+// Measuring the accuracy every compiled path carries (PolySystem::accuracy → the module's
+// polyc_path). Paths that are fitted are measured by their fit; these options cover the others.
+struct MeasureCliOptions {
+  std::string paths = "image";   // all | image | none
+  std::size_t rays = 2000;       // test rays per path
+};
+
+inline void add_measure_options(CLI::App& sub, MeasureCliOptions& o) {
+  auto* g = sub.add_option_group("accuracy", "measured error of each compiled path (module metadata, docs/fitting.md)");
+  g->add_option("--measure", o.paths,
+                "measure the compiled polynomials against the exact tracer on test rays over each path's "
+                "plausible domain: image (the image path; cheap), all (ghosts too: ~1 s for the tessar, minutes "
+                "for lenses with hundreds of ghosts), none")
+      ->capture_default_str()->check(CLI::IsMember({"all", "image", "none"}));
+  g->add_option("--measure-rays", o.rays, "test rays per measured path")
+      ->capture_default_str()->check(CLI::Range(std::size_t(10), std::size_t(10000000)));
+}
+
+// `fit`: the fit options (also when no fit is asked for: seed, domain, threads); `measure` sets
+// which of the paths the fit does not cover are measured, and on how many rays. A path whose
+// domain passes fewer than 1 in 200 candidates is left "not measured" rather than sampled for long.
+inline fit::LensFitOptions lens_measure_options(const FitCliOptions& fit, const MeasureCliOptions& measure) {
+  fit::LensFitOptions l = lens_fit_options(fit);
+  if (fit.norm == "taylor") return l; // --fit taylor: measure every path on --fit-rays, as before
+  fit::PathFitOptions m = l.path;
+  m.test = measure.rays;
+  m.domain.max_candidates = std::max<std::size_t>(200 * measure.rays, 100000);
+  l.measure = m;
+  l.measure_ghosts = measure.paths == "all";
+  return l;
+}
+
+// Whether measuring has anything to do: with --measure none, only --fit measures (what it fits;
+// --fit taylor: every path).
+inline bool measures(const FitCliOptions& fit, const MeasureCliOptions& measure) {
+  return measure.paths != "none" || !fit.norm.empty();
 }
 
 } // namespace polyc::cli

@@ -9,7 +9,7 @@
 namespace polyc::cli {
 
 struct LensStages {
-  double parse = 0, paths = 0, expansion = 0, passes = 0;
+  double parse = 0, paths = 0, expansion = 0, passes = 0, measure = 0;
 };
 
 // --max-error: per path the lowest degree (up to the requested one) within max_error_mm of the

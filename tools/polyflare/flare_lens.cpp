@@ -184,7 +184,7 @@ std::unique_ptr<FlareLens> load_flare_lens(const std::string& lens_path,
     lfo.path.domain.threads = o.threads > 0 ? o.threads : 2;
     lfo.path.training = lfo.path.test = o.fit_rays;
     const auto report = fit::fit_lens_systems(lens, f->setup.scene, f->systems, lfo);
-    f->fit_report = fit::format_accuracy(report);
+    f->fit_report = fit::format_accuracy(f->systems, report);
     f->fit_seconds = seconds_since(t2);
     log("fitted " + std::to_string(report.size()) + " paths (" + o.fit + ", " +
         std::to_string(o.fit_rays) + " rays each) in " + std::to_string(f->fit_seconds) + " s");

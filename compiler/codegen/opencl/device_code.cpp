@@ -59,6 +59,12 @@ void describe(ProgramImage& image, std::span<const poly::PolySystem> systems,
       }
       for (const poly::Output& o : s.outputs) pi.output_names.push_back(o.name);
       if (!k.folded) pi.table = plan.paths[p].table;
+      pi.method = s.accuracy.method;
+      if (s.accuracy.measured()) {
+        pi.max_error = s.accuracy.max_error;
+        pi.rms_error = s.accuracy.rms_error;
+        pi.error_rays = s.accuracy.rays;
+      }
     }
   }
 }

@@ -1,6 +1,7 @@
 // The C header that goes with a device-code file (`polyc compile --target=spir --emit-header`):
 // what a host needs to launch the kernels without polyc — names, shapes and the tables.
 #include "compiler/codegen/opencl/opencl.h"
+#include "compiler/poly/print.h"
 
 #include <cctype>
 #include <cstdio>
@@ -91,7 +92,8 @@ std::string host_header(const ProgramImage& image) {
     const auto& path = image.paths[p];
     os << "  {" << quoted(path.name) << ", " << path.kernel << ", " << path.slot << ", "
        << (path.table.empty() ? std::string("0") : identifier(image.name) + "_table_" + std::to_string(p))
-       << "},\n";
+       << "}, /* " << poly::to_text(poly::Accuracy{path.method, path.max_error, path.rms_error, path.error_rays})
+       << " */\n";
   }
   os << "};\n\n#endif\n";
   return os.str();

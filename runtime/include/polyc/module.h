@@ -18,6 +18,19 @@ struct ModuleError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// The measured error a path of a module carries (polyc_path.method, max_error, rms_error,
+// error_rays): sensor position against the exact tracer, mm.
+struct PathAccuracy {
+  std::string_view method; // "taylor", "lsq", "minimax"
+  double max_error = -1.0, rms_error = -1.0; // < 0: not measured
+  std::uint64_t rays = 0;                    // 0: not measured
+  bool measured() const { return rays > 0 && max_error >= 0.0; }
+};
+
+inline PathAccuracy accuracy(const polyc_path& p) {
+  return {p.method ? std::string_view(p.method) : std::string_view("taylor"), p.max_error, p.rms_error, p.error_rays};
+}
+
 class Module {
 public:
   // dlopen a polyc-built shared object and check its ABI version.

@@ -13,10 +13,10 @@ extern "C" {
 #endif
 
 /* Bumped whenever a struct below changes layout or meaning. */
-#define POLYC_ABI_VERSION 1
+#define POLYC_ABI_VERSION 2
 
 /* Every module exports this function (C linkage, default visibility). */
-#define POLYC_MODULE_SYMBOL "polyc_module_v1"
+#define POLYC_MODULE_SYMBOL "polyc_module_v2"
 
 /* Element type of inputs, outputs and coefficient tables of a module. */
 enum polyc_scalar { POLYC_FLOAT32 = 1, POLYC_FLOAT64 = 2 };
@@ -44,7 +44,10 @@ typedef struct polyc_input {
   double scale;
 } polyc_input;
 
-/* One light path ("image", "ghost_3_7", ...). Call path->eval(in, out, n, path->table). */
+/* One light path ("image", "ghost_3_7", ...). Call path->eval(in, out, n, path->table).
+ * 96 bytes on 64-bit targets, no padding. The accuracy (since version 2) is the error of this
+ * path's polynomial against the exact tracer, measured when it was compiled on `error_rays` test
+ * rays over the path's plausible domain: the sensor position |(dx, dy)| in mm. */
 typedef struct polyc_path {
   const char* name;
   const polyc_input* inputs;       /* num_inputs */
@@ -57,6 +60,10 @@ typedef struct polyc_path {
   uint32_t degree;        /* truncation degree */
   uint32_t num_terms;     /* nonzero terms of this path's own system */
   uint32_t flops_per_ray; /* floating-point operations the kernel spends per ray */
+  const char* method;     /* how the coefficients were made: "taylor", "lsq", "minimax" */
+  double max_error;       /* mm, largest over the test rays; < 0: not measured */
+  double rms_error;       /* mm, root mean square; < 0: not measured */
+  uint64_t error_rays;    /* test rays measured; 0: not measured */
 } polyc_path;
 
 /* One compiled structure (sparsity pattern), shared by every path whose terms it covers.
@@ -108,6 +115,11 @@ static inline int polyc_find_output(const polyc_path* p, const char* name) {
   for (uint32_t i = 0; i < p->num_outputs; ++i)
     if (strcmp(p->output_names[i], name) == 0) return (int)i;
   return -1;
+}
+
+/* Whether the path's accuracy was measured (max_error and rms_error are meaningful). */
+static inline int polyc_path_measured(const polyc_path* p) {
+  return p->error_rays > 0 && p->max_error >= 0.0;
 }
 
 /* Evaluate one path on `count` rays. */

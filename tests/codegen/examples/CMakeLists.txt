@@ -17,7 +17,8 @@ if(TARGET polyc)
     set_tests_properties(example_polyc_compile_${precision} PROPERTIES
                          FIXTURES_SETUP sample_so_${precision})
     add_test(NAME example_dlopen_host_${precision}
-             COMMAND example_dlopen_host ${CMAKE_CURRENT_BINARY_DIR}/sample_${precision}.so)
+             COMMAND example_dlopen_host ${CMAKE_CURRENT_BINARY_DIR}/sample_${precision}.so
+                     image minimax 8.499e-04 4.507e-04 20000) # the accuracy line of sample_systems.csv
     set_tests_properties(example_dlopen_host_${precision} PROPERTIES
                          FIXTURES_REQUIRED sample_so_${precision})
   endforeach()
