@@ -1,4 +1,5 @@
-// `polyc stats`: nonzero Taylor term counts per output and degree (paper Table 1).
+// `polyc stats`: nonzero Taylor term counts per output and degree (paper Table 1), and in lens mode
+// the measured accuracy of each path (what `polyc compile` records in the module).
 //   element mode: polyc stats --element KIND --degree N [--radius --n1 --n2 --distance]
 //   lens mode:    polyc stats LENS ...  (paths stage: lens_stats() below)
 #include "commands.h"
@@ -88,7 +89,9 @@ POLYC_COMMAND("stats", "Nonzero Taylor term counts per output and degree (paper 
   cli::add_measure_options(sub, o->measure);
   sub.add_flag("--summary", o->summary, "lens mode: only the path counts and the totals");
   sub.footer("Lens mode: `paths:`, `image:`, `ghosts:` counts, then per path and output the terms per total "
-             "degree 0..N and in all (--summary: totals only).\n"
+             "degree 0..N and in all (--summary: totals only), then the accuracy table: per path the method, "
+             "max and RMS sensor-position error in um over test rays, the rays ('-': not measured; --measure) "
+             "and FLOPs.\n"
              "Element mode output: one line per output, 'NAME c1 c2 ... cN' with the number of nonzero terms of total degree "
              "1..N. Example (paper Table 1 (a)): polyc stats --element refract-sphere --degree 9");
   return [o]() -> int {

@@ -47,7 +47,8 @@ inline void add_fit_options(CLI::App& sub, FitCliOptions& o, const std::string& 
                 "positions are sampled over this multiple of the entrance radius; the semi-apertures decide")
       ->capture_default_str()->check(CLI::Range(0.1, 10.0));
   g->add_option("--fit-paths", o.paths,
-                "paths to fit: image, or all (ghosts too: minutes per lens at degree 7); the others are measured")
+                "paths to fit: image, or all (ghosts too: minutes per lens at degree 7); the others are measured "
+                "(compile, stats: as --measure says)")
       ->capture_default_str()->check(CLI::IsMember({"image", "all"}));
   g->add_option("--fit-threads", o.threads, "threads for tracing and fitting")->capture_default_str()
       ->check(CLI::Range(1, 64));
