@@ -118,13 +118,18 @@ POLYC_COMMAND("compile", "Compile a lens (or polynomial systems) to a shared obj
   auto fit = std::make_shared<cli::FitCliOptions>();
   cli::add_fit_options(sub, *fit);
   auto measure = std::make_shared<cli::MeasureCliOptions>();
-  cli::add_measure_options(sub, *measure);
+  CLI::Option_group* measure_group = cli::add_measure_options(sub, *measure);
 
-  return [a, fit, measure]() -> int {
+  return [a, fit, measure, measure_group]() -> int {
     using clock = std::chrono::steady_clock;
     auto start = clock::now();
     if (a->lens.empty() == a->from_poly.empty()) {
       std::cerr << "polyc compile: error: give a lens file or --from-poly FILE (one of them)\n";
+      return cli::kUsage;
+    }
+    if (!a->from_poly.empty() && measure_group->count_all() > 0) {
+      std::cerr << "polyc compile: error: --measure needs the lens; with --from-poly each path keeps the "
+                   "accuracy its CSV's '# accuracy' lines give\n";
       return cli::kUsage;
     }
     const auto device_format = codegen::opencl::format_for_target(a->target);

@@ -81,7 +81,8 @@ struct MeasureCliOptions {
   std::size_t rays = 2000;       // test rays per path
 };
 
-inline void add_measure_options(CLI::App& sub, MeasureCliOptions& o) {
+// Returns the group, whose count_all() says whether any of its options was given.
+inline CLI::Option_group* add_measure_options(CLI::App& sub, MeasureCliOptions& o) {
   auto* g = sub.add_option_group("accuracy", "measured error of each compiled path (module metadata, docs/fitting.md)");
   g->add_option("--measure", o.paths,
                 "measure the compiled polynomials against the exact tracer on test rays over each path's "
@@ -90,6 +91,7 @@ inline void add_measure_options(CLI::App& sub, MeasureCliOptions& o) {
       ->capture_default_str()->check(CLI::IsMember({"all", "image", "none"}));
   g->add_option("--measure-rays", o.rays, "test rays per measured path")
       ->capture_default_str()->check(CLI::Range(std::size_t(10), std::size_t(10000000)));
+  return g;
 }
 
 // `fit`: the fit options (also when no fit is asked for: seed, domain, threads); `measure` sets
