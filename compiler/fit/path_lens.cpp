@@ -69,11 +69,13 @@ std::vector<PathAccuracy> fit_lens_systems(const LensSystem& lens, const Scene& 
       }
     } catch (const FitError& e) {
       acc.note = std::string(fitting ? "kept Taylor: " : "not measured: ") + e.what();
-      if (fitting) try { // the fit failed, the domain may still be measurable
+      if (fitting) { // the fit failed, the domain may still be measurable
+        try {
           acc.taylor = measure(system, test_rays(path, setup, options.path));
         } catch (const FitError&) {
           acc.note += " (not measured)";
         }
+      }
     }
     if (!acc.fitted) system.accuracy = path_accuracy(acc.taylor, "taylor");
     acc.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

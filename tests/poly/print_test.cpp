@@ -54,7 +54,7 @@ TEST_CASE("malformed CSV is reported with file:line") {
   CHECK_THROWS_WITH(read_csv(big, "f.csv"), Catch::Contains("exponent"));
 }
 
-TEST_CASE("accuracy survives the CSV round trip; JSON and text show it") {
+TEST_CASE("accuracy survives the CSV round trip, and JSON and text show it") {
   Tps x = Tps::variable(2, 3, 0), y = Tps::variable(2, 3, 1);
   PolySystem fitted = to_poly_system(TpsSystem({x + 0.25 * x * y * y, y}), "image", {{"x"}, {"y"}}, {"x", "y"});
   fitted.accuracy = {"minimax", 8.4990123456789e-04, 4.507e-04, 20000};
