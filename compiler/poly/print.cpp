@@ -40,6 +40,30 @@ std::string format_error_um(double mm) {
 bool has_accuracy(const PolySystem& s) { return s.accuracy.measured() || s.accuracy.method != "taylor"; }
 
 constexpr const char* kAccuracyTag = "# accuracy,";
+constexpr const char* kInputTag = "# input,";
+
+// A number field of a comment line; `fail` on anything else.
+template <class Fail>
+double read_number(const std::string& x, const std::string& what, Fail fail) {
+  char* end = nullptr;
+  const double v = std::strtod(x.c_str(), &end);
+  if (x.empty() || end != x.c_str() + x.size() || std::isnan(v)) fail(what + " `" + x + "` is not a number");
+  return v;
+}
+
+// `# input,<path>,<name>,<offset>,<scale>`: the normalization u = (p - offset) / scale.
+struct InputScaling {
+  std::string path, name;
+  double offset = 0, scale = 1;
+};
+template <class Fail>
+InputScaling read_input_scaling(const std::vector<std::string>& f, Fail fail) {
+  if (f.size() != 5) fail("expected `# input,path,name,offset,scale`");
+  InputScaling s{f[1], f[2], read_number(f[3], "offset", fail), read_number(f[4], "scale", fail)};
+  if (!std::isfinite(s.offset) || !std::isfinite(s.scale) || s.scale == 0.0)
+    fail("input `" + s.name + "` of `" + s.path + "` needs a finite offset and a finite, nonzero scale");
+  return s;
+}
 
 std::string json_escape(const std::string& s) {
   std::string out;
@@ -57,15 +81,8 @@ std::pair<std::string, Accuracy> read_accuracy(const std::vector<std::string>& f
   Accuracy a;
   a.method = f[2];
   if (a.method.empty()) fail("accuracy of `" + f[1] + "` names no method");
-  auto number = [&](const std::string& x, const char* what) {
-    char* end = nullptr;
-    const double v = std::strtod(x.c_str(), &end);
-    if (x.empty() || end != x.c_str() + x.size() || std::isnan(v))
-      fail(std::string(what) + " `" + x + "` is not a number");
-    return v;
-  };
-  a.max_error = number(f[3], "max_error_mm");
-  a.rms_error = number(f[4], "rms_error_mm");
+  a.max_error = read_number(f[3], "max_error_mm", fail);
+  a.rms_error = read_number(f[4], "rms_error_mm", fail);
   auto [p, ec] = std::from_chars(f[5].data(), f[5].data() + f[5].size(), a.rays);
   if (ec != std::errc() || p != f[5].data() + f[5].size() || f[5].empty())
     fail("rays `" + f[5] + "` is not a count");
@@ -164,7 +181,16 @@ void write_csv(std::ostream& out, const std::vector<PolySystem>& systems, bool h
         out << "," << format_coefficient(t.coefficient, 16) << "\n";
       }
   // Comment lines after the terms, so readers that skip '#' lines (and the term rows' layout)
-  // are unchanged; read_csv reads them back.
+  // are unchanged; read_csv reads them back. Identity scalings are left out.
+  bool scaled = false;
+  for (const PolySystem& s : systems)
+    for (const Variable& v : s.inputs) {
+      if (v.offset == 0.0 && v.scale == 1.0) continue;
+      if (!scaled && header) out << "# input: path,name,offset,scale (the polynomial is in (p - offset) / scale)\n";
+      scaled = true;
+      out << kInputTag << s.name << "," << v.name << "," << format_coefficient(v.offset, 16) << ","
+          << format_coefficient(v.scale, 16) << "\n";
+    }
   bool described = false;
   for (const PolySystem& s : systems) {
     if (!has_accuracy(s)) continue;
@@ -227,12 +253,17 @@ std::vector<PolySystem> read_csv(std::istream& in, const std::string& filename) 
   std::vector<PolySystem> systems;
   std::map<std::string, std::size_t> by_name;
   std::vector<std::pair<int, std::pair<std::string, Accuracy>>> accuracies; // line, path, figures
+  std::vector<std::pair<int, InputScaling>> scalings;                       // line, scaling
   while (std::getline(in, line)) {
     ++lineno;
     if (!line.empty() && line.back() == '\r') line.pop_back();
     if (line.empty()) continue;
     if (line.rfind(kAccuracyTag, 0) == 0) {
       accuracies.emplace_back(lineno, read_accuracy(split(line), [&](const std::string& w) { fail(lineno, w); }));
+      continue;
+    }
+    if (line.rfind(kInputTag, 0) == 0) {
+      scalings.emplace_back(lineno, read_input_scaling(split(line), [&](const std::string& w) { fail(lineno, w); }));
       continue;
     }
     if (line.front() == '#') continue; // a comment
@@ -273,6 +304,14 @@ std::vector<PolySystem> read_csv(std::istream& in, const std::string& filename) 
       fail(lineno, "coefficient `" + c + "` is not a finite number");
     s.degree = std::max(s.degree, degree);
     out->terms.push_back(term);
+  }
+  for (const auto& [at, s] : scalings) {
+    auto it = by_name.find(s.path);
+    if (it == by_name.end()) fail(at, "input scaling of path `" + s.path + "`, which has no terms in this file");
+    bool found = false;
+    for (Variable& v : systems[it->second].inputs)
+      if (v.name == s.name) v.offset = s.offset, v.scale = s.scale, found = true;
+    if (!found) fail(at, "path `" + s.path + "` has no input `" + s.name + "` (the header names the inputs)");
   }
   for (auto& [at, named] : accuracies) {
     auto it = by_name.find(named.first);

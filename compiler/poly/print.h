@@ -27,15 +27,16 @@ std::string to_text(const Accuracy& accuracy);
 // The header line shows the accuracy when it is measured (or the method is not Taylor).
 std::string to_text(const PolySystem& system);
 // CSV with header `path,output,<input names...>,coefficient`; coefficients with 17 digits so that
-// reading them back is exact. After the term rows, one comment line per system whose accuracy is
-// measured (or whose method is not Taylor):
+// reading them back is exact. After the term rows, comment lines: one per input whose scaling is
+// not the identity, and one per system whose accuracy is measured (or whose method is not Taylor):
+//   # input,<path>,<name>,<offset>,<scale>
 //   # accuracy,<path>,<method>,<max_error_mm>,<rms_error_mm>,<rays>
 void write_csv(std::ostream& out, const std::vector<PolySystem>& systems, bool header = true);
 // One object per system: path, degree, inputs, accuracy (errors null when not measured), outputs.
 void write_json(std::ostream& out, const std::vector<PolySystem>& systems);
-// Reads what write_csv writes (input scaling is not part of the CSV: offsets 0, scales 1).
-// Other lines starting with '#' are comments; a file without accuracy lines (older polyc) loads
-// with every system "taylor, not measured". Throws std::runtime_error naming `filename:line` on
+// Reads what write_csv writes. Other lines starting with '#' are comments; a file without input
+// or accuracy lines (older polyc) loads with offsets 0, scales 1 and every system "taylor, not
+// measured". Throws std::runtime_error naming `filename:line` on
 // malformed input.
 std::vector<PolySystem> read_csv(std::istream& in, const std::string& filename);
 

@@ -102,3 +102,40 @@ TEST_CASE("a CSV without accuracy lines (older polyc) loads as Taylor, not measu
   std::stringstream bad("path,output,x,coefficient\nimage,X,1,1\n# accuracy,image,taylor,1e-3,oops,10\n");
   CHECK_THROWS_WITH(read_csv(bad, "b.csv"), Catch::Contains("b.csv:3:") && Catch::Contains("rms_error_mm"));
 }
+
+TEST_CASE("input scaling survives the CSV round trip, so a --from-poly module takes physical inputs") {
+  Tps u = Tps::variable(2, 3, 0), v = Tps::variable(2, 3, 1);
+  PolySystem p = to_poly_system(TpsSystem({u + 0.5 * u * v * v, v}), "image", {{"x", 0.25, 18.0}, {"lambda", 580, 200}},
+                                {"x", "y"});
+  std::stringstream csv;
+  write_csv(csv, {p});
+  CHECK_THAT(csv.str(), Catch::Contains("\n# input,image,x,+2.5000000000000000e-01,+1.8") &&
+                            Catch::Contains("# input,image,lambda,+5.8000000000000000e+02,"));
+  const auto back = read_csv(csv, "scaled.csv");
+  REQUIRE(back.size() == 1);
+  CHECK(back[0].inputs[0].offset == 0.25);
+  CHECK(back[0].inputs[0].scale == 18.0);
+  CHECK(back[0].inputs[1].offset == 580.0);
+  CHECK(back[0].inputs[1].scale == 200.0);
+  const double physical[2] = {9.25, 680.0}; // u = 0.5, v = 0.5
+  double a[2], b[2];
+  evaluate(p, physical, a);
+  evaluate(back[0], physical, b);
+  CHECK(b[0] == a[0]);
+  CHECK(b[0] == Approx(0.5 + 0.5 * 0.5 * 0.25).epsilon(1e-15));
+
+  std::stringstream identity;
+  write_csv(identity, {to_poly_system(TpsSystem({u, v}), "image", {{"x"}, {"y"}}, {"x", "y"})});
+  CHECK_THAT(identity.str(), !Catch::Contains("# input"));
+
+  auto bad = [](const std::string& text) {
+    std::stringstream s(text);
+    return read_csv(s, "bad.csv");
+  };
+  const std::string rows = "path,output,x,coefficient\nimage,x,1,1\n";
+  CHECK_THROWS_WITH(bad(rows + "# input,image,x,0,0\n"), Catch::Contains("bad.csv:3: error: input `x` of `image` needs"));
+  CHECK_THROWS_WITH(bad(rows + "# input,image,q,0,1\n"), Catch::Contains("has no input `q`"));
+  CHECK_THROWS_WITH(bad(rows + "# input,ghost_1_2,x,0,1\n"), Catch::Contains("which has no terms"));
+  CHECK_THROWS_WITH(bad(rows + "# input,image,x,zero,1\n"), Catch::Contains("offset `zero` is not a number"));
+  CHECK_THROWS_WITH(bad(rows + "# input,image,x\n"), Catch::Contains("expected `# input,path,name,offset,scale`"));
+}
