@@ -11,8 +11,9 @@ lens=lenses/brendel-tessar.lens
 mkdir -p out
 echo "== polyc info $lens"
 "$bin/polyc/polyc" info "$lens"
-echo "== polyc compile $lens -o out/brendel-tessar.so (image path + all two-bounce ghosts, degree 3)"
-"$bin/polyc/polyc" compile "$lens" -o out/brendel-tessar.so --emit-header --time-passes
+echo "== polyc compile $lens -o out/brendel-tessar.so (image path + all two-bounce ghosts, degree 3,"
+echo "   each path's error against exact tracing measured into the module)"
+"$bin/polyc/polyc" compile "$lens" -o out/brendel-tessar.so --emit-header --time-passes --measure all
 echo "== polyflare $lens: all ghosts of a light at (0.12, 0.07), 6-blade iris stopped down to 8 mm,"
 echo "   degree 3, raised per ghost up to 9 where exact tracing says degree 3 is off"
 "$bin/polyflare/polyflare" "$lens" --out out/flare.exr --light-dir 0.12,0.07 --blades 6 --iris-radius 8 \
