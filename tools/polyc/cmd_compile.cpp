@@ -165,7 +165,7 @@ POLYC_COMMAND("compile", "Compile a lens (or polynomial systems) to a shared obj
           const auto t0 = clock::now();
           const LensFile file = frontend::load_lens(a->lens);
           const auto comparison =
-              fit::fit_lens_systems(file.lens, file.scene, systems, cli::lens_measure_options(*fit, *measure));
+              fit::fit_lens_systems(file.lens, file.scene, systems, cli::lens_measure_options(*fit, *measure, systems.size()));
           if (fit->norm == "taylor") std::cerr << fit::format_accuracy(systems);
           else if (!fit->norm.empty()) std::cerr << fit::format_accuracy(systems, comparison);
           stages.measure = std::chrono::duration<double>(clock::now() - t0).count();

@@ -55,7 +55,7 @@ int lens_stats(const StatsOptions& o) {
   if (cli::measures(o.fit, o.measure)) { // the accuracy each compiled path would carry
     std::vector<poly::PolySystem> systems = model.systems;
     const auto comparison =
-        fit::fit_lens_systems(file->lens, model.setup.scene, systems, cli::lens_measure_options(o.fit, o.measure));
+        fit::fit_lens_systems(file->lens, model.setup.scene, systems, cli::lens_measure_options(o.fit, o.measure, systems.size()));
     const bool fitted = !o.fit.norm.empty() && o.fit.norm != "taylor";
     std::cout << fit::format_accuracy(systems, fitted ? comparison : std::vector<fit::PathAccuracy>{});
   }

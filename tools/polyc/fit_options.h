@@ -77,7 +77,10 @@ inline fit::LensFitOptions lens_fit_options(const FitCliOptions& o) {
 // Measuring the accuracy every compiled path carries (PolySystem::accuracy → the module's
 // polyc_path). Paths that are fitted are measured by their fit; these options cover the others.
 struct MeasureCliOptions {
-  std::string paths = "image";   // all | image | none
+  std::string paths = "auto";    // auto | all | image | none
+  // auto: every path of a lens with at most this many (the tessar's 22 cost ~0.4 s), else the
+  // image path (the anamorphic's 820 ghosts would take minutes).
+  static constexpr std::size_t kAutoAllPaths = 64;
   std::size_t rays = 2000;       // test rays per path
 };
 
@@ -86,9 +89,9 @@ inline CLI::Option_group* add_measure_options(CLI::App& sub, MeasureCliOptions& 
   auto* g = sub.add_option_group("accuracy", "measured error of each compiled path (module metadata, docs/fitting.md)");
   g->add_option("--measure", o.paths,
                 "measure the compiled polynomials against the exact tracer on test rays over each path's "
-                "plausible domain: image (the image path; cheap), all (ghosts too: ~1 s for the tessar, minutes "
-                "for lenses with hundreds of ghosts), none")
-      ->capture_default_str()->check(CLI::IsMember({"all", "image", "none"}));
+                "plausible domain: image (the image path; cheap), all (ghosts too: ~0.4 s for the tessar, minutes "
+                "for lenses with hundreds of ghosts), auto (all for at most 64 paths, else image), none")
+      ->capture_default_str()->check(CLI::IsMember({"auto", "all", "image", "none"}));
   g->add_option("--measure-rays", o.rays, "test rays per measured path")
       ->capture_default_str()->check(CLI::Range(std::size_t(10), std::size_t(10000000)));
   return g;
@@ -97,14 +100,15 @@ inline CLI::Option_group* add_measure_options(CLI::App& sub, MeasureCliOptions& 
 // `fit`: the fit options (also when no fit is asked for: seed, domain, threads); `measure` sets
 // which of the paths the fit does not cover are measured, and on how many rays. A path whose
 // domain passes fewer than 1 in 200 candidates is left "not measured" rather than sampled for long.
-inline fit::LensFitOptions lens_measure_options(const FitCliOptions& fit, const MeasureCliOptions& measure) {
+inline fit::LensFitOptions lens_measure_options(const FitCliOptions& fit, const MeasureCliOptions& measure,
+                                                std::size_t paths) {
   fit::LensFitOptions l = lens_fit_options(fit);
   if (fit.norm == "taylor") return l; // --fit taylor: measure every path on --fit-rays, as before
   fit::PathFitOptions m = l.path;
   m.test = measure.rays;
   m.domain.max_candidates = std::max<std::size_t>(200 * measure.rays, 100000);
   l.measure = m;
-  l.measure_ghosts = measure.paths == "all";
+  l.measure_ghosts = measure.paths == "all" || (measure.paths == "auto" && paths <= MeasureCliOptions::kAutoAllPaths);
   return l;
 }
 
