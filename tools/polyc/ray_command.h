@@ -3,6 +3,7 @@
 // Header-only: the commands are the only users.
 #pragma once
 #include "commands.h"
+#include "lens_input.h"
 
 #include "compiler/optics/ray_csv.h"
 #include "compiler/paths/light_paths.h"
@@ -41,16 +42,7 @@ inline void add_ray_command_options(CLI::App& sub, RayCommandOptions& o, bool wi
 }
 
 // Loads the lens (diagnostics to stderr); nullopt on failure.
-inline std::optional<LensFile> load_lens_for(const RayCommandOptions& o) {
-  try {
-    LensFile file = frontend::load_lens(o.lens, o.format);
-    for (const auto& w : file.warnings) std::cerr << w;
-    return file;
-  } catch (const DiagnosticError& e) {
-    std::cerr << e.what();
-    return std::nullopt;
-  }
-}
+inline std::optional<LensFile> load_lens_for(const RayCommandOptions& o) { return load_lens_file(o.lens, o.format); }
 
 // The zoom position index from a name or a number; -1 (with a message) when there is none such.
 inline int zoom_index_for(const LensSystem& lens, const std::string& zoom, const char* command) {

@@ -2,6 +2,7 @@
 // build light paths: emit --emit=paths|poly, stats LENS, trace/eval --path. Header-only.
 #pragma once
 #include "commands.h"
+#include "lens_input.h"
 
 #include "compiler/paths/model.h"
 #include "frontend/load.h"
@@ -58,16 +59,7 @@ inline void add_scene_options(CLI::App& sub, SceneOptions& o, bool with_lens = t
 }
 
 // Loads the lens (diagnostics to stderr); nullopt on failure.
-inline std::optional<LensFile> load_scene_lens(const SceneOptions& o) {
-  try {
-    LensFile file = frontend::load_lens(o.lens, o.format);
-    for (const auto& w : file.warnings) std::cerr << w;
-    return file;
-  } catch (const DiagnosticError& e) {
-    std::cerr << e.what();
-    return std::nullopt;
-  }
-}
+inline std::optional<LensFile> load_scene_lens(const SceneOptions& o) { return load_lens_file(o.lens, o.format); }
 
 // The scene of the lens file with the command-line overrides; throws std::invalid_argument with a
 // message for bad values.

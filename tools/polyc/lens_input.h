@@ -1,0 +1,24 @@
+// Loading the lens a command names: warnings and diagnostics (file:line:col) to stderr.
+// Header-only, shared by the ray commands and the scene commands.
+#pragma once
+#include "frontend/load.h"
+
+#include <iostream>
+#include <optional>
+#include <string>
+
+namespace polyc::cli {
+
+// nullopt (the diagnostic printed) when the file cannot be loaded.
+inline std::optional<LensFile> load_lens_file(const std::string& path, const std::string& format) {
+  try {
+    LensFile file = frontend::load_lens(path, format);
+    for (const auto& w : file.warnings) std::cerr << w;
+    return file;
+  } catch (const DiagnosticError& e) {
+    std::cerr << e.what();
+    return std::nullopt;
+  }
+}
+
+} // namespace polyc::cli
