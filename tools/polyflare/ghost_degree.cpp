@@ -8,6 +8,8 @@
 
 #include <algorithm>
 #include <atomic>
+#include <exception>
+#include <mutex>
 #include <cmath>
 #include <cstdio>
 #include <thread>
@@ -81,14 +83,24 @@ std::vector<DegreeChoice> choose_ghost_degrees(const std::vector<paths::LightPat
   const ExactPathEvaluator exact(paths, setup);
   const GridRays rays = grid_rays(exact.entrance(0), setup, o);
   std::vector<DegreeChoice> choices(paths.size());
+  // Paths in parallel; the first exception of any worker is rethrown here.
   auto parallel = [&](auto&& body) {
     std::atomic<std::size_t> next{0};
+    std::exception_ptr failure;
+    std::mutex failure_mutex;
     std::vector<std::thread> pool;
     for (int t = 0; t < std::max(1, o.threads); ++t)
       pool.emplace_back([&] {
-        for (std::size_t k; (k = next++) < paths.size();) body(k);
+        try {
+          for (std::size_t k; (k = next++) < paths.size();) body(k);
+        } catch (...) {
+          std::lock_guard lock(failure_mutex);
+          if (!failure) failure = std::current_exception();
+          next = paths.size();
+        }
       });
     for (std::thread& t : pool) t.join();
+    if (failure) std::rethrow_exception(failure);
   };
   parallel([&](std::size_t k) {
     choices[k].path = systems[k].name;
@@ -113,12 +125,14 @@ std::vector<DegreeChoice> choose_ghost_degrees(const std::vector<paths::LightPat
     for (int d = o.min_degree; d <= o.max_degree && !c.met; ++d) {
       poly::PolySystem candidate = paths::truncate_degree(systems[k], d);
       const double f = film_flux(PolySystemEvaluator({candidate}), 0, rays, o);
-      if (d == o.min_degree && std::max(f, c.exact_flux) < faint) {
+      if (d == o.min_degree && std::max(f, c.exact_flux) <= faint) {
         c.met = true;
         best = std::move(candidate);
         break;
       }
-      const double e = (f - c.exact_flux) / std::max(c.exact_flux, faint);
+      // Relative to the exact flux (at least `faint`); with no light at all exactly, any is 100 % off.
+      const double reference = std::max(c.exact_flux, faint);
+      const double e = reference > 0 ? (f - c.exact_flux) / reference : 1.0;
       c.error.push_back(e);
       c.met = std::abs(e) <= o.flux_tolerance;
       // A higher degree costs FLOPs on every ray: take it only for a clear gain.
