@@ -88,7 +88,8 @@ int main(int argc, char** argv) {
                  "light matches exact tracing (0: --degree everywhere)");
   app.add_option("--degree-tolerance", degree_tolerance,
                  "relative film-flux tolerance of --max-degree's choice")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(CLI::Range(1e-6, 10.0));
   app.add_option("--width", width, "image width, pixels")->capture_default_str();
   app.add_option("--height", height, "image height, pixels (default: the sensor's aspect)");
   app.add_option("--sensor-width", sensor_width, "sensor width, mm (default: the lens file's)");
