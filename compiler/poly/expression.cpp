@@ -111,8 +111,8 @@ private:
         using Fn = Tps (*)(const Tps&);
         static const std::pair<const char*, Fn> functions[] = {
             {"sqrt", &sqrt}, {"exp", &exp}, {"log", &log}, {"sin", &sin}, {"cos", &cos}, {"atan", &atan}};
-        for (auto [fname, fn] : functions)
-          if (name == fname) return call([&] { return fn(arg); }, at);
+        for (const auto& f : functions) // (clang 14 cannot capture a structured binding)
+          if (name == f.first) return call([&] { return f.second(arg); }, at);
         pos_ = at;
         fail("unknown function `" + name + "`; expected sqrt, exp, log, sin, cos or atan");
       }

@@ -305,6 +305,7 @@ std::vector<PolySystem> read_csv(std::istream& in, const std::string& filename) 
     s.degree = std::max(s.degree, degree);
     out->terms.push_back(term);
   }
+  if (systems.empty()) fail(lineno, "no term rows: expected rows `path,output,<exponents...>,coefficient` after the header");
   for (const auto& [at, s] : scalings) {
     auto it = by_name.find(s.path);
     if (it == by_name.end()) fail(at, "input scaling of path `" + s.path + "`, which has no terms in this file");

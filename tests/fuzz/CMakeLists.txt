@@ -1,6 +1,6 @@
-# libFuzzer targets for the lens parser and each importer (POLYC_FUZZ=ON, clang: the `fuzz`
-# preset). They link only the frontend — an instrumented copy of polyc_frontend, so the rest
-# of the build stays uninstrumented. tests/fuzz/run.sh runs each for a bounded time.
+# libFuzzer targets for the lens parser, each importer and the polynomial CSV reader (POLYC_FUZZ=ON,
+# clang: the `fuzz` preset). They link instrumented copies of polyc_frontend and polyc_poly, so
+# the rest of the build stays uninstrumented. tests/fuzz/run.sh runs each for a bounded time.
 set(POLYC_FUZZ_FLAGS -fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined)
 get_target_property(POLYC_FRONTEND_SOURCES polyc_frontend SOURCES)
 get_target_property(POLYC_FRONTEND_DIR polyc_frontend SOURCE_DIR)
@@ -25,3 +25,13 @@ foreach(format dsl fx dat zmx)
   target_link_options(fuzz_${format} PRIVATE -fsanitize=fuzzer,address,undefined)
   target_link_libraries(fuzz_${format} PRIVATE polyc_frontend_fuzz polyc_warnings)
 endforeach()
+
+# The polynomial-system CSV of `polyc compile --from-poly` (compiler/poly/print.h).
+get_target_property(POLYC_POLY_SOURCES polyc_poly SOURCES)
+get_target_property(POLYC_POLY_DIR polyc_poly SOURCE_DIR)
+list(TRANSFORM POLYC_POLY_SOURCES PREPEND ${POLYC_POLY_DIR}/)
+add_executable(fuzz_poly_csv fuzz_poly_csv.cpp ${POLYC_POLY_SOURCES})
+target_include_directories(fuzz_poly_csv PRIVATE ${PROJECT_SOURCE_DIR})
+target_compile_options(fuzz_poly_csv PRIVATE ${POLYC_FUZZ_FLAGS})
+target_link_options(fuzz_poly_csv PRIVATE -fsanitize=fuzzer,address,undefined)
+target_link_libraries(fuzz_poly_csv PRIVATE polyc_warnings)

@@ -52,6 +52,9 @@ TEST_CASE("malformed CSV is reported with file:line") {
   CHECK_THROWS_WITH(read_csv(no_header, "f.csv"), Catch::Contains("header"));
   std::stringstream big("path,output,x,coefficient\nimage,X,99,1\n");
   CHECK_THROWS_WITH(read_csv(big, "f.csv"), Catch::Contains("exponent"));
+  // A header and comments only (found by fuzz_poly_csv: it would load as nothing and not write back).
+  std::stringstream empty("path,output,x,coefficient\n# a comment\n");
+  CHECK_THROWS_WITH(read_csv(empty, "f.csv"), Catch::Contains("f.csv:2: error: no term rows"));
 }
 
 TEST_CASE("accuracy survives the CSV round trip, and JSON and text show it") {
