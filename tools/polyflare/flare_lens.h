@@ -39,7 +39,7 @@ struct FlareLensOptions {
   // domain (compiler/fit: "lsq" or "minimax"; empty: keep Taylor), with this many rays.
   std::string fit;
   std::size_t fit_rays = 20000;
-  // The scene, for what is modelled from it (the --fit domain, the degree choice): the light,
+  // The scene, for what is modelled from it (the per-ghost degree choice): the light,
   // the iris radius (0: the stop's semi-aperture) and the sensor width (0: the lens file's).
   Light light;
   double iris_radius = 0, sensor_width_mm = 0;
