@@ -56,7 +56,7 @@ LensFile load_lens(const std::string& path, std::string_view format) {
   text.resize(limit);
   in.read(text.data(), std::streamsize(limit));
   text.resize(size_t(in.gcount()));
-  check_file_size(path, text.size(), fmt == "zmx" ? limit - 1 : kMaxFileBytes);
+  check_file_size(path, text.size(), fmt == "zmx" ? 2 * kMaxFileBytes : kMaxFileBytes);
   return parse_lens_string(text, path, fmt);
 }
 

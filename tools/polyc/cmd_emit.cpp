@@ -21,7 +21,7 @@ struct EmitOptions {
 };
 
 int run_emit(const EmitOptions& o) {
-  const auto file = cli::load_scene_lens(o.scene);
+  const auto file = cli::load_lens_file(o.scene.lens, o.scene.format);
   if (!file) return cli::kError;
   std::ostream& out = std::cout;
   if (o.emit == "lens") {

@@ -31,7 +31,7 @@ POLYC_COMMAND("fit", "Fit each path's polynomial to exact traces over its whole 
   sub.footer("Example: polyc fit lenses/brendel-tessar.lens --degree 7 --paths image --norm minimax\n"
              "Errors are the sensor position |(dx, dy)| in um over test rays that pass every semi-aperture.");
   return [a]() -> int {
-    const auto file = cli::load_scene_lens(a->scene);
+    const auto file = cli::load_lens_file(a->scene.lens, a->scene.format);
     if (!file) return cli::kError;
     try {
       const Scene scene = cli::effective_scene(*file, a->scene);

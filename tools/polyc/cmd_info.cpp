@@ -15,7 +15,7 @@ POLYC_COMMAND("info", "Print the paraxial data of a lens (from its ABCD matrix)"
   cli::add_ray_command_options(sub, *o, false);
   sub.footer("Distances in mm, signed along +z (towards the sensor). Without --zoom every zoom position is listed.");
   return [o]() -> int {
-    const auto file = cli::load_lens_for(*o);
+    const auto file = cli::load_lens_file(o->lens, o->format);
     if (!file) return cli::kError;
     const LensSystem& lens = file->lens;
     std::vector<int> zooms;

@@ -48,7 +48,7 @@ int lens_stats(const StatsOptions& o) {
   cli::SceneOptions scene = o.scene;
   scene.lens = o.lens;
   if (o.degree_given) scene.degree = o.degree;
-  const auto file = cli::load_scene_lens(scene);
+  const auto file = cli::load_lens_file(scene.lens, scene.format);
   if (!file) return cli::kError;
   const paths::Model model = paths::build_model(file->lens, cli::effective_scene(*file, scene), cli::model_options(scene));
   std::cout << paths::format_stats(model, file->lens, !o.summary, o.tolerance);

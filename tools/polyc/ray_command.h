@@ -41,8 +41,6 @@ inline void add_ray_command_options(CLI::App& sub, RayCommandOptions& o, bool wi
       ->capture_default_str();
 }
 
-// Loads the lens (diagnostics to stderr); nullopt on failure.
-inline std::optional<LensFile> load_lens_for(const RayCommandOptions& o) { return load_lens_file(o.lens, o.format); }
 
 // The zoom position index from a name or a number; -1 (with a message) when there is none such.
 inline int zoom_index_for(const LensSystem& lens, const std::string& zoom, const char* command) {
@@ -70,7 +68,7 @@ struct RayInput {
 
 // Loads all three; on failure prints the diagnostic and returns the exit code in `status`.
 inline std::optional<RayInput> load_ray_input(const RayCommandOptions& o, const char* command, int& status) {
-  auto file = load_lens_for(o);
+  auto file = load_lens_file(o.lens, o.format);
   status = kError;
   if (!file) return std::nullopt;
   RayInput in{std::move(*file), 0, {}};

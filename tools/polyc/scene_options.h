@@ -58,8 +58,6 @@ inline void add_scene_options(CLI::App& sub, SceneOptions& o, bool with_lens = t
   g->add_option("--threads", o.threads, "threads for the expansion (default: one per core)")->check(CLI::NonNegativeNumber);
 }
 
-// Loads the lens (diagnostics to stderr); nullopt on failure.
-inline std::optional<LensFile> load_scene_lens(const SceneOptions& o) { return load_lens_file(o.lens, o.format); }
 
 // The scene of the lens file with the command-line overrides; throws std::invalid_argument with a
 // message for bad values.

@@ -101,10 +101,6 @@ Iris FlareLens::iris() const {
   return Iris(stop.semi_aperture, stop.iris.blades, stop.iris.rotation_deg);
 }
 
-double FlareLens::iris_radius(const FlareLensOptions& o) const {
-  return o.iris_radius > 0 ? o.iris_radius : iris().radius();
-}
-
 EntranceDisc FlareLens::front_aperture(double dx, double dy) const {
   const double dz = std::sqrt(std::max(1e-12, 1.0 - dx * dx - dy * dy));
   double r = file.lens.surfaces.empty() ? 0.0 : file.lens.surfaces.front().semi_aperture;
@@ -195,7 +191,7 @@ std::unique_ptr<FlareLens> load_flare_lens(const std::string& lens_path,
     dc.max_degree = o.max_degree;
     dc.flux_tolerance = o.degree_tolerance;
     dc.light = o.light;
-    dc.iris_radius = f->iris_radius(o);
+    dc.iris_radius = o.iris_radius > 0 ? o.iris_radius : f->iris().radius();
     const double width = o.sensor_width_mm > 0 ? o.sensor_width_mm : lens.sensor.width;
     dc.film_half_width = 0.5 * width;
     dc.film_half_height = 0.5 * width * lens.sensor.height / lens.sensor.width;

@@ -66,8 +66,6 @@ struct FlareLens {
 
   // The stop's opening as the lens file gives it (semi-aperture, blades, rotation).
   Iris iris() const;
-  // options.iris_radius, or the stop's semi-aperture.
-  double iris_radius(const FlareLensOptions& options) const;
   // The front element's clear aperture projected along a light direction onto the entrance
   // plane: every ray that can enter the lens crosses the entrance plane inside it.
   EntranceDisc front_aperture(double dx, double dy) const;

@@ -105,11 +105,10 @@ std::vector<DegreeChoice> choose_ghost_degrees(const std::vector<paths::LightPat
   parallel([&](std::size_t k) {
     choices[k].path = systems[k].name;
     choices[k].degree = o.min_degree;
-    choices[k].exact_flux = film_flux(exact, k, rays, o);
+    if (paths[k].ghost) choices[k].exact_flux = film_flux(exact, k, rays, o); // the image path keeps its degree
   });
   double brightest = 0;
-  for (std::size_t k = 0; k < paths.size(); ++k)
-    if (paths[k].ghost) brightest = std::max(brightest, choices[k].exact_flux);
+  for (const DegreeChoice& c : choices) brightest = std::max(brightest, c.exact_flux);
   // Ghosts fainter than this, exactly and at the lowest degree, are invisible next to the
   // brightest one; it is also the floor of the flux a relative error is taken against.
   const double faint = 1e-3 * brightest;

@@ -26,7 +26,7 @@ struct DegreeChoice {
   std::string path;
   int degree = 0;
   bool met = false;          // false: no degree up to max_degree is within the tolerance
-  double exact_flux = 0;     // film flux of the grid rays (relative units)
+  double exact_flux = 0;     // film flux of the grid rays (relative units; ghosts only)
   // [d - min_degree]: (polynomial − exact) / exact flux (at least 1e-3 of the brightest ghost's)
   std::vector<double> error;
 };
