@@ -1,8 +1,11 @@
 # polyc_runtime: what a host application links — the C ABI headers (include/polyc/) and the
 # module loader. No LLVM here: JIT modules arrive as descriptors from compiler/codegen.
+# polyc_abi: the header-only C ABI (polyc.h: module layout and the names of paths, inputs and
+# outputs), which the compiler that writes modules includes too.
+add_library(polyc_abi INTERFACE)
+target_include_directories(polyc_abi INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/include)
 add_library(polyc_runtime STATIC module.cpp)
-target_include_directories(polyc_runtime PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(polyc_runtime PUBLIC ${CMAKE_DL_LIBS} Threads::Threads PRIVATE polyc_warnings)
+target_link_libraries(polyc_runtime PUBLIC polyc_abi ${CMAKE_DL_LIBS} Threads::Threads PRIVATE polyc_warnings)
 
 # Other runtime areas (flare renderer, OpenCL executor) own their own CMakeLists.
 foreach(dir flare opencl)

@@ -4,4 +4,4 @@
 file(GLOB POLYC_OPTICS_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_library(polyc_optics STATIC ${POLYC_OPTICS_SOURCES})
 target_include_directories(polyc_optics PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(polyc_optics PUBLIC polyc_poly PRIVATE polyc_warnings)
+target_link_libraries(polyc_optics PUBLIC polyc_poly polyc_abi PRIVATE polyc_warnings)

@@ -6,11 +6,61 @@
 
 #include <stddef.h>
 #include <stdint.h>
+#include <stdio.h>
 #include <string.h>
 
 #ifdef __cplusplus
 extern "C" {
 #endif
+
+/* The names of paths, inputs and outputs: the one place they are spelled (the compiler that
+ * makes modules and every host that reads them use these). Inputs are in physical units. */
+#define POLYC_INPUT_X "x"           /* ray position at the entrance plane, mm */
+#define POLYC_INPUT_Y "y"
+#define POLYC_INPUT_DX "dx"         /* direction cosines of the ray */
+#define POLYC_INPUT_DY "dy"
+#define POLYC_INPUT_LAMBDA "lambda" /* wavelength, nm (when the wavelength varies) */
+#define POLYC_INPUT_ZOOM "zoom"     /* zoom parameter t in [0, 1] (when the zoom varies) */
+#define POLYC_OUTPUT_X "x"          /* sensor position, mm */
+#define POLYC_OUTPUT_Y "y"
+#define POLYC_OUTPUT_DX "dx"        /* direction at the sensor (--sensor-direction) */
+#define POLYC_OUTPUT_DY "dy"
+#define POLYC_OUTPUT_T "T"          /* Fresnel transmittance of the path, 0..1 */
+#define POLYC_STOP_OUTPUT_FORMAT "stop%d_%c"  /* position at the K-th stop pass (K = 1..), x or y */
+#define POLYC_JACOBIAN_OUTPUT_FORMAT "jac_%s_%s" /* d output / d input, per physical unit */
+#define POLYC_PATH_IMAGE "image"              /* the image path */
+#define POLYC_GHOST_PATH_FORMAT "ghost_%d_%d" /* reflects at surface J, then at I < J (1-based) */
+
+/* snprintf-style: writes "stopK_x" / "stopK_y"; returns the length it needs. */
+static inline int polyc_stop_output_name(char* buf, size_t size, int pass, char axis) {
+  return snprintf(buf, size, POLYC_STOP_OUTPUT_FORMAT, pass, axis);
+}
+
+/* 1 when `name` is "stopK_x" or "stopK_y" (K >= 1), with K and the axis; else 0. */
+static inline int polyc_parse_stop_output(const char* name, int* pass, char* axis) {
+  int k = 0, used = 0;
+  char a = 0;
+  if (sscanf(name, "stop%d_%c%n", &k, &a, &used) != 2 || name[used] != 0 || k < 1 ||
+      (a != 'x' && a != 'y'))
+    return 0;
+  *pass = k;
+  *axis = a;
+  return 1;
+}
+
+/* snprintf-style: writes "ghost_I_J"; returns the length it needs. */
+static inline int polyc_ghost_path_name(char* buf, size_t size, int i, int j) {
+  return snprintf(buf, size, POLYC_GHOST_PATH_FORMAT, i, j);
+}
+
+/* 1 when `name` is "ghost_I_J" (I, J >= 1), with I and J; else 0. */
+static inline int polyc_parse_ghost_path(const char* name, int* i, int* j) {
+  int a = 0, b = 0, used = 0;
+  if (sscanf(name, "ghost_%d_%d%n", &a, &b, &used) != 2 || name[used] != 0 || a < 1 || b < 1) return 0;
+  *i = a;
+  *j = b;
+  return 1;
+}
 
 /* Bumped whenever a struct below changes layout or meaning. */
 #define POLYC_ABI_VERSION 2
@@ -130,5 +180,29 @@ static inline void polyc_eval(const polyc_path* p, const void* const* inputs, vo
 
 #ifdef __cplusplus
 }
+#endif
+#ifdef __cplusplus
+#include <string>
+/* The same names as std::string, for C++ hosts and the compiler. */
+namespace polyc::names {
+inline std::string stop_output(int pass, char axis) {
+  return "stop" + std::to_string(pass) + "_" + axis;
+}
+inline std::string ghost_path(int i, int j) {
+  return "ghost_" + std::to_string(i) + "_" + std::to_string(j);
+}
+inline std::string jacobian_output(const std::string& output, const std::string& input) {
+  return "jac_" + output + "_" + input;
+}
+inline bool is_ghost_path(const std::string& name) {
+  int i = 0, j = 0;
+  return polyc_parse_ghost_path(name.c_str(), &i, &j) != 0;
+}
+inline bool is_stop_output(const std::string& name) {
+  int pass = 0;
+  char axis = 0;
+  return polyc_parse_stop_output(name.c_str(), &pass, &axis) != 0;
+}
+} // namespace polyc::names
 #endif
 #endif /* POLYC_POLYC_H */
