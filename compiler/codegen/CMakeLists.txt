@@ -25,11 +25,6 @@ else()
   llvm_map_components_to_libnames(POLYC_LLVM_LIBS core orcjit native passes support target
                                   analysis irreader bitwriter)
 endif()
-target_link_libraries(polyc_codegen PUBLIC polyc_runtime PRIVATE ${POLYC_LLVM_LIBS} polyc_warnings)
-if(TARGET polyc_poly)
-  target_link_libraries(polyc_codegen PUBLIC polyc_poly)
-endif()
+target_link_libraries(polyc_codegen PUBLIC polyc_runtime polyc_poly PRIVATE ${POLYC_LLVM_LIBS} polyc_warnings)
 # The OpenCL back end (SPIR, SPIR-V, OpenCL C) builds on this library's kernel-body IR builder.
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/opencl/CMakeLists.txt)
-  add_subdirectory(opencl)
-endif()
+add_subdirectory(opencl)

@@ -44,7 +44,7 @@ std::vector<PathAccuracy> fit_lens_systems(const LensSystem& lens, const Scene& 
     acc.taylor_flops = cost_of(system).flops;
     system.accuracy = {}; // Taylor, not measured, until a measurement says otherwise
     const bool fitting = options.fit && (options.ghosts || !path.ghost);
-    if (!fitting && path.ghost && !options.measure_ghosts) {
+    if (!fitting && path.ghost && (!options.measure_ghosts || systems.size() > options.measure_ghosts_max_paths)) {
       report.push_back(std::move(acc));
       continue;
     }

@@ -33,6 +33,9 @@ struct LensFitOptions {
   // seed, domain); unset: `path`'s. A small test count and max_candidates keep measuring cheap.
   std::optional<PathFitOptions> measure;
   bool measure_ghosts = true; // false: ghosts that are not fitted stay "not measured"
+  // ... and so do they when there are more than this many systems (a lens with hundreds of
+  // ghosts would take minutes).
+  std::size_t measure_ghosts_max_paths = std::size_t(-1);
 };
 
 // Fits (or measures) `systems` in place and sets each one's `accuracy` (method and its figures on

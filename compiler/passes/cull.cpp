@@ -1,12 +1,14 @@
 // Energy estimate of ghost paths from their polynomials, and culling by threshold.
 #include "compiler/passes/cull.h"
 
+#include "polyc/polyc.h"
+
 #include <cmath>
 #include <limits>
 #include <numbers>
 #include <stdexcept>
 
-namespace polyc::paths {
+namespace polyc::passes {
 namespace {
 
 int output_index(const poly::PolySystem& s, const std::string& name) {
@@ -34,8 +36,8 @@ double linear(const poly::Output& o, int v) {
 } // namespace
 
 GhostEnergy estimate_energy(const poly::PolySystem& s, const Sensor& sensor) {
-  const int ox = output_index(s, "x"), oy = output_index(s, "y"), ot = output_index(s, "T");
-  const int ix = input_index(s, "x"), iy = input_index(s, "y");
+  const int ox = output_index(s, POLYC_OUTPUT_X), oy = output_index(s, POLYC_OUTPUT_Y), ot = output_index(s, POLYC_OUTPUT_T);
+  const int ix = input_index(s, POLYC_INPUT_X), iy = input_index(s, POLYC_INPUT_Y);
   if (ox < 0 || oy < 0 || ot < 0 || ix < 0 || iy < 0)
     throw std::invalid_argument("energy estimate of " + s.name + " needs outputs x, y, T and inputs x, y");
   GhostEnergy g;
@@ -64,8 +66,8 @@ CullResult cull_ghosts(const std::vector<poly::PolySystem>& systems, const Senso
   CullResult r;
   for (size_t k = 0; k < systems.size(); ++k) {
     const poly::PolySystem& s = systems[k];
-    const bool ghost = s.name.rfind("ghost", 0) == 0;
-    if (!ghost || output_index(s, "T") < 0) {
+    const bool ghost = names::is_ghost_path(s.name);
+    if (!ghost || output_index(s, POLYC_OUTPUT_T) < 0) {
       if (ghost && threshold > 0)
         throw std::invalid_argument("ghost culling needs the transmittance output T of " + s.name);
       r.kept.push_back(k);
@@ -79,4 +81,4 @@ CullResult cull_ghosts(const std::vector<poly::PolySystem>& systems, const Senso
   return r;
 }
 
-} // namespace polyc::paths
+} // namespace polyc::passes

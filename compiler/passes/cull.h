@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-namespace polyc::paths {
+namespace polyc::passes {
 
 // For light from the axial direction filling the entrance pupil:
 //   transmittance  T of the axial ray (the polynomial's constant term: exact at every degree),
@@ -32,8 +32,8 @@ struct CullResult {
   std::vector<GhostEnergy> estimates; // every ghost, in input order
 };
 
-// Systems whose name does not start with "ghost" (the image path) are always kept.
+// Systems that are not ghost paths (the image path) are always kept.
 // threshold <= 0 keeps everything (the estimates are still made when T is present).
 CullResult cull_ghosts(const std::vector<poly::PolySystem>& systems, const Sensor& sensor, double threshold);
 
-} // namespace polyc::paths
+} // namespace polyc::passes

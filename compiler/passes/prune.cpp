@@ -1,14 +1,15 @@
 // Term pruning and degree truncation of PolySystems.
 #include "compiler/passes/prune.h"
 
+#include "polyc/polyc.h"
+
 #include <algorithm>
 #include <cmath>
 
-namespace polyc::paths {
+namespace polyc::passes {
 
 bool is_position_output(const std::string& name) {
-  if (name == "x" || name == "y") return true;
-  return name.rfind("stop", 0) == 0 && (name.ends_with("_x") || name.ends_with("_y"));
+  return name == POLYC_OUTPUT_X || name == POLYC_OUTPUT_Y || names::is_stop_output(name);
 }
 
 double prune_budget(const poly::Output& output, double tolerance) {
@@ -62,4 +63,4 @@ poly::PolySystem truncate_degree(const poly::PolySystem& system, int degree) {
   return out;
 }
 
-} // namespace polyc::paths
+} // namespace polyc::passes

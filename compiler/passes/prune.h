@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-namespace polyc::paths {
+namespace polyc::passes {
 
 // Over the normalized domain u ∈ [-1, 1]^V (which contains the pupil disk × field) a term c·u^e
 // contributes at most |c|. Per output the smallest terms are dropped while the sum of their |c|
@@ -29,4 +29,4 @@ PruneStats prune_terms(poly::PolySystem& system, double tolerance);
 // Keep only terms of total degree <= degree (the Taylor polynomial of that degree).
 poly::PolySystem truncate_degree(const poly::PolySystem& system, int degree);
 
-} // namespace polyc::paths
+} // namespace polyc::passes

@@ -1,11 +1,6 @@
-# The polyc driver: one file per subcommand (cmd_*.cpp), registered in main.cpp.
+# The polyc command: one file per subcommand (cmd_*.cpp), registered in main.cpp; every command
+# that compiles runs the pipeline of compiler/driver.
 file(GLOB POLYC_COMMANDS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cmd_*.cpp)
-add_executable(polyc main.cpp lens_systems.cpp ${POLYC_COMMANDS})
-target_link_libraries(polyc PRIVATE CLI11::CLI11 polyc_warnings)
-foreach(lib polyc_frontend polyc_poly polyc_optics polyc_paths polyc_fit polyc_codegen polyc_codegen_opencl
-            polyc_opencl polyc_runtime)
-  if(TARGET ${lib})
-    target_link_libraries(polyc PRIVATE ${lib})
-  endif()
-endforeach()
+add_executable(polyc main.cpp ${POLYC_COMMANDS})
+target_link_libraries(polyc PRIVATE polyc_driver polyc_codegen_opencl polyc_opencl CLI11::CLI11 polyc_warnings)
 target_include_directories(polyc PRIVATE ${PROJECT_SOURCE_DIR})

@@ -1,12 +1,12 @@
-// `polyc emit LENS --emit=STAGE`: print a stage of the compilation (DESIGN.md data flow):
-//   lens   the normalized lens (frontend::print_lens_normalized)
-//   paths  every light path the scene needs, event by event (compiler/paths)
+// `polyc emit LENS --emit=STAGE`: print the result of the pipeline at a stage:
+//   lens   the normalized lens (every default spelled out)
+//   paths  every light path the scene needs, event by event
 //   poly   every PolySystem after the passes: text, or CSV `path,output,<inputs>,coefficient`
-// The codegen stages (llvm, asm) are added by compiler/codegen.
+// (--print-after=STAGE prints any stage of any command; docs/architecture.md.)
 #include "commands.h"
 #include "scene_options.h"
 
-#include "compiler/paths/report.h"
+#include "compiler/driver/report.h"
 #include "compiler/poly/print.h"
 #include "frontend/print.h"
 
@@ -17,34 +17,32 @@ using namespace polyc;
 
 struct EmitOptions {
   cli::SceneOptions scene;
-  std::string emit = "lens", poly_format = "text", path, output = "-";
+  cli::StageHookOptions hook;
+  std::string emit = "lens", poly_format = "text", path;
 };
 
 int run_emit(const EmitOptions& o) {
-  const auto file = cli::load_lens_file(o.scene.lens, o.scene.format);
+  driver::Instrumentation hook = o.hook.instrumentation();
+  const auto file = cli::load_lens_file(o.scene.lens, o.scene.format, &hook);
   if (!file) return cli::kError;
   std::ostream& out = std::cout;
   if (o.emit == "lens") {
     out << frontend::print_lens_normalized(*file);
     return cli::kOk;
   }
-  const Scene scene = cli::effective_scene(*file, o.scene);
-  const paths::ModelOptions mo = cli::model_options(o.scene);
-  const paths::Model model = o.path.empty()
-                                 ? paths::build_model(file->lens, scene, mo)
-                                 : paths::build_single(file->lens, scene, paths::parse_path_selector(o.path, file->lens), mo);
+  driver::Options options = cli::pipeline_options(o.scene);
+  options.path = o.path;
+  const driver::Compilation c = driver::compile(*file, options, &hook);
+  if (o.hook.time_passes) std::cerr << hook.format_times();
   if (o.emit == "paths") {
-    out << paths::format_paths(model, file->lens);
-    return cli::kOk;
-  }
-  // poly
-  if (o.poly_format == "csv") {
-    poly::write_csv(out, model.systems);
+    out << driver::format_paths(c);
+  } else if (o.poly_format == "csv") {
+    poly::write_csv(out, c.systems);
   } else if (o.poly_format == "json") {
-    poly::write_json(out, model.systems);
+    poly::write_json(out, c.systems);
   } else {
-    out << paths::describe_report(model);
-    for (const poly::PolySystem& s : model.systems) out << "\n" << poly::to_text(s);
+    out << driver::describe_report(c);
+    for (const poly::PolySystem& s : c.systems) out << "\n" << poly::to_text(s);
   }
   return cli::kOk;
 }
@@ -52,6 +50,7 @@ int run_emit(const EmitOptions& o) {
 POLYC_COMMAND("emit", "Print a stage of the compilation: lens | paths | poly", [](CLI::App& sub) {
   auto o = std::make_shared<EmitOptions>();
   cli::add_scene_options(sub, o->scene);
+  cli::add_stage_hook_options(sub, o->hook, false);
   sub.add_option("--emit", o->emit, "stage to print: lens | paths | poly")
       ->capture_default_str()
       ->check(CLI::IsMember({"lens", "paths", "poly"}));

@@ -7,7 +7,7 @@
 #include "fit_options.h" // --measure, --fit: measured accuracy over the domain (compiler/fit)
 
 #include "compiler/optics/elements.h"
-#include "compiler/paths/report.h"
+#include "compiler/driver/report.h"
 
 #include <iostream>
 #include <memory>
@@ -21,7 +21,8 @@ struct StatsOptions {
   int degree = 9;
   optics::ElementParameters parameters;
   double tolerance = optics::kTermCountTolerance;
-  cli::SceneOptions scene; // lens mode: what to model (paths stage)
+  cli::SceneOptions scene; // lens mode: what to model (the pipeline)
+  cli::StageHookOptions hook;
   bool summary = false;    // lens mode: totals only
   bool degree_given = false;
   cli::FitCliOptions fit;  // lens mode: --fit taylor|lsq|minimax compares Taylor and the fit per path
@@ -48,17 +49,19 @@ int lens_stats(const StatsOptions& o) {
   cli::SceneOptions scene = o.scene;
   scene.lens = o.lens;
   if (o.degree_given) scene.degree = o.degree;
-  const auto file = cli::load_lens_file(scene.lens, scene.format);
+  driver::Instrumentation hook = o.hook.instrumentation();
+  const auto file = cli::load_lens_file(scene.lens, scene.format, &hook);
   if (!file) return cli::kError;
-  const paths::Model model = paths::build_model(file->lens, cli::effective_scene(*file, scene), cli::model_options(scene));
-  std::cout << paths::format_stats(model, file->lens, !o.summary, o.tolerance);
-  if (cli::measures(o.fit, o.measure)) { // the accuracy each compiled path would carry
-    std::vector<poly::PolySystem> systems = model.systems;
-    const auto comparison =
-        fit::fit_lens_systems(file->lens, model.setup.scene, systems, cli::lens_measure_options(o.fit, o.measure, systems.size()));
+  driver::Options options = cli::pipeline_options(scene);
+  // The accuracy each compiled path would carry (the "fit" stage measures, or fits, every path).
+  if (cli::measures(o.fit, o.measure)) options.fit = cli::lens_measure_options(o.fit, o.measure);
+  const driver::Compilation c = driver::compile(*file, options, &hook);
+  std::cout << driver::format_stats(c, !o.summary, o.tolerance);
+  if (options.fit) {
     const bool fitted = !o.fit.norm.empty() && o.fit.norm != "taylor";
-    std::cout << fit::format_accuracy(systems, fitted ? comparison : std::vector<fit::PathAccuracy>{});
+    std::cout << fit::format_accuracy(c.systems, fitted ? c.accuracy : std::vector<fit::PathAccuracy>{});
   }
+  if (o.hook.time_passes) std::cerr << hook.format_times();
   return cli::kOk;
 }
 
@@ -85,6 +88,7 @@ POLYC_COMMAND("stats", "Nonzero Taylor term counts per output and degree (paper 
                  "a coefficient counts when |c| > tolerance * max|c| of its output (0: exact zeros only)")
       ->capture_default_str()->check(CLI::NonNegativeNumber);
   cli::add_scene_options(sub, o->scene, /*with_lens=*/false, /*with_degree=*/false);
+  cli::add_stage_hook_options(sub, o->hook, false);
   cli::add_fit_options(sub, o->fit);
   cli::add_measure_options(sub, o->measure);
   sub.add_flag("--summary", o->summary, "lens mode: only the path counts and the totals");

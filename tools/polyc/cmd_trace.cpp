@@ -1,9 +1,11 @@
-// `polyc trace LENS --rays IN.csv`: the exact sequential ray tracer along the image path, from the
-// first vertex plane (or --input-plane D mm in front of it) to the sensor plane after the last
-// thickness; one output row per input row with the ray's status.
+// `polyc trace LENS --rays IN.csv`: the exact sequential ray tracer along the image path (or
+// --path), from the first vertex plane (or --input-plane D mm in front of it) to the sensor plane
+// after the last thickness; one output row per input row with the ray's status. The path comes
+// from the pipeline's paths stage; nothing is expanded.
 #include "commands.h"
 #include "path_rays.h"
 #include "ray_command.h"
+#include "scene_options.h"
 
 #include "compiler/optics/trace.h"
 
@@ -14,7 +16,9 @@ using namespace polyc;
 
 POLYC_COMMAND("trace", "Trace rays exactly through a lens (image path) from a CSV table", [](CLI::App& sub) {
   auto o = std::make_shared<cli::RayCommandOptions>();
+  auto hook = std::make_shared<cli::StageHookOptions>();
   cli::add_ray_command_options(sub, *o, true);
+  cli::add_stage_hook_options(sub, *hook, false);
   auto path = std::make_shared<std::string>();
   sub.add_option("--path", *path,
                  "follow one light path: image | ghost:I,J (reflect at J, then at I < J; surfaces 1..N as in the "
@@ -23,26 +27,24 @@ POLYC_COMMAND("trace", "Trace rays exactly through a lens (image path) from a CS
   sub.footer("Status column: ok | vignetted:K (outside the semi-aperture of surface K, still traced) | missed:K | "
              "tir:K (total internal reflection) | bad-input (dx^2+dy^2 >= 1); K counts surfaces 1..N as in the "
              "lens file, the stop included. Rays that cannot continue have nan components.");
-  return [o, path]() -> int {
+  return [o, path, hook]() -> int {
+    driver::Instrumentation instrumentation = hook->instrumentation();
     int status = cli::kOk;
-    const auto input = cli::load_ray_input(*o, "trace", status);
+    const auto input = cli::load_ray_input(*o, "trace", status, &instrumentation);
     if (!input) return status;
-    const LensSystem& lens = input->file.lens;
-    const int zoom = input->zoom;
-    const optics::RayTable& table = input->table;
+    const driver::Compilation c =
+        driver::compile(input->file, cli::ray_pipeline(*o, *input, *path, 1, false), &instrumentation);
+    if (hook->time_passes) std::cerr << instrumentation.format_times();
+    const paths::LightPath& selected = c.paths.front();
+    cli::OutputStream out(o->output);
     if (!path->empty()) {
-      const paths::LightPath selected =
-          cli::selected_path(lens, *o, zoom, paths::parse_path_selector(*path, lens));
-      cli::OutputStream out(o->output);
-      cli::trace_path_rows(selected, table, o->lambda_nm, out.get());
+      cli::trace_path_rows(selected, input->table, o->lambda_nm, out.get());
       return cli::kOk;
     }
-    const paths::LightPath path = cli::image_path_for(lens, *o, zoom);
-    cli::OutputStream out(o->output);
     optics::RayCsvWriter writer(out.get());
-    for (const optics::RayRow& row : table.rows) {
-      const double lambda = table.has_lambda ? row.lambda_nm : o->lambda_nm;
-      const optics::TraceResult r = optics::trace(path.path, row.ray, lambda);
+    for (const optics::RayRow& row : input->table.rows) {
+      const double lambda = input->table.has_lambda ? row.lambda_nm : o->lambda_nm;
+      const optics::TraceResult r = optics::trace(selected.path, row.ray, lambda);
       writer.write(r.ray, optics::to_string(r.status));
     }
     return cli::kOk;

@@ -100,15 +100,15 @@ inline CLI::Option_group* add_measure_options(CLI::App& sub, MeasureCliOptions& 
 // `fit`: the fit options (also when no fit is asked for: seed, domain, threads); `measure` sets
 // which of the paths the fit does not cover are measured, and on how many rays. A path whose
 // domain passes fewer than 1 in 200 candidates is left "not measured" rather than sampled for long.
-inline fit::LensFitOptions lens_measure_options(const FitCliOptions& fit, const MeasureCliOptions& measure,
-                                                std::size_t paths) {
+inline fit::LensFitOptions lens_measure_options(const FitCliOptions& fit, const MeasureCliOptions& measure) {
   fit::LensFitOptions l = lens_fit_options(fit);
   if (fit.norm == "taylor") return l; // --fit taylor: measure every path on --fit-rays, as before
   fit::PathFitOptions m = l.path;
   m.test = measure.rays;
   m.domain.max_candidates = std::max<std::size_t>(200 * measure.rays, 100000);
   l.measure = m;
-  l.measure_ghosts = measure.paths == "all" || (measure.paths == "auto" && paths <= MeasureCliOptions::kAutoAllPaths);
+  l.measure_ghosts = measure.paths == "all" || measure.paths == "auto";
+  if (measure.paths == "auto") l.measure_ghosts_max_paths = MeasureCliOptions::kAutoAllPaths;
   return l;
 }
 

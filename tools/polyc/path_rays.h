@@ -1,13 +1,14 @@
-// `polyc trace --path` and `polyc eval --path`: one light path (image or ghost:I,J) for a ray
-// table, with the transmittance T and the ray at every stop pass as extra columns
-// (x,y,dx,dy,T,stop1_x,stop1_y[,stop2_x,...],status). Header-only: the two commands are the users.
+// What `polyc trace` and `polyc eval` share: the pipeline run for a ray table (the path from the
+// command's input plane at its zoom position; for eval its expansion), and the table written
+// back with the path's columns (x,y,dx,dy[,T,stop1_x,stop1_y,...],status). Header-only.
 #pragma once
 #include "opencl_eval.h"
 #include "ray_command.h"
 
-#include "compiler/paths/expand.h"
+#include "compiler/driver/driver.h"
 #include "compiler/paths/walk.h"
 #include "compiler/poly/poly_system.h"
+#include "polyc/polyc.h"
 
 #include <algorithm>
 #include <cmath>
@@ -16,20 +17,41 @@
 
 namespace polyc::cli {
 
-// The selected path from the command's input plane, at its zoom position.
-inline paths::LightPath selected_path(const LensSystem& lens, const RayCommandOptions& o, int zoom,
-                                      const paths::PathSelector& sel) {
-  paths::PathOptions options;
-  options.entrance_z = -o.input_plane;
-  options.zoom = zoom;
-  return sel.ghost ? paths::ghost_path(lens, sel.second, sel.first, options) : paths::image_path(lens, options);
+// The scene a ray table is traced or evaluated in: the path named (default: the image path)
+// from the rays' input plane, every output a path has, nothing pruned; λ a variable over the
+// table's range when the rows carry different wavelengths, else fixed.
+inline driver::Options ray_pipeline(const RayCommandOptions& o, const RayInput& in, const std::string& path,
+                                    int degree, bool expand) {
+  driver::Options p;
+  driver::SceneOverrides& s = p.scene;
+  p.path = path.empty() ? POLYC_PATH_IMAGE : path;
+  p.entrance_z = -o.input_plane;
+  p.expand = expand;
+  s.degree = degree;
+  s.zoom = std::to_string(in.zoom);
+  s.vary_zoom = false;
+  s.parameterization = "vertex";
+  s.lambda_nm = o.lambda_nm;
+  s.vary_wavelength = false;
+  s.sensor_direction = s.stop_passes = s.transmittance = true;
+  s.jacobian = false;
+  s.tolerance = 0.0;
+  const optics::RayTable& table = in.table;
+  if (table.has_lambda && !table.rows.empty()) {
+    double lo = table.rows.front().lambda_nm, hi = lo;
+    for (const auto& row : table.rows) lo = std::min(lo, row.lambda_nm), hi = std::max(hi, row.lambda_nm);
+    if (hi > lo) s.band = {lo, hi};
+    else s.lambda_nm = lo;
+  }
+  return p;
 }
 
+// The extra columns of a named path: T and the ray at each stop pass.
 inline std::vector<std::string> path_columns(const paths::LightPath& path) {
-  std::vector<std::string> c = {"T"};
+  std::vector<std::string> c = {POLYC_OUTPUT_T};
   for (int k = 1; k <= path.stop_passes; ++k) {
-    c.push_back("stop" + std::to_string(k) + "_x");
-    c.push_back("stop" + std::to_string(k) + "_y");
+    c.push_back(names::stop_output(k, 'x'));
+    c.push_back(names::stop_output(k, 'y'));
   }
   return c;
 }
@@ -60,35 +82,16 @@ inline void trace_path_rows(const paths::LightPath& path, const optics::RayTable
   }
 }
 
-// Polynomial: the path's Taylor expansion over (x, y, dx, dy) at the input plane (normalized by
-// the first clear semi-aperture and the field), λ a variable over the table's range when the
-// table has a lambda_nm column. A stop pass outside the stop radius reports vignetted:K.
-// opencl_device: evaluate on that OpenCL device (opencl_eval.h) instead of on the CPU.
-inline int eval_path_rows(const LensSystem& lens, const paths::LightPath& path, const RayCommandOptions& o,
-                          int zoom, int degree, const optics::RayTable& table, std::ostream& out,
-                          const std::string* opencl_device = nullptr) {
-  Scene scene;
-  scene.parameterization = "vertex";
-  scene.zoom = zoom;
-  scene.lambda_nm = o.lambda_nm;
-  scene.out_sensor_direction = true;
-  if (table.has_lambda && !table.rows.empty()) {
-    double lo = table.rows.front().lambda_nm, hi = lo;
-    for (const auto& row : table.rows) lo = std::min(lo, row.lambda_nm), hi = std::max(hi, row.lambda_nm);
-    if (hi > lo) {
-      scene.vary_wavelength = true;
-      scene.lambda_min_nm = lo;
-      scene.lambda_max_nm = hi;
-    } else {
-      scene.lambda_nm = lo;
-    }
-  }
-  paths::ExpansionSetup setup = paths::make_setup(lens, scene, degree);
-  setup.plane.z = setup.path_options.entrance_z = -o.input_plane;
-  const poly::PolySystem system = paths::expand_path(path, setup);
-  optics::RayCsvWriter writer(out, path_columns(path));
+// Polynomial: the path's expansion (outputs x, y, dx, dy, the stop passes, T: output_names order)
+// at every row. A stop pass outside the stop radius reports vignetted:K. with_path_columns adds
+// T and the stop passes to the table. opencl_device: evaluate there (opencl_eval.h) instead.
+inline int eval_path_rows(const driver::Compilation& c, const optics::RayTable& table, bool with_path_columns,
+                          std::ostream& out, const std::string* opencl_device = nullptr) {
+  const paths::LightPath& path = c.paths.front();
+  const poly::PolySystem& system = c.systems.front();
+  const paths::ExpansionSetup& setup = c.setup;
+  optics::RayCsvWriter writer(out, with_path_columns ? path_columns(path) : std::vector<std::string>{});
   const double nan = std::numeric_limits<double>::quiet_NaN();
-  // Outputs: x, y, dx, dy, stop passes, T (paths::output_names).
   std::vector<double> values(system.outputs.size()), physical(setup.inputs.size());
   std::vector<double> stop_radius;
   for (const optics::Event& e : path.path.events)
@@ -103,10 +106,11 @@ inline int eval_path_rows(const LensSystem& lens, const paths::LightPath& path, 
       return kError;
     }
   }
+  const std::size_t columns = with_path_columns ? std::size_t(1 + 2 * path.stop_passes) : 0;
   std::size_t row_index = 0;
   for (const optics::RayRow& row : table.rows) {
     const std::size_t r = row_index++;
-    std::vector<double> extra(size_t(1 + 2 * path.stop_passes), nan);
+    std::vector<double> extra(columns, nan);
     if (!optics::valid_direction(row.ray)) {
       writer.write({nan, nan, nan, nan, +1}, "bad-input", extra);
       continue;
@@ -123,12 +127,15 @@ inline int eval_path_rows(const LensSystem& lens, const paths::LightPath& path, 
     optics::TraceStatus status;
     for (int k = 0; k < path.stop_passes; ++k) {
       const double sx = values[4 + 2 * size_t(k)], sy = values[5 + 2 * size_t(k)];
-      extra[1 + 2 * size_t(k)] = sx;
-      extra[2 + 2 * size_t(k)] = sy;
-      const double r = stop_radius[size_t(k)];
-      if (status.ok() && r > 0 && sx * sx + sy * sy > r * r) status = {optics::RayStatus::Vignetted, lens.stop_index, -1};
+      if (with_path_columns) {
+        extra[1 + 2 * size_t(k)] = sx;
+        extra[2 + 2 * size_t(k)] = sy;
+      }
+      const double radius = stop_radius[size_t(k)];
+      if (status.ok() && radius > 0 && sx * sx + sy * sy > radius * radius)
+        status = {optics::RayStatus::Vignetted, c.lens().stop_index, -1};
     }
-    extra[0] = values.back();
+    if (with_path_columns) extra[0] = values.back();
     writer.write({values[0], values[1], values[2], values[3], +1}, optics::to_string(status), extra);
   }
   return kOk;

@@ -67,8 +67,9 @@ struct RayInput {
 };
 
 // Loads all three; on failure prints the diagnostic and returns the exit code in `status`.
-inline std::optional<RayInput> load_ray_input(const RayCommandOptions& o, const char* command, int& status) {
-  auto file = load_lens_file(o.lens, o.format);
+inline std::optional<RayInput> load_ray_input(const RayCommandOptions& o, const char* command, int& status,
+                                              driver::Instrumentation* hook = nullptr) {
+  auto file = load_lens_file(o.lens, o.format, hook);
   status = kError;
   if (!file) return std::nullopt;
   RayInput in{std::move(*file), 0, {}};

@@ -1,16 +1,18 @@
-// Command-line overrides of the lens file's scene (what to model) shared by the commands that
-// build light paths: emit --emit=paths|poly, stats LENS, trace/eval --path. Header-only.
+// Command-line options of the compiler pipeline (compiler/driver), shared by every command that
+// runs it: the scene overrides (what to model), the per-path degree choice, and the stage hook
+// (--print-after, --time-passes). Header-only; the commands are the only users.
 #pragma once
 #include "commands.h"
 #include "lens_input.h"
 
-#include "compiler/paths/model.h"
-#include "frontend/load.h"
+#include "compiler/driver/driver.h"
 
 #include <iostream>
+#include <memory>
 #include <optional>
 #include <sstream>
 #include <string>
+#include <vector>
 
 namespace polyc::cli {
 
@@ -58,63 +60,68 @@ inline void add_scene_options(CLI::App& sub, SceneOptions& o, bool with_lens = t
   g->add_option("--threads", o.threads, "threads for the expansion (default: one per core)")->check(CLI::NonNegativeNumber);
 }
 
+// "MIN,MAX" in nm; throws std::invalid_argument with the option's name.
+inline std::pair<double, double> parse_band(const std::string& text) {
+  double lo = 0, hi = 0;
+  char comma = 0, extra = 0;
+  std::istringstream in(text);
+  if (!(in >> lo >> comma >> hi) || comma != ',' || (in >> extra) || !(lo > 0) || !(hi > lo))
+    throw std::invalid_argument("--band '" + text + "': expected MIN,MAX in nm with 0 < MIN < MAX");
+  return {lo, hi};
+}
 
-// The scene of the lens file with the command-line overrides; throws std::invalid_argument with a
-// message for bad values.
-inline Scene effective_scene(const LensFile& file, const SceneOptions& o) {
-  Scene s = file.scene;
+// The pipeline options the scene flags ask for; throws std::invalid_argument for bad values.
+inline driver::Options pipeline_options(const SceneOptions& o) {
+  driver::Options p;
+  driver::SceneOverrides& s = p.scene;
   if (o.degree > 0) s.degree = o.degree;
   if (o.lambda_nm > 0) s.lambda_nm = o.lambda_nm;
-  if (!o.band.empty()) {
-    double lo = 0, hi = 0;
-    char comma = 0;
-    std::istringstream in(o.band);
-    if (!(in >> lo >> comma >> hi) || comma != ',' || !(lo > 0) || !(hi > lo))
-      throw std::invalid_argument("--band '" + o.band + "': expected MIN,MAX in nm with 0 < MIN < MAX");
-    s.lambda_min_nm = lo;
-    s.lambda_max_nm = hi;
-    s.vary_wavelength = true;
-  }
+  if (!o.band.empty()) s.band = parse_band(o.band);
   if (o.vary_wavelength) s.vary_wavelength = true;
-  if (!o.zoom.empty()) {
-    int z = file.lens.zoom_index(o.zoom);
-    if (z < 0) {
-      try {
-        std::size_t used = 0;
-        z = std::stoi(o.zoom, &used);
-        if (used != o.zoom.size()) z = -1;
-      } catch (const std::exception&) {
-        z = -1;
-      }
-    }
-    if (z < 0 || z >= file.lens.zoom_count())
-      throw std::invalid_argument("no zoom position '" + o.zoom + "' (the lens has " +
-                                  std::to_string(file.lens.zoom_count()) + ")");
-    s.zoom = z;
-    s.vary_zoom = false;
-  }
+  if (!o.zoom.empty()) s.zoom = o.zoom;
   if (o.vary_zoom) s.vary_zoom = true;
   if (o.paths == "image") s.image_path = true, s.ghosts = false;
   if (o.paths == "ghosts") s.image_path = false, s.ghosts = true;
   if (o.paths == "all") s.image_path = s.ghosts = true;
   if (!o.parameterization.empty()) s.parameterization = o.parameterization;
-  if (o.sensor_direction) s.out_sensor_direction = true;
-  if (o.jacobian) s.out_jacobian = true;
-  if (o.no_stop_passes) s.out_stop_passes = false;
-  if (o.no_transmittance) s.out_transmittance = false;
+  if (o.sensor_direction) s.sensor_direction = true;
+  if (o.jacobian) s.jacobian = true;
+  if (o.no_stop_passes) s.stop_passes = false;
+  if (o.no_transmittance) s.transmittance = false;
   if (o.tolerance >= 0) s.tolerance = o.tolerance;
   if (o.ghost_threshold >= 0) s.ghost_threshold = o.ghost_threshold;
-  return s;
+  p.threads = o.threads;
+  if (o.auto_degree > 0) {
+    p.degree.chooser = driver::DegreeOptions::Chooser::tolerance;
+    p.degree.criterion.tolerance_mm = o.auto_degree;
+  }
+  return p;
 }
 
-inline paths::ModelOptions model_options(const SceneOptions& o) {
-  paths::ModelOptions m;
-  m.threads = o.threads;
-  if (o.auto_degree > 0) {
-    m.auto_degree = true;
-    m.degree_tolerance = o.auto_degree;
+// --print-after=STAGE (repeatable, or a comma list; "all") and --time-passes.
+struct StageHookOptions {
+  std::vector<std::string> print_after;
+  bool time_passes = false;
+
+  // The instrumentation the options ask for (dumps on stderr); throws std::invalid_argument for
+  // an unknown stage.
+  driver::Instrumentation instrumentation() const {
+    return driver::Instrumentation(print_after, print_after.empty() ? nullptr : &std::cerr);
   }
-  return m;
+};
+
+// with_back_end: the command compiles (its stages run on to plan, llvm, asm).
+inline void add_stage_hook_options(CLI::App& sub, StageHookOptions& o, bool with_back_end) {
+  std::vector<std::string> stages = driver::front_end_stages();
+  if (with_back_end) stages.insert(stages.end(), driver::back_end_stages().begin(), driver::back_end_stages().end());
+  stages.push_back("all");
+  sub.add_option("--print-after", o.print_after,
+                 "print the dump after a stage on stderr (repeatable, comma-separated, or all): " +
+                     driver::stage_list(with_back_end))
+      ->delimiter(',')
+      ->check(CLI::IsMember(stages));
+  if (!sub.get_option_no_throw("--time-passes"))
+    sub.add_flag("--time-passes", o.time_passes, "print the time of every stage");
 }
 
 } // namespace polyc::cli

@@ -1,16 +1,18 @@
 // Path listing and term statistics.
-#include "compiler/paths/report.h"
+#include "compiler/driver/report.h"
 
 #include <cmath>
 #include <iomanip>
 #include <map>
 #include <sstream>
 
-namespace polyc::paths {
+namespace polyc::driver {
+using paths::LightPath;
 namespace {
 
-void header(std::ostringstream& o, const Model& m, const LensSystem& lens) {
-  const int n = int(lens.surfaces.size()), r = reflecting_surface_count(lens);
+void header(std::ostringstream& o, const Compilation& m) {
+  const LensSystem& lens = m.lens();
+  const int n = int(lens.surfaces.size()), r = paths::reflecting_surface_count(lens);
   o << "lens: " << (lens.name.empty() ? "(unnamed)" : lens.name) << ", " << n << " surfaces, " << r
     << " can reflect";
   if (lens.stop_index >= 0) o << ", stop: surface " << lens.stop_index + 1;
@@ -21,8 +23,8 @@ void header(std::ostringstream& o, const Model& m, const LensSystem& lens) {
   o << "image: " << image << "\n";
   o << "ghosts: " << ghosts;
   if (m.setup.scene.ghosts) {
-    o << " (" << ghost_count(lens) << " = " << r << "*" << r - 1 << "/2 pairs of reflecting surfaces";
-    if (lens.stop_index >= 0 && !can_reflect(lens, lens.stop_index))
+    o << " (" << paths::ghost_count(lens) << " = " << r << "*" << r - 1 << "/2 pairs of reflecting surfaces";
+    if (lens.stop_index >= 0 && !paths::can_reflect(lens, lens.stop_index))
       o << "; the stop cannot reflect, counting it as the paper does gives " << n * (n - 1) / 2;
     o << ")";
   }
@@ -51,19 +53,27 @@ std::vector<int> terms_per_degree(const poly::Output& output, int degree, double
   return c;
 }
 
-std::string format_paths(const Model& m, const LensSystem& lens) {
+std::string format_setup(const Compilation& c) {
+  // TODO(merge): paths::to_text(c.setup)
   std::ostringstream o;
-  header(o, m, lens);
-  o << "entrance: " << m.setup.plane.parameterization << " plane at z = " << m.setup.plane.z
-    << " mm from the first vertex\n";
-  for (const GhostEnergy& g : m.culled) o << "culled " << g.name << " (energy " << g.energy << ")\n";
-  for (const LightPath& p : m.paths) o << "\n" << describe(p, lens);
+  o << "degree " << c.setup.degree << "\n";
+  for (const poly::Variable& v : c.setup.inputs) o << "input " << v.name << " offset " << v.offset << " scale " << v.scale << "\n";
   return o.str();
 }
 
-std::string format_stats(const Model& m, const LensSystem& lens, bool per_path, double rel_tolerance) {
+std::string format_paths(const Compilation& m) {
   std::ostringstream o;
-  header(o, m, lens);
+  header(o, m);
+  o << "entrance: " << m.setup.plane.parameterization << " plane at z = " << m.setup.plane.z
+    << " mm from the first vertex\n";
+  for (const passes::GhostEnergy& g : m.culled) o << "culled " << g.name << " (energy " << g.energy << ")\n";
+  for (const LightPath& p : m.paths) o << "\n" << paths::describe(p, m.lens());
+  return o.str();
+}
+
+std::string format_stats(const Compilation& m, bool per_path, double rel_tolerance) {
+  std::ostringstream o;
+  header(o, m);
   const int N = m.setup.degree;
   auto row = [&](const std::string& name, const std::vector<long>& c) {
     long total = 0;
@@ -100,4 +110,4 @@ std::string format_stats(const Model& m, const LensSystem& lens, bool per_path, 
   return o.str();
 }
 
-} // namespace polyc::paths
+} // namespace polyc::driver

@@ -1,0 +1,339 @@
+// The front-end script: each stage reads the Compilation, extends it, and hands it on.
+#include "compiler/driver/driver.h"
+
+#include "compiler/driver/report.h"
+#include "compiler/poly/print.h"
+#include "frontend/load.h"
+#include "frontend/print.h"
+#include "polyc/polyc.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <ostream>
+#include <sstream>
+#include <stdexcept>
+
+namespace polyc::driver {
+namespace {
+
+double now_s() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
+// Runs one stage and reports it: the hook is the only place a stage is timed or printed.
+template <class Body, class Dump>
+void stage(const char* name, Instrumentation* instrumentation, Body&& body, Dump&& dump) {
+  const double t0 = now_s();
+  body();
+  if (instrumentation) instrumentation->after(name, now_s() - t0, dump);
+}
+
+std::string systems_text(const std::vector<poly::PolySystem>& systems) {
+  std::string s;
+  for (const poly::PolySystem& system : systems) s += "\n" + poly::to_text(system);
+  return s;
+}
+
+// The zoom position by name or 0-based index.
+int zoom_position(const LensSystem& lens, const std::string& zoom) {
+  int z = lens.zoom_index(zoom);
+  if (z < 0) {
+    try {
+      std::size_t used = 0;
+      z = std::stoi(zoom, &used);
+      if (used != zoom.size()) z = -1;
+    } catch (const std::exception&) {
+      z = -1;
+    }
+  }
+  if (z < 0 || z >= lens.zoom_count())
+    throw std::invalid_argument("no zoom position '" + zoom + "' (the lens has " + std::to_string(lens.zoom_count()) +
+                                ")");
+  return z;
+}
+
+// The expansion degree, decided here and nowhere else: the scene's, or the highest a degree
+// chooser may pick (an error bound defaults to 9; a tool's chooser names its own).
+int expansion_degree(const Scene& scene, const Options& o) {
+  if (o.degree.chooser == DegreeOptions::Chooser::error_bound && !o.scene.degree) return 9;
+  if (o.degree.chooser == DegreeOptions::Chooser::custom) return std::max(scene.degree, o.degree.max_degree);
+  return scene.degree;
+}
+
+// Stage "setup".
+void resolve_setup(Compilation& c, const Options& o) {
+  const Scene scene = resolve_scene(*c.file, o.scene);
+  c.setup = paths::make_setup(c.lens(), scene, expansion_degree(scene, o));
+  if (o.entrance_z) c.setup.plane.z = c.setup.path_options.entrance_z = *o.entrance_z;
+}
+
+// Stage "paths": every path the scene needs, one named path, or a list of ghosts.
+void select_paths(Compilation& c, const Options& o) {
+  const LensSystem& lens = c.lens();
+  const paths::PathOptions& po = c.setup.path_options;
+  if (!o.path.empty()) {
+    const paths::PathSelector sel = paths::parse_path_selector(o.path, lens);
+    c.paths.push_back(sel.ghost ? paths::ghost_path(lens, sel.second, sel.first, po) : paths::image_path(lens, po));
+    return;
+  }
+  if (o.ghosts.empty()) {
+    c.paths = paths::enumerate_paths(lens, c.setup.scene, po);
+  } else {
+    if (c.setup.scene.image_path) c.paths.push_back(paths::image_path(lens, po));
+    const int n = static_cast<int>(lens.surfaces.size());
+    for (const auto& [i, j] : o.ghosts) {
+      const std::string name = "ghost " + std::to_string(i) + "," + std::to_string(j);
+      if (!(1 <= i && i < j)) throw std::invalid_argument(name + ": needs 1 <= I < J");
+      if (j > n) throw std::invalid_argument(name + ": the lens has surfaces 1.." + std::to_string(n));
+      if (!paths::can_reflect(lens, i - 1) || !paths::can_reflect(lens, j - 1))
+        throw std::invalid_argument(name + ": surface " + std::to_string(paths::can_reflect(lens, i - 1) ? j : i) +
+                                    " cannot reflect (the aperture stop)");
+      c.paths.push_back(paths::ghost_path(lens, i - 1, j - 1, po));
+    }
+  }
+  if (c.paths.empty()) throw std::invalid_argument("no light paths selected");
+}
+
+// Stage "expand": the shared prefix/suffix scheme when the scene's paths are all there, else
+// each path by itself.
+void expand(Compilation& c, const Options& o) {
+  const double t0 = now_s();
+  if (o.path.empty() && o.ghosts.empty()) {
+    c.systems = paths::expand_all(c.lens(), c.setup, &c.expansion, o.threads);
+    if (c.systems.size() != c.paths.size())
+      throw std::logic_error("expand_all returned " + std::to_string(c.systems.size()) + " systems for " +
+                             std::to_string(c.paths.size()) + " paths");
+  } else {
+    for (const paths::LightPath& p : c.paths) c.systems.push_back(paths::expand_path(p, c.setup));
+  }
+  c.expansion.total_s = now_s() - t0;
+}
+
+// Stage "cull": with T built, estimate every ghost's energy and drop those below the threshold.
+// Paths the user named (one path, a ghost list) are kept.
+void cull(Compilation& c, const Options& o) {
+  if (!c.setup.transmittance || !o.path.empty() || !o.ghosts.empty()) return;
+  const passes::CullResult r = passes::cull_ghosts(c.systems, c.lens().sensor, c.setup.scene.ghost_threshold);
+  c.culled = r.dropped;
+  c.estimates = r.estimates;
+  if (r.dropped.empty()) return;
+  std::vector<paths::LightPath> kept_paths;
+  std::vector<poly::PolySystem> kept_systems;
+  for (std::size_t k : r.kept) {
+    kept_paths.push_back(std::move(c.paths[k]));
+    kept_systems.push_back(std::move(c.systems[k]));
+  }
+  c.paths = std::move(kept_paths);
+  c.systems = std::move(kept_systems);
+}
+
+// Stage "degree": one chooser, then every system truncated to its choice.
+void choose_degrees(Compilation& c, const DegreeOptions& o) {
+  using Chooser = DegreeOptions::Chooser;
+  switch (o.chooser) {
+  case Chooser::none: return;
+  case Chooser::custom:
+    c.degrees = o.choose(c);
+    if (o.describe) c.degree_report = o.describe(c);
+    return; // the tool's chooser truncates what it keeps
+  case Chooser::tolerance:
+  case Chooser::error_bound: {
+    passes::PositionCriterion criterion = o.criterion;
+    criterion.plausible_only = criterion.float_rounding = o.chooser == Chooser::error_bound;
+    c.degrees = passes::choose_degrees(c.paths, c.systems, c.setup, criterion);
+    for (std::size_t k = 0; k < c.systems.size(); ++k)
+      c.systems[k] = passes::truncate_degree(c.systems[k], c.degrees[k].degree);
+    if (o.chooser == Chooser::error_bound) {
+      c.use_double = passes::needs_double(c.degrees, criterion.tolerance_mm);
+      c.degree_report = passes::describe_error_bound(c.degrees, criterion.tolerance_mm, c.use_double);
+    } else {
+      c.degree_report = passes::describe_degrees(c.degrees, c.setup.degree);
+    }
+    return;
+  }
+  }
+}
+
+// Stage "prune": terms below the scene's tolerance go; so does T where only culling needed it.
+void prune(Compilation& c) {
+  for (poly::PolySystem& s : c.systems) {
+    const passes::PruneStats p = passes::prune_terms(s, c.setup.scene.tolerance);
+    c.pruning.terms_before += p.terms_before;
+    c.pruning.terms_after += p.terms_after;
+    c.pruning.worst_bound_mm = std::max(c.pruning.worst_bound_mm, p.worst_bound_mm);
+  }
+  if (!c.setup.scene.out_transmittance)
+    for (poly::PolySystem& s : c.systems)
+      std::erase_if(s.outputs, [](const poly::Output& out) { return out.name == POLYC_OUTPUT_T; });
+}
+
+std::string cull_dump(const Compilation& c) {
+  std::ostringstream o;
+  o << "ghost energy estimates: " << c.estimates.size() << ", culled below " << c.setup.scene.ghost_threshold << ": "
+    << c.culled.size() << "\n";
+  for (const passes::GhostEnergy& g : c.estimates)
+    o << "  " << g.name << " T " << g.transmittance << " footprint " << g.footprint_mm2 << " mm2 energy " << g.energy
+      << "\n";
+  return o.str() + systems_text(c.systems);
+}
+
+std::string degree_dump(const Compilation& c) {
+  const std::string head = !c.degree_report.empty() ? c.degree_report
+                           : "every path at degree " + std::to_string(c.setup.degree) + " (no per-path choice)\n";
+  return head + systems_text(c.systems);
+}
+
+std::string prune_dump(const Compilation& c) {
+  std::ostringstream o;
+  o << "pruned " << (c.pruning.terms_before - c.pruning.terms_after) << " of " << c.pruning.terms_before
+    << " terms (tolerance " << c.setup.scene.tolerance << ", position error bound " << c.pruning.worst_bound_mm
+    << " mm)\n";
+  return o.str() + systems_text(c.systems);
+}
+
+} // namespace
+
+const std::vector<std::string>& front_end_stages() {
+  static const std::vector<std::string> s = {"lens", "setup", "paths", "expand", "cull", "degree", "prune", "fit"};
+  return s;
+}
+
+const std::vector<std::string>& back_end_stages() {
+  static const std::vector<std::string> s = {"plan", "llvm", "asm"};
+  return s;
+}
+
+std::string stage_list(bool with_back_end) {
+  std::string s;
+  for (const std::string& n : front_end_stages()) s += (s.empty() ? "" : ", ") + n;
+  if (with_back_end)
+    for (const std::string& n : back_end_stages()) s += ", " + n;
+  return s;
+}
+
+Scene resolve_scene(const LensFile& file, const SceneOverrides& o) {
+  Scene s = file.scene;
+  if (o.degree) s.degree = *o.degree;
+  if (o.lambda_nm) s.lambda_nm = *o.lambda_nm;
+  if (o.band) {
+    const auto [lo, hi] = *o.band;
+    if (!(lo > 0) || !(hi > lo))
+      throw std::invalid_argument("the wavelength band " + std::to_string(lo) + ".." + std::to_string(hi) +
+                                  " nm is empty: expected 0 < MIN < MAX");
+    s.lambda_min_nm = lo;
+    s.lambda_max_nm = hi;
+    s.vary_wavelength = true;
+  }
+  if (o.vary_wavelength) s.vary_wavelength = *o.vary_wavelength;
+  if (o.zoom) {
+    s.zoom = zoom_position(file.lens, *o.zoom);
+    s.vary_zoom = false;
+  }
+  if (o.vary_zoom) s.vary_zoom = *o.vary_zoom;
+  if (o.image_path) s.image_path = *o.image_path;
+  if (o.ghosts) s.ghosts = *o.ghosts;
+  if (o.parameterization) s.parameterization = *o.parameterization;
+  if (o.sensor_direction) s.out_sensor_direction = *o.sensor_direction;
+  if (o.stop_passes) s.out_stop_passes = *o.stop_passes;
+  if (o.transmittance) s.out_transmittance = *o.transmittance;
+  if (o.jacobian) s.out_jacobian = *o.jacobian;
+  if (o.tolerance) s.tolerance = *o.tolerance;
+  if (o.ghost_threshold) s.ghost_threshold = *o.ghost_threshold;
+  return s;
+}
+
+Instrumentation::Instrumentation(std::vector<std::string> print_after, std::ostream* out)
+    : print_after_(std::move(print_after)), out_(out) {
+  for (const std::string& n : print_after_) {
+    const auto& f = front_end_stages();
+    const auto& b = back_end_stages();
+    if (n != "all" && std::find(f.begin(), f.end(), n) == f.end() && std::find(b.begin(), b.end(), n) == b.end())
+      throw std::invalid_argument("--print-after: unknown stage '" + n + "' (stages: " + stage_list(true) + ", all)");
+  }
+}
+
+bool Instrumentation::wants(const std::string& stage) const {
+  return out_ && std::any_of(print_after_.begin(), print_after_.end(),
+                             [&](const std::string& n) { return n == stage || n == "all"; });
+}
+
+void Instrumentation::after(const std::string& stage, double seconds, const std::function<std::string()>& dump) {
+  record(stage, seconds);
+  print(stage, dump);
+}
+
+void Instrumentation::print(const std::string& stage, const std::function<std::string()>& dump) {
+  if (wants(stage)) *out_ << "*** after " << stage << " ***\n" << dump() << "\n";
+}
+
+double Instrumentation::seconds(const std::string& stage) const {
+  double s = 0;
+  for (const StageTime& t : times_)
+    if (t.stage == stage) s += t.seconds;
+  return s;
+}
+
+double Instrumentation::total() const {
+  double s = 0;
+  for (const StageTime& t : times_) s += t.seconds;
+  return s;
+}
+
+std::string Instrumentation::format_times() const {
+  std::string s;
+  char line[128];
+  for (const StageTime& t : times_) {
+    std::snprintf(line, sizeof line, "  %-14s %9.2f ms\n", t.stage.c_str(), t.seconds * 1e3);
+    s += line;
+  }
+  return s;
+}
+
+LensFile load(const std::string& path, const std::string& format, Instrumentation* instrumentation) {
+  LensFile file;
+  stage("lens", instrumentation, [&] { file = frontend::load_lens(path, format); },
+        [&] { return frontend::print_lens_normalized(file); });
+  return file;
+}
+
+Compilation compile(LensFile file, const Options& o, Instrumentation* in) {
+  Compilation c;
+  c.file = std::make_shared<const LensFile>(std::move(file));
+  stage("setup", in, [&] { resolve_setup(c, o); }, [&] { return format_setup(c); });
+  stage("paths", in, [&] { select_paths(c, o); }, [&] { return format_paths(c); });
+  if (!o.expand) return c;
+  stage("expand", in, [&] { expand(c, o); }, [&] { return systems_text(c.systems); });
+  stage("cull", in, [&] { cull(c, o); }, [&] { return cull_dump(c); });
+  stage("degree", in, [&] { choose_degrees(c, o.degree); }, [&] { return degree_dump(c); });
+  stage("prune", in, [&] { prune(c); }, [&] { return prune_dump(c); });
+  stage("fit", in, [&] { if (o.fit) c.accuracy = fit::fit_lens_systems(c.lens(), c.setup.scene, c.systems, *o.fit); },
+        [&] { return fit::format_accuracy(c.systems, c.accuracy) + systems_text(c.systems); });
+  return c;
+}
+
+std::string describe_report(const Compilation& c) {
+  std::ostringstream o;
+  int ghosts = 0;
+  for (const paths::LightPath& p : c.paths) ghosts += p.ghost;
+  o << "paths: " << c.paths.size() << " (" << (c.paths.size() - std::size_t(ghosts)) << " image, " << ghosts
+    << " ghosts), degree " << c.setup.degree << ", inputs";
+  for (const auto& v : c.setup.inputs) o << " " << v.name;
+  o << "\n";
+  const paths::EntrancePlane& plane = c.setup.plane;
+  o << "entrance plane: " << plane.parameterization << " at z = " << plane.z << " mm, radius " << plane.radius_x
+    << " x " << plane.radius_y << " mm, field |dx| <= " << plane.max_dx << ", |dy| <= " << plane.max_dy << "\n";
+  for (const std::string& n : plane.notes) o << "note: " << n << "\n";
+  if (!c.culled.empty()) {
+    o << "culled " << c.culled.size() << " ghosts below energy " << c.setup.scene.ghost_threshold << ":";
+    for (const passes::GhostEnergy& g : c.culled) o << " " << g.name << "(" << g.energy << ")";
+    o << "\n";
+  }
+  if (c.pruning.terms_before != c.pruning.terms_after)
+    o << "pruned " << (c.pruning.terms_before - c.pruning.terms_after) << " of " << c.pruning.terms_before
+      << " terms (position error bound " << c.pruning.worst_bound_mm << " mm)\n";
+  if (!c.degrees.empty() && !c.degree_report.empty()) o << c.degree_report;
+  return o.str();
+}
+
+} // namespace polyc::driver
