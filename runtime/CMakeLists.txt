@@ -8,8 +8,5 @@ add_library(polyc_runtime STATIC module.cpp)
 target_link_libraries(polyc_runtime PUBLIC polyc_abi ${CMAKE_DL_LIBS} Threads::Threads PRIVATE polyc_warnings)
 
 # Other runtime areas (flare renderer, OpenCL executor) own their own CMakeLists.
-foreach(dir flare opencl)
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
-    add_subdirectory(${dir})
-  endif()
-endforeach()
+add_subdirectory(flare)
+add_subdirectory(opencl)

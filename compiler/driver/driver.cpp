@@ -243,14 +243,18 @@ Scene resolve_scene(const LensFile& file, const SceneOverrides& o) {
   return s;
 }
 
-Instrumentation::Instrumentation(std::vector<std::string> print_after, std::ostream* out)
+Instrumentation::Instrumentation(std::vector<std::string> print_after, std::ostream* out,
+                                 std::vector<std::string> tool_stages)
     : print_after_(std::move(print_after)), out_(out) {
-  for (const std::string& n : print_after_) {
-    const auto& f = front_end_stages();
-    const auto& b = back_end_stages();
-    if (n != "all" && std::find(f.begin(), f.end(), n) == f.end() && std::find(b.begin(), b.end(), n) == b.end())
-      throw std::invalid_argument("--print-after: unknown stage '" + n + "' (stages: " + stage_list(true) + ", all)");
-  }
+  std::vector<std::string> known = front_end_stages();
+  known.insert(known.end(), back_end_stages().begin(), back_end_stages().end());
+  known.insert(known.end(), tool_stages.begin(), tool_stages.end());
+  for (const std::string& n : print_after_)
+    if (n != "all" && std::find(known.begin(), known.end(), n) == known.end()) {
+      std::string list;
+      for (const std::string& k : known) list += k + ", ";
+      throw std::invalid_argument("--print-after: unknown stage '" + n + "' (stages: " + list + "all)");
+    }
 }
 
 bool Instrumentation::wants(const std::string& stage) const {

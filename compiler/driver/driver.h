@@ -101,7 +101,8 @@ class Instrumentation {
 public:
   Instrumentation() = default;
   // `print_after`: stage names or "all"; throws std::invalid_argument for an unknown name.
-  Instrumentation(std::vector<std::string> print_after, std::ostream* out);
+  // `tool_stages`: stages a tool adds after the pipeline's (polyflare: "binding").
+  Instrumentation(std::vector<std::string> print_after, std::ostream* out, std::vector<std::string> tool_stages = {});
   bool wants(const std::string& stage) const;
   // After a stage: record its time and print its dump if wanted (`dump` is only called then).
   void after(const std::string& stage, double seconds, const std::function<std::string()>& dump);

@@ -1,5 +1,6 @@
-# polyc_flare: the lens-flare renderer (spectral colour, film and splatting, sampling, EXR/PNG
-# output, the renderer core over the PathEvaluator interface).
+# polyc_flare: the lens-flare renderer over compiled modules (spectral colour, film and splatting,
+# sampling, EXR/PNG output, the renderer core over the PathEvaluator interface, ModuleEvaluator
+# for polyc modules). Links the runtime only: no compiler library or header.
 add_library(polyc_flare STATIC
   film.cpp
   image_io.cpp
@@ -7,7 +8,6 @@ add_library(polyc_flare STATIC
   light.cpp
   module_evaluator.cpp
   path_binding.cpp
-  poly_system_evaluator.cpp
   progress.cpp
   pupil_density.cpp
   renderer.cpp
@@ -18,7 +18,3 @@ target_include_directories(polyc_flare PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(polyc_flare
   PUBLIC polyc_runtime Threads::Threads
   PRIVATE OpenEXR::OpenEXR PNG::PNG polyc_warnings)
-# poly::evaluate (the interpreted PolySystem) comes from the algebra library once it exists.
-if(TARGET polyc_poly)
-  target_link_libraries(polyc_flare PUBLIC polyc_poly)
-endif()

@@ -26,6 +26,7 @@ public:
   EntranceDisc entrance(std::size_t index) const override { return paths_[index].binding.disc; }
   void evaluate(std::size_t index, const RayBatch& rays, const PathOutputs& out) const override;
   std::string describe() const override;
+  std::string describe_path(std::size_t index) const override { return to_text(paths_[index].binding); }
 
 private:
   struct Bound {

@@ -1,6 +1,8 @@
 // Name-based binding of a path's interface to the renderer's batches.
 #include "runtime/flare/path_binding.h"
 
+#include "polyc/polyc.h"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -8,26 +10,19 @@
 
 namespace polyc::flare {
 
-bool parse_ghost_name(const std::string& name, int& first, int& second) {
-  int a = 0, b = 0, used = 0;
-  if (std::sscanf(name.c_str(), "ghost_%d_%d%n", &a, &b, &used) == 2 &&
-      used == static_cast<int>(name.size())) {
-    first = a, second = b;
-    return true;
-  }
-  return false;
-}
-
 PathBinding PathBinding::bind(const std::string& path, const std::vector<Input>& inputs,
                               const std::vector<std::string>& outputs,
                               const std::map<std::string, double>& fixed) {
   PathBinding b;
   b.info.name = path;
-  parse_ghost_name(path, b.info.ghost_i, b.info.ghost_j);
+  b.inputs = inputs;
+  b.output_names = outputs;
+  polyc_parse_ghost_path(path.c_str(), &b.info.ghost_i, &b.info.ghost_j);
   double sx = 0, sy = 0;
   int seen = 0;
   for (const Input& in : inputs) {
-    static const char* const kRay[] = {"x", "y", "dx", "dy", "lambda"};
+    static const char* const kRay[] = {POLYC_INPUT_X, POLYC_INPUT_Y, POLYC_INPUT_DX, POLYC_INPUT_DY,
+                                       POLYC_INPUT_LAMBDA};
     const auto it = std::find(std::begin(kRay), std::end(kRay), in.name);
     if (it != std::end(kRay)) {
       const int k = static_cast<int>(it - std::begin(kRay));
@@ -52,14 +47,12 @@ PathBinding PathBinding::bind(const std::string& path, const std::vector<Input>&
   for (std::size_t o = 0; o < outputs.size(); ++o) {
     const std::string& n = outputs[o];
     const int i = static_cast<int>(o);
-    int pass = 0, used = 0;
+    int pass = 0;
     char axis = 0;
-    if (n == "x") b.out_x = i;
-    else if (n == "y") b.out_y = i;
-    else if (n == "T") b.out_t = i;
-    else if (std::sscanf(n.c_str(), "stop%d_%c%n", &pass, &axis, &used) == 2 &&
-             used == static_cast<int>(n.size()) && pass >= 1 && pass <= kMaxStopPasses &&
-             (axis == 'x' || axis == 'y')) {
+    if (n == POLYC_OUTPUT_X) b.out_x = i;
+    else if (n == POLYC_OUTPUT_Y) b.out_y = i;
+    else if (n == POLYC_OUTPUT_T) b.out_t = i;
+    else if (polyc_parse_stop_output(n.c_str(), &pass, &axis) && pass <= kMaxStopPasses) {
       (axis == 'x' ? b.out_stop_x : b.out_stop_y)[pass - 1] = i;
       b.info.stop_passes = std::max(b.info.stop_passes, pass);
     }
@@ -95,6 +88,37 @@ void PathBinding::finish(const PathOutputs& out, std::size_t n) const {
       finite = finite && std::isfinite(out.stop_x[s][r]) && std::isfinite(out.stop_y[s][r]);
     out.valid[r] = finite ? 1 : 0;
   }
+}
+
+std::string to_text(const PathBinding& b) {
+  static const char* const kSource[] = {"ray x", "ray y", "ray dx", "ray dy", "ray wavelength"};
+  std::string s = "path " + b.info.name;
+  if (b.info.ghost_i > 0)
+    s += " (ghost: reflects at surface " + std::to_string(b.info.ghost_j) + ", then " + std::to_string(b.info.ghost_i) + ")";
+  s += "\n";
+  char line[256];
+  for (std::size_t k = 0; k < b.inputs.size(); ++k) {
+    const PathBinding::Input& in = b.inputs[k];
+    const int source = b.input_source[k];
+    std::snprintf(line, sizeof line, "  input %-8s <- %s, normalized (p - %g) / %g\n", in.name.c_str(),
+                  source >= 0 ? kSource[source] : ("fixed " + std::to_string(b.input_fixed[k])).c_str(), in.offset,
+                  in.scale);
+    s += line;
+  }
+  auto output = [&](int index, const std::string& what) {
+    if (index >= 0) s += "  output " + b.output_names[std::size_t(index)] + " -> " + what + "\n";
+  };
+  output(b.out_x, "sensor x");
+  output(b.out_y, "sensor y");
+  for (int p = 0; p < b.info.stop_passes; ++p) {
+    output(b.out_stop_x[p], "stop pass " + std::to_string(p + 1) + " x (iris test)");
+    output(b.out_stop_y[p], "stop pass " + std::to_string(p + 1) + " y (iris test)");
+  }
+  s += b.out_t >= 0 ? "  output " + b.output_names[std::size_t(b.out_t)] + " -> transmittance\n"
+                    : "  transmittance 1 (no T output)\n";
+  std::snprintf(line, sizeof line, "  entrance disc: centre (%g, %g) mm, radius %g mm\n", b.disc.center_x,
+                b.disc.center_y, b.disc.radius);
+  return s + line;
 }
 
 } // namespace polyc::flare

@@ -15,6 +15,8 @@ struct PathBinding {
     double offset = 0, scale = 1; // the polynomial's normalization (the entrance disc for x, y)
   };
   PathInfo info;
+  std::vector<Input> inputs;             // the path's inputs, in order
+  std::vector<std::string> output_names; // and its outputs
   EntranceDisc disc;                // x, y normalization: where the path was expanded
   std::vector<int> input_source;    // per input: 0..4 = x, y, dx, dy, lambda; -1: a fixed value
   std::vector<double> input_fixed;  // the value where input_source is -1
@@ -36,7 +38,8 @@ struct PathBinding {
   void finish(const PathOutputs& out, std::size_t n) const;
 };
 
-// Parses "ghost_I_J" into its surfaces I and J; false for other names.
-bool parse_ghost_name(const std::string& name, int& i, int& j);
+// The binding as text: the path, each input's source (a ray component or a fixed value) and
+// normalization, which output feeds the sensor position, the stop passes and T.
+std::string to_text(const PathBinding& binding);
 
 } // namespace polyc::flare

@@ -57,6 +57,13 @@ public:
   // Must be safe to call from several threads at once (different batches).
   virtual void evaluate(std::size_t index, const RayBatch& rays, const PathOutputs& out) const = 0;
   virtual std::string describe() const = 0; // "interpreted polynomials, degree 3", ...
+  // How path `index` meets the renderer's batches, one block of text (polyflare
+  // --print-after=binding); evaluators with a name binding print it.
+  virtual std::string describe_path(std::size_t index) const {
+    const PathInfo& p = path(index);
+    return "path " + p.name + ": " + std::to_string(p.stop_passes) + " stop passes, " +
+           (p.uses_wavelength ? "wavelength from the rays" : "one wavelength") + "\n";
+  }
 };
 
 } // namespace polyc::flare

@@ -1,6 +1,6 @@
 // The interpreted-PolySystem back end: name mapping, normalization, errors, and that it renders
 // the same image as the same map written by hand.
-#include "runtime/flare/poly_system_evaluator.h"
+#include "tools/polyflare/poly_system_evaluator.h"
 #include "runtime/flare/renderer.h"
 #include "synthetic_lens.h"
 

@@ -1,9 +1,10 @@
-// From a lens file to something the flare renderer can evaluate: load the prescription, pick the
-// light paths (ghosts, the image path), expand them to PolySystems, compile them with the JIT —
-// or set up exact tracing for --reference.
+// From a lens file to something the flare renderer can evaluate: the compiler pipeline
+// (compiler/driver) with the flare's scene — the ghosts (and the image path), λ over the band,
+// stop passes and T, per-ghost degrees chosen by film flux as its "degree" stage — then an
+// evaluator: the JIT, interpreted polynomials, OpenCL, or exact tracing for --reference.
 #pragma once
 #include "compiler/codegen/codegen.h"
-#include "compiler/paths/expand.h"
+#include "compiler/driver/driver.h"
 #include "frontend/lens_system.h"
 #include "runtime/flare/iris.h"
 #include "runtime/flare/light.h"
@@ -53,16 +54,19 @@ struct FlareLensOptions {
 
 struct FlareLens {
   std::string lens_path;
-  LensFile file;
-  paths::ExpansionSetup setup;
-  std::vector<paths::LightPath> paths;    // the selected paths, evaluator order
-  std::vector<poly::PolySystem> systems; // their expansions (empty for the reference)
+  // The pipeline's result: the lens file, setup, the selected paths (evaluator order) and their
+  // systems (none for the reference).
+  driver::Compilation compilation;
   std::unique_ptr<PathEvaluator> evaluator;
   double expand_seconds = 0, fit_seconds = 0, compile_seconds = 0;
   std::string fit_report; // per path accuracy, Taylor vs fitted (when fitted)
   std::string degree_report; // the ghosts that needed more than `degree` (with max_degree)
   int min_degree = 0, max_degree = 0; // of the compiled paths
   codegen::CompileReport compile_report;
+
+  const LensFile& file() const { return *compilation.file; }
+  const LensSystem& lens() const { return compilation.lens(); }
+  const std::vector<poly::PolySystem>& systems() const { return compilation.systems; }
 
   // The stop's opening as the lens file gives it (semi-aperture, blades, rotation).
   Iris iris() const;
@@ -73,8 +77,10 @@ struct FlareLens {
 
 // Throws polyc::DiagnosticError (lens file problems, with file:line:col) or
 // std::invalid_argument / codegen::CodegenError with a message naming what to change.
-// Heap-allocated: the evaluator refers into the object.
-std::unique_ptr<FlareLens> load_flare_lens(const std::string& lens_path, const FlareLensOptions& options);
+// Heap-allocated: the evaluator refers into the object. `hook` sees every stage (the pipeline's,
+// the JIT's plan/llvm/asm, and "binding": how each path's inputs and outputs meet the renderer).
+std::unique_ptr<FlareLens> load_flare_lens(const std::string& lens_path, const FlareLensOptions& options,
+                                           driver::Instrumentation* hook = nullptr);
 
 // "all", "top-K", or "I,J[,I,J...]"; top-K returns K in `top` and no pairs.
 struct GhostSelection {

@@ -3,7 +3,7 @@
 #include "tools/polyflare/ghost_degree.h"
 
 #include "compiler/passes/prune.h"
-#include "runtime/flare/poly_system_evaluator.h"
+#include "tools/polyflare/poly_system_evaluator.h"
 #include "tools/polyflare/exact_evaluator.h"
 
 #include <algorithm>
@@ -24,7 +24,7 @@ struct GridRays {
   RayBatch batch() const { return {x.size(), x.data(), y.data(), dx.data(), dy.data(), lambda.data()}; }
 };
 
-GridRays grid_rays(const EntranceDisc& disc, const paths::ExpansionSetup& setup, const DegreeChoiceOptions& o) {
+GridRays grid_rays(const EntranceDisc& disc, const paths::ExpansionSetup& setup, const FluxDegreeOptions& o) {
   GridRays g;
   std::vector<double> nm;
   if (setup.layout.lambda >= 0)
@@ -51,7 +51,7 @@ GridRays grid_rays(const EntranceDisc& disc, const paths::ExpansionSetup& setup,
 
 // Σ T · irradiance over the rays that are valid, pass every stop pass inside the iris circle and
 // land on the film.
-double film_flux(const PathEvaluator& e, std::size_t index, const GridRays& g, const DegreeChoiceOptions& o) {
+double film_flux(const PathEvaluator& e, std::size_t index, const GridRays& g, const FluxDegreeOptions& o) {
   const std::size_t n = g.x.size();
   std::vector<float> sx(n), sy(n), t(n), stops[2 * kMaxStopPasses];
   std::vector<std::uint8_t> valid(n);
@@ -76,13 +76,14 @@ double film_flux(const PathEvaluator& e, std::size_t index, const GridRays& g, c
 
 } // namespace
 
-std::vector<DegreeChoice> choose_ghost_degrees(const std::vector<paths::LightPath>& paths,
-                                               const paths::ExpansionSetup& setup,
-                                               std::vector<poly::PolySystem>& systems,
-                                               const DegreeChoiceOptions& o) {
+std::vector<passes::DegreeChoice> choose_ghost_degrees(const std::vector<paths::LightPath>& paths,
+                                                       const paths::ExpansionSetup& setup,
+                                                       std::vector<poly::PolySystem>& systems,
+                                                       const FluxDegreeOptions& o) {
   const ExactPathEvaluator exact(paths, setup);
   const GridRays rays = grid_rays(exact.entrance(0), setup, o);
-  std::vector<DegreeChoice> choices(paths.size());
+  std::vector<passes::DegreeChoice> choices(paths.size());
+  std::vector<double> exact_flux(paths.size(), 0.0); // film flux of the grid rays (ghosts only)
   // Paths in parallel; the first exception of any worker is rethrown here.
   auto parallel = [&](auto&& body) {
     std::atomic<std::size_t> next{0};
@@ -104,34 +105,35 @@ std::vector<DegreeChoice> choose_ghost_degrees(const std::vector<paths::LightPat
   };
   parallel([&](std::size_t k) {
     choices[k].path = systems[k].name;
-    choices[k].degree = o.min_degree;
-    if (paths[k].ghost) choices[k].exact_flux = film_flux(exact, k, rays, o); // the image path keeps its degree
+    choices[k].degree = choices[k].first_degree = o.min_degree;
+    choices[k].rays = int(rays.x.size());
+    if (paths[k].ghost) exact_flux[k] = film_flux(exact, k, rays, o); // the image path keeps its degree
   });
   double brightest = 0;
-  for (const DegreeChoice& c : choices) brightest = std::max(brightest, c.exact_flux);
+  for (double f : exact_flux) brightest = std::max(brightest, f);
   // Ghosts fainter than this, exactly and at the lowest degree, are invisible next to the
   // brightest one; it is also the floor of the flux a relative error is taken against.
   const double faint = 1e-3 * brightest;
   parallel([&](std::size_t k) {
-    DegreeChoice& c = choices[k];
+    passes::DegreeChoice& c = choices[k];
     if (!paths[k].ghost) {
       c.met = true;
-      systems[k] = paths::truncate_degree(systems[k], o.min_degree);
+      systems[k] = passes::truncate_degree(systems[k], o.min_degree);
       return;
     }
     poly::PolySystem best;
     double best_error = 0;
     for (int d = o.min_degree; d <= o.max_degree && !c.met; ++d) {
-      poly::PolySystem candidate = paths::truncate_degree(systems[k], d);
+      poly::PolySystem candidate = passes::truncate_degree(systems[k], d);
       const double f = film_flux(PolySystemEvaluator({candidate}), 0, rays, o);
-      if (d == o.min_degree && std::max(f, c.exact_flux) <= faint) {
+      if (d == o.min_degree && std::max(f, exact_flux[k]) <= faint) {
         c.met = true;
         best = std::move(candidate);
         break;
       }
       // Relative to the exact flux (at least `faint`); with no light at all exactly, any is 100 % off.
-      const double reference = std::max(c.exact_flux, faint);
-      const double e = reference > 0 ? (f - c.exact_flux) / reference : 1.0;
+      const double reference = std::max(exact_flux[k], faint);
+      const double e = reference > 0 ? (f - exact_flux[k]) / reference : 1.0;
       c.error.push_back(e);
       c.met = std::abs(e) <= o.flux_tolerance;
       // A higher degree costs FLOPs on every ray: take it only for a clear gain.
@@ -144,11 +146,11 @@ std::vector<DegreeChoice> choose_ghost_degrees(const std::vector<paths::LightPat
   return choices;
 }
 
-std::string format_degree_choices(const std::vector<DegreeChoice>& choices, int min_degree) {
+std::string format_degree_choices(const std::vector<passes::DegreeChoice>& choices, int min_degree) {
   std::string s;
   char line[256];
   int raised = 0, unmet = 0;
-  for (const DegreeChoice& c : choices) {
+  for (const passes::DegreeChoice& c : choices) {
     if (c.error.empty() || (c.degree == min_degree && c.met)) continue;
     raised += c.degree > min_degree;
     unmet += !c.met;

@@ -3,6 +3,7 @@
 // its outer surfaces puts 30 % too much light on the film at degree 3). Each ghost gets the lowest
 // degree whose render of the scene's light delivers the flux exact tracing delivers to the film.
 #pragma once
+#include "compiler/passes/degree_select.h"
 #include "compiler/paths/expand.h"
 #include "runtime/flare/light.h"
 
@@ -11,7 +12,7 @@
 
 namespace polyc::flare::tool {
 
-struct DegreeChoiceOptions {
+struct FluxDegreeOptions {
   int min_degree = 3, max_degree = 9;
   double flux_tolerance = 0.02; // relative to the ghost's own film flux
   int grid = 64;                // entrance rays per side of the entrance disc
@@ -22,24 +23,17 @@ struct DegreeChoiceOptions {
   int threads = 2;
 };
 
-struct DegreeChoice {
-  std::string path;
-  int degree = 0;
-  bool met = false;          // false: no degree up to max_degree is within the tolerance
-  double exact_flux = 0;     // film flux of the grid rays (relative units; ghosts only)
-  // [d - min_degree]: (polynomial − exact) / exact flux (at least 1e-3 of the brightest ghost's)
-  std::vector<double> error;
-};
-
-// `systems` (one per path, in the same order) are expanded at max_degree; each is replaced by its
-// truncation to the chosen degree. The image path, and ghosts whose flux (exact and at min_degree)
+// The pipeline's "degree" stage for a flare: passes::DegreeChoice per path, with error[i] the
+// relative film-flux error (polynomial − exact) / exact flux (at least 1e-3 of the brightest
+// ghost's) of degree min_degree + i. `systems` (one per path, in the same order) are expanded at
+// max_degree; each is replaced by its truncation to the chosen degree. The image path, and ghosts whose flux (exact and at min_degree)
 // is below 1e-3 of the brightest ghost's (invisible next to it), keep min_degree.
-std::vector<DegreeChoice> choose_ghost_degrees(const std::vector<paths::LightPath>& paths,
-                                               const paths::ExpansionSetup& setup,
-                                               std::vector<poly::PolySystem>& systems,
-                                               const DegreeChoiceOptions& options);
+std::vector<passes::DegreeChoice> choose_ghost_degrees(const std::vector<paths::LightPath>& paths,
+                                                       const paths::ExpansionSetup& setup,
+                                                       std::vector<poly::PolySystem>& systems,
+                                                       const FluxDegreeOptions& options);
 
 // One line per ghost that needed more than min_degree (and a summary line).
-std::string format_degree_choices(const std::vector<DegreeChoice>& choices, int min_degree);
+std::string format_degree_choices(const std::vector<passes::DegreeChoice>& choices, int min_degree);
 
 } // namespace polyc::flare::tool

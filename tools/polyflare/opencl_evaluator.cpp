@@ -48,6 +48,7 @@ OpenClEvaluator::~OpenClEvaluator() = default;
 std::size_t OpenClEvaluator::path_count() const { return state_->paths.size(); }
 const PathInfo& OpenClEvaluator::path(std::size_t i) const { return state_->paths[i].binding.info; }
 EntranceDisc OpenClEvaluator::entrance(std::size_t i) const { return state_->paths[i].binding.disc; }
+std::string OpenClEvaluator::describe_path(std::size_t i) const { return to_text(state_->paths[i].binding); }
 double OpenClEvaluator::build_seconds() const { return state_->times.total; }
 
 void OpenClEvaluator::evaluate(std::size_t index, const RayBatch& rays,

@@ -24,6 +24,7 @@ public:
   // Launches are serialized by the executor; the device parallelizes each one itself.
   void evaluate(std::size_t index, const RayBatch& rays, const PathOutputs& out) const override;
   std::string describe() const override;
+  std::string describe_path(std::size_t index) const override;
 
   double build_seconds() const;
 

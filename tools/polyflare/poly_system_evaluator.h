@@ -1,5 +1,6 @@
 // PathEvaluator over interpreted PolySystems (poly::evaluate, one ray at a time in double): the
-// reference the JIT kernels are checked against, and the renderer's back end before they exist.
+// reference the JIT kernels are checked against (--backend interpreted), and the per-ghost degree
+// choice's evaluator. It lives with the tool: the renderer (runtime/flare) needs only modules.
 #pragma once
 #include "compiler/poly/poly_system.h"
 #include "runtime/flare/path_binding.h"
@@ -9,7 +10,7 @@
 #include <string>
 #include <vector>
 
-namespace polyc::flare {
+namespace polyc::flare::tool {
 
 // Reads a PolySystem's interface by names: inputs x, y, dx, dy and optionally lambda (nm);
 // outputs x, y (sensor), stopK_x / stopK_y (K = 1..3) and T (missing T means 1).
@@ -25,6 +26,7 @@ public:
   EntranceDisc entrance(std::size_t index) const override { return paths_[index].binding.disc; }
   void evaluate(std::size_t index, const RayBatch& rays, const PathOutputs& out) const override;
   std::string describe() const override;
+  std::string describe_path(std::size_t index) const override { return to_text(paths_[index].binding); }
 
   const poly::PolySystem& system(std::size_t index) const { return paths_[index].system; }
 
@@ -36,4 +38,4 @@ private:
   std::vector<Compiled> paths_;
 };
 
-} // namespace polyc::flare
+} // namespace polyc::flare::tool

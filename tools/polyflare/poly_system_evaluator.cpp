@@ -1,9 +1,9 @@
 // Interpreted PolySystems: poly::evaluate per ray, outputs routed by the path's binding.
-#include "runtime/flare/poly_system_evaluator.h"
+#include "tools/polyflare/poly_system_evaluator.h"
 
 #include <algorithm>
 
-namespace polyc::flare {
+namespace polyc::flare::tool {
 
 PolySystemEvaluator::PolySystemEvaluator(std::vector<poly::PolySystem> systems,
                                          std::map<std::string, double> fixed_inputs) {
@@ -43,4 +43,4 @@ std::string PolySystemEvaluator::describe() const {
   return "interpreted polynomials, degree " + std::to_string(degree);
 }
 
-} // namespace polyc::flare
+} // namespace polyc::flare::tool
