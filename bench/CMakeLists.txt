@@ -2,9 +2,6 @@
 add_executable(bench_tps bench_tps.cpp)
 target_link_libraries(bench_tps PRIVATE polyc_poly polyc_warnings)
 
-file(GLOB POLYC_BENCH_SUBDIRS LIST_DIRECTORIES true CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*)
-foreach(dir ${POLYC_BENCH_SUBDIRS})
-  if(IS_DIRECTORY ${dir} AND EXISTS ${dir}/CMakeLists.txt)
-    add_subdirectory(${dir})
-  endif()
+foreach(dir bench_codegen bench_fit bench_flare bench_opencl bench_paths tradeoff)
+  add_subdirectory(${dir})
 endforeach()

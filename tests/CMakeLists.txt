@@ -14,13 +14,11 @@ endfunction()
 add_library(polyc_test_main STATIC test_main.cpp)
 target_link_libraries(polyc_test_main PUBLIC Catch2::Catch2)
 
-foreach(area poly frontend optics paths codegen runtime flare opencl numerics fit)
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${area}/CMakeLists.txt)
-    add_subdirectory(${area})
-  endif()
+foreach(area poly frontend optics paths codegen flare opencl numerics fit driver)
+  add_subdirectory(${area})
 endforeach()
 
-if(POLYC_FUZZ AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/CMakeLists.txt)
+if(POLYC_FUZZ)
   add_subdirectory(fuzz)
 endif()
 

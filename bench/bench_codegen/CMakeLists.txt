@@ -6,13 +6,7 @@ target_link_libraries(polyc_bench_codegen_support PUBLIC polyc_warnings)
 foreach(bench bench_eval bench_codegen)
   add_executable(${bench} ${bench}.cpp)
   target_include_directories(${bench} PRIVATE ${PROJECT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/tests/codegen)
-  target_link_libraries(${bench} PRIVATE polyc_bench_codegen_support polyc_codegen polyc_runtime
+  target_link_libraries(${bench} PRIVATE polyc_bench_codegen_support polyc_driver polyc_codegen polyc_runtime
                         polyc_synthetic polyc_poly ${CMAKE_DL_LIBS} polyc_warnings)
+  target_compile_definitions(${bench} PRIVATE POLYC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endforeach()
-# Real lenses go through the paths stage when it is part of the build.
-if(TARGET polyc_paths)
-  foreach(bench bench_eval bench_codegen)
-    target_link_libraries(${bench} PRIVATE polyc_paths)
-    target_compile_definitions(${bench} PRIVATE POLYC_HAVE_PATHS=1 POLYC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-  endforeach()
-endif()

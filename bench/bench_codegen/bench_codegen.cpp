@@ -10,7 +10,7 @@
 #include "synthetic_systems.h"
 
 #ifdef POLYC_HAVE_PATHS
-#include "compiler/paths/model.h"
+#include "compiler/driver/driver.h"
 #include "frontend/load.h"
 #endif
 
@@ -229,13 +229,10 @@ int main(int argc, char** argv) {
                                  ? std::string(POLYC_SOURCE_DIR) + "/lenses/" + lens_name + ".lens"
                                  : lens_name;
           double t0 = wall_s();
-          LensFile lf = frontend::load_lens(file);
-          Scene scene = lf.scene;
-          scene.degree = degree;
-          scene.vary_wavelength = true;
-          paths::ModelOptions mo;
-          mo.degree = degree;
-          paths::Model model = paths::build_model(lf.lens, scene, mo);
+          driver::Options po;
+          po.scene.degree = degree;
+          po.scene.vary_wavelength = true;
+          const driver::Compilation model = driver::compile(frontend::load_lens(file), po);
           double paths_ms = 1e3 * (wall_s() - t0);
           run_case(lens_name, degree, model.systems, args, paths_ms);
         } catch (const std::exception& e) {

@@ -8,10 +8,8 @@
 #include "compiler/poly/poly_system.h"
 #include "synthetic_systems.h"
 
-#ifdef POLYC_HAVE_PATHS
-#include "compiler/paths/model.h"
+#include "compiler/driver/driver.h"
 #include "frontend/load.h"
-#endif
 
 #include <dlfcn.h>
 
@@ -254,7 +252,6 @@ void image_table(const Peak& peak) {
   }
 }
 
-#ifdef POLYC_HAVE_PATHS
 // Bundled lenses through the paths stage: the image path and ghosts, JIT (float, tables) vs the
 // interpreted polynomial vs the exact tracer of the same path (compiler/optics via paths).
 void lens_table(const Peak& peak) {
@@ -263,13 +260,11 @@ void lens_table(const Peak& peak) {
   std::printf("|---|---|---|---|---|---|---|---|---|\n");
   for (const char* name : {"brendel-tessar", "double-gauss", "canon-anamorphic-42"}) {
     try {
-      LensFile lf = frontend::load_lens(std::string(POLYC_SOURCE_DIR) + "/lenses/" + name + ".lens");
-      Scene scene = lf.scene;
-      scene.degree = 3;
-      scene.vary_wavelength = true;
-      paths::ModelOptions mo;
-      mo.degree = 3;
-      paths::Model model = paths::build_model(lf.lens, scene, mo);
+      driver::Options po;
+      po.scene.degree = 3;
+      po.scene.vary_wavelength = true;
+      const driver::Compilation model =
+          driver::compile(frontend::load_lens(std::string(POLYC_SOURCE_DIR) + "/lenses/" + name + ".lens"), po);
       codegen::Options o;
       runtime::Module m = codegen::compile_jit(model.systems, o);
       // The image path, the first ghost and one from the middle.
@@ -306,7 +301,6 @@ void lens_table(const Peak& peak) {
     }
   }
 }
-#endif
 
 } // namespace
 
@@ -320,9 +314,7 @@ int main(int argc, char** argv) {
   if (!quick) {
     family_table(peak);
     image_table(peak);
-#ifdef POLYC_HAVE_PATHS
     lens_table(peak);
-#endif
   }
   return 0;
 }

@@ -34,7 +34,7 @@ int main(int argc, char** argv) {
     o.backend = Backend::interpreted;
     if (lambda > 0) o.vary_wavelength = false, o.lambda_nm = lambda;
     auto poly = load_flare_lens(lens_path, o);
-    ExactPathEvaluator exact(poly->paths, poly->setup);
+    ExactPathEvaluator exact(poly->compilation.paths, poly->compilation.setup);
     const Iris iris = poly->iris();
     const PathEvaluator& p = *poly->evaluator;
     std::printf("%-12s %7s %7s %7s %9s %9s %9s %9s %9s %9s\n", "path", "rays", "iris_p",

@@ -60,7 +60,7 @@ int main(int argc, char** argv) {
           std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       RenderSettings rs;
       rs.film.width = width, rs.film.height = height;
-      rs.film.sensor_width_mm = lens->file.lens.sensor.width;
+      rs.film.sensor_width_mm = lens->lens().sensor.width;
       rs.iris = lens->iris();
       rs.samples = o.backend == Backend::reference ? reference_samples : samples;
       rs.threads = threads;

@@ -8,7 +8,7 @@
 // PoCL's kernel cache is off (POCL_KERNEL_CACHE=0) unless --pocl-cache: every build is cold.
 #include "compiler/codegen/codegen.h"
 #include "compiler/codegen/opencl/opencl.h"
-#include "compiler/paths/model.h"
+#include "compiler/driver/driver.h"
 #include "frontend/load.h"
 #include "polyc/module.h"
 #include "runtime/opencl/executor.h"
@@ -153,14 +153,12 @@ int main(int argc, char** argv) {
   }
   if (!a.pocl_cache) setenv("POCL_KERNEL_CACHE", "0", 1);
   try {
+    driver::Options po;
+    po.scene.degree = a.degree;
+    po.scene.image_path = po.scene.ghosts = true;
     LensFile file = frontend::load_lens(a.lens);
-    Scene scene = file.scene;
-    scene.degree = a.degree;
-    scene.image_path = scene.ghosts = true;
-    paths::ModelOptions mo;
-    mo.degree = a.degree;
     const double t0 = now_s();
-    const paths::Model model = paths::build_model(file.lens, scene, mo);
+    const driver::Compilation model = driver::compile(std::move(file), po);
     const double t_paths = now_s() - t0;
     const auto& systems = model.systems;
     std::size_t terms = 0;

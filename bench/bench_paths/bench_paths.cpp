@@ -3,7 +3,7 @@
 // threads, through culling (threshold 1e-6) and pruning (1e-4 mm), stage by stage (median of
 // several runs); and the direct walk of every path for comparison. Prints a Markdown table.
 //   bench_paths [LENS ...]   (default: the 42-line Canon anamorphic and the tessar)
-#include "compiler/paths/model.h"
+#include "compiler/driver/driver.h"
 #include "frontend/load.h"
 #include "tests/paths/test_lenses.h"
 
@@ -62,7 +62,7 @@ int main(int argc, char** argv) {
     return 1;
   }
   std::printf("| lens | paths | degree | inputs | threads | enumerate ms | prefix ms | suffix chain ms | ghosts ms | "
-              "expansion ms | cull ms | prune ms | build_model ms | build_model CPU ms | per path µs | terms | direct walks ms |\n");
+              "expansion ms | cull ms | prune ms | pipeline ms | pipeline CPU ms | per path µs | terms | direct walks ms |\n");
   std::printf("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
   for (const Lens& l : lenses) {
     for (int degree : {3, 5}) {
@@ -79,25 +79,35 @@ int main(int argc, char** argv) {
       const double direct = now_s() - t_direct;
       const int reps = degree <= 3 ? 7 : 3;
       for (int threads : {1, 2}) {
-        paths::ModelOptions mo;
-        mo.threads = threads;
-        std::vector<paths::Model> runs;
+        driver::Options po;
+        po.threads = threads;
+        // One pipeline run: its result and the stage hook's times.
+        struct Run {
+          driver::Compilation c;
+          driver::Instrumentation times;
+        };
+        std::vector<Run> runs;
         std::vector<double> cpu;
+        const LensFile file{l.lens, scene, {}};
         for (int r = 0; r < reps; ++r) {
           const double c0 = cpu_s();
-          runs.push_back(paths::build_model(l.lens, scene, mo));
+          Run run;
+          run.c = driver::compile(file, po, &run.times);
+          runs.push_back(std::move(run));
           cpu.push_back(cpu_s() - c0);
         }
-        std::sort(runs.begin(), runs.end(), [](const auto& a, const auto& b) { return a.total_s < b.total_s; });
+        std::sort(runs.begin(), runs.end(), [](const Run& a, const Run& b) { return a.times.total() < b.times.total(); });
         std::sort(cpu.begin(), cpu.end());
-        const paths::Model& m = runs[runs.size() / 2]; // the median run
+        const Run& m = runs[runs.size() / 2]; // the median run
+        const paths::ExpandTimings& e = m.c.expansion;
         long terms = 0;
-        for (const auto& s : m.systems) terms += s.total_terms();
+        for (const auto& s : m.c.systems) terms += s.total_terms();
+        const double total = m.times.total(), enumerate = m.times.seconds("setup") + m.times.seconds("paths");
         std::printf("| %s | %zu | %d | %zu | %d | %.1f | %.1f | %.1f | %.1f | %.1f | %.1f | %.1f | %.1f | %.1f | %.0f | %ld | %.0f |\n",
-                    l.name.c_str(), list.size(), degree, setup.inputs.size(), threads, 1e3 * m.enumerate_s,
-                    1e3 * m.timings.prefix_s, 1e3 * m.timings.suffix_s, 1e3 * m.timings.ghosts_s,
-                    1e3 * m.timings.total_s, 1e3 * m.cull_s, 1e3 * m.prune_s, 1e3 * m.total_s, 1e3 * cpu[cpu.size() / 2],
-                    1e6 * m.total_s / double(list.size()), terms, 1e3 * direct);
+                    l.name.c_str(), list.size(), degree, setup.inputs.size(), threads, 1e3 * enumerate,
+                    1e3 * e.prefix_s, 1e3 * e.suffix_s, 1e3 * e.ghosts_s, 1e3 * m.times.seconds("expand"),
+                    1e3 * m.times.seconds("cull"), 1e3 * m.times.seconds("prune"), 1e3 * total, 1e3 * cpu[cpu.size() / 2],
+                    1e6 * total / double(list.size()), terms, 1e3 * direct);
         std::fflush(stdout);
       }
     }

@@ -30,7 +30,7 @@ struct Sample {
 std::vector<Sample> plausible_rays(const paths::LightPath& path, const paths::ExpansionSetup& setup, int count) {
   std::vector<Sample> out;
   const auto& L = setup.layout;
-  for (auto& p : paths::sample_rays(setup, count, 1.0)) {
+  for (auto& p : passes::sample_rays(setup, count, 1.0)) {
     auto exact = paths::exact_outputs(path, setup, p.data());
     if (!exact.status.ok() || !exact.status.vignetted.ok()) continue;
     Sample s;
@@ -155,7 +155,7 @@ int main(int argc, char** argv) {
         for (int variant = 0; variant < 2; ++variant) {
         poly::PolySystem system = full;
         if (variant == 1) {
-          paths::prune_terms(system, prune_mm);
+          passes::prune_terms(system, prune_mm);
           system.name += "+prune";
           if (system.total_terms() == full.total_terms()) continue; // nothing to drop
         }

@@ -1,6 +1,3 @@
-set(POLYC_FIT_TEST_SOURCES basis_test.cpp householder_test.cpp fit_test.cpp)
-if(TARGET polyc_paths AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/path_fit_test.cpp)
-  list(APPEND POLYC_FIT_TEST_SOURCES path_fit_test.cpp)
-endif()
-polyc_add_test(fit_test SOURCES ${POLYC_FIT_TEST_SOURCES} LIBS polyc_fit)
+polyc_add_test(fit_test SOURCES basis_test.cpp householder_test.cpp fit_test.cpp path_fit_test.cpp
+               LIBS polyc_fit polyc_driver)
 target_compile_definitions(fit_test PRIVATE POLYC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

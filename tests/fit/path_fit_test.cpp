@@ -5,7 +5,7 @@
 #include "compiler/fit/cost.h"
 #include "compiler/fit/path_fit.h"
 #include "compiler/fit/path_lens.h"
-#include "compiler/paths/model.h"
+#include "compiler/driver/driver.h"
 #include "compiler/fit/rng.h"
 #include "frontend/load.h"
 
@@ -138,9 +138,9 @@ TEST_CASE("ill-posed path fits are reported", "[fit][path][errors]") {
 
 TEST_CASE("every compiled path of a lens is fitted or measured, and reported", "[fit][path][lens]") {
   const LensFile file = frontend::load_lens(std::string(POLYC_SOURCE_DIR) + "/lenses/brendel-tessar.lens");
-  Scene scene = file.scene;
-  scene.degree = 3;
-  const paths::Model model = paths::build_model(file.lens, scene);
+  driver::Options po;
+  po.scene.degree = 3;
+  const driver::Compilation model = driver::compile(file, po);
   REQUIRE(model.systems.size() > 3);
   std::vector<poly::PolySystem> systems(model.systems.begin(), model.systems.begin() + 3); // image + 2 ghosts
   LensFitOptions o;
@@ -184,9 +184,9 @@ TEST_CASE("every compiled path of a lens is fitted or measured, and reported", "
 
 TEST_CASE("measuring only: the Taylor systems carry their measured error", "[fit][path][lens]") {
   const LensFile file = frontend::load_lens(std::string(POLYC_SOURCE_DIR) + "/lenses/brendel-tessar.lens");
-  Scene scene = file.scene;
-  scene.degree = 3;
-  const paths::Model model = paths::build_model(file.lens, scene);
+  driver::Options po;
+  po.scene.degree = 3;
+  const driver::Compilation model = driver::compile(file, po);
   std::vector<poly::PolySystem> systems(model.systems.begin(), model.systems.begin() + 2); // image, ghost_1_2
   REQUIRE(systems[0].name == "image");
   LensFitOptions o;

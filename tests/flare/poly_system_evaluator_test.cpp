@@ -2,12 +2,14 @@
 // the same image as the same map written by hand.
 #include "tools/polyflare/poly_system_evaluator.h"
 #include "runtime/flare/renderer.h"
+#include "polyc/polyc.h"
 #include "synthetic_lens.h"
 
 #include <catch2/catch.hpp>
 
 using namespace polyc;
 using namespace polyc::flare;
+using namespace polyc::flare::tool;
 
 namespace {
 
@@ -51,8 +53,13 @@ TEST_CASE("PolySystem interface is read by names", "[poly-evaluator]") {
   CHECK(e.entrance(0).radius == 20.0);
   CHECK(e.describe() == "interpreted polynomials, degree 2");
   int a = 0, b = 0;
-  CHECK_FALSE(parse_ghost_name("image", a, b));
-  CHECK_FALSE(parse_ghost_name("ghost_3_7x", a, b));
+  CHECK_FALSE(polyc_parse_ghost_path("image", &a, &b));
+  CHECK_FALSE(polyc_parse_ghost_path("ghost_3_7x", &a, &b));
+  CHECK(polyc_parse_ghost_path("ghost_3_7", &a, &b));
+  CHECK((a == 3 && b == 7));
+  const std::string binding = e.describe_path(0);
+  CHECK_THAT(binding, Catch::Contains("path ghost_3_7") && Catch::Contains("input lambda   <- ray wavelength") &&
+                          Catch::Contains("-> transmittance"));
 }
 
 TEST_CASE("PolySystem interface errors name the path and the variable", "[poly-evaluator]") {

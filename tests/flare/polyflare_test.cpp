@@ -16,7 +16,7 @@ const std::string kTessar = std::string(POLYC_SOURCE_DIR) + "/lenses/brendel-tes
 RenderSettings small(const FlareLens& lens, std::uint64_t samples) {
   RenderSettings s;
   s.film.width = 180, s.film.height = 120;
-  s.film.sensor_width_mm = lens.file.lens.sensor.width;
+  s.film.sensor_width_mm = lens.lens().sensor.width;
   s.iris = lens.iris();
   s.samples = samples;
   s.seed = 3;
@@ -105,10 +105,10 @@ TEST_CASE("Tessar: per-ghost degrees raise the slow ghost and render like exact 
   o.max_degree = 9;
   o.backend = Backend::interpreted;
   auto chosen = load_flare_lens(kTessar, o);
-  REQUIRE(chosen->systems.size() == 2);
-  CHECK(chosen->systems[0].degree >= 7);
-  CHECK(chosen->systems[1].degree == 3);
-  CHECK(chosen->max_degree == chosen->systems[0].degree);
+  REQUIRE(chosen->systems().size() == 2);
+  CHECK(chosen->systems()[0].degree >= 7);
+  CHECK(chosen->systems()[1].degree == 3);
+  CHECK(chosen->max_degree == chosen->systems()[0].degree);
   CHECK_THAT(chosen->degree_report, Catch::Contains("ghost_1_8") && Catch::Contains("d3 +29"));
   o.max_degree = 0;
   auto fixed = load_flare_lens(kTessar, o);

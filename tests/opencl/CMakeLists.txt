@@ -5,21 +5,17 @@ if(NOT POLYC_SPIRV_VAL)
   set(POLYC_SPIRV_VAL "")
 endif()
 
-set(POLYC_OPENCL_TEST_SOURCES device_code_test.cpp executor_test.cpp agreement_test.cpp)
+set(POLYC_OPENCL_TEST_SOURCES device_code_test.cpp executor_test.cpp agreement_test.cpp lens_test.cpp)
 set(POLYC_OPENCL_TEST_LIBS polyc_codegen_opencl polyc_codegen polyc_opencl polyc_runtime
-    polyc_synthetic polyc_poly)
-# One test case per bundled lens (lens_cases.inc lists them), once the paths stage exists.
-if(TARGET polyc_paths AND TARGET polyc_frontend)
-  file(GLOB POLYC_BUNDLED_LENSES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/lenses/*.lens)
-  set(POLYC_LENS_CASES "")
-  foreach(lens ${POLYC_BUNDLED_LENSES})
-    get_filename_component(name ${lens} NAME_WE)
-    string(APPEND POLYC_LENS_CASES "POLYC_LENS_CASE(\"${name}\")\n")
-  endforeach()
-  file(CONFIGURE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/lens_cases.inc CONTENT "${POLYC_LENS_CASES}")
-  list(APPEND POLYC_OPENCL_TEST_SOURCES lens_test.cpp)
-  list(APPEND POLYC_OPENCL_TEST_LIBS polyc_paths polyc_frontend)
-endif()
+    polyc_synthetic polyc_poly polyc_driver)
+# One test case per bundled lens (lens_cases.inc lists them).
+file(GLOB POLYC_BUNDLED_LENSES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/lenses/*.lens)
+set(POLYC_LENS_CASES "")
+foreach(lens ${POLYC_BUNDLED_LENSES})
+  get_filename_component(name ${lens} NAME_WE)
+  string(APPEND POLYC_LENS_CASES "POLYC_LENS_CASE(\"${name}\")\n")
+endforeach()
+file(CONFIGURE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/lens_cases.inc CONTENT "${POLYC_LENS_CASES}")
 
 # As polyc_add_test, plus, in the sanitizer build, LeakSanitizer suppressions for PoCL's own
 # allocations (tests/lsan.supp: frames in libpocl / the ICD loader only).

@@ -1,7 +1,7 @@
 // Per bundled lens (one test case each, from lenses/*.lens): every path the paths stage builds
 // at degree 3 (image path and all two-bounce ghosts), run as SPIR and as OpenCL C on the OpenCL
 // device, equals the CPU JIT's float results on the same rays.
-#include "compiler/paths/model.h"
+#include "compiler/driver/driver.h"
 #include "frontend/load.h"
 #include "opencl_support.h"
 
@@ -28,15 +28,11 @@ void check_lens(const std::string& name) {
   auto* executor = executor_or_skip();
   if (!executor) return;
   const std::string file = std::string(POLYC_LENS_DIR) + "/" + name + ".lens";
-  LensFile lens = frontend::load_lens(file);
-  Scene scene = lens.scene;
-  scene.degree = 3;
-  scene.image_path = true;
-  scene.ghosts = true;
-  paths::ModelOptions mo;
-  mo.degree = 3;
-  mo.threads = 2;
-  const paths::Model model = paths::build_model(lens.lens, scene, mo);
+  driver::Options po;
+  po.scene.degree = 3;
+  po.scene.image_path = po.scene.ghosts = true;
+  po.threads = 2;
+  const driver::Compilation model = driver::compile(frontend::load_lens(file), po);
   const auto& systems = model.systems;
   REQUIRE(!systems.empty());
 

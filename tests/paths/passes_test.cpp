@@ -1,7 +1,7 @@
 // The passes over PolySystems: term pruning stays within its stated bound, ghost culling drops
 // exactly the ghosts below the threshold and reports them, degree selection picks the lowest
-// degree meeting the tolerance against the exact trace; the model driver end to end.
-#include "compiler/paths/model.h"
+// degree meeting the tolerance against the exact trace; the pipeline (compiler/driver) end to end.
+#include "compiler/driver/driver.h"
 #include "frontend/load.h"
 #include "tests/paths/sample_rays.h"
 #include "tests/paths/test_lenses.h"
@@ -13,6 +13,7 @@
 
 using namespace polyc;
 using namespace polyc::paths;
+using namespace polyc::passes;
 
 namespace {
 
@@ -132,13 +133,16 @@ TEST_CASE("ghost culling: energy estimates, threshold, report", "[paths][passes]
 TEST_CASE("degree selection picks the lowest degree meeting the tolerance", "[paths][passes]") {
   const LensSystem lens = tessar();
   const ExpansionSetup s = make_setup(lens, Scene{}, 7);
-  const auto rays = sample_rays(s, 64, 0.3);
-  CHECK(rays.size() == 64);
+  CHECK(sample_rays(s, 64, 0.3).size() == 64);
+  PositionCriterion criterion;
+  criterion.rays = 64;
+  criterion.domain = 0.3;
   for (auto [i, j] : {std::pair{-1, -1}, std::pair{0, 7}, std::pair{1, 5}}) {
     const LightPath path = i < 0 ? image_path(lens, s.path_options) : ghost_path(lens, i, j, s.path_options);
     const poly::PolySystem sys = expand_path(path, s);
     for (double tolerance : {1e-2, 1e-3, 1e-4}) {
-      const DegreeChoice c = choose_degree(path, sys, s, rays, tolerance);
+      criterion.tolerance_mm = tolerance;
+      const DegreeChoice c = choose_degrees({path}, {sys}, s, criterion).front();
       INFO(path.path.name << " tolerance " << tolerance << ": degree " << c.degree << " over " << c.rays << " rays");
       CHECK(c.rays > 30); // steep ghosts lose some rays to total internal reflection
       REQUIRE(c.error.size() == 8);
@@ -153,18 +157,17 @@ TEST_CASE("degree selection picks the lowest degree meeting the tolerance", "[pa
   }
 }
 
-TEST_CASE("build_model: culling, pruning, degree choice and unrequested outputs", "[paths][passes]") {
-  const LensSystem lens = tessar();
-  Scene scene;
-  scene.out_transmittance = false;
-  scene.ghost_threshold = 2e-5;
-  ModelOptions o;
-  o.degree = 5;
-  o.tolerance = 1e-3;
-  o.auto_degree = true;
-  o.degree_tolerance = 1e-2;
-  o.degree_scale = 0.3;
-  const Model m = build_model(lens, scene, o);
+TEST_CASE("the pipeline: culling, pruning, degree choice and unrequested outputs", "[paths][passes]") {
+  LensFile file{tessar(), Scene{}, {}};
+  file.scene.out_transmittance = false;
+  file.scene.ghost_threshold = 2e-5;
+  driver::Options o;
+  o.scene.degree = 5;
+  o.scene.tolerance = 1e-3;
+  o.degree.chooser = driver::DegreeOptions::Chooser::tolerance;
+  o.degree.criterion.tolerance_mm = 1e-2;
+  o.degree.criterion.domain = 0.3;
+  const driver::Compilation m = driver::compile(file, o);
   CHECK(!m.culled.empty());
   CHECK(m.paths.size() + m.culled.size() == 22);
   CHECK(m.paths.size() == m.systems.size());
@@ -174,11 +177,12 @@ TEST_CASE("build_model: culling, pruning, degree choice and unrequested outputs"
     CHECK(m.systems[k].degree == m.degrees[k].degree);
   }
   CHECK(m.pruning.terms_after < m.pruning.terms_before);
-  const std::string report = describe_report(m);
+  const std::string report = driver::describe_report(m);
   CHECK_THAT(report, Catch::Contains("culled"));
   CHECK_THAT(report, Catch::Contains("degrees chosen:"));
-  // The single-path driver gives the same system as the shared one for that path.
-  const Model one = build_single(lens, scene, parse_path_selector("ghost:2,6", lens), o);
+  // One named path gives the same system as the shared expansion for that path.
+  o.path = "ghost:2,6";
+  const driver::Compilation one = driver::compile(file, o);
   REQUIRE(one.systems.size() == 1);
   for (size_t k = 0; k < m.systems.size(); ++k)
     if (m.systems[k].name == "ghost_2_6") CHECK(m.systems[k].total_terms() == one.systems[0].total_terms());

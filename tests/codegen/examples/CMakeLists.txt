@@ -8,18 +8,16 @@ add_executable(example_dlopen_host dlopen_host.c)
 target_include_directories(example_dlopen_host PRIVATE ${PROJECT_SOURCE_DIR}/runtime/include)
 target_link_libraries(example_dlopen_host PRIVATE ${CMAKE_DL_LIBS} m polyc_warnings)
 
-if(TARGET polyc)
-  foreach(precision float double)
-    add_test(NAME example_polyc_compile_${precision}
-             COMMAND polyc compile --from-poly ${CMAKE_CURRENT_SOURCE_DIR}/sample_systems.csv
-                     --precision ${precision} --emit-header
-                     -o ${CMAKE_CURRENT_BINARY_DIR}/sample_${precision}.so)
-    set_tests_properties(example_polyc_compile_${precision} PROPERTIES
-                         FIXTURES_SETUP sample_so_${precision})
-    add_test(NAME example_dlopen_host_${precision}
-             COMMAND example_dlopen_host ${CMAKE_CURRENT_BINARY_DIR}/sample_${precision}.so
-                     image minimax 8.499e-04 4.507e-04 20000) # the accuracy line of sample_systems.csv
-    set_tests_properties(example_dlopen_host_${precision} PROPERTIES
-                         FIXTURES_REQUIRED sample_so_${precision})
-  endforeach()
-endif()
+foreach(precision float double)
+  add_test(NAME example_polyc_compile_${precision}
+           COMMAND polyc compile --from-poly ${CMAKE_CURRENT_SOURCE_DIR}/sample_systems.csv
+                   --precision ${precision} --emit-header
+                   -o ${CMAKE_CURRENT_BINARY_DIR}/sample_${precision}.so)
+  set_tests_properties(example_polyc_compile_${precision} PROPERTIES
+                       FIXTURES_SETUP sample_so_${precision})
+  add_test(NAME example_dlopen_host_${precision}
+           COMMAND example_dlopen_host ${CMAKE_CURRENT_BINARY_DIR}/sample_${precision}.so
+                   image minimax 8.499e-04 4.507e-04 20000) # the accuracy line of sample_systems.csv
+  set_tests_properties(example_dlopen_host_${precision} PROPERTIES
+                       FIXTURES_REQUIRED sample_so_${precision})
+endforeach()
