@@ -9,6 +9,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <ostream>
 #include <sstream>
@@ -114,14 +115,15 @@ void expand(Compilation& c, const Options& o) {
 // Paths the user named (one path, a ghost list) are kept.
 void cull(Compilation& c, const Options& o) {
   if (!c.setup.transmittance || !o.path.empty() || !o.ghosts.empty()) return;
-  const passes::CullResult r = passes::cull_ghosts(c.systems, c.lens().sensor, c.setup.scene.ghost_threshold);
+  const Sensor sensor = c.file ? c.lens().sensor : Sensor{}; // systems without a lens: full frame
+  const passes::CullResult r = passes::cull_ghosts(c.systems, sensor, c.setup.scene.ghost_threshold);
   c.culled = r.dropped;
   c.estimates = r.estimates;
   if (r.dropped.empty()) return;
   std::vector<paths::LightPath> kept_paths;
   std::vector<poly::PolySystem> kept_systems;
   for (std::size_t k : r.kept) {
-    kept_paths.push_back(std::move(c.paths[k]));
+    if (!c.paths.empty()) kept_paths.push_back(std::move(c.paths[k]));
     kept_systems.push_back(std::move(c.systems[k]));
   }
   c.paths = std::move(kept_paths);
@@ -172,9 +174,12 @@ std::string cull_dump(const Compilation& c) {
   std::ostringstream o;
   o << "ghost energy estimates: " << c.estimates.size() << ", culled below " << c.setup.scene.ghost_threshold << ": "
     << c.culled.size() << "\n";
-  for (const passes::GhostEnergy& g : c.estimates)
+  for (const passes::GhostEnergy& g : c.estimates) {
+    const bool dropped = std::any_of(c.culled.begin(), c.culled.end(),
+                                     [&](const passes::GhostEnergy& d) { return d.name == g.name; });
     o << "  " << g.name << " T " << g.transmittance << " footprint " << g.footprint_mm2 << " mm2 energy " << g.energy
-      << "\n";
+      << (dropped ? " culled" : " kept") << "\n";
+  }
   return o.str() + systems_text(c.systems);
 }
 
@@ -308,11 +313,71 @@ Compilation compile(LensFile file, const Options& o, Instrumentation* in) {
   stage("paths", in, [&] { select_paths(c, o); }, [&] { return format_paths(c); });
   if (!o.expand) return c;
   stage("expand", in, [&] { expand(c, o); }, [&] { return systems_text(c.systems); });
-  stage("cull", in, [&] { cull(c, o); }, [&] { return cull_dump(c); });
-  stage("degree", in, [&] { choose_degrees(c, o.degree); }, [&] { return degree_dump(c); });
-  stage("prune", in, [&] { prune(c); }, [&] { return prune_dump(c); });
-  stage("fit", in, [&] { if (o.fit) c.accuracy = fit::fit_lens_systems(c.lens(), c.setup.scene, c.systems, *o.fit); },
-        [&] { return fit::format_accuracy(c.systems, c.accuracy) + systems_text(c.systems); });
+  run_passes(c, pass_names(), o, in);
+  return c;
+}
+
+const std::vector<std::string>& pass_names() {
+  static const std::vector<std::string> p = {"cull", "degree", "prune", "fit"};
+  return p;
+}
+
+void run_passes(Compilation& c, const std::vector<std::string>& names, const Options& o, Instrumentation* in) {
+  for (const std::string& name : names) {
+    const bool needs_lens = name == "degree" ? o.degree.chooser != DegreeOptions::Chooser::none
+                            : name == "fit"  ? o.fit.has_value()
+                                             : false;
+    if (needs_lens && !c.file) throw std::invalid_argument("the " + name + " pass needs the lens (the exact tracer)");
+    if (name == "cull") stage("cull", in, [&] { cull(c, o); }, [&] { return cull_dump(c); });
+    else if (name == "degree") stage("degree", in, [&] { choose_degrees(c, o.degree); }, [&] { return degree_dump(c); });
+    else if (name == "prune") stage("prune", in, [&] { prune(c); }, [&] { return prune_dump(c); });
+    else if (name == "fit")
+      stage("fit", in, [&] { if (o.fit) c.accuracy = fit::fit_lens_systems(c.lens(), c.setup.scene, c.systems, *o.fit); },
+            [&] { return fit::format_accuracy(c.systems, c.accuracy) + systems_text(c.systems); });
+    else throw std::invalid_argument("unknown pass '" + name + "' (passes: cull, degree, prune, fit)");
+  }
+}
+
+Compilation from_systems(std::vector<poly::PolySystem> systems, const LensFile* file, const Options& o) {
+  Compilation c;
+  if (systems.empty()) throw std::invalid_argument("no polynomial systems");
+  c.systems = std::move(systems);
+  Scene scene = resolve_scene(file ? *file : LensFile{}, o.scene);
+  // The variables the systems have say what the scene varied.
+  scene.vary_wavelength = scene.vary_zoom = false;
+  for (const poly::Variable& v : c.systems.front().inputs) {
+    if (v.name == POLYC_INPUT_LAMBDA) {
+      scene.vary_wavelength = true;
+      scene.lambda_min_nm = v.offset - v.scale;
+      scene.lambda_max_nm = v.offset + v.scale;
+    }
+    if (v.name == POLYC_INPUT_ZOOM) scene.vary_zoom = true;
+  }
+  scene.out_transmittance = std::any_of(c.systems.front().outputs.begin(), c.systems.front().outputs.end(),
+                                        [](const poly::Output& out) { return out.name == POLYC_OUTPUT_T; });
+  int degree = 0;
+  for (const poly::PolySystem& s : c.systems) degree = std::max(degree, s.degree);
+  if (!file) {
+    c.setup.scene = scene;
+    c.setup.degree = degree;
+    c.setup.inputs = c.systems.front().inputs;
+    c.setup.transmittance = scene.out_transmittance;
+    return c;
+  }
+  c.file = std::make_shared<const LensFile>(*file);
+  c.setup = paths::make_setup(c.lens(), scene, degree);
+  for (const poly::PolySystem& s : c.systems) {
+    const auto& a = s.inputs;
+    const auto& b = c.setup.inputs;
+    bool same = a.size() == b.size();
+    for (std::size_t v = 0; same && v < a.size(); ++v)
+      same = a[v].name == b[v].name && std::abs(a[v].offset - b[v].offset) <= 1e-12 * (1 + std::abs(b[v].offset)) &&
+             std::abs(a[v].scale - b[v].scale) <= 1e-12 * std::abs(b[v].scale);
+    if (!same)
+      throw std::invalid_argument("the inputs of '" + s.name +
+                                  "' are not those of the lens's scene: give the scene options it was built with");
+    c.paths.push_back(paths::path_named(c.lens(), s.name, c.setup.path_options));
+  }
   return c;
 }
 

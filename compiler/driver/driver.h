@@ -123,7 +123,7 @@ private:
 // The intermediate result every stage reads and extends. The lens file lives on the heap: the
 // light paths point into its media, so a Compilation may be moved and copied freely.
 struct Compilation {
-  std::shared_ptr<const LensFile> file;
+  std::shared_ptr<const LensFile> file; // null for systems read from a CSV without a lens
   const LensSystem& lens() const { return file->lens; }
   paths::ExpansionSetup setup;            // setup.scene: the resolved scene, setup.degree: built
   std::vector<paths::LightPath> paths;    // parallel to systems once expanded
@@ -145,6 +145,20 @@ LensFile load(const std::string& path, const std::string& format = "", Instrumen
 // Every later front-end stage. Throws std::invalid_argument (a scene or option that cannot be
 // modelled, naming what to change) or optics::ExpansionError.
 Compilation compile(LensFile file, const Options& options, Instrumentation* instrumentation = nullptr);
+
+// The passes after "expand", by name, in the order given (polyc opt --passes); `compile` runs
+// pass_names() in order. Throws std::invalid_argument for an unknown pass, or a pass that needs
+// the lens on a compilation that has none.
+const std::vector<std::string>& pass_names();
+void run_passes(Compilation& c, const std::vector<std::string>& passes, const Options& options,
+                Instrumentation* instrumentation = nullptr);
+
+// A compilation that starts from PolySystems (a CSV) instead of an expansion, for running passes
+// on them. With the lens file, the setup is its scene resolved with `options.scene` (the
+// wavelength band and zoom variable as the systems' inputs say; their scaling must match) and
+// every system's path is found by its name; without it, only passes that need no lens run
+// (prune; cull on the default sensor).
+Compilation from_systems(std::vector<poly::PolySystem> systems, const LensFile* file, const Options& options);
 
 // A short account of the decisions (paths, degree, inputs, entrance plane, culled, pruned,
 // degrees chosen): the header of `polyc emit --emit=poly`.

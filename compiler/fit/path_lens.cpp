@@ -12,13 +12,6 @@
 namespace polyc::fit {
 namespace {
 
-paths::LightPath light_path_of(const LensSystem& lens, const std::string& name, const paths::PathOptions& options) {
-  if (name == "image") return paths::image_path(lens, options);
-  const paths::PathSelector sel = paths::parse_path_selector(name, lens); // throws on a bad name
-  if (!sel.ghost) return paths::image_path(lens, options);
-  return paths::ghost_path(lens, sel.second, sel.first, options);
-}
-
 void check_inputs(const poly::PolySystem& system, const paths::ExpansionSetup& setup) {
   bool same = system.inputs.size() == setup.inputs.size();
   for (std::size_t v = 0; same && v < system.inputs.size(); ++v)
@@ -40,7 +33,7 @@ std::vector<PathAccuracy> fit_lens_systems(const LensSystem& lens, const Scene& 
     acc.path = system.name;
     const paths::ExpansionSetup setup = paths::make_setup(lens, scene, std::max(1, system.degree));
     check_inputs(system, setup);
-    const paths::LightPath path = light_path_of(lens, system.name, setup.path_options);
+    const paths::LightPath path = paths::path_named(lens, system.name, setup.path_options);
     acc.taylor_flops = cost_of(system).flops;
     system.accuracy = {}; // Taylor, not measured, until a measurement says otherwise
     const bool fitting = options.fit && (options.ghosts || !path.ghost);

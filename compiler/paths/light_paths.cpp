@@ -337,6 +337,11 @@ std::string ghost_name(int i, int j) {
   return "ghost_" + std::to_string(i + 1) + "_" + std::to_string(j + 1);
 }
 
+LightPath path_named(const LensSystem& lens, const std::string& name, const PathOptions& options) {
+  const PathSelector sel = parse_path_selector(name, lens); // throws on a bad name
+  return sel.ghost ? ghost_path(lens, sel.second, sel.first, options) : image_path(lens, options);
+}
+
 PathSelector parse_path_selector(const std::string& text, const LensSystem& lens) {
   PathSelector sel;
   if (text == "image") return sel;

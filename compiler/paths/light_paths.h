@@ -81,6 +81,10 @@ struct PathSelector {
 };
 PathSelector parse_path_selector(const std::string& text, const LensSystem& lens);
 
+// The path a system is named after ("image", "ghost_I_J"); throws std::invalid_argument naming a
+// name that is no path of the lens.
+LightPath path_named(const LensSystem& lens, const std::string& name, const PathOptions& options);
+
 // The text dump of `polyc emit --emit=paths`: one path per block, one event per line.
 std::string describe(const LightPath& path, const LensSystem& lens);
 

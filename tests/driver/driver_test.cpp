@@ -63,7 +63,7 @@ TEST_CASE("unknown stages are refused with the list of stages", "[driver]") {
   CHECK_NOTHROW(driver::Instrumentation({"binding"}, &out, {"binding"}));
 }
 
-TEST_CASE("the scene: the file's, with the overrides; bad values are named", "[driver]") {
+TEST_CASE("the scene: the file's, with the overrides, and bad values named", "[driver]") {
   const LensFile file = tessar();
   driver::SceneOverrides o;
   CHECK(driver::resolve_scene(file, o) == file.scene);
@@ -110,7 +110,7 @@ TEST_CASE("the expansion degree is decided once: the scene's, or the chooser's c
   CHECK(chosen.systems[0].degree == 2);
 }
 
-TEST_CASE("named paths: one path or a ghost list, never culled; bad ones named", "[driver]") {
+TEST_CASE("named paths: one path or a ghost list, never culled, bad ones named", "[driver]") {
   const LensFile file = tessar();
   driver::Options o;
   o.scene.ghost_threshold = 1.0; // would cull every ghost of the scene

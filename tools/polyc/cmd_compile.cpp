@@ -58,26 +58,6 @@ struct ProgressBar {
   }
 };
 
-// "1um", "0.5 mm", "200nm" → mm; throws std::invalid_argument naming the accepted units.
-double parse_length_mm(const std::string& text) {
-  std::size_t used = 0;
-  double value = 0;
-  try {
-    value = std::stod(text, &used);
-  } catch (const std::exception&) {
-    throw std::invalid_argument("'" + text + "' is not a length: write e.g. 1um, 0.01mm or 500nm");
-  }
-  std::string unit = text.substr(used);
-  while (!unit.empty() && unit.front() == ' ') unit.erase(unit.begin());
-  double scale = 0;
-  if (unit == "mm" || unit.empty()) scale = 1;
-  else if (unit == "um" || unit == "µm") scale = 1e-3;
-  else if (unit == "nm") scale = 1e-6;
-  else throw std::invalid_argument("unknown length unit '" + unit + "' in '" + text + "': use mm, um or nm");
-  if (!(value > 0)) throw std::invalid_argument("the error bound must be positive, got '" + text + "'");
-  return value * scale;
-}
-
 void add_compile_options(CLI::App& sub, CompileArgs& a) {
   sub.add_option("lens", a.lens, "lens file (.lens, .fx, .dat, .zmx)");
   sub.add_option("--from-poly", a.from_poly, "compile polynomial systems from CSV (path,output,<inputs...>,coefficient)")
@@ -146,7 +126,7 @@ std::optional<std::vector<poly::PolySystem>> front_end(CompileArgs& a, driver::I
   if (a.degree > 0) options.scene.degree = a.degree;
   if (!a.max_error.empty()) {
     options.degree.chooser = driver::DegreeOptions::Chooser::error_bound;
-    options.degree.criterion.tolerance_mm = parse_length_mm(a.max_error);
+    options.degree.criterion.tolerance_mm = cli::parse_length_mm(a.max_error);
     options.degree.criterion.rays = a.max_error_rays;
     options.degree.criterion.domain = a.max_error_domain;
   }

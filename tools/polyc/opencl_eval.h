@@ -3,7 +3,6 @@
 // in double precision where the device has it. Header-only: cmd_eval.cpp is the only user.
 #pragma once
 #include "compiler/codegen/opencl/opencl.h"
-#include "compiler/optics/expansion.h"
 #include "compiler/optics/ray_csv.h"
 #include "compiler/poly/print.h"
 #include "runtime/opencl/executor.h"
@@ -80,25 +79,6 @@ inline std::vector<std::vector<double>> table_inputs(const optics::RayTable& tab
     if (lambda_input >= 0 && static_cast<std::size_t>(lambda_input) < inputs) soa[lambda_input][r] = row.lambda_nm;
   }
   return soa;
-}
-
-// An image-path expansion on the device: values[k][row] for k = x, y, dx, dy, then x and y of
-// every recorded series in order (4 + 2i, 5 + 2i), at every row of the table.
-inline std::vector<std::vector<double>> eval_expansion_on_opencl(const optics::PathExpansion& expansion,
-                                                                 const std::vector<poly::Variable>& inputs,
-                                                                 const optics::RayTable& table,
-                                                                 const std::string& spec) {
-  std::vector<poly::Tps> series(expansion.ray.outputs().begin(), expansion.ray.outputs().end());
-  std::vector<std::string> names{"x", "y", "dx", "dy"};
-  for (std::size_t i = 0; i < expansion.records.size(); ++i) {
-    series.push_back(expansion.records[i].ray[0]);
-    series.push_back(expansion.records[i].ray[1]);
-    names.push_back("rec" + std::to_string(i) + "_x");
-    names.push_back("rec" + std::to_string(i) + "_y");
-  }
-  const poly::PolySystem system =
-      poly::to_poly_system(poly::TpsSystem(std::move(series)), "image", inputs, names);
-  return eval_on_opencl(system, table_inputs(table, inputs.size(), inputs.size() > 4 ? 4 : -1), spec, true);
 }
 
 } // namespace polyc::cli

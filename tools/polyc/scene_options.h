@@ -70,6 +70,26 @@ inline std::pair<double, double> parse_band(const std::string& text) {
   return {lo, hi};
 }
 
+// "1um", "0.5 mm", "200nm" → mm; throws std::invalid_argument naming the accepted units.
+inline double parse_length_mm(const std::string& text) {
+  std::size_t used = 0;
+  double value = 0;
+  try {
+    value = std::stod(text, &used);
+  } catch (const std::exception&) {
+    throw std::invalid_argument("'" + text + "' is not a length: write e.g. 1um, 0.01mm or 500nm");
+  }
+  std::string unit = text.substr(used);
+  while (!unit.empty() && unit.front() == ' ') unit.erase(unit.begin());
+  double scale = 0;
+  if (unit == "mm" || unit.empty()) scale = 1;
+  else if (unit == "um" || unit == "µm") scale = 1e-3;
+  else if (unit == "nm") scale = 1e-6;
+  else throw std::invalid_argument("unknown length unit '" + unit + "' in '" + text + "': use mm, um or nm");
+  if (!(value > 0)) throw std::invalid_argument("the error bound must be positive, got '" + text + "'");
+  return value * scale;
+}
+
 // The pipeline options the scene flags ask for; throws std::invalid_argument for bad values.
 inline driver::Options pipeline_options(const SceneOptions& o) {
   driver::Options p;
