@@ -7,6 +7,8 @@
 #include "ray_command.h"
 #include "scene_options.h"
 
+#include "compiler/optics/expansion.h"
+
 #include <iostream>
 
 namespace {
