@@ -1,6 +1,8 @@
 // Error of a PolySystem over a sample set.
 #include "compiler/fit/accuracy.h"
 
+#include "polyc/polyc.h"
+
 #include <cmath>
 #include <stdexcept>
 
@@ -49,8 +51,8 @@ Accuracy measure(const std::function<void(const double*, double*)>& evaluate, co
   }
   int ox = -1, oy = -1;
   for (std::size_t k = 0; k < outputs.size(); ++k) {
-    if (outputs[k] == "x" && column[k] >= 0) ox = int(k);
-    if (outputs[k] == "y" && column[k] >= 0) oy = int(k);
+    if (outputs[k] == POLYC_OUTPUT_X && column[k] >= 0) ox = int(k);
+    if (outputs[k] == POLYC_OUTPUT_Y && column[k] >= 0) oy = int(k);
   }
   acc.has_position = ox >= 0 && oy >= 0;
   std::vector<double> out(outputs.size()), sum2(acc.outputs.size(), 0.0);

@@ -1,6 +1,8 @@
 // Monomial and Legendre-product bases for fitting.
 #include "compiler/fit/basis.h"
 
+#include "polyc/polyc.h"
+
 #include <algorithm>
 #include <array>
 #include <map>
@@ -35,10 +37,10 @@ const LegendreTable& legendre_table() {
 }
 
 bool is_x_like(const std::string& name) {
-  return name == "x" || name == "dx" || (name.size() > 2 && name.ends_with("_x"));
+  return name == POLYC_OUTPUT_X || name == POLYC_OUTPUT_DX || (name.size() > 2 && name.ends_with("_x"));
 }
 bool is_y_like(const std::string& name) {
-  return name == "y" || name == "dy" || (name.size() > 2 && name.ends_with("_y"));
+  return name == POLYC_OUTPUT_Y || name == POLYC_OUTPUT_DY || (name.size() > 2 && name.ends_with("_y"));
 }
 
 } // namespace
@@ -64,8 +66,8 @@ Parity mirror_parity(const std::string& output, const std::vector<poly::Variable
   Parity p;
   p.group.assign(inputs.size(), -1);
   for (std::size_t v = 0; v < inputs.size(); ++v) {
-    if (inputs[v].name == "x" || inputs[v].name == "dx") p.group[v] = 0;
-    if (inputs[v].name == "y" || inputs[v].name == "dy") p.group[v] = 1;
+    if (inputs[v].name == POLYC_INPUT_X || inputs[v].name == POLYC_INPUT_DX) p.group[v] = 0;
+    if (inputs[v].name == POLYC_INPUT_Y || inputs[v].name == POLYC_INPUT_DY) p.group[v] = 1;
   }
   if (is_x_like(output)) {
     p.parity[0] = 1;
@@ -73,7 +75,7 @@ Parity mirror_parity(const std::string& output, const std::vector<poly::Variable
   } else if (is_y_like(output)) {
     p.parity[0] = 0;
     p.parity[1] = 1;
-  } else if (output == "T") {
+  } else if (output == POLYC_OUTPUT_T) {
     p.parity[0] = 0;
     p.parity[1] = 0;
   }

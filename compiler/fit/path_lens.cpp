@@ -3,6 +3,7 @@
 
 #include "compiler/fit/cost.h"
 #include "compiler/paths/expand.h"
+#include "polyc/polyc.h"
 
 #include <chrono>
 #include <cstdio>
@@ -13,7 +14,7 @@ namespace polyc::fit {
 namespace {
 
 paths::LightPath light_path_of(const LensSystem& lens, const std::string& name, const paths::PathOptions& options) {
-  if (name == "image") return paths::image_path(lens, options);
+  if (name == POLYC_PATH_IMAGE) return paths::image_path(lens, options);
   const paths::PathSelector sel = paths::parse_path_selector(name, lens); // throws on a bad name
   if (!sel.ghost) return paths::image_path(lens, options);
   return paths::ghost_path(lens, sel.second, sel.first, options);

@@ -2,6 +2,7 @@
 #include "compiler/fit/piecewise.h"
 
 #include "compiler/fit/cost.h"
+#include "polyc/polyc.h"
 
 #include <algorithm>
 #include <cmath>
@@ -51,8 +52,8 @@ PiecewiseFit fit_piecewise(const poly::PolySystem& model, const SampleSet& train
   PiecewiseFit result;
   PiecewiseSystem& ps = result.system;
   ps.split = piecewise.split;
-  ps.u_input = input_index(model, piecewise.split == SplitBy::Pupil ? "x" : "dx");
-  ps.v_input = input_index(model, piecewise.split == SplitBy::Pupil ? "y" : "dy");
+  ps.u_input = input_index(model, piecewise.split == SplitBy::Pupil ? POLYC_INPUT_X : POLYC_INPUT_DX);
+  ps.v_input = input_index(model, piecewise.split == SplitBy::Pupil ? POLYC_INPUT_Y : POLYC_INPUT_DY);
   std::vector<double> rho(training.size()), pool_rho(pool.size());
   for (std::size_t i = 0; i < training.size(); ++i)
     rho[i] = radius(model.inputs, ps.u_input, ps.v_input, training.input(i));

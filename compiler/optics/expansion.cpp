@@ -3,19 +3,22 @@
 
 #include "compiler/optics/trace.h"
 #include "compiler/optics/transfer.h"
+#include "polyc/polyc.h"
 
 namespace polyc::optics {
 
 using poly::Tps;
 using poly::TpsSystem;
 
+// The one definition of the input variables (names from polyc.h), for the construction kit and
+// every PolySystem the paths stage builds (paths::input_variables).
 std::vector<poly::Variable> ExpansionSpace::inputs() const {
-  std::vector<poly::Variable> v{{"x", centre.x, scale[0]},
-                                {"y", centre.y, scale[1]},
-                                {"dx", centre.dx, scale[2]},
-                                {"dy", centre.dy, scale[3]}};
-  if (lambda_scale > 0) v.push_back({"lambda", lambda_nm, lambda_scale});
-  if (zoom_scale > 0) v.push_back({"zoom", zoom, zoom_scale});
+  std::vector<poly::Variable> v{{POLYC_INPUT_X, centre.x, scale[0]},
+                                {POLYC_INPUT_Y, centre.y, scale[1]},
+                                {POLYC_INPUT_DX, centre.dx, scale[2]},
+                                {POLYC_INPUT_DY, centre.dy, scale[3]}};
+  if (lambda_scale > 0) v.push_back({POLYC_INPUT_LAMBDA, lambda_nm, lambda_scale});
+  if (zoom_scale > 0) v.push_back({POLYC_INPUT_ZOOM, zoom, zoom_scale});
   return v;
 }
 

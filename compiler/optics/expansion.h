@@ -6,6 +6,7 @@
 #include "compiler/optics/ray.h"
 #include "compiler/poly/tps_system.h"
 #include "frontend/dispersion.h"
+#include "polyc/polyc.h"
 
 #include <array>
 #include <stdexcept>
@@ -34,7 +35,8 @@ struct ExpansionSpace {
   int variables() const { return 4 + (lambda_scale > 0) + (zoom_scale > 0); }
   int lambda_variable() const { return lambda_scale > 0 ? 4 : -1; }
   int zoom_variable() const { return zoom_scale > 0 ? 4 + (lambda_scale > 0) : -1; }
-  // Names, offsets and scales, as the PolySystem inputs ("x", "y", "dx", "dy", "lambda", "zoom").
+  // Names (polyc.h's POLYC_INPUT_*), offsets and scales, as the PolySystem inputs: the one
+  // definition of the variable layout, which the paths stage uses as well.
   std::vector<poly::Variable> inputs() const;
 };
 
@@ -72,6 +74,7 @@ poly::TpsSystem element_system(const Event& event, const ExpansionSpace& space, 
 poly::TpsSystem compose_path(const Path& path, const ExpansionSpace& space);
 
 // Output names of a ray system.
-inline const std::array<const char*, 4> kRayOutputNames{"x", "y", "dx", "dy"};
+inline const std::array<const char*, 4> kRayOutputNames{POLYC_OUTPUT_X, POLYC_OUTPUT_Y, POLYC_OUTPUT_DX,
+                                                      POLYC_OUTPUT_DY};
 
 } // namespace polyc::optics

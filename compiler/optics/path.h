@@ -58,11 +58,20 @@ struct Event {
   bool coated = false;
   double coating_index = 1.38, coating_design_nm = 550.0;
 
-  // Record: output name prefix ("stop1", "sensor", ...). A label starting with "stop" marks a stop
-  // pass: paraxial_data() takes the first one as the aperture stop (its semi_aperture the radius)
-  // and counts its plane as a surface of the lens.
+  // Record: what is recorded here — stop_label(K) for the K-th stop pass, kSensorLabel at the end
+  // of a path (see is_stop_pass below).
   std::string label;
 };
+
+// Record labels. The K-th pass through the aperture stop (K = 1..) is labelled "stopK", the end of
+// every path "sensor". A stop pass is recorded as an output (the paths stage's stopK_x/_y); its
+// plane counts as a surface of the lens for first-order data, its semi_aperture is the stop radius.
+inline const std::string kSensorLabel = "sensor";
+inline const std::string kStopLabelPrefix = "stop";
+inline std::string stop_label(int pass) { return kStopLabelPrefix + std::to_string(pass); }
+inline bool is_stop_pass(const Event& e) {
+  return e.kind == EventKind::Record && e.label.compare(0, kStopLabelPrefix.size(), kStopLabelPrefix) == 0;
+}
 
 struct Path {
   std::string name; // "image", "ghost_3_7"

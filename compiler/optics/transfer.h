@@ -7,6 +7,10 @@
 #include "compiler/optics/status.h"
 #include "frontend/dispersion.h"
 
+#include <algorithm>
+#include <cstddef>
+#include <utility>
+
 namespace polyc::optics {
 
 // n(λ) of a medium in the scalar type of λ; nullptr means vacuum/air (n = 1).
@@ -52,17 +56,22 @@ struct NoObserver {
   template <class S> void operator()(const Event&, std::size_t, const Ray<S>&, const InterfaceHit<S>*) const {}
 };
 
-// Run the whole path. After each event the observer is called as
+// Run events [begin, end) of the path (end is clamped to the path's length): the one loop
+// that gives Path events their meaning, for the exact tracer (trace.h), the construction kit
+// (expansion.h) and the paths stage (compiler/paths/walk.h). After each event the observer is
+// called as
 //   observer(event, event_index, ray_after, hit_or_null)
 // (hit only for Refract/Reflect) — the hook for semi-aperture tests, stop records and Fresnel
 // factors. Stops at the first event the ray cannot pass (missed surface, total internal
 // reflection); checks the input direction first. Never reports Vignetted (that is a decision of
 // the caller's observer).
 template <class S, class Observer = NoObserver>
-TraceStatus transfer(const Path& path, Ray<S>& ray, const S& lambda_nm, const S& zoom, Observer&& observer = {}) {
+TraceStatus transfer(const Path& path, std::size_t begin, std::size_t end, Ray<S>& ray, const S& lambda_nm,
+                     const S& zoom, Observer&& observer = {}) {
   if (!valid_direction(ray)) return {RayStatus::BadInput, -1, -1};
   InterfaceHit<S> hit;
-  for (std::size_t i = 0; i < path.events.size(); ++i) {
+  end = std::min(end, path.events.size());
+  for (std::size_t i = begin; i < end; ++i) {
     const Event& e = path.events[i];
     const bool interface = e.kind == EventKind::Refract || e.kind == EventKind::Reflect;
     const RayStatus status = apply_event(e, ray, lambda_nm, zoom, interface ? &hit : nullptr);
@@ -70,6 +79,12 @@ TraceStatus transfer(const Path& path, Ray<S>& ray, const S& lambda_nm, const S&
     observer(e, i, ray, interface ? &hit : static_cast<const InterfaceHit<S>*>(nullptr));
   }
   return {};
+}
+
+// The whole path.
+template <class S, class Observer = NoObserver>
+TraceStatus transfer(const Path& path, Ray<S>& ray, const S& lambda_nm, const S& zoom, Observer&& observer = {}) {
+  return transfer(path, 0, path.events.size(), ray, lambda_nm, zoom, std::forward<Observer>(observer));
 }
 
 } // namespace polyc::optics

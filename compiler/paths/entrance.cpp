@@ -87,21 +87,33 @@ EntrancePlane entrance_plane(const LensSystem& lens, const Scene& scene) {
   return e;
 }
 
+optics::ExpansionSpace expansion_space(const EntrancePlane& plane, const Scene& scene, int degree) {
+  optics::ExpansionSpace space;
+  space.degree = degree;
+  space.scale = {plane.radius_x, plane.radius_y, plane.max_dx, plane.max_dy}; // about the axis
+  space.lambda_nm = centre_wavelength(scene);
+  if (scene.vary_wavelength) space.lambda_scale = 0.5 * (scene.lambda_max_nm - scene.lambda_min_nm);
+  // A fixed zoom is in the path's distances already (PathOptions::zoom); a varying one is t ∈ [0, 1].
+  if (scene.vary_zoom) {
+    space.zoom = 0.5;
+    space.zoom_scale = 0.5;
+  }
+  return space;
+}
+
 VariableLayout variable_layout(const Scene& scene) {
+  optics::ExpansionSpace space;
+  if (scene.vary_wavelength) space.lambda_scale = 1;
+  if (scene.vary_zoom) space.zoom_scale = 1;
   VariableLayout l;
-  if (scene.vary_wavelength) l.lambda = l.count++;
-  if (scene.vary_zoom) l.zoom = l.count++;
+  l.lambda = space.lambda_variable();
+  l.zoom = space.zoom_variable();
+  l.count = space.variables();
   return l;
 }
 
 std::vector<poly::Variable> input_variables(const EntrancePlane& plane, const Scene& scene) {
-  std::vector<poly::Variable> v = {
-      {"x", 0.0, plane.radius_x}, {"y", 0.0, plane.radius_y},
-      {"dx", 0.0, plane.max_dx},  {"dy", 0.0, plane.max_dy}};
-  if (scene.vary_wavelength)
-    v.push_back({"lambda", centre_wavelength(scene), 0.5 * (scene.lambda_max_nm - scene.lambda_min_nm)});
-  if (scene.vary_zoom) v.push_back({"zoom", 0.5, 0.5});
-  return v;
+  return expansion_space(plane, scene).inputs();
 }
 
 } // namespace polyc::paths

@@ -3,6 +3,7 @@
 // wavelength band, zoom) and the list of PolySystem input Variables the scene needs.
 #pragma once
 
+#include "compiler/optics/expansion.h"
 #include "compiler/poly/poly_system.h"
 #include "frontend/lens_system.h"
 
@@ -27,16 +28,24 @@ struct EntrancePlane {
 // varies), and the field from the sensor half-size over the focal length in each meridian.
 EntrancePlane entrance_plane(const LensSystem& lens, const Scene& scene);
 
-// Index of each variable inside the PolySystem inputs (-1 when the scene keeps it fixed).
+// The expansion variables of the paths stage as the construction kit's ExpansionSpace (the one
+// variable layout, optics/expansion.h): about the axis at the entrance plane, scaled by the
+// pupil radii and the field; λ over the band when the scene varies it (centre_wavelength
+// otherwise); zoom t ∈ [0, 1] (offset 0.5, scale 0.5) when it varies, else 0 (a fixed zoom is
+// in the path's distances).
+optics::ExpansionSpace expansion_space(const EntrancePlane& plane, const Scene& scene, int degree = 3);
+
+// Index of each variable inside the PolySystem inputs (-1 when the scene keeps it fixed): the
+// order of ExpansionSpace (x, y, dx, dy, then λ and zoom when they vary).
 struct VariableLayout {
   int x = 0, y = 1, dx = 2, dy = 3, lambda = -1, zoom = -1;
   int count = 4;
 };
 VariableLayout variable_layout(const Scene& scene);
 
-// The PolySystem inputs: physical value p = offset + scale u with u ∈ [-1, 1] over the range.
-// x, y: position on the entrance plane (mm); dx, dy: direction components of the incoming light;
-// lambda: nm over the band; zoom: t ∈ [0, 1] (offset 0.5, scale 0.5).
+// The PolySystem inputs, expansion_space(plane, scene).inputs(): physical value p = offset +
+// scale u with u ∈ [-1, 1] over the range. x, y: position on the entrance plane (mm); dx, dy:
+// direction components of the incoming light; lambda: nm over the band; zoom: t ∈ [0, 1].
 std::vector<poly::Variable> input_variables(const EntrancePlane& plane, const Scene& scene);
 
 // The wavelength and zoom t at which the expansion is centred.

@@ -9,10 +9,13 @@
 
 #include "compiler/poly/print.h"
 #include "compiler/poly/tps_system.h"
+#include "frontend/print.h"
+#include "polyc/polyc.h"
 
 #include <atomic>
 #include <chrono>
 #include <functional>
+#include <sstream>
 #include <stdexcept>
 #include <thread>
 
@@ -76,34 +79,29 @@ void add_media(IndexTable<Tps>& t, const LightPath& path, const Tps& lambda) {
   }
 }
 
-Parameters parameters(const ExpansionSetup& s, const std::shared_ptr<const poly::MonomialTable>& table,
-                      const std::vector<const LightPath*>& paths) {
+// λ and zoom as the construction kit makes them from the space (optics::lambda_variable, ...).
+Parameters parameters(const optics::ExpansionSpace& space, const std::vector<const LightPath*>& paths) {
   Parameters p;
-  if (s.layout.lambda >= 0) {
-    const poly::Variable& v = s.inputs[size_t(s.layout.lambda)];
-    p.lambda = Tps::variable(table, s.layout.lambda) * v.scale + v.offset;
-  } else {
-    p.lambda = Tps(s.scene.lambda_nm);
-  }
-  if (s.layout.zoom >= 0) {
-    const poly::Variable& v = s.inputs[size_t(s.layout.zoom)];
-    p.zoom = Tps::variable(table, s.layout.zoom) * v.scale + v.offset;
-  } else {
-    p.zoom = Tps(0.0);
-  }
+  p.lambda = optics::lambda_variable(space);
+  p.zoom = optics::zoom_variable(space);
   for (const LightPath* path : paths) add_media(p.indices, *path, p.lambda);
   return p;
 }
 
-PathState<Tps> entrance_state(const ExpansionSetup& s, const std::shared_ptr<const poly::MonomialTable>& table) {
+// The state at the entrance plane: the construction kit's ray variables, T = 1, no stop passes.
+PathState<Tps> start_state(const optics::ExpansionSpace& space) {
   PathState<Tps> st;
-  st.ray.x = Tps::variable(table, s.layout.x) * s.inputs[size_t(s.layout.x)].scale;
-  st.ray.y = Tps::variable(table, s.layout.y) * s.inputs[size_t(s.layout.y)].scale;
-  st.ray.dx = Tps::variable(table, s.layout.dx) * s.inputs[size_t(s.layout.dx)].scale;
-  st.ray.dy = Tps::variable(table, s.layout.dy) * s.inputs[size_t(s.layout.dy)].scale;
-  st.ray.direction = +1;
+  st.ray = optics::ray_variables(space);
   st.transmittance = Tps(1.0);
   return st;
+}
+
+// The ray at a vertex as the bare series variables (the suffix maps' inputs): the same space
+// about the axis with unit scales.
+optics::ExpansionSpace unit_space(optics::ExpansionSpace space) {
+  space.centre = {};
+  space.scale = {1, 1, 1, 1};
+  return space;
 }
 
 WalkOptions walk_options(const ExpansionSetup& s) { return {s.transmittance, s.stop_passes}; }
@@ -209,14 +207,9 @@ Outcome compose_suffix(const PathState<Tps>& st, const SuffixMap& suffix, const 
 // I+1, then compose with `next` — one step and one composition per surface instead of a walk
 // over the whole rest of the lens.
 SuffixMap suffix_map(const SharedSegments& seg, int i, const SuffixMap* next, const ExpansionSetup& s,
-                     const std::shared_ptr<const poly::MonomialTable>& table, const Parameters& p) {
-  PathState<Tps> st;
-  st.ray.x = Tps::variable(table, s.layout.x);
-  st.ray.y = Tps::variable(table, s.layout.y);
-  st.ray.dx = Tps::variable(table, s.layout.dx);
-  st.ray.dy = Tps::variable(table, s.layout.dy);
-  st.ray.direction = +1;
-  st.transmittance = Tps(1.0);
+                     const optics::ExpansionSpace& at_vertex, const std::shared_ptr<const poly::MonomialTable>& table,
+                     const Parameters& p) {
+  PathState<Tps> st = start_state(at_vertex);
   const size_t end = next ? seg.leave[size_t(i) + 1] : seg.image.path.events.size();
   const WalkStatus w = walk(seg.image, seg.leave[size_t(i)], end, st, p.lambda, p.zoom, walk_options(s), &p.indices);
   require(w, "the path suffix after surface " + std::to_string(i + 1));
@@ -253,28 +246,76 @@ ExpansionSetup make_setup(const LensSystem& lens, const Scene& scene, int degree
   return s;
 }
 
+std::string to_text(const ExpansionSetup& s) {
+  using frontend::format_number;
+  std::ostringstream o;
+  o << "setup: degree " << s.degree << ", " << s.inputs.size() << " inputs\n";
+  for (const poly::Variable& v : s.inputs)
+    o << "  input " << v.name << ": offset " << format_number(v.offset) << ", scale " << format_number(v.scale)
+      << "\n";
+  if (s.layout.lambda < 0) o << "  fixed lambda " << format_number(s.scene.lambda_nm) << " nm\n";
+  if (s.layout.zoom < 0) o << "  fixed zoom position " << s.path_options.zoom << "\n";
+  const EntrancePlane& e = s.plane;
+  o << "entrance plane: " << e.parameterization << " at z " << format_number(e.z) << " mm, radius "
+    << format_number(e.radius_x) << " x " << format_number(e.radius_y) << " mm, field |dx| <= "
+    << format_number(e.max_dx) << ", |dy| <= " << format_number(e.max_dy) << "\n";
+  o << "  paraxial pupil z: x " << format_number(e.pupil_z_x) << " mm, y " << format_number(e.pupil_z_y) << " mm\n";
+  for (const std::string& n : e.notes) o << "  note: " << n << "\n";
+  o << "outputs: " << POLYC_OUTPUT_X << ", " << POLYC_OUTPUT_Y;
+  if (s.sensor_direction) o << ", " << POLYC_OUTPUT_DX << ", " << POLYC_OUTPUT_DY;
+  if (s.stop_passes) o << ", " << names::stop_output(1, 'x') << ", " << names::stop_output(1, 'y') << " ... per stop pass";
+  if (s.transmittance) o << ", " << POLYC_OUTPUT_T;
+  if (s.jacobian)
+    o << ", " << names::jacobian_output(POLYC_OUTPUT_X, "<input>") << ", "
+      << names::jacobian_output(POLYC_OUTPUT_Y, "<input>");
+  o << "\n";
+  const PathOptions& p = s.path_options;
+  o << "path options: entrance z " << format_number(p.entrance_z) << " mm, "
+    << (p.vary_zoom ? "zoom quadratic in t" : "zoom position " + std::to_string(p.zoom)) << "\n";
+  return o.str();
+}
+
 std::vector<std::string> output_names(const ExpansionSetup& s, int stop_passes) {
-  std::vector<std::string> n = {"x", "y"};
+  std::vector<std::string> n = {POLYC_OUTPUT_X, POLYC_OUTPUT_Y};
   if (s.sensor_direction) {
-    n.push_back("dx");
-    n.push_back("dy");
+    n.push_back(POLYC_OUTPUT_DX);
+    n.push_back(POLYC_OUTPUT_DY);
   }
   if (s.stop_passes)
     for (int k = 1; k <= stop_passes; ++k) {
-      n.push_back("stop" + std::to_string(k) + "_x");
-      n.push_back("stop" + std::to_string(k) + "_y");
+      n.push_back(names::stop_output(k, 'x'));
+      n.push_back(names::stop_output(k, 'y'));
     }
-  if (s.transmittance) n.push_back("T");
+  if (s.transmittance) n.push_back(POLYC_OUTPUT_T);
   if (s.jacobian)
-    for (const char* o : {"x", "y"})
-      for (const poly::Variable& v : s.inputs) n.push_back(std::string("jac_") + o + "_" + v.name);
+    for (const char* o : {POLYC_OUTPUT_X, POLYC_OUTPUT_Y})
+      for (const poly::Variable& v : s.inputs) n.push_back(names::jacobian_output(o, v.name));
   return n;
 }
 
+optics::ExpansionSpace expansion_space(const ExpansionSetup& s) {
+  const VariableLayout& L = s.layout;
+  optics::ExpansionSpace space;
+  space.degree = s.degree;
+  if (L.lambda >= 0) space.lambda_scale = 1; // the layout as a space, to check that they agree
+  if (L.zoom >= 0) space.zoom_scale = 1;
+  if (L.x != 0 || L.y != 1 || L.dx != 2 || L.dy != 3 || L.lambda != space.lambda_variable() ||
+      L.zoom != space.zoom_variable() || L.count != space.variables() || int(s.inputs.size()) != L.count)
+    throw std::logic_error("expansion setup: the variable layout is not the construction kit's");
+  const auto in = [&](int v) -> const poly::Variable& { return s.inputs[size_t(v)]; };
+  space.centre = {in(L.x).offset, in(L.y).offset, in(L.dx).offset, in(L.dy).offset, +1};
+  space.scale = {in(L.x).scale, in(L.y).scale, in(L.dx).scale, in(L.dy).scale};
+  space.lambda_nm = L.lambda >= 0 ? in(L.lambda).offset : s.scene.lambda_nm;
+  space.lambda_scale = L.lambda >= 0 ? in(L.lambda).scale : 0.0;
+  space.zoom = L.zoom >= 0 ? in(L.zoom).offset : 0.0;
+  space.zoom_scale = L.zoom >= 0 ? in(L.zoom).scale : 0.0;
+  return space;
+}
+
 poly::PolySystem expand_path(const LightPath& path, const ExpansionSetup& s) {
-  const auto table = poly::MonomialTable::get(s.layout.count, s.degree);
-  const Parameters p = parameters(s, table, {&path});
-  PathState<Tps> st = entrance_state(s, table);
+  const optics::ExpansionSpace space = expansion_space(s);
+  const Parameters p = parameters(space, {&path});
+  PathState<Tps> st = start_state(space);
   require(walk(path, st, p.lambda, p.zoom, walk_options(s), &p.indices), path.path.name);
   return to_system(outcome_of(st), s, path.path.name);
 }
@@ -289,7 +330,8 @@ std::vector<poly::PolySystem> expand_all(const LensSystem& lens, const Expansion
   std::vector<const LightPath*> pieces = {&seg.image};
   for (const LightPath& c : seg.chain) pieces.push_back(&c);
   for (const LightPath& t : seg.turn) pieces.push_back(&t);
-  const Parameters p = parameters(s, table, pieces);
+  const optics::ExpansionSpace space = expansion_space(s), vertex_space = unit_space(space);
+  const Parameters p = parameters(space, pieces);
   const bool ghosts = s.scene.ghosts;
 
   // Ghost ordinals in enumerate_paths order (J ascending, then I ascending).
@@ -317,22 +359,22 @@ std::vector<poly::PolySystem> expand_all(const LensSystem& lens, const Expansion
   double prefix_end = 0, suffix_end = 0;
   parallel_for(first_used < n ? 2 : 1, threads, [&](int task) {
     if (task == 0) {
-      PathState<Tps> st = entrance_state(s, table);
-      require(walk(seg.image, 0, seg.vertex[0], st, p.lambda, p.zoom, walk_options(s), &p.indices), "image");
+      PathState<Tps> st = start_state(space);
+      require(walk(seg.image, 0, seg.vertex[0], st, p.lambda, p.zoom, walk_options(s), &p.indices), POLYC_PATH_IMAGE);
       for (int k = 0; k < n; ++k) {
         if (ghosts && can_reflect(lens, k)) at_vertex[size_t(k)] = st;
         require(walk(seg.image, seg.vertex[size_t(k)], seg.vertex[size_t(k) + 1], st, p.lambda, p.zoom, walk_options(s), &p.indices),
-                "image");
+                POLYC_PATH_IMAGE);
       }
       require(walk(seg.image, seg.vertex[size_t(n)], seg.image.path.events.size(), st, p.lambda, p.zoom,
                    walk_options(s), &p.indices),
-              "image");
-      if (s.scene.image_path) systems[0] = to_system(outcome_of(st), s, "image");
+              POLYC_PATH_IMAGE);
+      if (s.scene.image_path) systems[0] = to_system(outcome_of(st), s, POLYC_PATH_IMAGE);
       prefix_end = now_s();
       return;
     }
     for (int i = n - 1; i >= first_used; --i)
-      suffix[size_t(i)] = suffix_map(seg, i, i + 1 < n ? &suffix[size_t(i) + 1] : nullptr, s, table, p);
+      suffix[size_t(i)] = suffix_map(seg, i, i + 1 < n ? &suffix[size_t(i) + 1] : nullptr, s, vertex_space, table, p);
     suffix_end = now_s();
   });
   const double t1 = now_s();

@@ -29,12 +29,25 @@ struct ExpansionSetup {
 // cannot be modelled (degree out of range, empty wavelength band, zoom on a lens without zoom).
 ExpansionSetup make_setup(const LensSystem& lens, const Scene& scene, int degree = -1);
 
-// Output names in order: x, y[, dx, dy][, stop1_x, stop1_y, ...][, T][, jac_x_<in>..., jac_y_<in>...].
+// The setup's variables as the construction kit's ExpansionSpace (optics/expansion.h): degree,
+// scales and offsets of setup.inputs, λ and zoom as constants when they are fixed. Every
+// expansion below starts from optics::ray_variables / lambda_variable / zoom_variable of it and
+// pushes the series through optics::transfer (walk.h): one way to expand a path.
+optics::ExpansionSpace expansion_space(const ExpansionSetup& setup);
+
+// The setup as text, one item per line (the degree, each input with offset and scale, the
+// entrance plane, the outputs built, the path options), for `--print-after=setup`; deterministic
+// (numbers in their shortest round-trip form).
+std::string to_text(const ExpansionSetup& setup);
+
+// Output names in order (spelled by polyc.h: POLYC_OUTPUT_*, names::stop_output,
+// names::jacobian_output): x, y[, dx, dy][, stop1_x, stop1_y, ...][, T][, jac_x_<in>..., jac_y_<in>...].
 // Positions in mm at the sensor plane / stop plane; T is the transmittance (0..1); jac_o_i is
 // ∂o/∂i per physical unit of input i.
 std::vector<std::string> output_names(const ExpansionSetup& setup, int stop_passes);
 
-// The expansion of one path by walking all its events with series arithmetic.
+// The expansion of one path by walking all its events with series arithmetic (the same walk as
+// optics::expand_path, plus the stop passes and T).
 poly::PolySystem expand_path(const LightPath& path, const ExpansionSetup& setup);
 
 struct ExpandTimings {

@@ -3,6 +3,8 @@
 
 #include "frontend/print.h"
 
+#include "polyc/polyc.h"
+
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
@@ -123,7 +125,7 @@ private:
   }
   void record_stop(int i) {
     ++out_.stop_passes;
-    record("stop" + std::to_string(out_.stop_passes), i, lens_.surfaces[size_t(i)].semi_aperture);
+    record(optics::stop_label(out_.stop_passes), i, lens_.surfaces[size_t(i)].semi_aperture);
   }
   void push(const Event& e, const Dispersion* beyond) {
     out_.path.events.push_back(e);
@@ -146,7 +148,7 @@ void start(PathBuilder& b, const LensSystem& lens, const PathOptions& options) {
 
 void finish(PathBuilder& b, const LensSystem& lens) {
   const int n = int(lens.surfaces.size());
-  b.record("sensor", n, 0.0);
+  b.record(optics::kSensorLabel, n, 0.0);
 }
 
 } // namespace
@@ -227,7 +229,7 @@ ZoomQuadratic zoom_quadratic(const Surface& surface, int zoom_count) {
 LightPath image_path(const LensSystem& lens, const PathOptions& options) {
   check_lens(lens);
   LightPath out;
-  out.path.name = "image";
+  out.path.name = POLYC_PATH_IMAGE;
   PathBuilder b(lens, options, out);
   const int n = int(lens.surfaces.size());
   b.reserve(size_t(n));
@@ -282,7 +284,7 @@ SharedSegments shared_segments(const LensSystem& lens, const PathOptions& option
   check_lens(lens);
   const int n = int(lens.surfaces.size());
   SharedSegments seg;
-  seg.image.path.name = "image";
+  seg.image.path.name = POLYC_PATH_IMAGE;
   {
     PathBuilder b(lens, options, seg.image);
     start(b, lens, options);
@@ -334,12 +336,12 @@ std::vector<LightPath> enumerate_paths(const LensSystem& lens, const Scene& scen
 }
 
 std::string ghost_name(int i, int j) {
-  return "ghost_" + std::to_string(i + 1) + "_" + std::to_string(j + 1);
+  return names::ghost_path(i + 1, j + 1);
 }
 
 PathSelector parse_path_selector(const std::string& text, const LensSystem& lens) {
   PathSelector sel;
-  if (text == "image") return sel;
+  if (text == POLYC_PATH_IMAGE) return sel;
   const int n = int(lens.surfaces.size());
   std::string rest;
   if (text.rfind("ghost:", 0) == 0) rest = text.substr(6);

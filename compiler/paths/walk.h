@@ -1,12 +1,14 @@
-// Following a light path (or a piece of one) for any scalar type: the optics core's transfer plus
-// what the paths stage adds on top — the stop passes it records and the Fresnel transmittance
-// product. S = double is the exact reference, S = Tps yields the expansion of every output.
+// Following a light path (or a piece of one) for any scalar type: the optics core's transfer loop
+// with an observer that adds what the paths stage needs — the stop passes it records, the Fresnel
+// transmittance product and (S = double) the first vignetting. S = double is the exact
+// reference, S = Tps yields the expansion of every output.
 #pragma once
 
 #include "compiler/optics/transfer.h"
 #include "compiler/paths/fresnel.h"
 #include "compiler/paths/light_paths.h"
 
+#include <type_traits>
 #include <utility>
 #include <vector>
 
@@ -82,45 +84,52 @@ struct WalkStatus {
   bool ok() const { return fatal.ok(); }
 };
 
-namespace detail {
-inline bool outside_aperture(double x, double y, double semi_aperture) {
-  return semi_aperture > 0.0 && x * x + y * y > semi_aperture * semi_aperture;
-}
-} // namespace detail
+// What the paths stage adds to optics::transfer's loop, as its observer: the first semi-aperture
+// the ray passes outside (S = double only: the series have no apertures), the stop passes and
+// the Fresnel product.
+template <class S>
+class WalkObserver {
+public:
+  WalkObserver(const LightPath& segment, PathState<S>& state, const S& lambda_nm, const WalkOptions& options,
+               const IndexTable<S>* indices, optics::TraceStatus& vignetted)
+      : segment_(segment), state_(state), lambda_nm_(lambda_nm), options_(options), indices_(indices),
+        vignetted_(vignetted) {}
 
-// Walk events [begin, end) of `segment`, updating `state`.
+  void operator()(const optics::Event& e, std::size_t i, const optics::Ray<S>& ray, const optics::InterfaceHit<S>* hit) {
+    if constexpr (std::is_same_v<S, double>) {
+      if (vignetted_.ok()) {
+        const bool out = hit ? outside_aperture(hit->surface.x, hit->surface.y, e.semi_aperture)
+                         : e.kind == optics::EventKind::Record ? outside_aperture(ray.x, ray.y, e.semi_aperture)
+                                                               : false;
+        if (out) vignetted_ = {optics::RayStatus::Vignetted, e.surface, int(i)};
+      }
+    }
+    if (options_.stops && optics::is_stop_pass(e)) state_.stops.push_back({ray.x, ray.y});
+    if (hit && options_.transmittance)
+      state_.transmittance = state_.transmittance * fresnel_factor(e, segment_.beyond[i], *hit, lambda_nm_, indices_);
+  }
+
+private:
+  static bool outside_aperture(double x, double y, double semi_aperture) {
+    return semi_aperture > 0.0 && x * x + y * y > semi_aperture * semi_aperture;
+  }
+
+  const LightPath& segment_;
+  PathState<S>& state_;
+  const S& lambda_nm_;
+  const WalkOptions& options_;
+  const IndexTable<S>* indices_;
+  optics::TraceStatus& vignetted_;
+};
+
+// Walk events [begin, end) of `segment`, updating `state`: optics::transfer with a WalkObserver.
 template <class S>
 WalkStatus walk(const LightPath& segment, std::size_t begin, std::size_t end, PathState<S>& state,
                 const S& lambda_nm, const S& zoom, const WalkOptions& options = {},
                 const IndexTable<S>* indices = nullptr) {
   WalkStatus status;
-  if (!optics::valid_direction(state.ray)) {
-    status.fatal = {optics::RayStatus::BadInput, -1, -1};
-    return status;
-  }
-  optics::InterfaceHit<S> hit;
-  for (std::size_t i = begin; i < end && i < segment.path.events.size(); ++i) {
-    const optics::Event& e = segment.path.events[i];
-    const bool interface = e.kind == optics::EventKind::Refract || e.kind == optics::EventKind::Reflect;
-    const optics::RayStatus r = optics::apply_event(e, state.ray, lambda_nm, zoom, interface ? &hit : nullptr);
-    if (r != optics::RayStatus::Ok) {
-      status.fatal = {r, e.surface, int(i)};
-      return status;
-    }
-    if constexpr (std::is_same_v<S, double>) {
-      if (status.vignetted.ok()) {
-        const bool out = interface ? detail::outside_aperture(hit.surface.x, hit.surface.y, e.semi_aperture)
-                         : e.kind == optics::EventKind::Record
-                             ? detail::outside_aperture(state.ray.x, state.ray.y, e.semi_aperture)
-                             : false;
-        if (out) status.vignetted = {optics::RayStatus::Vignetted, e.surface, int(i)};
-      }
-    }
-    if (e.kind == optics::EventKind::Record && options.stops && e.label != "sensor")
-      state.stops.push_back({state.ray.x, state.ray.y});
-    if (interface && options.transmittance)
-      state.transmittance = state.transmittance * fresnel_factor(e, segment.beyond[i], hit, lambda_nm, indices);
-  }
+  status.fatal = optics::transfer(segment.path, begin, end, state.ray, lambda_nm, zoom,
+                                  WalkObserver<S>(segment, state, lambda_nm, options, indices, status.vignetted));
   return status;
 }
 
