@@ -4,6 +4,8 @@
 #include "compiler/paths/expand.h"
 #include "compiler/poly/poly_system.h"
 #include "frontend/load.h"
+#include "frontend/print.h"
+#include "polyc/polyc.h"
 #include "tests/paths/sample_rays.h"
 #include "tests/paths/test_lenses.h"
 
@@ -230,6 +232,67 @@ TEST_CASE("setup errors are clear", "[paths][expand]") {
   scene.vary_wavelength = true;
   scene.lambda_min_nm = scene.lambda_max_nm = 500;
   CHECK_THROWS_WITH(make_setup(lens, scene, 3), Catch::Contains("band is empty"));
+}
+
+TEST_CASE("the setup prints its degree, inputs, entrance plane, outputs and path options", "[paths][expand]") {
+  const LensSystem lens = load_fx(test::kTessarFx, "brendel-tessar.fx");
+  Scene scene;
+  scene.vary_wavelength = true; // 440..660 nm: centre 550, half band 110
+  scene.out_jacobian = true;
+  const ExpansionSetup setup = make_setup(lens, scene, 5);
+  const std::string text = to_text(setup);
+  INFO(text);
+  using frontend::format_number;
+  CHECK(text.rfind("setup: degree 5, 5 inputs\n", 0) == 0);
+  CHECK_THAT(text, Catch::Contains("  input x: offset 0, scale " + format_number(setup.plane.radius_x) + "\n"));
+  CHECK_THAT(text, Catch::Contains("  input dy: offset 0, scale " + format_number(setup.plane.max_dy) + "\n"));
+  CHECK_THAT(text, Catch::Contains("  input lambda: offset 550, scale 110\n"));
+  CHECK_THAT(text, Catch::Contains("  fixed zoom position 0\n"));
+  CHECK_THAT(text, !Catch::Contains("fixed lambda"));
+  CHECK_THAT(text, Catch::Contains("entrance plane: pupil at z " + format_number(setup.plane.z) + " mm"));
+  CHECK_THAT(text, Catch::Contains("outputs: x, y, stop1_x, stop1_y ... per stop pass, T, jac_x_<input>, jac_y_<input>\n"));
+  CHECK_THAT(text, Catch::Contains("path options: entrance z " + format_number(setup.path_options.entrance_z) +
+                                       " mm, zoom position 0\n"));
+  // The tessar's pupil lies 13.84 mm behind its first vertex, 18.33 mm in radius (optics.md).
+  CHECK(setup.plane.z == Approx(13.84).margin(0.01));
+  CHECK(setup.plane.radius_x == Approx(18.33).margin(0.01));
+  // Deterministic: the same scene prints the same text.
+  CHECK(to_text(make_setup(lens, scene, 5)) == text);
+
+  scene.vary_wavelength = false;
+  scene.out_jacobian = false;
+  scene.out_stop_passes = false;
+  scene.out_sensor_direction = true;
+  scene.parameterization = "vertex";
+  const std::string vertex = to_text(make_setup(lens, scene, 3));
+  INFO(vertex);
+  CHECK(vertex.rfind("setup: degree 3, 4 inputs\n", 0) == 0);
+  CHECK_THAT(vertex, Catch::Contains("  fixed lambda 587.56 nm\n"));
+  CHECK_THAT(vertex, Catch::Contains("entrance plane: vertex at z 0 mm"));
+  CHECK_THAT(vertex, Catch::Contains("outputs: x, y, dx, dy, T\n"));
+}
+
+TEST_CASE("the paths stage's variables are the construction kit's space", "[paths][expand]") {
+  const LensSystem lens = load_fx(test::kCanonZoomFx, "canon-zoom.fx");
+  Scene scene;
+  scene.vary_wavelength = true;
+  scene.vary_zoom = true;
+  const ExpansionSetup setup = make_setup(lens, scene, 3);
+  const optics::ExpansionSpace space = expansion_space(setup);
+  CHECK(space.degree == 3);
+  CHECK(space.variables() == setup.layout.count);
+  CHECK(space.lambda_variable() == setup.layout.lambda);
+  CHECK(space.zoom_variable() == setup.layout.zoom);
+  const std::vector<poly::Variable> inputs = space.inputs();
+  REQUIRE(inputs.size() == setup.inputs.size());
+  for (std::size_t v = 0; v < inputs.size(); ++v) {
+    CHECK(inputs[v].name == setup.inputs[v].name);
+    CHECK(inputs[v].offset == setup.inputs[v].offset);
+    CHECK(inputs[v].scale == setup.inputs[v].scale);
+  }
+  CHECK(setup.inputs[size_t(setup.layout.zoom)].name == POLYC_INPUT_ZOOM);
+  CHECK(setup.inputs[size_t(setup.layout.zoom)].offset == 0.5);
+  CHECK(setup.inputs[size_t(setup.layout.lambda)].offset == 550.0);
 }
 
 TEST_CASE("every bundled lens: all paths expand and follow the exact trace near the axis", "[paths][expand][lenses]") {
