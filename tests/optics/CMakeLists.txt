@@ -10,5 +10,5 @@ target_compile_definitions(optics_test PRIVATE POLYC_SOURCE_DIR="${PROJECT_SOURC
 
 # The generator of docs/accuracy.md's tables (not a test: prints markdown).
 add_executable(optics_accuracy_report accuracy_report.cpp)
-target_link_libraries(optics_accuracy_report PRIVATE polyc_optics polyc_warnings)
+target_link_libraries(optics_accuracy_report PRIVATE polyc_optics polyc_frontend polyc_warnings)
 target_include_directories(optics_accuracy_report PRIVATE ${PROJECT_SOURCE_DIR})

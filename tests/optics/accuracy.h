@@ -4,7 +4,7 @@
 // accuracy tests and the docs/accuracy.md report generator.
 #pragma once
 #include "compiler/optics/expansion.h"
-#include "compiler/optics/paraxial.h"
+#include "tests/optics/expansion_paraxial.h"
 #include "compiler/optics/trace.h"
 #include "tests/optics/tessar.h"
 
@@ -26,13 +26,13 @@ struct AccuracySetup {
 inline AccuracySetup accuracy_setup() {
   AccuracySetup s;
   s.tessar = tessar_path(false);
-  const ParaxialData p = paraxial_data(s.tessar.path);
+  const frontend::FirstOrderData p = expansion_paraxial_data(s.tessar.path);
   s.entrance_pupil = p.x.entrance_pupil;
   s.pupil_radius = p.x.entrance_pupil_radius;
   s.object_z = s.entrance_pupil - s.object_distance;
   // Image distance for an object at distance d in front of the first vertex: the transfer
   // P(s) M P(d) has b = 0, so s = −(a d + b) / (c d + d_).
-  const Abcd& m = p.x.matrix;
+  const frontend::Abcd& m = p.x.matrix;
   const double d = -s.object_z;
   s.image_distance = -(m.a * d + m.b) / (m.c * d + m.d);
   Event prop;

@@ -1,17 +1,19 @@
-// Every bundled lens (lenses/*.lens): the ABCD-matrix paraxial data of the optics core agrees
-// with the frontend's independent y–nu marginal-ray trace in both meridians, the axial ray traces
-// cleanly, and degree-3 expansion and per-element composition agree.
+// Every bundled lens (lenses/*.lens): the ABCD matrices of the degree-1 expansion of the image
+// path (the construction kit) equal those of the frontend's y–nu engine, the one polyc uses, in
+// both meridians, and so does everything derived from them; the axial ray traces cleanly, and
+// degree-3 expansion and per-element composition agree.
 #include "compiler/optics/expansion.h"
-#include "compiler/optics/paraxial.h"
 #include "compiler/optics/trace.h"
 #include "compiler/paths/light_paths.h"
 #include "frontend/load.h"
 #include "frontend/paraxial.h"
+#include "tests/optics/expansion_paraxial.h"
 
 #include <catch2/catch.hpp>
 
 #include <cmath>
 #include <filesystem>
+#include <utility>
 
 using namespace polyc;
 using namespace polyc::optics;
@@ -20,6 +22,20 @@ namespace {
 bool close(double a, double b, double rel) {
   if (std::isinf(a) || std::isinf(b)) return std::isinf(a) && std::isinf(b);
   return std::abs(a - b) <= rel * (1.0 + std::abs(a) + std::abs(b));
+}
+
+void check_same(const frontend::MeridianData& kit, const frontend::MeridianData& ynu) {
+  CHECK(close(kit.matrix.a, ynu.matrix.a, 1e-9));
+  CHECK(close(kit.matrix.b, ynu.matrix.b, 1e-9));
+  CHECK(close(kit.matrix.c, ynu.matrix.c, 1e-9));
+  CHECK(close(kit.matrix.d, ynu.matrix.d, 1e-9));
+  CHECK(kit.afocal == ynu.afocal);
+  for (auto [a, b] : {std::pair{kit.efl, ynu.efl}, {kit.bfd, ynu.bfd}, {kit.ffd, ynu.ffd},
+                      {kit.front_principal, ynu.front_principal}, {kit.rear_principal, ynu.rear_principal},
+                      {kit.entrance_pupil, ynu.entrance_pupil}, {kit.entrance_pupil_radius, ynu.entrance_pupil_radius},
+                      {kit.exit_pupil, ynu.exit_pupil}, {kit.exit_pupil_radius, ynu.exit_pupil_radius},
+                      {kit.f_number, ynu.f_number}})
+    CHECK(close(a, b, 1e-8));
 }
 } // namespace
 
@@ -35,7 +51,17 @@ TEST_CASE("bundled lenses: ABCD paraxial data equals the frontend's y-nu trace",
       paths::PathOptions options;
       options.zoom = zoom;
       const paths::LightPath image = paths::image_path(lens, options);
-      const ParaxialData mine = paraxial_data(image.path, kLambdaD_nm);
+      const frontend::FirstOrderData mine = testing::expansion_paraxial_data(image.path, kLambdaD_nm);
+      const frontend::FirstOrderData ynu = frontend::first_order_data(lens, zoom, kLambdaD_nm);
+      check_same(mine.x, ynu.x);
+      check_same(mine.y, ynu.y);
+      CHECK(mine.anamorphic == ynu.anamorphic);
+      CHECK(mine.has_stop == ynu.has_stop);
+      CHECK(mine.stop_radius == ynu.stop_radius);
+      CHECK(close(mine.n_object, ynu.n_object, 1e-15));
+      CHECK(close(mine.n_image, ynu.n_image, 1e-15));
+      CHECK(close(mine.total_track, ynu.total_track, 1e-12));
+      CHECK(close(mine.sensor_distance, ynu.sensor_distance, 1e-12));
       const frontend::ParaxialData fx = frontend::paraxial_data(lens, zoom, frontend::Meridian::X);
       const frontend::ParaxialData fy = frontend::paraxial_data(lens, zoom, frontend::Meridian::Y);
       // The frontend's "efl" is the rear focal length n_out / P (they differ only in the eye).

@@ -3,7 +3,7 @@
 // normalized inputs, cylinders, an asphere and a two-bounce (ghost-like) path too. Degree 1 is
 // the product of the elements' ABCD matrices.
 #include "compiler/optics/expansion.h"
-#include "compiler/optics/paraxial.h"
+#include "tests/optics/expansion_paraxial.h"
 #include "compiler/optics/trace.h"
 #include "tests/optics/tessar.h"
 
@@ -107,15 +107,15 @@ TEST_CASE("cylinders, an asphere and a two-bounce path: both routes agree", "[ki
 
 TEST_CASE("degree 1 is the product of the element ABCD matrices", "[kit][paraxial]") {
   const auto tessar = testing::tessar_path(false);
-  Abcd product; // identity
+  frontend::Abcd product; // identity
   for (const Event& e : tessar.path.events) {
     Path one;
     one.events = {e};
-    const Abcd m = abcd_x(one);
+    const frontend::Abcd m = testing::expansion_abcd_x(one);
     product = {m.a * product.a + m.b * product.c, m.a * product.b + m.b * product.d,
                m.c * product.a + m.d * product.c, m.c * product.b + m.d * product.d};
   }
-  const Abcd whole = abcd_x(tessar.path);
+  const frontend::Abcd whole = testing::expansion_abcd_x(tessar.path);
   CHECK(product.a == Approx(whole.a).epsilon(1e-13));
   CHECK(product.b == Approx(whole.b).epsilon(1e-13));
   CHECK(product.c == Approx(whole.c).epsilon(1e-13));

@@ -1,7 +1,8 @@
-// Paraxial data from the degree-1 expansion: the tessar's published focal length and back focus,
-// the thick-lens formulas, and the pupils checked against the exact tracer with tiny rays.
-#include "compiler/optics/paraxial.h"
+// Paraxial data from the degree-1 expansion (tests/optics/expansion_paraxial.h, the check of the
+// frontend's y–nu engine): the tessar's published focal length and back focus, the thick-lens
+// formulas, and the pupils checked against the exact tracer with tiny rays.
 #include "compiler/optics/trace.h"
+#include "tests/optics/expansion_paraxial.h"
 #include "tests/optics/tessar.h"
 
 #include <catch2/catch.hpp>
@@ -10,10 +11,13 @@
 
 using namespace polyc;
 using namespace polyc::optics;
+using frontend::Abcd;
+using frontend::FirstOrderData;
+using testing::expansion_paraxial_data;
 
 TEST_CASE("tessar paraxial data: EFL 100.0 +- 0.1 mm, BFD 79.83 mm at the d line", "[paraxial]") {
   const auto tessar = testing::tessar_path();
-  const ParaxialData p = paraxial_data(tessar.path, kLambdaD_nm);
+  const FirstOrderData p = expansion_paraxial_data(tessar.path, kLambdaD_nm);
   CHECK_FALSE(p.anamorphic);
   CHECK(p.has_stop);
   CHECK(p.stop_radius == 15.0);
@@ -51,7 +55,7 @@ TEST_CASE("thick lens: power, back focus and principal planes match the lensmake
   b.after = nullptr;
   Path path;
   path.events = {a, p, b};
-  const ParaxialData d = paraxial_data(path);
+  const FirstOrderData d = expansion_paraxial_data(path);
   const double power = (n - 1) * (1 / r1 - 1 / r2 + (n - 1) * t / (n * r1 * r2));
   const double f = 1 / power;
   CHECK(d.x.efl == Approx(f).epsilon(1e-12));
@@ -64,7 +68,7 @@ TEST_CASE("thick lens: power, back focus and principal planes match the lensmake
 
 TEST_CASE("tessar pupils agree with tiny exactly traced chief and marginal rays", "[paraxial]") {
   const auto tessar = testing::tessar_path();
-  const ParaxialData p = paraxial_data(tessar.path);
+  const FirstOrderData p = expansion_paraxial_data(tessar.path);
   const double u = 1e-6; // small enough that third-order terms are below 1e-12 relative
   // A chief ray aimed at the entrance pupil's centre crosses the stop on the axis.
   const TraceResult chief = trace(tessar.path, {-p.x.entrance_pupil * u, 0, u, 0, +1}, kLambdaD_nm);

@@ -1,9 +1,10 @@
-// `polyc info LENS`: first-order data of the image path from its degree-1 Taylor expansion (the
-// ABCD matrix): focal length, back focus, principal planes, pupils, f-number, per zoom position.
+// `polyc info LENS`: first-order data of the lens from its ABCD matrices (the y–nu engine,
+// frontend/paraxial.h; tests check it against the image path's degree-1 Taylor expansion): focal
+// length, back focus, principal planes, pupils, f-number, per zoom position.
 #include "commands.h"
 #include "ray_command.h"
 
-#include "compiler/optics/paraxial.h"
+#include "frontend/paraxial.h"
 
 #include <iostream>
 
@@ -33,13 +34,7 @@ POLYC_COMMAND("info", "Print the paraxial data of a lens (from its ABCD matrix)"
       if (lens.zoom_count() > 1)
         std::cout << "\nzoom position " << z << (lens.zoom_positions.empty() ? "" : " (" + lens.zoom_positions[std::size_t(z)] + ")")
                   << ":\n";
-      const paths::LightPath path = cli::image_path_for(lens, *o, z);
-      try {
-        std::cout << optics::format_paraxial(optics::paraxial_data(path.path, o->lambda_nm));
-      } catch (const std::exception& e) {
-        std::cerr << "polyc info: error: " << e.what() << "\n";
-        return cli::kError;
-      }
+      std::cout << frontend::format_first_order(frontend::first_order_data(lens, z, o->lambda_nm));
     }
     return cli::kOk;
   };
