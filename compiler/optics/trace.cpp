@@ -31,24 +31,13 @@ std::string describe(const TraceStatus& s) {
   return "unknown";
 }
 
-namespace {
-bool outside(double x, double y, double semi_aperture) {
-  return semi_aperture > 0.0 && x * x + y * y > semi_aperture * semi_aperture;
-}
-} // namespace
-
 TraceResult trace(const Path& path, const Ray<double>& in, double lambda_nm, double zoom) {
   TraceResult result;
   result.ray = in;
   TraceStatus vignetted;
   auto observer = [&](const Event& e, std::size_t i, const Ray<double>& ray, const InterfaceHit<double>* hit) {
-    bool out = false;
-    if (hit) out = outside(hit->surface.x, hit->surface.y, e.semi_aperture);
-    if (e.kind == EventKind::Record) {
-      out = outside(ray.x, ray.y, e.semi_aperture);
-      result.records.push_back({e.label, e.surface, ray});
-    }
-    if (out && vignetted.ok()) vignetted = {RayStatus::Vignetted, e.surface, int(i)};
+    if (e.kind == EventKind::Record) result.records.push_back({e.label, e.surface, ray});
+    if (vignetted.ok() && outside_semi_aperture(e, ray, hit)) vignetted = {RayStatus::Vignetted, e.surface, int(i)};
   };
   const TraceStatus fatal = transfer(path, result.ray, lambda_nm, zoom, observer);
   if (!fatal.ok()) {

@@ -51,6 +51,16 @@ RayStatus apply_event(const Event& e, Ray<S>& ray, const S& lambda_nm, const S& 
   return RayStatus::Ok;
 }
 
+// The vignetting rule of the exact tracer, for observers with S = double: after event `e` the ray
+// lies outside the event's clear semi-aperture (0 = unlimited) — at the true hit point of an
+// interface, or at the recorded ray of a Record (a stop pass).
+inline bool outside_semi_aperture(const Event& e, const Ray<double>& ray_after, const InterfaceHit<double>* hit) {
+  const double r = e.semi_aperture;
+  auto outside = [r](double x, double y) { return r > 0.0 && x * x + y * y > r * r; };
+  if (e.kind == EventKind::Record) return outside(ray_after.x, ray_after.y);
+  return hit && outside(hit->surface.x, hit->surface.y);
+}
+
 // Does nothing; the default observer.
 struct NoObserver {
   template <class S> void operator()(const Event&, std::size_t, const Ray<S>&, const InterfaceHit<S>*) const {}

@@ -85,8 +85,8 @@ struct WalkStatus {
 };
 
 // What the paths stage adds to optics::transfer's loop, as its observer: the first semi-aperture
-// the ray passes outside (S = double only: the series have no apertures), the stop passes and
-// the Fresnel product.
+// the ray passes outside (S = double only, the exact tracer's rule: the series have no
+// apertures), the stop passes and the Fresnel product.
 template <class S>
 class WalkObserver {
 public:
@@ -97,12 +97,8 @@ public:
 
   void operator()(const optics::Event& e, std::size_t i, const optics::Ray<S>& ray, const optics::InterfaceHit<S>* hit) {
     if constexpr (std::is_same_v<S, double>) {
-      if (vignetted_.ok()) {
-        const bool out = hit ? outside_aperture(hit->surface.x, hit->surface.y, e.semi_aperture)
-                         : e.kind == optics::EventKind::Record ? outside_aperture(ray.x, ray.y, e.semi_aperture)
-                                                               : false;
-        if (out) vignetted_ = {optics::RayStatus::Vignetted, e.surface, int(i)};
-      }
+      if (vignetted_.ok() && optics::outside_semi_aperture(e, ray, hit))
+        vignetted_ = {optics::RayStatus::Vignetted, e.surface, int(i)};
     }
     if (options_.stops && optics::is_stop_pass(e)) state_.stops.push_back({ray.x, ray.y});
     if (hit && options_.transmittance)
@@ -110,10 +106,6 @@ public:
   }
 
 private:
-  static bool outside_aperture(double x, double y, double semi_aperture) {
-    return semi_aperture > 0.0 && x * x + y * y > semi_aperture * semi_aperture;
-  }
-
   const LightPath& segment_;
   PathState<S>& state_;
   const S& lambda_nm_;
