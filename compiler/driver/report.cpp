@@ -53,13 +53,7 @@ std::vector<int> terms_per_degree(const poly::Output& output, int degree, double
   return c;
 }
 
-std::string format_setup(const Compilation& c) {
-  // TODO(merge): paths::to_text(c.setup)
-  std::ostringstream o;
-  o << "degree " << c.setup.degree << "\n";
-  for (const poly::Variable& v : c.setup.inputs) o << "input " << v.name << " offset " << v.offset << " scale " << v.scale << "\n";
-  return o.str();
-}
+std::string format_setup(const Compilation& c) { return paths::to_text(c.setup); }
 
 std::string format_paths(const Compilation& m) {
   std::ostringstream o;

@@ -3,6 +3,7 @@
 
 #include "compiler/fit/cost.h"
 #include "compiler/paths/expand.h"
+#include "polyc/polyc.h"
 
 #include <chrono>
 #include <cstdio>

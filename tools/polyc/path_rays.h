@@ -95,7 +95,7 @@ inline int eval_path_rows(const driver::Compilation& c, const optics::RayTable& 
   std::vector<double> values(system.outputs.size()), physical(setup.inputs.size());
   std::vector<double> stop_radius;
   for (const optics::Event& e : path.path.events)
-    if (e.kind == optics::EventKind::Record && e.label != "sensor") stop_radius.push_back(e.semi_aperture);
+    if (optics::is_stop_pass(e)) stop_radius.push_back(e.semi_aperture);
   std::vector<std::vector<double>> device_values; // every row on the OpenCL device first
   if (opencl_device) {
     try {
