@@ -86,7 +86,6 @@ class Parser {
  private:
   // ---- token helpers ----------------------------------------------------------------------
   const Token& cur() const { return toks_[pos_]; }
-  const Token& peek(size_t n = 1) const { return toks_[std::min(pos_ + n, toks_.size() - 1)]; }
   bool at(Kind k) const { return cur().kind == k; }
   bool is_word(std::string_view w) const { return at(Kind::Identifier) && cur().text == w; }
   const Token& advance() {

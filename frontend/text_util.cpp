@@ -34,6 +34,18 @@ std::vector<Word> split_words(std::string_view line) {
   return words;
 }
 
+std::vector<std::string> split_list(std::string_view text, char separator) {
+  std::vector<std::string> items;
+  while (!text.empty()) {
+    const size_t end = text.find(separator);
+    std::string_view item = text.substr(0, end);
+    if (!item.empty()) items.emplace_back(item);
+    if (end == std::string_view::npos) break;
+    text.remove_prefix(end + 1);
+  }
+  return items;
+}
+
 std::optional<double> parse_number(std::string_view s) {
   if (s.empty() || s.size() > 64) return std::nullopt;
   if (s.front() == '+') s.remove_prefix(1);

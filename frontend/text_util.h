@@ -21,6 +21,9 @@ struct Word {
 };
 // Splits at spaces and tabs.
 std::vector<Word> split_words(std::string_view line);
+// The items of a list such as "x,y,dx" (command-line options), empty items dropped; items are
+// not trimmed.
+std::vector<std::string> split_list(std::string_view text, char separator = ',');
 
 // The whole of `s` as a finite double (no leading '+' needed, "1e5", ".5", "-3." accepted).
 std::optional<double> parse_number(std::string_view s);

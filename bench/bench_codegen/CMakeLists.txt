@@ -9,6 +9,7 @@ foreach(bench bench_eval bench_codegen)
   target_link_libraries(${bench} PRIVATE polyc_bench_codegen_support polyc_codegen polyc_runtime
                         polyc_synthetic polyc_poly ${CMAKE_DL_LIBS} polyc_warnings)
 endforeach()
+target_link_libraries(bench_codegen PRIVATE polyc_frontend) # frontend::split_list
 # Real lenses go through the paths stage when it is part of the build.
 if(TARGET polyc_paths)
   foreach(bench bench_eval bench_codegen)

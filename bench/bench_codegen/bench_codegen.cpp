@@ -7,6 +7,7 @@
 #include "bench_codegen_support.h"
 #include "compiler/codegen/c_source.h"
 #include "compiler/codegen/codegen.h"
+#include "frontend/text_util.h"
 #include "synthetic_systems.h"
 
 #ifdef POLYC_HAVE_PATHS
@@ -15,7 +16,6 @@
 #endif
 
 #include <cstring>
-#include <sstream>
 #include <vector>
 
 using namespace polyc;
@@ -29,13 +29,6 @@ struct Args {
   bool lens_runs = true, sweep = false, source = true;
   double folded_budget_terms = 40000; // constants shape beyond this is measured on a subset
 };
-
-std::vector<std::string> split(const std::string& s) {
-  std::vector<std::string> out;
-  std::stringstream ss(s);
-  for (std::string item; std::getline(ss, item, ',');) out.push_back(item);
-  return out;
-}
 
 struct Measured {
   codegen::CompileReport report;
@@ -184,9 +177,9 @@ int main(int argc, char** argv) {
     std::string s = argv[a];
     if (s == "--degrees" && a + 1 < argc) {
       args.degrees.clear();
-      for (const auto& d : split(argv[++a])) args.degrees.push_back(std::stoi(d));
+      for (const auto& d : frontend::split_list(argv[++a])) args.degrees.push_back(std::stoi(d));
     } else if (s == "--lenses" && a + 1 < argc) {
-      args.lenses = split(argv[++a]);
+      args.lenses = frontend::split_list(argv[++a]);
     } else if (s == "--no-lenses") {
       args.lens_runs = false;
     } else if (s == "--sweep") {

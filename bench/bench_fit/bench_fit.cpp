@@ -8,24 +8,16 @@
 #include "compiler/fit/rng.h"
 #include "compiler/paths/expand.h"
 #include "frontend/load.h"
+#include "frontend/text_util.h"
 
 #include <CLI/CLI.hpp>
 #include <chrono>
 #include <cstdio>
 #include <iostream>
-#include <sstream>
 
 using namespace polyc;
 
 namespace {
-
-std::vector<std::string> split(const std::string& s) {
-  std::vector<std::string> out;
-  std::stringstream in(s);
-  for (std::string item; std::getline(in, item, ',');)
-    if (!item.empty()) out.push_back(item);
-  return out;
-}
 
 void row(const char* lens, const std::string& param, int degree, const std::string& method, const fit::Cost& cost,
          const fit::Accuracy& a, const std::vector<std::string>& outputs, double seconds) {
@@ -116,7 +108,7 @@ int main(int argc, char** argv) {
     scene.out_stop_passes = stop_plane;
     scene.out_transmittance = false;
     const std::string lens_name = file.lens.name.empty() ? lens_file : file.lens.name;
-    const std::vector<std::string> outputs = split(outputs_arg);
+    const std::vector<std::string> outputs = frontend::split_list(outputs_arg);
     std::printf("# %s, path %s, parameterization %s, field %s, %zu training / %zu test rays, seed %llu\n",
                 lens_name.c_str(), path_name.c_str(), param.c_str(), field.c_str(), training, test,
                 (unsigned long long)seed);
@@ -126,7 +118,7 @@ int main(int argc, char** argv) {
     std::printf(" %10s %10s %8s\n", "pos_max", "pos_rms", "time");
     bool first = true;
     fit::SampleSet test_set, training_set, pool_set;
-    for (const std::string& ds : split(degrees)) {
+    for (const std::string& ds : frontend::split_list(degrees)) {
       const int degree = std::stoi(ds);
       const paths::ExpansionSetup setup = paths::make_setup(file.lens, scene, degree);
       if (first)
@@ -193,7 +185,7 @@ int main(int argc, char** argv) {
       }
       fit::ExchangeOptions xo;
       xo.rounds = rounds;
-      for (const std::string& n : split(norms)) {
+      for (const std::string& n : frontend::split_list(norms)) {
         o.fit.norm = fit::parse_norm(n);
         const auto t1 = std::chrono::steady_clock::now();
         fit::ExchangeReport xr;

@@ -8,6 +8,7 @@
 #include "compiler/passes/prune.h"
 #include "compiler/paths/expand.h"
 #include "frontend/load.h"
+#include "frontend/text_util.h"
 
 #include <chrono>
 #include <cmath>
@@ -104,18 +105,6 @@ Errors measure(const poly::PolySystem& system, const std::vector<Sample>& rays) 
   return e;
 }
 
-std::vector<std::string> split(const std::string& s) {
-  std::vector<std::string> out;
-  std::size_t start = 0;
-  while (start <= s.size()) {
-    const std::size_t comma = s.find(',', start);
-    out.push_back(s.substr(start, comma - start));
-    if (comma == std::string::npos) break;
-    start = comma + 1;
-  }
-  return out;
-}
-
 } // namespace
 
 int main(int argc, char** argv) {
@@ -131,7 +120,7 @@ int main(int argc, char** argv) {
   }
   std::printf("lens,path,degree,terms,flops_per_ray,ns_per_ray_f32,ns_per_ray_f64,compile_s,rays,"
               "max_um,rms_um,max_dir,rms_dir,max_um_centre,max_um_rim_pupil,max_um_rim_field\n");
-  for (const std::string& name : split(lenses)) {
+  for (const std::string& name : frontend::split_list(lenses)) {
     LensFile file = frontend::load_lens(std::string(POLYC_SOURCE_DIR) + "/lenses/" + name + ".lens");
     Scene scene = file.scene;
     scene.out_sensor_direction = true;

@@ -38,7 +38,6 @@ public:
   std::size_t monomials() const { return nodes_.size() - 1; }
 
 private:
-  int add_node(const poly::Exponents& e, int num_inputs);
   std::vector<MonomialNode> nodes_;
   std::vector<int> dfs_;
 };

@@ -22,7 +22,6 @@ public:
   explicit StreamingQR(int n, int rhs = 1);
 
   int columns() const { return n_; }
-  int right_hand_sides() const { return rhs_; }
   std::size_t rows() const { return rows_; }
 
   // Append k rows. `block` is column-major (k × n: column j at block[j * k]), `b` is column-major

@@ -30,7 +30,6 @@ public:
   Point warp(double u, double v) const;
 
   double area() const { return (x1_ - x0_) * (y1_ - y0_); }
-  int live_cells() const { return live_cells_; }
 
 private:
   void build_cdfs(const std::vector<double>& weight);

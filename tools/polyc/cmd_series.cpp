@@ -3,20 +3,13 @@
 
 #include "compiler/poly/expression.h"
 #include "compiler/poly/print.h"
+#include "frontend/text_util.h"
 
 #include <iostream>
 #include <sstream>
 
 namespace {
 using namespace polyc;
-
-std::vector<std::string> split_names(const std::string& list) {
-  std::vector<std::string> out;
-  std::stringstream s(list);
-  for (std::string item; std::getline(s, item, ',');)
-    if (!item.empty()) out.push_back(item);
-  return out;
-}
 
 POLYC_COMMAND("series", "Print the truncated Taylor expansion of an expression around 0", [](CLI::App& sub) {
   struct Options {
@@ -30,7 +23,7 @@ POLYC_COMMAND("series", "Print the truncated Taylor expansion of an expression a
   sub.add_option("--format", o->format, "text | csv | json")->capture_default_str()->check(CLI::IsMember({"text", "csv", "json"}));
   sub.add_option("--at", o->at, "also evaluate at a comma-separated point");
   return [o]() -> int {
-    const auto names = split_names(o->vars);
+    const auto names = frontend::split_list(o->vars);
     if (names.empty() || names.size() > 8) {
       std::cerr << "polyc series: error: --vars needs 1 to 8 names\n";
       return cli::kUsage;
