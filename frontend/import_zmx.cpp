@@ -48,7 +48,6 @@ struct ZmxSurface {
   std::optional<double> disz;
   bool disz_infinite = false;
   std::vector<Word> glas;  // the GLAS line's words after the keyword
-  SourceLoc glas_loc;
   std::optional<double> diam;
   bool stop = false;
   double coni = 0;
@@ -56,6 +55,215 @@ struct ZmxSurface {
   SurfaceFieldLocs locs;
   int parm_line = 0;
 };
+
+// One keyword line: its words, and where messages about them go.
+struct ZmxLine {
+  const TextLine& text;
+  const std::vector<Word>& words;
+  const std::string& filename;
+  DiagnosticEngine& diag;
+
+  std::string_view key() const { return words[0].text; }
+  SourceLoc here(const Word& word) const { return SourceLoc{filename, text.number, word.column}; }
+  // Where the keyword's value is written (the keyword itself when the value is missing).
+  SourceLoc value_loc() const { return words.size() > 1 ? here(words[1]) : here(words[0]); }
+  std::optional<double> number_at(size_t k, std::string_view what) const {
+    if (k >= words.size()) {
+      diag.error(text.number, words[0].column, std::string(key()) + " needs " + std::string(what), int(key().size()));
+      return std::nullopt;
+    }
+    auto v = parse_number(words[k].text);
+    if (!v)
+      diag.error(text.number, words[k].column, "expected " + std::string(what) + ", found " + quote(words[k].text),
+                 int(words[k].text.size()));
+    return v;
+  }
+};
+
+// `SURF n` opens the next surface block; surfaces are numbered 0, 1, 2, ... Returns false
+// when there are too many to read on.
+bool read_surf(const ZmxLine& line, std::vector<ZmxSurface>& surfs) {
+  const std::vector<Word>& w = line.words;
+  auto n = w.size() > 1 ? parse_integer(w[1].text) : std::nullopt;
+  if (!n) {
+    line.diag.error(line.text.number, w[0].column, "SURF needs the surface number, e.g. SURF 1", 4);
+    return true;
+  }
+  if (*n != long(surfs.size())) {
+    line.diag.error(line.text.number, w[1].column,
+                    "surfaces must be numbered 0, 1, 2, ... in order: expected SURF " + std::to_string(surfs.size()) +
+                        ", found SURF " + std::string(w[1].text));
+    return true;
+  }
+  if (int(surfs.size()) > kMaxSurfaces + 1) {
+    line.diag.error(line.text.number, w[0].column, "too many surfaces (at most " + std::to_string(kMaxSurfaces) + ")");
+    return false;
+  }
+  ZmxSurface s;
+  s.number = int(*n);
+  s.loc = line.here(w[0]);
+  surfs.push_back(s);
+  return true;
+}
+
+// `NAME` before the first surface: the lens's source (the rest of the line, as written).
+void read_name(const ZmxLine& line, LensSystem& lens) {
+  std::string_view text = line.text.text;
+  size_t p = text.find("NAME") + 4;
+  std::string_view name = text.substr(p);
+  while (!name.empty() && (name.front() == ' ' || name.front() == '\t')) name.remove_prefix(1);
+  while (!name.empty() && (name.back() == ' ' || name.back() == '\t')) name.remove_suffix(1);
+  if (!name.empty()) lens.source = clean_text(name);
+}
+
+// `UNIT` before the first surface: mm per file unit.
+void read_unit(const ZmxLine& line, double& unit) {
+  const std::vector<Word>& w = line.words;
+  const int n = line.text.number;
+  if (w.size() < 2) {
+    line.diag.error(n, w[0].column, "UNIT needs the lens unit (MM, CM, IN or METER)", 4);
+    return;
+  }
+  std::string_view u = w[1].text;
+  if (u == "MM") unit = 1;
+  else if (u == "CM") unit = 10;
+  else if (u == "IN") unit = 25.4;
+  else if (u == "METER" || u == "M") unit = 1000;
+  else line.diag.error(n, w[1].column, "unknown lens unit " + quote(u) + ": expected MM, CM, IN or METER",
+                       int(u.size()));
+}
+
+// A keyword inside a SURF block. Every other keyword (COMM, COAT, FLAP, HIDE, ...) does not
+// change the optics we model.
+void read_surface_field(const ZmxLine& line, ZmxSurface& s) {
+  const std::vector<Word>& w = line.words;
+  const std::string_view key = line.key();
+  if (key == "TYPE") {
+    if (w.size() > 1) s.type = std::string(w[1].text);
+    s.type_loc = line.value_loc();
+  } else if (key == "CURV") {
+    s.locs.radius = line.value_loc();
+    if (auto v = line.number_at(1, "the curvature (1/length)")) s.curv = *v;
+  } else if (key == "DISZ") {
+    s.locs.thickness = line.value_loc();
+    if (w.size() > 1 && w[1].text == "INFINITY") s.disz_infinite = true;
+    else if (auto v = line.number_at(1, "the thickness")) s.disz = *v;
+  } else if (key == "GLAS") {
+    s.glas.assign(w.begin() + 1, w.end());
+    s.locs.medium = line.value_loc();
+  } else if (key == "DIAM") {
+    s.locs.semi_aperture = line.value_loc();
+    if (auto v = line.number_at(1, "the semi-diameter")) s.diam = *v;
+  } else if (key == "STOP") {
+    s.stop = true;
+  } else if (key == "CONI") {
+    if (auto v = line.number_at(1, "the conic constant")) s.coni = *v;
+  } else if (key == "PARM") {
+    auto i = w.size() > 1 ? parse_integer(w[1].text) : std::nullopt;
+    if (!i || *i < 0 || *i > 64) {
+      line.diag.error(line.text.number, w[0].column, "PARM needs a parameter number and a value, e.g. PARM 2 1.5E-5",
+                      4);
+      return;
+    }
+    if (auto v = line.number_at(2, "the parameter value")) s.parm[int(*i)] = *v;
+    s.parm_line = line.text.number;
+  }
+}
+
+// An error about a surface, at the field's location or else at its SURF line.
+void surface_error(const ZmxSurface& z, const SourceLoc& l, std::string msg, DiagnosticEngine& diag) {
+  const SourceLoc& at = l.line > 0 ? l : z.loc;
+  diag.error(at.line, at.column, std::move(msg), 4);
+}
+
+std::string surface_label(const ZmxSurface& z) { return "SURF " + std::to_string(z.number); }
+
+// Shape: flat or spherical from CURV; an even asphere from CONI and PARM 2..5 (r⁴ … r¹⁰).
+void convert_shape(const ZmxSurface& z, double unit, const std::string& filename, Surface& s, DiagnosticEngine& diag) {
+  const std::string which = surface_label(z);
+  if (z.curv == 0) {
+    s.shape = SurfaceShape::Flat;
+  } else {
+    s.shape = SurfaceShape::Spherical;
+    s.radius = unit / z.curv;
+  }
+  bool asphere = z.coni != 0;
+  if (z.type == "EVENASPH") {
+    const SourceLoc parm_loc{filename, z.parm_line, 1};
+    for (auto& [k, v] : z.parm) {
+      if (v == 0) continue;
+      if (k == 1) {
+        surface_error(z, parm_loc, which + ": PARM 1 (the r² term) is not supported: fold it into the curvature", diag);
+      } else if (k >= 2 && k <= 5) {
+        s.asphere.a[size_t(k - 2)] = v * std::pow(unit, 1 - 2 * k);
+        asphere = true;
+      } else if (k <= 8) {
+        surface_error(z, parm_loc, which + ": PARM " + std::to_string(k) + " (r^" + std::to_string(2 * k) +
+                                       ") is beyond A10, the highest even-asphere term polyc models", diag);
+      }
+    }
+  }
+  if (asphere) {
+    s.shape = SurfaceShape::Asphere;
+    s.asphere.conic = z.coni;
+  }
+}
+
+// The medium after the surface: air, a Schott glass, or a glass given by its nd (and Vd).
+void convert_medium(const ZmxSurface& z, Surface& s, DiagnosticEngine& diag) {
+  const std::string which = surface_label(z);
+  if (z.glas.empty()) {
+    s.medium = make_air();
+    return;
+  }
+  std::string_view name = z.glas[0].text;
+  auto num = [&](size_t k) { return k < z.glas.size() ? parse_number(z.glas[k].text) : std::nullopt; };
+  if (name == "MIRROR") {
+    surface_error(z, z.locs.medium, which + ": mirrors are not supported (GLAS MIRROR)", diag);
+  } else if (Medium m; name != "___BLANK" && make_catalog(name, m)) {
+    s.medium = m;
+  } else if (auto nd = num(3), vd = num(4); nd && vd && *nd >= 1 && *vd > 0) {
+    // A model glass (___BLANK) or one from another catalog: its nd and Vd.
+    s.medium = make_abbe(*nd, *vd, name == "___BLANK" ? "" : clean_text(name, 64));
+  } else if (nd && *nd >= 1) {
+    s.medium = make_constant(*nd, name == "___BLANK" ? "" : clean_text(name, 64));
+  } else {
+    std::string msg = which + ": unknown glass " + quote(name);
+    auto near = suggest_glasses(name);
+    if (!near.empty()) {
+      msg += " (did you mean";
+      for (size_t k = 0; k < near.size(); ++k) msg += (k ? ", " : " ") + near[k];
+      msg += "?)";
+    }
+    surface_error(z, z.locs.medium, msg + "; it is not in the Schott catalog and the GLAS line gives no nd/Vd", diag);
+  }
+}
+
+// One lens surface (not the object or the image) in millimetres; nullopt for a surface type
+// polyc does not model. Missing data is reported, the surface is still returned.
+std::optional<Surface> convert_surface(const ZmxSurface& z, double unit, const std::string& filename,
+                                       DiagnosticEngine& diag) {
+  const std::string which = surface_label(z);
+  if (z.type != "STANDARD" && z.type != "EVENASPH") {
+    surface_error(z, z.type_loc,
+                  which + ": surface type " + quote(z.type) + " is not supported: only STANDARD and EVENASPH", diag);
+    return std::nullopt;
+  }
+  Surface s;
+  s.loc = z.loc;
+  convert_shape(z, unit, filename, s, diag);
+  if (z.disz_infinite)
+    surface_error(z, z.locs.thickness, which + ": an infinite thickness (DISZ INFINITY) inside the lens", diag);
+  else if (!z.disz)
+    surface_error(z, z.loc, which + ": no DISZ (thickness)", diag);
+  else
+    s.thickness = {*z.disz * unit};
+  convert_medium(z, s, diag);
+  if (!z.diam) surface_error(z, z.loc, which + ": no DIAM (semi-diameter)", diag);
+  else s.semi_aperture = *z.diam * unit;
+  s.is_stop = z.stop;
+  return s;
+}
 
 }  // namespace
 
@@ -65,183 +273,44 @@ LensFile import_zmx(std::string_view bytes, const std::string& filename) {
   DiagnosticEngine diag(filename, text);
   LensFile file;
   LensSystem& lens = file.lens;
-  SourceMap map;
   lens.name = lens_name_from_path(filename);
+
+  // Read the keyword lines: system data before the first SURF, then one block per surface.
   double unit = 1.0;  // mm per file unit
   std::vector<ZmxSurface> surfs;
   bool sequential = true;
   for (const TextLine& tl : split_lines(text)) {
-    std::vector<Word> w = split_words(tl.text);
+    const std::vector<Word> w = split_words(tl.text);
     if (w.empty()) continue;
-    const std::string_view key = w[0].text;
-    auto here = [&](const Word& word) { return SourceLoc{filename, tl.number, word.column}; };
-    auto number_at = [&](size_t k, std::string_view what) -> std::optional<double> {
-      if (k >= w.size()) {
-        diag.error(tl.number, w[0].column, std::string(key) + " needs " + std::string(what), int(key.size()));
-        return std::nullopt;
-      }
-      auto v = parse_number(w[k].text);
-      if (!v) diag.error(tl.number, w[k].column, "expected " + std::string(what) + ", found " + quote(w[k].text), int(w[k].text.size()));
-      return v;
-    };
+    const ZmxLine line{tl, w, filename, diag};
+    const std::string_view key = line.key();
     if (key == "SURF") {
-      auto n = w.size() > 1 ? parse_integer(w[1].text) : std::nullopt;
-      if (!n) {
-        diag.error(tl.number, w[0].column, "SURF needs the surface number, e.g. SURF 1", 4);
-        continue;
-      }
-      if (*n != long(surfs.size())) {
-        diag.error(tl.number, w[1].column, "surfaces must be numbered 0, 1, 2, ... in order: expected SURF " +
-                                               std::to_string(surfs.size()) + ", found SURF " + std::string(w[1].text));
-        continue;
-      }
-      if (int(surfs.size()) > kMaxSurfaces + 1) {
-        diag.error(tl.number, w[0].column, "too many surfaces (at most " + std::to_string(kMaxSurfaces) + ")");
-        break;
-      }
-      ZmxSurface s;
-      s.number = int(*n);
-      s.loc = here(w[0]);
-      surfs.push_back(s);
-      continue;
-    }
-    if (key == "NAME" && surfs.empty()) {
-      size_t p = tl.text.find("NAME") + 4;
-      std::string_view name = tl.text.substr(p);
-      while (!name.empty() && (name.front() == ' ' || name.front() == '\t')) name.remove_prefix(1);
-      while (!name.empty() && (name.back() == ' ' || name.back() == '\t')) name.remove_suffix(1);
-      if (!name.empty()) lens.source = clean_text(name);
-      continue;
-    }
-    if (key == "MODE" && w.size() > 1 && w[1].text != "SEQ") {
+      if (!read_surf(line, surfs)) break;
+    } else if (key == "NAME" && surfs.empty()) {
+      read_name(line, lens);
+    } else if (key == "MODE" && w.size() > 1 && w[1].text != "SEQ") {
       diag.error(tl.number, w[1].column, "only sequential systems (MODE SEQ) can be imported", int(w[1].text.size()));
       sequential = false;
-      continue;
-    }
-    if (key == "UNIT" && surfs.empty()) {
-      if (w.size() < 2) { diag.error(tl.number, w[0].column, "UNIT needs the lens unit (MM, CM, IN or METER)", 4); continue; }
-      std::string_view u = w[1].text;
-      if (u == "MM") unit = 1;
-      else if (u == "CM") unit = 10;
-      else if (u == "IN") unit = 25.4;
-      else if (u == "METER" || u == "M") unit = 1000;
-      else diag.error(tl.number, w[1].column, "unknown lens unit " + quote(u) + ": expected MM, CM, IN or METER", int(u.size()));
-      continue;
-    }
-    if (surfs.empty()) continue;  // system-level data we do not need
-    ZmxSurface& s = surfs.back();
-    if (key == "TYPE") {
-      if (w.size() > 1) s.type = std::string(w[1].text);
-      s.type_loc = w.size() > 1 ? here(w[1]) : here(w[0]);
-    } else if (key == "CURV") {
-      s.locs.radius = w.size() > 1 ? here(w[1]) : here(w[0]);
-      if (auto v = number_at(1, "the curvature (1/length)")) s.curv = *v;
-    } else if (key == "DISZ") {
-      s.locs.thickness = w.size() > 1 ? here(w[1]) : here(w[0]);
-      if (w.size() > 1 && w[1].text == "INFINITY") s.disz_infinite = true;
-      else if (auto v = number_at(1, "the thickness")) s.disz = *v;
-    } else if (key == "GLAS") {
-      s.glas.assign(w.begin() + 1, w.end());
-      s.locs.medium = w.size() > 1 ? here(w[1]) : here(w[0]);
-    } else if (key == "DIAM") {
-      s.locs.semi_aperture = w.size() > 1 ? here(w[1]) : here(w[0]);
-      if (auto v = number_at(1, "the semi-diameter")) s.diam = *v;
-    } else if (key == "STOP") {
-      s.stop = true;
-    } else if (key == "CONI") {
-      if (auto v = number_at(1, "the conic constant")) s.coni = *v;
-    } else if (key == "PARM") {
-      auto i = w.size() > 1 ? parse_integer(w[1].text) : std::nullopt;
-      if (!i || *i < 0 || *i > 64) {
-        diag.error(tl.number, w[0].column, "PARM needs a parameter number and a value, e.g. PARM 2 1.5E-5", 4);
-        continue;
-      }
-      if (auto v = number_at(2, "the parameter value")) s.parm[int(*i)] = *v;
-      s.parm_line = tl.number;
-    }
-    // Every other keyword (COMM, COAT, FLAP, HIDE, ...) does not change the optics we model.
+    } else if (key == "UNIT" && surfs.empty()) {
+      read_unit(line, unit);
+    } else if (!surfs.empty()) {
+      read_surface_field(line, surfs.back());
+    }  // else: system-level data we do not need
   }
   if (!sequential) diag.throw_if_errors();
   if (surfs.size() < 3 && !diag.has_errors())
-    diag.error(1, 1, "a lens needs an object surface (SURF 0), at least one lens surface and the image surface; found " +
-                         std::to_string(surfs.size()) + " SURF blocks");
+    diag.error(1, 1,
+               "a lens needs an object surface (SURF 0), at least one lens surface and the image surface; found " +
+                   std::to_string(surfs.size()) + " SURF blocks");
   diag.throw_if_errors();
 
+  // The lens surfaces between the object (SURF 0) and the image (the last SURF).
+  SourceMap map;
   for (size_t i = 1; i + 1 < surfs.size(); ++i) {
-    const ZmxSurface& z = surfs[i];
-    Surface s;
-    s.loc = z.loc;
-    SurfaceFieldLocs f = z.locs;
-    auto err_at = [&](const SourceLoc& l, std::string msg) {
-      const SourceLoc& at = l.line > 0 ? l : z.loc;
-      diag.error(at.line, at.column, std::move(msg), 4);
-    };
-    const std::string which = "SURF " + std::to_string(z.number);
-    if (z.type != "STANDARD" && z.type != "EVENASPH") {
-      err_at(z.type_loc, which + ": surface type " + quote(z.type) + " is not supported: only STANDARD and EVENASPH");
-      continue;
+    if (std::optional<Surface> s = convert_surface(surfs[i], unit, filename, diag)) {
+      lens.surfaces.push_back(*s);
+      map.surfaces.push_back(surfs[i].locs);
     }
-    // Shape.
-    if (z.curv == 0) {
-      s.shape = SurfaceShape::Flat;
-    } else {
-      s.shape = SurfaceShape::Spherical;
-      s.radius = unit / z.curv;
-    }
-    bool asphere = z.coni != 0;
-    if (z.type == "EVENASPH") {
-      for (auto& [k, v] : z.parm) {
-        if (v == 0) continue;
-        if (k == 1) err_at({filename, z.parm_line, 1}, which + ": PARM 1 (the r² term) is not supported: fold it into the curvature");
-        else if (k >= 2 && k <= 5) {
-          s.asphere.a[size_t(k - 2)] = v * std::pow(unit, 1 - 2 * k);
-          asphere = true;
-        } else if (k <= 8) {
-          err_at({filename, z.parm_line, 1}, which + ": PARM " + std::to_string(k) + " (r^" + std::to_string(2 * k) +
-                                                 ") is beyond A10, the highest even-asphere term polyc models");
-        }
-      }
-    }
-    if (asphere) {
-      s.shape = SurfaceShape::Asphere;
-      s.asphere.conic = z.coni;
-    }
-    // Thickness.
-    if (z.disz_infinite) err_at(f.thickness, which + ": an infinite thickness (DISZ INFINITY) inside the lens");
-    else if (!z.disz) err_at(z.loc, which + ": no DISZ (thickness)");
-    else s.thickness = {*z.disz * unit};
-    // Medium.
-    if (z.glas.empty()) {
-      s.medium = make_air();
-    } else {
-      std::string_view name = z.glas[0].text;
-      auto num = [&](size_t k) { return k < z.glas.size() ? parse_number(z.glas[k].text) : std::nullopt; };
-      if (name == "MIRROR") {
-        err_at(f.medium, which + ": mirrors are not supported (GLAS MIRROR)");
-      } else if (Medium m; name != "___BLANK" && make_catalog(name, m)) {
-        s.medium = m;
-      } else if (auto nd = num(3), vd = num(4); nd && vd && *nd >= 1 && *vd > 0) {
-        // A model glass (___BLANK) or one from another catalog: its nd and Vd.
-        s.medium = make_abbe(*nd, *vd, name == "___BLANK" ? "" : clean_text(name, 64));
-      } else if (nd && *nd >= 1) {
-        s.medium = make_constant(*nd, name == "___BLANK" ? "" : clean_text(name, 64));
-      } else {
-        std::string msg = which + ": unknown glass " + quote(name);
-        auto near = suggest_glasses(name);
-        if (!near.empty()) {
-          msg += " (did you mean";
-          for (size_t k = 0; k < near.size(); ++k) msg += (k ? ", " : " ") + near[k];
-          msg += "?)";
-        }
-        err_at(f.medium, msg + "; it is not in the Schott catalog and the GLAS line gives no nd/Vd");
-      }
-    }
-    // Semi-aperture.
-    if (!z.diam) err_at(z.loc, which + ": no DIAM (semi-diameter)");
-    else s.semi_aperture = *z.diam * unit;
-    s.is_stop = z.stop;
-    lens.surfaces.push_back(s);
-    map.surfaces.push_back(f);
   }
   for (size_t i : {size_t(0), surfs.size() - 1})
     if (surfs[i].stop)
@@ -249,6 +318,7 @@ LensFile import_zmx(std::string_view bytes, const std::string& filename) {
                  std::string("the ") + (i == 0 ? "object" : "image") + " surface cannot be the stop", 4);
   diag.throw_if_errors();
   map.lens = surfs.front().loc;
+
   validate(file, map, diag);
   diag.throw_if_errors();
   file.warnings = diag.rendered_warnings();
