@@ -135,6 +135,50 @@ unsigned flops_per_ray(const KernelSpec& k) {
   return static_cast<unsigned>(flops);
 }
 
+namespace {
+
+std::string count(std::size_t n, const char* noun) {
+  return std::to_string(n) + " " + noun + (n == 1 ? "" : "s");
+}
+
+// kernel k0 shared: 5 inputs, 9 outputs, degree 3, 144 terms [16 16 ...], 48 monomials,
+// 42 multiplies, 320 FLOPs/ray, 1 accumulator, 861 paths[, multi-path entry]
+// (accumulators and the multi-path entry are set by the code generator after planning).
+std::string kernel_line(const KernelSpec& k) {
+  const Pattern& p = k.pattern;
+  std::string line = "kernel " + k.name + (k.folded ? " folded" : " shared") + ": " +
+                     std::to_string(p.num_inputs) + " inputs, " + std::to_string(p.outputs.size()) +
+                     " outputs, degree " + std::to_string(p.degree) + ", " + std::to_string(p.num_terms()) +
+                     " terms [";
+  for (std::size_t o = 0; o < p.outputs.size(); ++o)
+    line += (o ? " " : "") + std::to_string(p.outputs[o].size());
+  line += "], " + std::to_string(k.tree.monomials()) + " monomials, " + std::to_string(k.tree.multiplies()) +
+          " multiplies, " + std::to_string(flops_per_ray(k)) + " FLOPs/ray, " +
+          count(k.accumulators, "accumulator") + ", " + count(k.paths.size(), "path");
+  if (k.multi_path) line += ", multi-path entry";
+  return line;
+}
+
+} // namespace
+
+std::string to_text(const ModulePlan& plan) {
+  std::string text = "; module plan: " + count(plan.kernels.size(), "kernel") + ", " +
+                     count(plan.paths.size(), "path") + "\n";
+  for (const KernelSpec& k : plan.kernels) text += kernel_line(k) + "\n";
+  for (std::size_t i = 0; i < plan.paths.size(); ++i) {
+    const PathPlan& p = plan.paths[i];
+    text += "path " + std::to_string(i) + " '" + p.name + "' -> ";
+    if (p.kernel < 0 || static_cast<std::size_t>(p.kernel) >= plan.kernels.size()) {
+      text += "no kernel (index " + std::to_string(p.kernel) + ")\n"; // a plan not made by plan_module
+      continue;
+    }
+    const KernelSpec& k = plan.kernels[static_cast<std::size_t>(p.kernel)];
+    text += k.name + ": " + std::to_string(p.nonzero_terms) + " of " + std::to_string(k.pattern.num_terms()) +
+            " terms\n";
+  }
+  return text;
+}
+
 ModulePlan plan_module(std::span<const poly::PolySystem> systems, bool fold_constants,
                        double union_slack) {
   if (systems.empty()) throw CodegenError("nothing to compile: no polynomial systems were given");
@@ -214,6 +258,7 @@ ModulePlan plan_module(std::span<const poly::PolySystem> systems, bool fold_cons
     for (int p : spec.paths) {
       const poly::PolySystem& s = systems[p];
       PathPlan& pp = plan.paths[p];
+      pp.name = s.name;
       pp.kernel = static_cast<int>(k);
       for (const poly::Variable& v : s.inputs) {
         pp.table.push_back(1.0 / v.scale);

@@ -39,6 +39,7 @@ struct KernelSpec {
 };
 
 struct PathPlan {
+  std::string name; // the system's name (may be empty)
   int kernel = 0;
   int nonzero_terms = 0;
   // 2 per input {1/scale, -offset/scale}, then one coefficient per kernel pattern term (zero
@@ -54,6 +55,12 @@ struct ModulePlan {
 // Validate the systems (throws CodegenError naming the path) and group them into kernels.
 ModulePlan plan_module(std::span<const poly::PolySystem> systems, bool fold_constants,
                        double union_slack);
+
+// The plan as text, one line per kernel (its pattern and cost) and one per path (its kernel), in
+// plan order: the dump after the planning stage.
+//   kernel k0 shared: 5 inputs, 9 outputs, degree 3, 144 terms [16 16 ...], 48 monomials, ...
+//   path 0 'ghost_1_2' -> k0: 144 of 144 terms
+std::string to_text(const ModulePlan& plan);
 
 // FLOPs the generated code spends per ray for one kernel (normalization, monomial products,
 // multiply-adds, combining partial sums).

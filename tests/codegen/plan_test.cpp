@@ -8,6 +8,7 @@
 #include <cmath>
 #include <limits>
 #include <set>
+#include <sstream>
 
 using namespace polyc;
 using namespace polyc::codegen;
@@ -116,4 +117,86 @@ TEST_CASE("FLOPs per ray count normalization, products and multiply-adds", "[cod
   k.accumulators = 1;
   std::size_t constant_terms = k.tree.nodes()[0].uses.size();
   CHECK(flops_per_ray(k) == 2 * 5 + k.tree.multiplies() + 2 * (144 - constant_terms));
+}
+
+namespace {
+// The lines of `text` that start with `prefix`.
+std::vector<std::string> lines_starting(const std::string& text, const std::string& prefix) {
+  std::vector<std::string> out;
+  std::size_t pos = 0;
+  while (pos < text.size()) {
+    std::size_t end = text.find('\n', pos);
+    if (end == std::string::npos) end = text.size();
+    std::string line = text.substr(pos, end - pos);
+    if (line.rfind(prefix, 0) == 0) out.push_back(line);
+    pos = end + 1;
+  }
+  return out;
+}
+} // namespace
+
+TEST_CASE("the plan prints one line per kernel and one per path", "[codegen][plan][print]") {
+  // Two families of different shape: they cannot share a kernel.
+  auto ghosts = testing::ghost_family(3, {5, 3, 9}, 42);
+  ghosts.push_back(testing::optics_system({4, 3, 4}, 1, "image"));
+  ModulePlan plan = plan_module(ghosts, false, 0.25);
+  REQUIRE(plan.kernels.size() == 2);
+  const std::string text = to_text(plan);
+  INFO(text);
+  CHECK(text.rfind("; module plan: 2 kernels, 4 paths\n", 0) == 0);
+  const auto kernels = lines_starting(text, "kernel ");
+  REQUIRE(kernels.size() == 2);
+  CHECK_THAT(kernels[0], Catch::StartsWith("kernel k0 shared: 5 inputs, 9 outputs, degree 3, 144 terms ["));
+  CHECK_THAT(kernels[0], Catch::EndsWith(", 3 paths"));
+  CHECK_THAT(kernels[0], Catch::Contains(std::to_string(flops_per_ray(plan.kernels[0])) + " FLOPs/ray"));
+  CHECK_THAT(kernels[0], Catch::Contains(std::to_string(plan.kernels[0].tree.monomials()) + " monomials"));
+  CHECK_THAT(kernels[1], Catch::StartsWith("kernel k1 shared: 4 inputs, 4 outputs, degree 3, "));
+  CHECK_THAT(kernels[1], Catch::EndsWith(", 1 path"));
+  // Terms per output add up to the pattern's terms.
+  const std::size_t open = kernels[1].find('['), close = kernels[1].find(']');
+  std::istringstream per_output(kernels[1].substr(open + 1, close - open - 1));
+  std::size_t sum = 0, outputs = 0;
+  for (std::size_t n; per_output >> n; ++outputs) sum += n;
+  CHECK(outputs == 4);
+  CHECK(sum == plan.kernels[1].pattern.num_terms());
+  // Path name → kernel, with its nonzero terms out of the kernel's.
+  const auto paths = lines_starting(text, "path ");
+  REQUIRE(paths.size() == 4);
+  CHECK(paths[0] == "path 0 '" + ghosts[0].name + "' -> k0: 144 of 144 terms");
+  CHECK(paths[3] == "path 3 'image' -> k1: " + std::to_string(plan.paths[3].nonzero_terms) + " of " +
+                        std::to_string(plan.kernels[1].pattern.num_terms()) + " terms");
+  // Deterministic: the same systems print the same plan.
+  CHECK(to_text(plan_module(ghosts, false, 0.25)) == text);
+}
+
+TEST_CASE("a folded plan prints one folded kernel per path", "[codegen][plan][print]") {
+  auto ghosts = testing::ghost_family(20, {4, 3, 4}, 3);
+  const std::string text = to_text(plan_module(ghosts, true, 0.25));
+  const auto kernels = lines_starting(text, "kernel ");
+  CHECK(kernels.size() == 20);
+  for (const std::string& k : kernels) {
+    CHECK_THAT(k, Catch::Contains(" folded: 4 inputs, 4 outputs, degree 3"));
+    CHECK_THAT(k, Catch::EndsWith(", 1 path"));
+  }
+  const auto paths = lines_starting(text, "path ");
+  REQUIRE(paths.size() == 20);
+  CHECK_THAT(paths[7], Catch::StartsWith("path 7 '" + ghosts[7].name + "' -> k7: "));
+}
+
+TEST_CASE("a merged plan prints the paths that read zeros for missing terms", "[codegen][plan][print]") {
+  auto ghosts = testing::ghost_family(200, {5, 3, 9}, 7, 0.3);
+  ModulePlan plan = plan_module(ghosts, false, 0.25);
+  REQUIRE(plan.kernels.size() == 1);
+  const std::string total = std::to_string(plan.kernels[0].pattern.num_terms());
+  const auto paths = lines_starting(to_text(plan), "path ");
+  REQUIRE(paths.size() == 200);
+  int pruned_lines = 0, pruned_plans = 0;
+  for (std::size_t p = 0; p < paths.size(); ++p) {
+    CHECK_THAT(paths[p], Catch::EndsWith("-> k0: " + std::to_string(plan.paths[p].nonzero_terms) + " of " + total +
+                                         " terms"));
+    pruned_lines += !Catch::EndsWith(" " + total + " of " + total + " terms").match(paths[p]);
+    pruned_plans += std::to_string(plan.paths[p].nonzero_terms) != total;
+  }
+  CHECK(pruned_lines == pruned_plans);
+  CHECK(pruned_plans > 20); // about 30% of the family lost terms
 }
