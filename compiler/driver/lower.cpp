@@ -10,7 +10,7 @@ void print_back_end(std::span<const poly::PolySystem> systems, const codegen::Op
   if (in.wants("plan")) {
     const codegen::ModulePlan plan =
         codegen::plan_module(systems, options.shape == codegen::CodeShape::folded_constants, options.union_slack);
-    in.print("plan", [&] { return std::to_string(plan.kernels.size()) + " kernels\n"; }); // TODO(merge): codegen::to_text(plan)
+    in.print("plan", [&] { return codegen::to_text(plan); });
   }
   if (in.wants("llvm")) {
     const std::string ir = codegen::emit(systems, options, codegen::EmitKind::llvm);

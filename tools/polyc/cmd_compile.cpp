@@ -10,6 +10,7 @@
 #include "compiler/codegen/derivatives.h"
 #include "compiler/driver/lower.h"
 #include "compiler/poly/print.h"
+#include "frontend/text_util.h"
 
 #include <unistd.h>
 
@@ -19,19 +20,10 @@
 #include <fstream>
 #include <iostream>
 #include <mutex>
-#include <sstream>
 
 namespace {
 using namespace polyc;
 
-// TODO(merge): frontend::split_list
-std::vector<std::string> split_list(const std::string& list) {
-  std::vector<std::string> out;
-  std::stringstream s(list);
-  for (std::string item; std::getline(s, item, ',');)
-    if (!item.empty()) out.push_back(item);
-  return out;
-}
 
 struct CompileArgs {
   std::string lens, from_poly, output, emit = "so", target = "native", precision = "float", shape = "tables",
@@ -245,7 +237,7 @@ int run_compile(CompileArgs& a) {
   }
   if (a.jacobian_order > 0)
     for (poly::PolySystem& s : systems)
-      s = codegen::with_derivatives(s, split_list(a.jacobian_of), split_list(a.jacobian_wrt),
+      s = codegen::with_derivatives(s, frontend::split_list(a.jacobian_of), frontend::split_list(a.jacobian_wrt),
                                     a.jacobian_order);
 
   // The back end: plan → IR → machine code, to the target's file.
