@@ -10,6 +10,10 @@ std::string emit(std::span<const poly::PolySystem> systems, const Options& optio
   return pipeline.single(kind);
 }
 
+std::string describe_plan(std::span<const poly::PolySystem> systems, const Options& options) {
+  return Pipeline(systems, options, nullptr).describe_plan();
+}
+
 unsigned resolve_vector_width(const Options& options) {
   return resolve_target(options).vector_width;
 }

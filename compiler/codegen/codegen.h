@@ -88,6 +88,10 @@ enum class EmitKind { llvm, assembly, object };
 std::string emit(std::span<const poly::PolySystem> systems, const Options& options, EmitKind kind,
                  CompileReport* report = nullptr);
 
+// The kernel plan as the code generator lowers these systems with these options: kernels, their
+// patterns, FLOPs, accumulators and functions, and which path uses which (--print-after=plan).
+std::string describe_plan(std::span<const poly::PolySystem> systems, const Options& options);
+
 // A C header for a compiled module: path and output indices, the descriptor declaration.
 std::string c_header(std::span<const poly::PolySystem> systems, const Options& options);
 

@@ -161,6 +161,18 @@ Pipeline::Pipeline(std::span<const poly::PolySystem> systems, const Options& opt
 
 Pipeline::~Pipeline() = default;
 
+std::string Pipeline::describe_plan() const {
+  std::string text = "; target " + target_.cpu + ", " + std::to_string(target_.vector_width) + " lanes of " +
+                     (options_.precision == Precision::f64 ? "double" : "float") + "\n" + to_text(plan_);
+  for (const KernelSpec& k : plan_.kernels) {
+    const KernelBody body(target_.description, k, k.accumulators);
+    const std::size_t functions = body.chunks(options_.max_function_ops).size();
+    text += "; " + k.name + ": " + std::to_string(functions) + (functions == 1 ? " function" : " functions") +
+            (k.multi_path ? " and a many-paths entry" : "") + "\n";
+  }
+  return text;
+}
+
 std::vector<Pipeline::Item> Pipeline::items(bool typed_tables) const {
   std::vector<Item> items;
   const TargetDescription t = target_.description;

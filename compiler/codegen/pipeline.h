@@ -40,6 +40,9 @@ public:
   std::string single(EmitKind kind);
 
   const ResolvedTarget& target() const { return target_; }
+  // The plan as the code generator will lower it (to_text(ModulePlan) with the target, the
+  // accumulators, the many-paths entries and how each kernel is split into functions).
+  std::string describe_plan() const;
   CompileReport& report() { return *report_; }
 
 private:

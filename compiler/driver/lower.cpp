@@ -1,16 +1,14 @@
 // Back-end dumps and times through the code generator's public API.
 #include "compiler/driver/lower.h"
 
-#include "compiler/codegen/kernel_plan.h"
 
 namespace polyc::driver {
 
 void print_back_end(std::span<const poly::PolySystem> systems, const codegen::Options& options,
                     Instrumentation& in) {
   if (in.wants("plan")) {
-    const codegen::ModulePlan plan =
-        codegen::plan_module(systems, options.shape == codegen::CodeShape::folded_constants, options.union_slack);
-    in.print("plan", [&] { return codegen::to_text(plan); });
+    const std::string plan = codegen::describe_plan(systems, options);
+    in.print("plan", [&] { return plan; });
   }
   if (in.wants("llvm")) {
     const std::string ir = codegen::emit(systems, options, codegen::EmitKind::llvm);
