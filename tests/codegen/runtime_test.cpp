@@ -66,3 +66,22 @@ TEST_CASE("a Module copy keeps the JIT alive", "[codegen][runtime]") {
   copy.eval(copy.paths()[0], in, out, 1);
   CHECK(std::isfinite(o[0]));
 }
+
+TEST_CASE("the ABI's names of paths and outputs are written and parsed by one definition", "[runtime][abi]") {
+  CHECK(names::stop_output(3, 'y') == "stop3_y");
+  CHECK(names::ghost_path(2, 17) == "ghost_2_17");
+  CHECK(names::jacobian_output("x", "lambda") == "jac_x_lambda");
+  int pass = 0, i = 0, j = 0;
+  char axis = 0;
+  CHECK(polyc_parse_stop_output("stop12_x", &pass, &axis));
+  CHECK((pass == 12 && axis == 'x'));
+  for (const char* bad : {"stop0_x", "stop1_z", "stop1_xy", "stop_x", "stop1", "T"})
+    CHECK_FALSE(polyc_parse_stop_output(bad, &pass, &axis));
+  CHECK(polyc_parse_ghost_path("ghost_1_8", &i, &j));
+  CHECK((i == 1 && j == 8));
+  for (const char* bad : {"image", "ghost_1", "ghost_1_8_", "ghost_0_3", "ghost:1,8"})
+    CHECK_FALSE(polyc_parse_ghost_path(bad, &i, &j));
+  CHECK(names::is_ghost_path(names::ghost_path(4, 5)));
+  CHECK(names::is_stop_output(names::stop_output(1, 'x')));
+  CHECK_FALSE(names::is_stop_output(POLYC_OUTPUT_T));
+}

@@ -40,7 +40,7 @@ static inline int polyc_stop_output_name(char* buf, size_t size, int pass, char 
 static inline int polyc_parse_stop_output(const char* name, int* pass, char* axis) {
   int k = 0, used = 0;
   char a = 0;
-  if (sscanf(name, "stop%d_%c%n", &k, &a, &used) != 2 || name[used] != 0 || k < 1 ||
+  if (sscanf(name, POLYC_STOP_OUTPUT_FORMAT "%n", &k, &a, &used) != 2 || name[used] != 0 || k < 1 ||
       (a != 'x' && a != 'y'))
     return 0;
   *pass = k;
@@ -56,7 +56,7 @@ static inline int polyc_ghost_path_name(char* buf, size_t size, int i, int j) {
 /* 1 when `name` is "ghost_I_J" (I, J >= 1), with I and J; else 0. */
 static inline int polyc_parse_ghost_path(const char* name, int* i, int* j) {
   int a = 0, b = 0, used = 0;
-  if (sscanf(name, "ghost_%d_%d%n", &a, &b, &used) != 2 || name[used] != 0 || a < 1 || b < 1) return 0;
+  if (sscanf(name, POLYC_GHOST_PATH_FORMAT "%n", &a, &b, &used) != 2 || name[used] != 0 || a < 1 || b < 1) return 0;
   *i = a;
   *j = b;
   return 1;
@@ -186,13 +186,19 @@ static inline void polyc_eval(const polyc_path* p, const void* const* inputs, vo
 /* The same names as std::string, for C++ hosts and the compiler. */
 namespace polyc::names {
 inline std::string stop_output(int pass, char axis) {
-  return "stop" + std::to_string(pass) + "_" + axis;
+  char name[32];
+  polyc_stop_output_name(name, sizeof name, pass, axis);
+  return name;
 }
 inline std::string ghost_path(int i, int j) {
-  return "ghost_" + std::to_string(i) + "_" + std::to_string(j);
+  char name[32];
+  polyc_ghost_path_name(name, sizeof name, i, j);
+  return name;
 }
 inline std::string jacobian_output(const std::string& output, const std::string& input) {
-  return "jac_" + output + "_" + input;
+  std::string name(output.size() + input.size() + 8, '\0');
+  name.resize(size_t(snprintf(name.data(), name.size(), POLYC_JACOBIAN_OUTPUT_FORMAT, output.c_str(), input.c_str())));
+  return name;
 }
 inline bool is_ghost_path(const std::string& name) {
   int i = 0, j = 0;
