@@ -56,8 +56,8 @@ int main() {
     TpsSystem g(outer), f(inner);
     const double comp = (V <= 5 && N <= 9) || true ? time_ns([&] { sink = g.compose(f)[0].coefficients().back(); }) : 0;
     const auto pairs = a.table()->product_pairs();
-    std::printf("| %d | %d | %zu | %zu | %.0f | %.2f | %.0f | %.0f | %.0f |\n", V, N, a.size(), pairs, mul,
-                mul / pairs, div, sq, comp);
+    std::printf("| %d | %d | %zu | %zu | %.0f | %.2f | %.0f | %.0f | %.0f |\n", V, N, a.size(), pairs, mul, mul / pairs,
+                div, sq, comp);
     (void)sink;
   }
   return 0;

@@ -8,9 +8,9 @@ namespace {
 
 const char* severity_name(Diagnostic::Severity s) {
   switch (s) {
-    case Diagnostic::Severity::Error: return "error";
-    case Diagnostic::Severity::Warning: return "warning";
-    case Diagnostic::Severity::Note: return "note";
+  case Diagnostic::Severity::Error: return "error";
+  case Diagnostic::Severity::Warning: return "warning";
+  case Diagnostic::Severity::Note: return "note";
   }
   return "error";
 }
@@ -29,14 +29,14 @@ std::string_view source_line(std::string_view text, int n) {
   return line;
 }
 
-}  // namespace
+} // namespace
 
 void DiagnosticEngine::add(Diagnostic d) {
   if (d.severity == Diagnostic::Severity::Error) {
     if (errors_ >= kMaxErrors) return;
     ++errors_;
   }
-  if (diags_.size() > 4 * kMaxErrors) return;  // warnings are bounded too
+  if (diags_.size() > 4 * kMaxErrors) return; // warnings are bounded too
   if (d.loc.file.empty()) d.loc.file = file_;
   diags_.push_back(std::move(d));
 }
@@ -65,7 +65,8 @@ std::string DiagnosticEngine::render(const Diagnostic& d) const {
     // Long lines are cut: the echo is for orientation, not a copy of the input.
     constexpr size_t kMaxEcho = 200;
     std::string shown;
-    for (char c : line.substr(0, kMaxEcho)) shown += (c == '\t') ? ' ' : (static_cast<unsigned char>(c) < 0x20 ? '?' : c);
+    for (char c : line.substr(0, kMaxEcho))
+      shown += (c == '\t') ? ' ' : (static_cast<unsigned char>(c) < 0x20 ? '?' : c);
     out += "  " + shown + "\n";
     if (d.loc.column > 0 && size_t(d.loc.column) <= shown.size() + 1) {
       out += "  " + std::string(size_t(d.loc.column - 1), ' ') + "^";
@@ -97,4 +98,4 @@ void DiagnosticEngine::throw_if_errors() const {
   if (errors_ > 0) throw DiagnosticError(render_all(), diags_);
 }
 
-}  // namespace polyc
+} // namespace polyc

@@ -16,7 +16,7 @@ struct Diagnostic {
   Severity severity = Severity::Error;
   SourceLoc loc;
   std::string message;
-  int length = 1;  // characters the caret marks (~ after the ^)
+  int length = 1; // characters the caret marks (~ after the ^)
 };
 
 // Collects diagnostics for one source text; renders them as
@@ -24,7 +24,7 @@ struct Diagnostic {
 //     <source line>
 //         ^~~~
 class DiagnosticEngine {
- public:
+public:
   DiagnosticEngine(std::string file, std::string_view text) : file_(std::move(file)), text_(text) {}
   const std::string& file() const { return file_; }
   void error(int line, int column, std::string message, int length = 1);
@@ -42,22 +42,22 @@ class DiagnosticEngine {
   // Past this many errors the input is hopeless; further errors are dropped.
   static constexpr int kMaxErrors = 20;
 
- private:
+private:
   std::string file_;
-  std::string_view text_;  // the source, for echoing lines (must outlive the engine)
+  std::string_view text_; // the source, for echoing lines (must outlive the engine)
   std::vector<Diagnostic> diags_;
   int errors_ = 0;
 };
 
 // Thrown by every frontend entry point on malformed input; what() is the full rendered text.
 class DiagnosticError : public std::runtime_error {
- public:
+public:
   DiagnosticError(std::string rendered, std::vector<Diagnostic> diagnostics)
       : std::runtime_error(std::move(rendered)), diagnostics_(std::move(diagnostics)) {}
   const std::vector<Diagnostic>& diagnostics() const { return diagnostics_; }
 
- private:
+private:
   std::vector<Diagnostic> diagnostics_;
 };
 
-}  // namespace polyc
+} // namespace polyc

@@ -13,20 +13,20 @@ bool ident_start(char c) { return std::isalpha(static_cast<unsigned char>(c)) ||
 bool ident_char(char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-'; }
 bool digit(char c) { return std::isdigit(static_cast<unsigned char>(c)); }
 
-}  // namespace
+} // namespace
 
 const char* token_kind_name(Token::Kind k) {
   switch (k) {
-    case Token::Kind::Identifier: return "a name";
-    case Token::Kind::Number: return "a number";
-    case Token::Kind::String: return "a string";
-    case Token::Kind::LBrace: return "'{'";
-    case Token::Kind::RBrace: return "'}'";
-    case Token::Kind::LBracket: return "'['";
-    case Token::Kind::RBracket: return "']'";
-    case Token::Kind::Comma: return "','";
-    case Token::Kind::Slash: return "'/'";
-    case Token::Kind::End: return "the end of the file";
+  case Token::Kind::Identifier: return "a name";
+  case Token::Kind::Number: return "a number";
+  case Token::Kind::String: return "a string";
+  case Token::Kind::LBrace: return "'{'";
+  case Token::Kind::RBrace: return "'}'";
+  case Token::Kind::LBracket: return "'['";
+  case Token::Kind::RBracket: return "']'";
+  case Token::Kind::Comma: return "','";
+  case Token::Kind::Slash: return "'/'";
+  case Token::Kind::End: return "the end of the file";
   }
   return "?";
 }
@@ -59,7 +59,8 @@ std::vector<Token> lex_dsl(std::string_view text, DiagnosticEngine& diag) {
     // A lens is a few thousand tokens; the cap bounds memory for any 4 MiB input.
     constexpr size_t kMaxTokens = 200000;
     if (tokens.size() >= kMaxTokens) {
-      diag.error(line, column(i), "too many tokens (more than " + std::to_string(kMaxTokens) + "): this is not a lens file");
+      diag.error(line, column(i),
+                 "too many tokens (more than " + std::to_string(kMaxTokens) + "): this is not a lens file");
       break;
     }
     Token t;
@@ -67,7 +68,10 @@ std::vector<Token> lex_dsl(std::string_view text, DiagnosticEngine& diag) {
     t.column = column(i);
     t.attached = !space_before;
     const size_t start = i;
-    auto single = [&](Token::Kind k) { t.kind = k; ++i; };
+    auto single = [&](Token::Kind k) {
+      t.kind = k;
+      ++i;
+    };
     if (c == '{') single(Token::Kind::LBrace);
     else if (c == '}') single(Token::Kind::RBrace);
     else if (c == '[') single(Token::Kind::LBracket);
@@ -83,7 +87,11 @@ std::vector<Token> lex_dsl(std::string_view text, DiagnosticEngine& diag) {
           i += 2;
           continue;
         }
-        if (text[i] == '"') { closed = true; ++i; break; }
+        if (text[i] == '"') {
+          closed = true;
+          ++i;
+          break;
+        }
         const char ch = text[i++];
         t.value += (static_cast<unsigned char>(ch) < 0x20 || ch == 0x7f) ? ' ' : ch;
       }
@@ -93,8 +101,8 @@ std::vector<Token> lex_dsl(std::string_view text, DiagnosticEngine& diag) {
         diag.error(t.line, t.column, "string longer than 1024 characters");
         t.value.resize(1024);
       }
-    } else if (digit(c) || c == '.' || ((c == '-' || c == '+') && i + 1 < text.size() &&
-                                        (digit(text[i + 1]) || text[i + 1] == '.'))) {
+    } else if (digit(c) || c == '.' ||
+               ((c == '-' || c == '+') && i + 1 < text.size() && (digit(text[i + 1]) || text[i + 1] == '.'))) {
       ++i;
       while (i < text.size() && (digit(text[i]) || text[i] == '.')) ++i;
       if (i < text.size() && (text[i] == 'e' || text[i] == 'E')) {
@@ -108,8 +116,11 @@ std::vector<Token> lex_dsl(std::string_view text, DiagnosticEngine& diag) {
       t.kind = Token::Kind::Number;
       t.text = text.substr(start, i - start);
       auto v = parse_number(t.text);
-      if (!v) diag.error(t.line, t.column, "malformed number " + quote(t.text) + ": write e.g. 12.5, -0.3 or 1e-5", int(t.text.size()));
-      else if (std::abs(*v) > 1e12) diag.error(t.line, t.column, "number " + quote(t.text) + " is out of range (|x| <= 1e12)", int(t.text.size()));
+      if (!v)
+        diag.error(t.line, t.column, "malformed number " + quote(t.text) + ": write e.g. 12.5, -0.3 or 1e-5",
+                   int(t.text.size()));
+      else if (std::abs(*v) > 1e12)
+        diag.error(t.line, t.column, "number " + quote(t.text) + " is out of range (|x| <= 1e12)", int(t.text.size()));
       t.number = v.value_or(0);
     } else if (ident_start(c)) {
       while (i < text.size() && ident_char(text[i])) ++i;
@@ -119,8 +130,9 @@ std::vector<Token> lex_dsl(std::string_view text, DiagnosticEngine& diag) {
       // Skip the whole UTF-8 sequence so the message shows once per character.
       size_t n = 1;
       while (i + n < text.size() && (static_cast<unsigned char>(text[i + n]) & 0xC0) == 0x80) ++n;
-      diag.error(t.line, t.column, "unexpected character " + quote(text.substr(i, n)) +
-                                       (c == ';' ? ": statements need no ';'" : ": comments start with '#'"));
+      diag.error(t.line, t.column,
+                 "unexpected character " + quote(text.substr(i, n)) +
+                     (c == ';' ? ": statements need no ';'" : ": comments start with '#'"));
       i += n;
       space_before = true;
       continue;
@@ -139,4 +151,4 @@ std::vector<Token> lex_dsl(std::string_view text, DiagnosticEngine& diag) {
   return tokens;
 }
 
-}  // namespace polyc::frontend
+} // namespace polyc::frontend

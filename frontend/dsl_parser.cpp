@@ -20,8 +20,8 @@ using Kind = Token::Kind;
 
 const std::vector<std::string_view> kLensItems = {"source", "units", "sensor", "zoom", "surface", "stop"};
 const std::vector<std::string_view> kSurfaceItems = {
-    "radius", "flat", "cylinder", "conic", "a4", "a6", "a8", "a10", "thickness",
-    "medium", "semi_aperture", "coating", "iris"};
+    "radius", "flat",      "cylinder", "conic",         "a4",      "a6",  "a8",
+    "a10",    "thickness", "medium",   "semi_aperture", "coating", "iris"};
 const std::vector<std::string_view> kSceneItems = {
     "degree", "wavelength", "band", "vary", "zoom", "paths", "outputs", "tolerance", "ghost_threshold", "inputs"};
 
@@ -43,7 +43,10 @@ std::string expected_one_of(std::string_view got, const std::vector<std::string_
   int best_d = 3;
   for (auto w : words) {
     int d = edit_distance(lower(got.substr(0, 64)), w);
-    if (d < best_d) { best_d = d; best = w; }
+    if (d < best_d) {
+      best_d = d;
+      best = w;
+    }
   }
   std::string out;
   if (!best.empty()) out = " (did you mean '" + best + "'?)";
@@ -52,11 +55,14 @@ std::string expected_one_of(std::string_view got, const std::vector<std::string_
   return out;
 }
 
-struct LengthUnit { std::string_view name; double mm; };
+struct LengthUnit {
+  std::string_view name;
+  double mm;
+};
 constexpr LengthUnit kLengthUnits[] = {{"mm", 1.0}, {"cm", 10.0}, {"m", 1000.0}, {"in", 25.4}, {"um", 1e-3}};
 
 class Parser {
- public:
+public:
   Parser(std::vector<Token> tokens, DiagnosticEngine& diag, const std::string& file)
       : toks_(std::move(tokens)), diag_(diag), file_(file) {}
 
@@ -83,7 +89,7 @@ class Parser {
     return out;
   }
 
- private:
+private:
   // ---- token helpers ----------------------------------------------------------------------
   const Token& cur() const { return toks_[pos_]; }
   bool at(Kind k) const { return cur().kind == k; }
@@ -104,8 +110,12 @@ class Parser {
     return token_kind_name(t.kind);
   }
   bool expect(Kind k, std::string_view what) {
-    if (at(k)) { advance(); return true; }
-    error(cur(), "expected " + std::string(token_kind_name(k)) + " " + std::string(what) + ", found " + describe(cur()));
+    if (at(k)) {
+      advance();
+      return true;
+    }
+    error(cur(),
+          "expected " + std::string(token_kind_name(k)) + " " + std::string(what) + ", found " + describe(cur()));
     return false;
   }
   // Skips a balanced { } group starting at the current '{'.
@@ -127,8 +137,7 @@ class Parser {
         if (depth == 0) return;
         --depth;
       }
-      if (depth == 0 && at(Kind::Identifier) &&
-          std::find(words.begin(), words.end(), cur().text) != words.end())
+      if (depth == 0 && at(Kind::Identifier) && std::find(words.begin(), words.end(), cur().text) != words.end())
         return;
       advance();
     }
@@ -162,26 +171,41 @@ class Parser {
     if (!v) return v;
     if (at(Kind::Identifier))
       for (const auto& u : kLengthUnits)
-        if (cur().text == u.name) { advance(); return *v * u.mm; }
+        if (cur().text == u.name) {
+          advance();
+          return *v * u.mm;
+        }
     return *v * unit_mm_;
   }
   std::optional<double> wavelength(std::string_view what) {
     auto v = number(what);
     if (!v) return v;
-    if (is_word("nm")) { advance(); return v; }
-    if (is_word("um")) { advance(); return *v * 1000; }
+    if (is_word("nm")) {
+      advance();
+      return v;
+    }
+    if (is_word("um")) {
+      advance();
+      return *v * 1000;
+    }
     return v;
   }
   std::optional<double> angle(std::string_view what) {
     auto v = number(what);
     if (!v) return v;
-    if (is_word("deg")) { advance(); return v; }
-    if (is_word("rad")) { advance(); return *v * 180 / M_PI; }
+    if (is_word("deg")) {
+      advance();
+      return v;
+    }
+    if (is_word("rad")) {
+      advance();
+      return *v * 180 / M_PI;
+    }
     return v;
   }
   // [a, b, c] of identifiers, each one of `allowed` (or any name when allowed is empty).
-  std::optional<std::vector<std::pair<std::string, Token>>> name_list(
-      std::string_view what, const std::vector<std::string_view>& allowed) {
+  std::optional<std::vector<std::pair<std::string, Token>>> name_list(std::string_view what,
+                                                                      const std::vector<std::string_view>& allowed) {
     std::vector<std::pair<std::string, Token>> out;
     if (!expect(Kind::LBracket, "to start the list of " + std::string(what))) return std::nullopt;
     while (!at(Kind::RBracket)) {
@@ -211,14 +235,17 @@ class Parser {
   // ---- lens ---------------------------------------------------------------------------------
   void parse_lens(LensFile& out, SourceMap& map) {
     map.lens = loc(cur());
-    advance();  // lens
+    advance(); // lens
     if (at(Kind::String)) {
       out.lens.name = advance().value;
     } else {
       error(cur(), "expected the lens name as a string after `lens`, e.g. lens \"Brendel Tessar\" { ... }");
       if (at(Kind::Identifier)) advance();
     }
-    if (!expect(Kind::LBrace, "to open the lens block")) { skip_to_top_level(); return; }
+    if (!expect(Kind::LBrace, "to open the lens block")) {
+      skip_to_top_level();
+      return;
+    }
     bool seen_surface = false, seen_source = false, seen_units = false, seen_sensor = false, seen_zoom = false;
     while (!at(Kind::RBrace) && !at(Kind::End) && !too_many_errors()) {
       const Token& kw = cur();
@@ -243,7 +270,10 @@ class Parser {
         bool ok = false;
         if (at(Kind::Identifier))
           for (const auto& u : kLengthUnits)
-            if (cur().text == u.name && u.name != "um") { unit_mm_ = u.mm; ok = true; }
+            if (cur().text == u.name && u.name != "um") {
+              unit_mm_ = u.mm;
+              ok = true;
+            }
         if (!ok) error(cur(), "expected a length unit after `units`: mm, cm, m or in");
         if (seen_surface) error(kw, "`units` must come before the first surface (it applies to what follows)", 5);
         if (!at(Kind::End) && !at(Kind::RBrace)) advance();
@@ -265,7 +295,8 @@ class Parser {
         auto names = name_list("zoom positions", {});
         if (names) {
           for (auto& [n, t] : *names) {
-            if (std::find(out.lens.zoom_positions.begin(), out.lens.zoom_positions.end(), n) != out.lens.zoom_positions.end())
+            if (std::find(out.lens.zoom_positions.begin(), out.lens.zoom_positions.end(), n) !=
+                out.lens.zoom_positions.end())
               error(t, "zoom position " + quote(n) + " is declared twice");
             out.lens.zoom_positions.push_back(n);
           }
@@ -301,7 +332,10 @@ class Parser {
     std::string label;
     bool has_label = false;
     const Token start = cur();
-    if (is_word("air")) { advance(); return make_air(); }
+    if (is_word("air")) {
+      advance();
+      return make_air();
+    }
     if (at(Kind::String) || (at(Kind::Identifier) && cur().text != "index" && cur().text != "sellmeier")) {
       const Token& t = advance();
       label = t.kind == Kind::String ? t.value : std::string(t.text);
@@ -348,7 +382,8 @@ class Parser {
       std::array<double, 3> B{}, C{};
       for (auto [letter, arr] : {std::pair{"B", &B}, std::pair{"C", &C}}) {
         if (!is_word(letter)) {
-          error(cur(), std::string("expected `") + letter + "` and three coefficients: sellmeier B b1 b2 b3 C c1 c2 c3 (λ in µm)");
+          error(cur(), std::string("expected `") + letter +
+                           "` and three coefficients: sellmeier B b1 b2 b3 C c1 c2 c3 (λ in µm)");
           return std::nullopt;
         }
         advance();
@@ -361,12 +396,14 @@ class Parser {
       return make_sellmeier(B, C, label);
     }
     error(start, "expected a medium: air, a catalog glass (N-BK7), nd/Vd (1.5168/64.17), `index N` or "
-                 "`sellmeier B ... C ...`; found " + describe(start));
+                 "`sellmeier B ... C ...`; found " +
+                     describe(start));
     return std::nullopt;
   }
   static bool is_ident(std::string_view s) {
     if (s.empty() || !(std::isalpha(static_cast<unsigned char>(s[0])) || s[0] == '_')) return false;
-    return std::all_of(s.begin(), s.end(), [](char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-'; });
+    return std::all_of(s.begin(), s.end(),
+                       [](char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-'; });
   }
 
   // thickness: LENGTH | [LENGTH, ...] | [NAME LENGTH, ...]
@@ -393,7 +430,8 @@ class Parser {
         if (z < 0) {
           std::string known;
           for (auto& p : lens.zoom_positions) known += " " + p;
-          error(n, "unknown zoom position " + quote(n.text) + "; the lens declares:" + (known.empty() ? " none" : known));
+          error(n,
+                "unknown zoom position " + quote(n.text) + "; the lens declares:" + (known.empty() ? " none" : known));
         } else if (!std::isnan(values[size_t(z)])) {
           error(n, "zoom position " + quote(n.text) + " is given twice");
         } else {
@@ -403,7 +441,10 @@ class Parser {
         auto v = length("a thickness");
         if (!v) return std::nullopt;
         positional.push_back(*v);
-        if (positional.size() > size_t(kMaxZoomPositions)) { error(cur(), "list too long"); return std::nullopt; }
+        if (positional.size() > size_t(kMaxZoomPositions)) {
+          error(cur(), "list too long");
+          return std::nullopt;
+        }
       }
       any = true;
       if (at(Kind::Comma)) advance();
@@ -413,15 +454,18 @@ class Parser {
       }
     }
     advance();
-    if (!any) { error(open, "empty thickness list"); return std::nullopt; }
+    if (!any) {
+      error(open, "empty thickness list");
+      return std::nullopt;
+    }
     if (named && !positional.empty()) {
       error(open, "mix of named and unnamed thicknesses: name every value (`[wide 10, tele 2]`) or none");
       return std::nullopt;
     }
     if (!named) {
       if (!lens.zoom_positions.empty() && positional.size() != lens.zoom_positions.size())
-        error(open, std::to_string(positional.size()) + " thicknesses for " + std::to_string(lens.zoom_positions.size()) +
-                        " zoom positions: give one per position");
+        error(open, std::to_string(positional.size()) + " thicknesses for " +
+                        std::to_string(lens.zoom_positions.size()) + " zoom positions: give one per position");
       return positional;
     }
     for (size_t z = 0; z < values.size(); ++z)
@@ -448,7 +492,7 @@ class Parser {
     bool flat = false, have_medium = false, have_semi = false, have_asphere = false;
     std::optional<char> cylinder;
     std::vector<std::string_view> seen;
-    bool had_unknown = false;  // a misspelt property: do not also report it as missing
+    bool had_unknown = false; // a misspelt property: do not also report it as missing
     while (!at(Kind::RBrace) && !at(Kind::End) && !too_many_errors()) {
       const Token it = cur();
       if (!at(Kind::Identifier)) {
@@ -478,7 +522,10 @@ class Parser {
         f.radius = loc(it);
       } else if (it.text == "cylinder") {
         if (is_word("x") || is_word("y")) cylinder = advance().text[0];
-        else { error(cur(), "expected the cylinder axis: `cylinder x` (straight along x, curved in y) or `cylinder y`"); ok = false; }
+        else {
+          error(cur(), "expected the cylinder axis: `cylinder x` (straight along x, curved in y) or `cylinder y`");
+          ok = false;
+        }
       } else if (it.text == "conic" || it.text[0] == 'a') {
         auto v = number(it.text == "conic" ? "the conic constant" : "an aspheric coefficient");
         ok = v.has_value();
@@ -500,12 +547,18 @@ class Parser {
         f.medium = loc(cur());
         auto m = medium();
         ok = m.has_value();
-        if (m) { s.medium = *m; have_medium = true; }
+        if (m) {
+          s.medium = *m;
+          have_medium = true;
+        }
       } else if (it.text == "semi_aperture") {
         f.semi_aperture = loc(cur());
         auto v = length("the semi-aperture");
         ok = v.has_value();
-        if (v) { s.semi_aperture = *v; have_semi = true; }
+        if (v) {
+          s.semi_aperture = *v;
+          have_semi = true;
+        }
       } else if (it.text == "coating") {
         ok = coating(s.coating);
       } else if (it.text == "iris") {
@@ -522,7 +575,8 @@ class Parser {
     if (!radius && !flat && !is_stop && !have_asphere && !had_unknown)
       error(kw, which + " needs a shape: `radius R` (mm, + when convex towards the object) or `flat`");
     if (radius && *radius == 0) {
-      diag_.error(f.radius.line, f.radius.column, "radius 0 does not describe a curved surface; write `flat` for a plane");
+      diag_.error(f.radius.line, f.radius.column,
+                  "radius 0 does not describe a curved surface; write `flat` for a plane");
     }
     s.radius = radius.value_or(0.0);
     if (have_asphere) {
@@ -538,7 +592,8 @@ class Parser {
       s.radius = 0;
     }
     if (s.thickness.empty() && std::find(seen.begin(), seen.end(), "thickness") == seen.end() && !had_unknown)
-      error(kw, which + " needs `thickness T`: the axial distance to the next surface (or to the sensor, for the last)");
+      error(kw,
+            which + " needs `thickness T`: the axial distance to the next surface (or to the sensor, for the last)");
     if (!have_medium) {
       if (is_stop) s.medium = lens.medium_before(int(lens.surfaces.size()));
       else if (std::find(seen.begin(), seen.end(), "medium") == seen.end() && !had_unknown)
@@ -552,7 +607,11 @@ class Parser {
 
   // coating none | coating quarter_wave [index N] [at WAVELENGTH]
   bool coating(Coating& c) {
-    if (is_word("none")) { advance(); c = Coating{}; return true; }
+    if (is_word("none")) {
+      advance();
+      c = Coating{};
+      return true;
+    }
     if (!is_word("quarter_wave")) {
       error(cur(), "expected `coating none` or `coating quarter_wave [index 1.38] [at 550 nm]`");
       return false;
@@ -576,7 +635,11 @@ class Parser {
 
   // iris circular | iris N blades [rotation ANGLE]
   bool iris(Iris& ir) {
-    if (is_word("circular")) { advance(); ir = Iris{}; return true; }
+    if (is_word("circular")) {
+      advance();
+      ir = Iris{};
+      return true;
+    }
     auto n = integer("the number of iris blades");
     if (!n) return false;
     if (!is_word("blades")) {
@@ -596,14 +659,16 @@ class Parser {
 
   // ---- scene --------------------------------------------------------------------------------
   void parse_scene(LensFile& out, SourceMap& map) {
-    advance();  // scene
-    if (!expect(Kind::LBrace, "to open the scene block")) { skip_to_top_level(); return; }
+    advance(); // scene
+    if (!expect(Kind::LBrace, "to open the scene block")) {
+      skip_to_top_level();
+      return;
+    }
     Scene& sc = out.scene;
     std::vector<std::string_view> seen;
     while (!at(Kind::RBrace) && !at(Kind::End) && !too_many_errors()) {
       const Token kw = cur();
-      if (!at(Kind::Identifier) ||
-          std::find(kSceneItems.begin(), kSceneItems.end(), kw.text) == kSceneItems.end()) {
+      if (!at(Kind::Identifier) || std::find(kSceneItems.begin(), kSceneItems.end(), kw.text) == kSceneItems.end()) {
         error(kw, "unknown scene setting " + describe(kw) + expected_one_of(kw.text, kSceneItems));
         advance();
         skip_to(kSceneItems);
@@ -632,7 +697,10 @@ class Parser {
           advance();
           auto hi = wavelength("the longest wavelength");
           ok = hi.has_value();
-          if (hi) { sc.lambda_min_nm = *lo; sc.lambda_max_nm = *hi; }
+          if (hi) {
+            sc.lambda_min_nm = *lo;
+            sc.lambda_max_nm = *hi;
+          }
         }
       } else if (kw.text == "vary") {
         auto v = name_list("varying inputs", {"wavelength", "zoom"});
@@ -641,7 +709,10 @@ class Parser {
           sc.vary_wavelength = sc.vary_zoom = false;
           for (auto& [n, t] : *v) {
             if (n == "wavelength") sc.vary_wavelength = true;
-            if (n == "zoom") { sc.vary_zoom = true; map.scene_zoom = loc(t); }
+            if (n == "zoom") {
+              sc.vary_zoom = true;
+              map.scene_zoom = loc(t);
+            }
           }
         }
       } else if (kw.text == "zoom") {
@@ -678,7 +749,10 @@ class Parser {
         if (v) (kw.text == "tolerance" ? sc.tolerance : sc.ghost_threshold) = *v;
       } else if (kw.text == "inputs") {
         if (is_word("pupil") || is_word("vertex")) sc.parameterization = std::string(advance().text);
-        else { error(cur(), "expected `inputs pupil` (entrance pupil) or `inputs vertex` (first surface)"); ok = false; }
+        else {
+          error(cur(), "expected `inputs pupil` (entrance pupil) or `inputs vertex` (first surface)");
+          ok = false;
+        }
       }
       if (!ok) skip_to(kSceneItems);
     }
@@ -692,7 +766,8 @@ class Parser {
       std::string known;
       for (auto& p : out.lens.zoom_positions) known += " " + p;
       diag_.error(map.scene_zoom.line, map.scene_zoom.column,
-                  "unknown zoom position " + quote(zoom_name_) + "; the lens declares:" + (known.empty() ? " none" : known),
+                  "unknown zoom position " + quote(zoom_name_) +
+                      "; the lens declares:" + (known.empty() ? " none" : known),
                   int(zoom_name_.size()));
       return;
     }
@@ -707,7 +782,7 @@ class Parser {
   std::string zoom_name_;
 };
 
-}  // namespace
+} // namespace
 
 LensFile parse_dsl(std::string_view text, const std::string& filename) {
   check_file_size(filename, text.size());
@@ -721,4 +796,4 @@ LensFile parse_dsl(std::string_view text, const std::string& filename) {
   return file;
 }
 
-}  // namespace polyc::frontend
+} // namespace polyc::frontend

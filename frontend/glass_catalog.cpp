@@ -9,7 +9,7 @@
 
 namespace polyc::frontend {
 
-extern const char* const kGlassCatalogCsv;  // glass_catalog_data.cpp (generated)
+extern const char* const kGlassCatalogCsv; // glass_catalog_data.cpp (generated)
 
 namespace {
 
@@ -18,7 +18,10 @@ std::vector<Glass> parse_catalog(std::string_view csv) {
   bool header = true;
   for (const TextLine& line : split_lines(csv)) {
     if (line.text.empty() || line.text.front() == '#') continue;
-    if (header) { header = false; continue; }
+    if (header) {
+      header = false;
+      continue;
+    }
     std::vector<std::string_view> f;
     size_t pos = 0;
     while (true) {
@@ -62,12 +65,13 @@ int edit_distance(std::string_view a, std::string_view b) {
   for (size_t i = 1; i <= a.size(); ++i)
     for (size_t j = 1; j <= b.size(); ++j) {
       d[i][j] = std::min({d[i - 1][j] + 1, d[i][j - 1] + 1, d[i - 1][j - 1] + (a[i - 1] == b[j - 1] ? 0 : 1)});
-      if (i > 1 && j > 1 && a[i - 1] == b[j - 2] && a[i - 2] == b[j - 1]) d[i][j] = std::min(d[i][j], d[i - 2][j - 2] + 1);
+      if (i > 1 && j > 1 && a[i - 1] == b[j - 2] && a[i - 2] == b[j - 1])
+        d[i][j] = std::min(d[i][j], d[i - 2][j - 2] + 1);
     }
   return d[a.size()][b.size()];
 }
 
-}  // namespace
+} // namespace
 
 std::string normalize_glass_name(std::string_view name) {
   std::string out;
@@ -88,7 +92,10 @@ std::optional<Glass> find_glass(std::string_view name) {
 
 std::vector<std::string> suggest_glasses(std::string_view name, int max) {
   const std::string key = normalize_glass_name(name.substr(0, 64));
-  struct Scored { int distance, common; std::string name; };
+  struct Scored {
+    int distance, common;
+    std::string name;
+  };
   std::vector<Scored> scored;
   for (const Glass& g : catalog()) {
     const std::string n = normalize_glass_name(g.name);
@@ -99,14 +106,17 @@ std::vector<std::string> suggest_glasses(std::string_view name, int max) {
     int common = 0;
     std::string rest = n;
     for (char c : key)
-      if (auto p = rest.find(c); p != std::string::npos) { ++common; rest.erase(p, 1); }
+      if (auto p = rest.find(c); p != std::string::npos) {
+        ++common;
+        rest.erase(p, 1);
+      }
     scored.push_back({d, common, g.name});
   }
   std::stable_sort(scored.begin(), scored.end(), [](const Scored& a, const Scored& b) {
     return a.distance != b.distance ? a.distance < b.distance : a.common > b.common;
   });
   std::vector<std::string> out;
-  const int limit = std::max<int>(2, int(key.size()) / 2);  // beyond that it is a guess
+  const int limit = std::max<int>(2, int(key.size()) / 2); // beyond that it is a guess
   for (auto& [d, c, n] : scored) {
     if (int(out.size()) >= max || d > limit) break;
     out.push_back(n);
@@ -114,4 +124,4 @@ std::vector<std::string> suggest_glasses(std::string_view name, int max) {
   return out;
 }
 
-}  // namespace polyc::frontend
+} // namespace polyc::frontend

@@ -14,8 +14,8 @@
 namespace polyc::frontend {
 
 struct Glass {
-  std::string name;        // canonical spelling, e.g. "N-SF57"
-  Dispersion dispersion;   // Sellmeier, with nd, vd and the valid wavelength range
+  std::string name;      // canonical spelling, e.g. "N-SF57"
+  Dispersion dispersion; // Sellmeier, with nd, vd and the valid wavelength range
 };
 
 std::span<const Glass> glass_catalog();
@@ -25,4 +25,4 @@ std::vector<std::string> suggest_glasses(std::string_view name, int max = 3);
 // "NSF57" for "N-SF57": upper case, letters and digits only.
 std::string normalize_glass_name(std::string_view name);
 
-}  // namespace polyc::frontend
+} // namespace polyc::frontend

@@ -58,12 +58,15 @@ LensFile import_dat(std::string_view text, const std::string& filename) {
       v[k] = *x;
     }
     if (ok && w.size() > 4)
-      diag.error(tl.number, w[4].column, "extra column: a pbrt lens line has exactly four numbers", int(w[4].text.size()));
+      diag.error(tl.number, w[4].column, "extra column: a pbrt lens line has exactly four numbers",
+                 int(w[4].text.size()));
     if (!ok) continue;
     Surface s;
     s.loc = {filename, tl.number, w[0].column};
-    SurfaceFieldLocs f{{filename, tl.number, w[0].column}, {filename, tl.number, w[1].column},
-                       {filename, tl.number, w[2].column}, {filename, tl.number, w[3].column}};
+    SurfaceFieldLocs f{{filename, tl.number, w[0].column},
+                       {filename, tl.number, w[1].column},
+                       {filename, tl.number, w[2].column},
+                       {filename, tl.number, w[3].column}};
     s.thickness = {v[1]};
     s.semi_aperture = v[3] / 2;
     if (v[0] == 0) {
@@ -90,4 +93,4 @@ LensFile import_dat(std::string_view text, const std::string& filename) {
   return file;
 }
 
-}  // namespace polyc::frontend
+} // namespace polyc::frontend

@@ -17,13 +17,13 @@
 namespace polyc::frontend {
 namespace {
 
-constexpr double kFlatRadius = 1e4;  // |radius| at or above this is a plane in .fx files
+constexpr double kFlatRadius = 1e4; // |radius| at or above this is a plane in .fx files
 constexpr std::string_view kAsphericDirective = "#!aspheric=";
 
 struct FxRow {
   Surface surface;
   SurfaceFieldLocs locs;
-  bool bfl = false;            // thickness is `BFL`
+  bool bfl = false; // thickness is `BFL`
   bool missing_housing = false;
   int line = 0;
 };
@@ -31,10 +31,10 @@ struct FxRow {
 // What the line-by-line read carries from one line to the next.
 struct FxTable {
   std::vector<FxRow> rows;
-  double scale = 1.0;                // the last `#!scale`
-  int max_positions = 1;             // zoom positions: the most thickness values on one line
-  bool warned_columns = false;       // extra columns are reported once
-  Medium previous = make_air();      // the medium an `iris` keeps
+  double scale = 1.0;           // the last `#!scale`
+  int max_positions = 1;        // zoom positions: the most thickness values on one line
+  bool warned_columns = false;  // extra columns are reported once
+  Medium previous = make_air(); // the medium an `iris` keeps
 };
 
 // One surface line: its words, and where messages about them go.
@@ -52,8 +52,8 @@ struct FxLine {
 
 // An `#!aspheric=` directive found in a line's comment.
 struct AsphericText {
-  std::string_view values;  // what follows the `=`, up to a blank or '#'
-  int column = 0;           // of the values
+  std::string_view values; // what follows the `=`, up to a blank or '#'
+  int column = 0;          // of the values
 };
 
 // Strips a trailing comment (`#...` other than `#!aspheric=`, or `//...`); returns the
@@ -81,8 +81,7 @@ void read_scale(std::string_view body, const TextLine& tl, int column, FxTable& 
   auto s = w.empty() ? std::nullopt : parse_number(w[0].text);
   if (!s || !(*s > 0) || *s > 1e6)
     diag.error(tl.number, column, "`#!scale` needs a positive factor, e.g. #!scale 0.5", 7);
-  else
-    table.scale = *s;
+  else table.scale = *s;
 }
 
 // The first plain comment above the table names the lens's source (the patent); directives
@@ -127,7 +126,8 @@ bool read_thickness(const FxLine& line, size_t k, FxTable& table, FxRow& row) {
   auto t = parse_thickness(w[k].text, table.scale);
   if (!t) {
     line.bad(w[k], "expected the thickness (mm): a number, short/mid[/long] zoom values like 8.78/26.15/32.85, "
-                   "or BFL; found " + quote(w[k].text));
+                   "or BFL; found " +
+                       quote(w[k].text));
     return false;
   }
   row.surface.thickness = std::move(*t);
@@ -163,8 +163,8 @@ bool read_material(const FxLine& line, size_t& k, FxTable& table, FxRow& row, bo
     auto vd = k + 1 < w.size() ? parse_number(w[k + 1].text) : std::nullopt;
     if (!nd || !vd) {
       const Word& at = k < w.size() ? (nd ? w[std::min(k + 1, w.size() - 1)] : w[k]) : mat_word;
-      line.bad(at, "glass " + quote(mat) + " must be followed by its nd and Vd, e.g. " + std::string(mat) +
-                       " 1.691 54.8");
+      line.bad(at,
+               "glass " + quote(mat) + " must be followed by its nd and Vd, e.g. " + std::string(mat) + " 1.691 54.8");
       return false;
     }
     s.medium = make_abbe(*nd, *vd, iequals(mat, "abbe") ? "" : clean_text(mat, 64));
@@ -281,15 +281,22 @@ void fill_missing_housings(std::vector<FxRow>& rows, DiagnosticEngine& diag) {
     ++missing;
     double h = 0;
     for (size_t j = i; j-- > 0;)
-      if (!rows[j].missing_housing) { h = rows[j].surface.semi_aperture; break; }
+      if (!rows[j].missing_housing) {
+        h = rows[j].surface.semi_aperture;
+        break;
+      }
     if (h == 0)
       for (size_t j = i + 1; j < rows.size(); ++j)
-        if (!rows[j].missing_housing) { h = rows[j].surface.semi_aperture; break; }
+        if (!rows[j].missing_housing) {
+          h = rows[j].surface.semi_aperture;
+          break;
+        }
     rows[i].surface.semi_aperture = h;
   }
   if (missing)
-    diag.warning(first_line, 1, std::to_string(missing) + " surface" + (missing > 1 ? "s have" : " has") +
-                                    " no housing radius; copied from the nearest surface that has one");
+    diag.warning(first_line, 1,
+                 std::to_string(missing) + " surface" + (missing > 1 ? "s have" : " has") +
+                     " no housing radius; copied from the nearest surface that has one");
 }
 
 // The paraxial back focus of the system in front of a `BFL`, one value per zoom position
@@ -301,8 +308,8 @@ std::optional<std::vector<double>> back_focus(const LensSystem& lens, const Sour
     ParaxialData y = paraxial_data(lens, z, Meridian::Y);
     ParaxialData x = paraxial_data(lens, z, Meridian::X);
     if (y.afocal) {
-      diag.error(at.line, at.column,
-                 "`BFL`: the lens is afocal (no paraxial focus); give the thickness to the sensor", 3);
+      diag.error(at.line, at.column, "`BFL`: the lens is afocal (no paraxial focus); give the thickness to the sensor",
+                 3);
       return std::nullopt;
     }
     t.push_back(y.bfl);
@@ -346,7 +353,7 @@ void shrink_crossing_apertures(LensSystem& lens, const SourceMap& map, Diagnosti
       if (a.thickness_at(z) >= 0 && minimum_gap(lens, int(i), z) < 0) crosses = true;
     if (!crosses) continue;
     const double h = overlap_free_height(lens, int(i));
-    if (!(h > 0)) continue;  // validate() reports it
+    if (!(h > 0)) continue; // validate() reports it
     const double old_a = a.semi_aperture, old_b = b.semi_aperture;
     a.semi_aperture = std::min(a.semi_aperture, h);
     b.semi_aperture = std::min(b.semi_aperture, h);
@@ -360,7 +367,7 @@ void shrink_crossing_apertures(LensSystem& lens, const SourceMap& map, Diagnosti
   }
 }
 
-}  // namespace
+} // namespace
 
 LensFile import_fx(std::string_view text, const std::string& filename) {
   check_file_size(filename, text.size());
@@ -383,8 +390,8 @@ LensFile import_fx(std::string_view text, const std::string& filename) {
     }
     const bool aspheric_line = body.starts_with(kAsphericDirective);
     if (aspheric_line && table.rows.empty()) {
-      diag.error(tl.number, int(first) + 1,
-                 "`#!aspheric=` before the first surface: it belongs after a surface line", 11);
+      diag.error(tl.number, int(first) + 1, "`#!aspheric=` before the first surface: it belongs after a surface line",
+                 11);
       continue;
     }
     if (!aspheric_line && (body.starts_with("#") || body.starts_with("//"))) {
@@ -399,7 +406,7 @@ LensFile import_fx(std::string_view text, const std::string& filename) {
         break;
       }
       std::optional<FxRow> row = read_surface(FxLine{tl, w, filename, diag}, table);
-      if (!row) continue;  // its aspheric directive goes with it
+      if (!row) continue; // its aspheric directive goes with it
       table.rows.push_back(std::move(*row));
     }
     if ((!aspheric.values.empty() || aspheric_line) && !table.rows.empty())
@@ -432,4 +439,4 @@ LensFile import_fx(std::string_view text, const std::string& filename) {
   return file;
 }
 
-}  // namespace polyc::frontend
+} // namespace polyc::frontend

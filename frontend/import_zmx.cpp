@@ -19,11 +19,15 @@ namespace {
 // outside ASCII become '?'. Other input is returned as is (a UTF-8 BOM is dropped).
 std::string decode_zmx_bytes(std::string_view b) {
   auto byte = [&](size_t i) { return static_cast<unsigned char>(b[i]); };
-  int order = 0;  // 1 = little endian, 2 = big endian
+  int order = 0; // 1 = little endian, 2 = big endian
   size_t start = 0;
-  if (b.size() >= 2 && byte(0) == 0xFF && byte(1) == 0xFE) { order = 1; start = 2; }
-  else if (b.size() >= 2 && byte(0) == 0xFE && byte(1) == 0xFF) { order = 2; start = 2; }
-  else if (b.size() >= 4 && byte(0) != 0 && byte(1) == 0 && byte(2) != 0 && byte(3) == 0) order = 1;
+  if (b.size() >= 2 && byte(0) == 0xFF && byte(1) == 0xFE) {
+    order = 1;
+    start = 2;
+  } else if (b.size() >= 2 && byte(0) == 0xFE && byte(1) == 0xFF) {
+    order = 2;
+    start = 2;
+  } else if (b.size() >= 4 && byte(0) != 0 && byte(1) == 0 && byte(2) != 0 && byte(3) == 0) order = 1;
   else if (b.size() >= 4 && byte(0) == 0 && byte(1) != 0 && byte(2) == 0 && byte(3) != 0) order = 2;
   if (order == 0) {
     if (b.size() >= 3 && byte(0) == 0xEF && byte(1) == 0xBB && byte(2) == 0xBF) b.remove_prefix(3);
@@ -33,7 +37,7 @@ std::string decode_zmx_bytes(std::string_view b) {
   out.reserve(b.size() / 2);
   for (size_t i = start; i + 1 < b.size(); i += 2) {
     unsigned unit = order == 1 ? (byte(i) | (byte(i + 1) << 8)) : ((byte(i) << 8) | byte(i + 1));
-    if (unit >= 0xDC00 && unit < 0xE000) continue;  // low surrogate: its pair became one '?'
+    if (unit >= 0xDC00 && unit < 0xE000) continue; // low surrogate: its pair became one '?'
     out += unit < 0x80 ? char(unit) : '?';
   }
   return out;
@@ -47,7 +51,7 @@ struct ZmxSurface {
   double curv = 0;
   std::optional<double> disz;
   bool disz_infinite = false;
-  std::vector<Word> glas;  // the GLAS line's words after the keyword
+  std::vector<Word> glas; // the GLAS line's words after the keyword
   std::optional<double> diam;
   bool stop = false;
   double coni = 0;
@@ -129,8 +133,8 @@ void read_unit(const ZmxLine& line, double& unit) {
   else if (u == "CM") unit = 10;
   else if (u == "IN") unit = 25.4;
   else if (u == "METER" || u == "M") unit = 1000;
-  else line.diag.error(n, w[1].column, "unknown lens unit " + quote(u) + ": expected MM, CM, IN or METER",
-                       int(u.size()));
+  else
+    line.diag.error(n, w[1].column, "unknown lens unit " + quote(u) + ": expected MM, CM, IN or METER", int(u.size()));
 }
 
 // A keyword inside a SURF block. Every other keyword (COMM, COAT, FLAP, HIDE, ...) does not
@@ -198,8 +202,10 @@ void convert_shape(const ZmxSurface& z, double unit, const std::string& filename
         s.asphere.a[size_t(k - 2)] = v * std::pow(unit, 1 - 2 * k);
         asphere = true;
       } else if (k <= 8) {
-        surface_error(z, parm_loc, which + ": PARM " + std::to_string(k) + " (r^" + std::to_string(2 * k) +
-                                       ") is beyond A10, the highest even-asphere term polyc models", diag);
+        surface_error(z, parm_loc,
+                      which + ": PARM " + std::to_string(k) + " (r^" + std::to_string(2 * k) +
+                          ") is beyond A10, the highest even-asphere term polyc models",
+                      diag);
       }
     }
   }
@@ -254,10 +260,8 @@ std::optional<Surface> convert_surface(const ZmxSurface& z, double unit, const s
   convert_shape(z, unit, filename, s, diag);
   if (z.disz_infinite)
     surface_error(z, z.locs.thickness, which + ": an infinite thickness (DISZ INFINITY) inside the lens", diag);
-  else if (!z.disz)
-    surface_error(z, z.loc, which + ": no DISZ (thickness)", diag);
-  else
-    s.thickness = {*z.disz * unit};
+  else if (!z.disz) surface_error(z, z.loc, which + ": no DISZ (thickness)", diag);
+  else s.thickness = {*z.disz * unit};
   convert_medium(z, s, diag);
   if (!z.diam) surface_error(z, z.loc, which + ": no DIAM (semi-diameter)", diag);
   else s.semi_aperture = *z.diam * unit;
@@ -265,7 +269,7 @@ std::optional<Surface> convert_surface(const ZmxSurface& z, double unit, const s
   return s;
 }
 
-}  // namespace
+} // namespace
 
 LensFile import_zmx(std::string_view bytes, const std::string& filename) {
   check_file_size(filename, bytes.size(), 2 * kMaxFileBytes); // UTF-16 doubles the bytes
@@ -276,7 +280,7 @@ LensFile import_zmx(std::string_view bytes, const std::string& filename) {
   lens.name = lens_name_from_path(filename);
 
   // Read the keyword lines: system data before the first SURF, then one block per surface.
-  double unit = 1.0;  // mm per file unit
+  double unit = 1.0; // mm per file unit
   std::vector<ZmxSurface> surfs;
   bool sequential = true;
   for (const TextLine& tl : split_lines(text)) {
@@ -295,7 +299,7 @@ LensFile import_zmx(std::string_view bytes, const std::string& filename) {
       read_unit(line, unit);
     } else if (!surfs.empty()) {
       read_surface_field(line, surfs.back());
-    }  // else: system-level data we do not need
+    } // else: system-level data we do not need
   }
   if (!sequential) diag.throw_if_errors();
   if (surfs.size() < 3 && !diag.has_errors())
@@ -325,4 +329,4 @@ LensFile import_zmx(std::string_view bytes, const std::string& filename) {
   return file;
 }
 
-}  // namespace polyc::frontend
+} // namespace polyc::frontend

@@ -41,9 +41,9 @@ double Surface::sag(double h) const {
 }
 
 bool Surface::operator==(const Surface& o) const {
-  return shape == o.shape && radius == o.radius && asphere == o.asphere &&
-         thickness == o.thickness && medium == o.medium && semi_aperture == o.semi_aperture &&
-         coating == o.coating && is_stop == o.is_stop && iris == o.iris;
+  return shape == o.shape && radius == o.radius && asphere == o.asphere && thickness == o.thickness &&
+         medium == o.medium && semi_aperture == o.semi_aperture && coating == o.coating && is_stop == o.is_stop &&
+         iris == o.iris;
 }
 
 int LensSystem::zoom_index(const std::string& n) const {
@@ -65,4 +65,4 @@ const Medium& LensSystem::medium_before(int surface) const {
   return surfaces[size_t(std::min<int>(surface, int(surfaces.size()))) - 1].medium;
 }
 
-}  // namespace polyc
+} // namespace polyc

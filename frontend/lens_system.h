@@ -47,8 +47,8 @@ struct Medium {
 enum class SurfaceShape { Spherical, Flat, CylinderX, CylinderY, Asphere };
 
 struct Asphere {
-  double conic = 0;              // k
-  std::array<double, 4> a = {};  // A4, A6, A8, A10 (mm^-3, mm^-5, mm^-7, mm^-9)
+  double conic = 0;             // k
+  std::array<double, 4> a = {}; // A4, A6, A8, A10 (mm^-3, mm^-5, mm^-7, mm^-9)
   bool operator==(const Asphere&) const = default;
 };
 
@@ -56,30 +56,30 @@ struct Asphere {
 // thickness is a quarter of design_wavelength_nm.
 struct Coating {
   bool present = false;
-  double index = 1.38;  // MgF2
+  double index = 1.38; // MgF2
   double design_wavelength_nm = 550;
   bool operator==(const Coating&) const = default;
 };
 
 // The shape of the aperture stop's opening.
 struct Iris {
-  int blades = 0;  // 0 = circular; otherwise a regular polygon with this many blades
+  int blades = 0; // 0 = circular; otherwise a regular polygon with this many blades
   double rotation_deg = 0;
   bool operator==(const Iris&) const = default;
 };
 
 struct Surface {
   SurfaceShape shape = SurfaceShape::Spherical;
-  double radius = 0;                 // signed, mm; 0 for Flat (and for an asphere with c = 0)
-  Asphere asphere;                   // used when shape == Asphere
-  std::vector<double> thickness;     // mm to the next surface (or the sensor, for the last):
-                                     // one value, or one per zoom position
-  Medium medium;                     // the medium AFTER this surface
-  double semi_aperture = 0;          // clear semi-aperture, mm (for the stop: its radius)
+  double radius = 0;             // signed, mm; 0 for Flat (and for an asphere with c = 0)
+  Asphere asphere;               // used when shape == Asphere
+  std::vector<double> thickness; // mm to the next surface (or the sensor, for the last):
+                                 // one value, or one per zoom position
+  Medium medium;                 // the medium AFTER this surface
+  double semi_aperture = 0;      // clear semi-aperture, mm (for the stop: its radius)
   Coating coating;
-  bool is_stop = false;              // the aperture stop (exactly one surface has it)
-  Iris iris;                         // shape of the stop opening (is_stop only)
-  SourceLoc loc;                     // where the surface was written (not compared)
+  bool is_stop = false; // the aperture stop (exactly one surface has it)
+  Iris iris;            // shape of the stop opening (is_stop only)
+  SourceLoc loc;        // where the surface was written (not compared)
 
   double curvature() const { return radius == 0 ? 0.0 : 1.0 / radius; }
   // Axial thickness at a zoom position (a single value serves every position).
@@ -92,22 +92,22 @@ struct Surface {
 };
 
 struct Sensor {
-  double width = 36, height = 24;  // mm; full-frame by default
+  double width = 36, height = 24; // mm; full-frame by default
   bool operator==(const Sensor&) const = default;
 };
 
 struct LensSystem {
-  std::string name, source;              // name and where the prescription is from (patent)
-  std::vector<Surface> surfaces;         // front (object side) to back (sensor side)
-  std::vector<std::string> zoom_positions;  // names; empty = not a zoom lens (one position)
-  int stop_index = -1;                   // index into surfaces of the aperture stop
+  std::string name, source;                // name and where the prescription is from (patent)
+  std::vector<Surface> surfaces;           // front (object side) to back (sensor side)
+  std::vector<std::string> zoom_positions; // names; empty = not a zoom lens (one position)
+  int stop_index = -1;                     // index into surfaces of the aperture stop
   Sensor sensor;
-  Medium object_medium;                  // in front of the first surface (air)
+  Medium object_medium; // in front of the first surface (air)
 
   int zoom_count() const { return zoom_positions.empty() ? 1 : int(zoom_positions.size()); }
-  int zoom_index(const std::string& name) const;  // -1 if there is no such position
-  double vertex_z(int surface, int zoom = 0) const;  // first vertex at z = 0
-  double sensor_z(int zoom = 0) const;               // after the last thickness
+  int zoom_index(const std::string& name) const;    // -1 if there is no such position
+  double vertex_z(int surface, int zoom = 0) const; // first vertex at z = 0
+  double sensor_z(int zoom = 0) const;              // after the last thickness
   // The medium in front of surface i (object_medium for i == 0).
   const Medium& medium_before(int surface) const;
   bool operator==(const LensSystem&) const = default;
@@ -115,20 +115,20 @@ struct LensSystem {
 
 // What to model (used by the paths stage); the defaults make a bare lens compile.
 struct Scene {
-  int degree = 3;                  // total degree of the Taylor expansion
-  bool vary_wavelength = false;    // λ is an input variable (over the band) ...
-  double lambda_nm = 587.56;       // ... otherwise the fixed wavelength
-  double lambda_min_nm = 440, lambda_max_nm = 660;  // the band when λ varies
-  bool vary_zoom = false;          // the zoom position is an input variable ...
-  int zoom = 0;                    // ... otherwise the fixed position (index)
-  bool image_path = true;          // model the primary image path
-  bool ghosts = true;              // model every two-bounce ghost path
+  int degree = 3;                                  // total degree of the Taylor expansion
+  bool vary_wavelength = false;                    // λ is an input variable (over the band) ...
+  double lambda_nm = 587.56;                       // ... otherwise the fixed wavelength
+  double lambda_min_nm = 440, lambda_max_nm = 660; // the band when λ varies
+  bool vary_zoom = false;                          // the zoom position is an input variable ...
+  int zoom = 0;                                    // ... otherwise the fixed position (index)
+  bool image_path = true;                          // model the primary image path
+  bool ghosts = true;                              // model every two-bounce ghost path
   bool out_sensor_direction = false, out_stop_passes = true, out_transmittance = true,
-       out_jacobian = false;       // outputs besides the sensor position (always present)
-  double tolerance = 0;            // prune terms whose contribution is below this (mm)
-  double ghost_threshold = 0;      // cull ghosts whose estimated intensity is below this
-  std::string parameterization = "pupil";  // where inputs live: "pupil" (entrance pupil)
-                                           // or "vertex" (the first surface)
+       out_jacobian = false;              // outputs besides the sensor position (always present)
+  double tolerance = 0;                   // prune terms whose contribution is below this (mm)
+  double ghost_threshold = 0;             // cull ghosts whose estimated intensity is below this
+  std::string parameterization = "pupil"; // where inputs live: "pupil" (entrance pupil)
+                                          // or "vertex" (the first surface)
   bool operator==(const Scene&) const = default;
 };
 
@@ -140,4 +140,4 @@ struct LensFile {
   std::vector<std::string> warnings;
 };
 
-}  // namespace polyc
+} // namespace polyc

@@ -41,8 +41,9 @@ LensFile load_lens(const std::string& path, std::string_view format) {
   std::string fmt = format.empty() ? format_for_path(path) : lower(format);
   if (format.empty() && fmt.empty()) {
     DiagnosticEngine diag(path, "");
-    diag.error(0, 0, "cannot tell the lens format from the file name: use the extension .lens, .fx, .dat or .zmx, "
-                     "or pass --format");
+    diag.error(0, 0,
+               "cannot tell the lens format from the file name: use the extension .lens, .fx, .dat or .zmx, "
+               "or pass --format");
     diag.throw_if_errors();
   }
   std::ifstream in(path, std::ios::binary);
@@ -52,7 +53,7 @@ LensFile load_lens(const std::string& path, std::string_view format) {
     diag.throw_if_errors();
   }
   std::string text;
-  const size_t limit = 2 * kMaxFileBytes + 1;  // UTF-16 .zmx files are twice as long
+  const size_t limit = 2 * kMaxFileBytes + 1; // UTF-16 .zmx files are twice as long
   text.resize(limit);
   in.read(text.data(), std::streamsize(limit));
   text.resize(size_t(in.gcount()));
@@ -60,4 +61,4 @@ LensFile load_lens(const std::string& path, std::string_view format) {
   return parse_lens_string(text, path, fmt);
 }
 
-}  // namespace polyc::frontend
+} // namespace polyc::frontend

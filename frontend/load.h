@@ -11,7 +11,7 @@
 namespace polyc::frontend {
 
 // Input size limits: no input may hang or exhaust memory.
-inline constexpr std::size_t kMaxFileBytes = 4u << 20;  // 4 MiB
+inline constexpr std::size_t kMaxFileBytes = 4u << 20; // 4 MiB
 inline constexpr int kMaxSurfaces = 512;
 inline constexpr int kMaxZoomPositions = 64;
 
@@ -30,9 +30,9 @@ LensFile parse_lens_string(std::string_view text, const std::string& filename = 
 LensFile parse_dsl(std::string_view text, const std::string& filename);
 LensFile import_fx(std::string_view text, const std::string& filename);
 LensFile import_dat(std::string_view text, const std::string& filename);
-LensFile import_zmx(std::string_view bytes, const std::string& filename);  // ASCII or UTF-16
+LensFile import_zmx(std::string_view bytes, const std::string& filename); // ASCII or UTF-16
 
 // "lens" | "fx" | "dat" | "zmx" for a path, or "" when the extension is unknown.
 std::string format_for_path(std::string_view path);
 
-}  // namespace polyc::frontend
+} // namespace polyc::frontend

@@ -24,7 +24,7 @@ Medium make_constant(double n, std::string label) {
   m.dispersion.model = Dispersion::Model::Constant;
   m.dispersion.n_const = n;
   m.dispersion.nd = n;
-  m.dispersion.vd = 0;  // the wavelength range keeps its defaults: any λ is fine
+  m.dispersion.vd = 0; // the wavelength range keeps its defaults: any λ is fine
   return m;
 }
 
@@ -54,4 +54,4 @@ bool make_catalog(std::string_view name, Medium& out) {
   return true;
 }
 
-}  // namespace polyc::frontend
+} // namespace polyc::frontend

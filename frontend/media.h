@@ -22,4 +22,4 @@ bool make_catalog(std::string_view name, Medium& out);
 // Valid-range defaults for models without a measured range (nm).
 inline constexpr double kModelLambdaMin = 360, kModelLambdaMax = 1000;
 
-}  // namespace polyc::frontend
+} // namespace polyc::frontend

@@ -15,19 +15,19 @@ namespace {
 // Paraxial curvature of a surface in a meridian.
 double meridian_curvature(const Surface& s, Meridian m) {
   switch (s.shape) {
-    case SurfaceShape::Flat: return 0;
-    case SurfaceShape::CylinderX: return m == Meridian::Y ? s.curvature() : 0;  // curved in y
-    case SurfaceShape::CylinderY: return m == Meridian::X ? s.curvature() : 0;  // curved in x
-    case SurfaceShape::Spherical:
-    case SurfaceShape::Asphere: return s.curvature();
+  case SurfaceShape::Flat: return 0;
+  case SurfaceShape::CylinderX: return m == Meridian::Y ? s.curvature() : 0; // curved in y
+  case SurfaceShape::CylinderY: return m == Meridian::X ? s.curvature() : 0; // curved in x
+  case SurfaceShape::Spherical:
+  case SurfaceShape::Asphere: return s.curvature();
   }
   return 0;
 }
 
-}  // namespace
+} // namespace
 
-ParaxialRay trace_paraxial(const LensSystem& lens, ParaxialRay ray, int first, int last, int zoom,
-                           Meridian m, double lambda_nm) {
+ParaxialRay trace_paraxial(const LensSystem& lens, ParaxialRay ray, int first, int last, int zoom, Meridian m,
+                           double lambda_nm) {
   double n = lens.medium_before(first).index(lambda_nm);
   for (int i = first; i < last && i < int(lens.surfaces.size()); ++i) {
     const Surface& s = lens.surfaces[size_t(i)];
@@ -164,7 +164,8 @@ std::string number(double v, int decimals = 4) {
   return buf;
 }
 
-void print_meridian(std::ostringstream& out, const FirstOrderData& p, const MeridianData& m, const std::string& indent) {
+void print_meridian(std::ostringstream& out, const FirstOrderData& p, const MeridianData& m,
+                    const std::string& indent) {
   const bool stop = p.has_stop;
   out << indent << "ABCD (x, dx), first -> last vertex: [" << number(m.matrix.a, 6) << " " << number(m.matrix.b, 6)
       << "; " << number(m.matrix.c, 8) << " " << number(m.matrix.d, 6) << "]\n";
@@ -174,7 +175,8 @@ void print_meridian(std::ostringstream& out, const FirstOrderData& p, const Meri
     out << indent << "effective focal length: " << number(m.efl) << " mm\n";
     if (m.rear_focal_length != m.efl || m.front_focal_length != -m.efl)
       out << indent << "focal lengths:          f " << number(m.front_focal_length) << " mm, f' "
-          << number(m.rear_focal_length) << " mm (media " << number(p.n_object, 4) << " / " << number(p.n_image, 4) << ")\n";
+          << number(m.rear_focal_length) << " mm (media " << number(p.n_object, 4) << " / " << number(p.n_image, 4)
+          << ")\n";
     out << indent << "back focal distance:    " << number(m.bfd) << " mm (from the last vertex)\n";
     out << indent << "front focal point:      " << number(m.ffd) << " mm (from the first vertex)\n";
     out << indent << "principal planes:       H " << number(m.front_principal) << " mm (from the first vertex), H' "
@@ -212,11 +214,10 @@ int two_bounce_ghost_count(const LensSystem& lens) {
   int n = 0;
   for (size_t i = 0; i < lens.surfaces.size(); ++i) {
     const Surface& s = lens.surfaces[i];
-    const bool pure_aperture = s.is_stop && s.shape == SurfaceShape::Flat &&
-                               s.medium == lens.medium_before(int(i));
+    const bool pure_aperture = s.is_stop && s.shape == SurfaceShape::Flat && s.medium == lens.medium_before(int(i));
     if (!pure_aperture) ++n;
   }
   return n * (n - 1) / 2;
 }
 
-}  // namespace polyc::frontend
+} // namespace polyc::frontend

@@ -15,22 +15,23 @@ namespace polyc::frontend {
 // The meridian a paraxial ray travels in: x sees CylinderY surfaces, y sees CylinderX ones.
 enum class Meridian { X, Y };
 
-struct ParaxialRay { double y = 0, nu = 0; };  // height (mm) and reduced angle n·u
+struct ParaxialRay {
+  double y = 0, nu = 0;
+}; // height (mm) and reduced angle n·u
 
 struct ParaxialData {
-  double efl = 0;            // effective focal length (mm); ±inf when afocal
-  double bfl = 0;            // back focal distance: last vertex → paraxial focus (mm)
-  double entrance_pupil_radius = 0;  // of the axial beam limited by the stop (mm)
-  double f_number = 0;       // efl / (2 · entrance_pupil_radius)
+  double efl = 0;                   // effective focal length (mm); ±inf when afocal
+  double bfl = 0;                   // back focal distance: last vertex → paraxial focus (mm)
+  double entrance_pupil_radius = 0; // of the axial beam limited by the stop (mm)
+  double f_number = 0;              // efl / (2 · entrance_pupil_radius)
   bool afocal = false;
 };
 
 // Trace a ray from the object medium in front of surface `first` through surfaces
 // [first, last) at zoom position `zoom` and wavelength lambda_nm (default d line); the ray
 // returned is just after surface last-1 (before its thickness).
-ParaxialRay trace_paraxial(const LensSystem& lens, ParaxialRay ray, int first, int last,
-                           int zoom = 0, Meridian m = Meridian::Y,
-                           double lambda_nm = kLambdaD_nm);
+ParaxialRay trace_paraxial(const LensSystem& lens, ParaxialRay ray, int first, int last, int zoom = 0,
+                           Meridian m = Meridian::Y, double lambda_nm = kLambdaD_nm);
 
 // Focal data for an object at infinity. The last thickness (to the sensor) is not used.
 ParaxialData paraxial_data(const LensSystem& lens, int zoom = 0, Meridian m = Meridian::Y,
@@ -46,15 +47,15 @@ struct Abcd {
 };
 
 struct MeridianData {
-  Abcd matrix;          // first vertex plane → last vertex plane
-  bool afocal = false;  // c = 0: no focal points (the focal quantities below are ±inf)
-  double efl = 0;       // effective (equivalent) focal length 1/P, P = −n_out c the power (mm)
+  Abcd matrix;                   // first vertex plane → last vertex plane
+  bool afocal = false;           // c = 0: no focal points (the focal quantities below are ±inf)
+  double efl = 0;                // effective (equivalent) focal length 1/P, P = −n_out c the power (mm)
   double rear_focal_length = 0;  // f' = n_out / P: H' → F' (equals efl in air)
   double front_focal_length = 0; // f = −n_in / P: H → F (−efl in air)
-  double bfd = 0;       // back focal distance: last vertex → rear focal point (signed mm, + towards +z)
-  double ffd = 0;       // front focal point relative to the first vertex (signed mm; < 0 in front)
-  double front_principal = 0; // front principal plane H, relative to the first vertex
-  double rear_principal = 0;  // rear principal plane H', relative to the last vertex
+  double bfd = 0;                // back focal distance: last vertex → rear focal point (signed mm, + towards +z)
+  double ffd = 0;                // front focal point relative to the first vertex (signed mm; < 0 in front)
+  double front_principal = 0;    // front principal plane H, relative to the first vertex
+  double rear_principal = 0;     // rear principal plane H', relative to the last vertex
   // Pupils: images of the stop (only when the lens has one).
   double entrance_pupil = 0, entrance_pupil_radius = 0; // position relative to the first vertex
   double exit_pupil = 0, exit_pupil_radius = 0;         // position relative to the last vertex
@@ -92,4 +93,4 @@ std::string format_first_order(const FirstOrderData& data);
 // iris-only surface does not reflect): C(n, 2).
 int two_bounce_ghost_count(const LensSystem& lens);
 
-}  // namespace polyc::frontend
+} // namespace polyc::frontend

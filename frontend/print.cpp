@@ -25,7 +25,10 @@ std::string string_literal(std::string_view s) {
   std::string out = "\"";
   for (char c : s) {
     if (c == '"' || c == '\\') out += '\\';
-    if (c == '\n' || c == '\r' || c == '\t') { out += ' '; continue; }
+    if (c == '\n' || c == '\r' || c == '\t') {
+      out += ' ';
+      continue;
+    }
     out += c;
   }
   return out + "\"";
@@ -44,12 +47,11 @@ std::string medium_text(const Medium& m) {
   if (m.catalog) return label(m.name);
   std::string prefix = m.name.empty() ? "" : label(m.name) + " ";
   switch (d.model) {
-    case Dispersion::Model::Abbe: return prefix + format_number(d.nd) + "/" + format_number(d.vd);
-    case Dispersion::Model::Sellmeier:
-      return prefix + "sellmeier B " + format_number(d.B[0]) + " " + format_number(d.B[1]) + " " +
-             format_number(d.B[2]) + " C " + format_number(d.C[0]) + " " + format_number(d.C[1]) +
-             " " + format_number(d.C[2]);
-    case Dispersion::Model::Constant: return prefix + "index " + format_number(d.n_const);
+  case Dispersion::Model::Abbe: return prefix + format_number(d.nd) + "/" + format_number(d.vd);
+  case Dispersion::Model::Sellmeier:
+    return prefix + "sellmeier B " + format_number(d.B[0]) + " " + format_number(d.B[1]) + " " + format_number(d.B[2]) +
+           " C " + format_number(d.C[0]) + " " + format_number(d.C[1]) + " " + format_number(d.C[2]);
+  case Dispersion::Model::Constant: return prefix + "index " + format_number(d.n_const);
   }
   return "air";
 }
@@ -67,19 +69,19 @@ std::string thickness_text(const LensSystem& lens, const Surface& s) {
 
 std::string shape_text(const Surface& s, bool normalized) {
   switch (s.shape) {
-    case SurfaceShape::Flat: return "flat";
-    case SurfaceShape::Spherical: return "radius " + format_number(s.radius);
-    case SurfaceShape::CylinderX: return "radius " + format_number(s.radius) + " cylinder x";
-    case SurfaceShape::CylinderY: return "radius " + format_number(s.radius) + " cylinder y";
-    case SurfaceShape::Asphere: {
-      std::string out = s.radius == 0 ? std::string("flat") : "radius " + format_number(s.radius);
-      out += " conic " + format_number(s.asphere.conic);
-      static const char* kTerms[] = {"a4", "a6", "a8", "a10"};
-      for (int i = 0; i < 4; ++i)
-        if (normalized || s.asphere.a[size_t(i)] != 0)
-          out += std::string(" ") + kTerms[i] + " " + format_number(s.asphere.a[size_t(i)]);
-      return out;
-    }
+  case SurfaceShape::Flat: return "flat";
+  case SurfaceShape::Spherical: return "radius " + format_number(s.radius);
+  case SurfaceShape::CylinderX: return "radius " + format_number(s.radius) + " cylinder x";
+  case SurfaceShape::CylinderY: return "radius " + format_number(s.radius) + " cylinder y";
+  case SurfaceShape::Asphere: {
+    std::string out = s.radius == 0 ? std::string("flat") : "radius " + format_number(s.radius);
+    out += " conic " + format_number(s.asphere.conic);
+    static const char* kTerms[] = {"a4", "a6", "a8", "a10"};
+    for (int i = 0; i < 4; ++i)
+      if (normalized || s.asphere.a[size_t(i)] != 0)
+        out += std::string(" ") + kTerms[i] + " " + format_number(s.asphere.a[size_t(i)]);
+    return out;
+  }
   }
   return "flat";
 }
@@ -103,8 +105,7 @@ std::string scene_text(const LensFile& f, bool normalized) {
   if (want(s.zoom != def.zoom)) {
     if (s.zoom >= 0 && s.zoom < int(lens.zoom_positions.size()))
       items.push_back("zoom " + lens.zoom_positions[size_t(s.zoom)]);
-    else
-      items.push_back("zoom " + std::to_string(s.zoom));
+    else items.push_back("zoom " + std::to_string(s.zoom));
   }
   if (want(s.image_path != def.image_path || s.ghosts != def.ghosts)) {
     std::string p = "paths [";
@@ -155,10 +156,10 @@ std::string approx(double v) {
   return os.str();
 }
 
-}  // namespace
+} // namespace
 
 std::string format_number(double v) {
-  if (v == 0) return "0";  // also for -0
+  if (v == 0) return "0"; // also for -0
   char buf[64];
   auto [ptr, ec] = std::to_chars(buf, buf + sizeof buf, v);
   if (ec != std::errc()) return "nan";
@@ -196,8 +197,7 @@ std::string print_lens(const LensFile& file, const PrintOptions& opt) {
     if (s.coating.present)
       extra += " coating quarter_wave index " + format_number(s.coating.index) + " at " +
                format_number(s.coating.design_wavelength_nm) + " nm";
-    else if (norm)
-      extra += " coating none";
+    else if (norm) extra += " coating none";
     if (s.is_stop) {
       if (s.iris.blades > 0) {
         extra += " iris " + std::to_string(s.iris.blades) + " blades";
@@ -253,4 +253,4 @@ std::string print_lens(const LensFile& file, const PrintOptions& opt) {
   return out;
 }
 
-}  // namespace polyc::frontend
+} // namespace polyc::frontend

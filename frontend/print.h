@@ -10,8 +10,8 @@
 namespace polyc::frontend {
 
 struct PrintOptions {
-  bool normalized = false;  // all defaults explicit + derived data comments
-  bool with_scene = true;   // print the scene block (always printed when normalized)
+  bool normalized = false; // all defaults explicit + derived data comments
+  bool with_scene = true;  // print the scene block (always printed when normalized)
 };
 
 std::string print_lens(const LensFile& file, const PrintOptions& options = {});
@@ -22,4 +22,4 @@ inline std::string print_lens_normalized(const LensFile& file) {
 // Shortest text that reads back to the same double (used for every number we print).
 std::string format_number(double v);
 
-}  // namespace polyc::frontend
+} // namespace polyc::frontend

@@ -85,7 +85,8 @@ std::string clean_text(std::string_view s, size_t max) {
 
 std::string quote(std::string_view s) {
   std::string out = "'";
-  for (char c : s.substr(0, 40)) out += (static_cast<unsigned char>(c) < 0x20 || static_cast<unsigned char>(c) >= 0x7f) ? '?' : c;
+  for (char c : s.substr(0, 40))
+    out += (static_cast<unsigned char>(c) < 0x20 || static_cast<unsigned char>(c) >= 0x7f) ? '?' : c;
   if (s.size() > 40) out += "...";
   return out + "'";
 }
@@ -96,4 +97,4 @@ std::string lens_name_from_path(std::string_view path) {
   return clean_text(path);
 }
 
-}  // namespace polyc::frontend
+} // namespace polyc::frontend

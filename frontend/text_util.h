@@ -10,14 +10,14 @@
 namespace polyc::frontend {
 
 struct TextLine {
-  std::string_view text;  // without the line break (and without a trailing '\r')
-  int number;             // 1-based
+  std::string_view text; // without the line break (and without a trailing '\r')
+  int number;            // 1-based
 };
 std::vector<TextLine> split_lines(std::string_view text);
 
 struct Word {
   std::string_view text;
-  int column;  // 1-based
+  int column; // 1-based
 };
 // Splits at spaces and tabs.
 std::vector<Word> split_words(std::string_view line);
@@ -31,11 +31,11 @@ std::optional<long> parse_integer(std::string_view s);
 
 std::string lower(std::string_view s);
 bool iequals(std::string_view a, std::string_view b);
-std::string quote(std::string_view s);  // 'text' for messages, cut when long
+std::string quote(std::string_view s); // 'text' for messages, cut when long
 // Text for names and sources: control characters (tabs too) become spaces, ends trimmed, at
 // most `max` bytes. The DSL lexer applies the same rule to strings, so printing round-trips.
 std::string clean_text(std::string_view s, size_t max = 400);
 // An imported lens is named after its file: the path's last component without its extension.
 std::string lens_name_from_path(std::string_view path);
 
-}  // namespace polyc::frontend
+} // namespace polyc::frontend

@@ -26,7 +26,7 @@ const SourceLoc& pick(const SourceLoc& preferred, const SourceLoc& fallback) {
 double max_height(const Surface& s) {
   if (s.shape == SurfaceShape::Flat || s.radius == 0) return INFINITY;
   double k = s.shape == SurfaceShape::Asphere ? s.asphere.conic : 0.0;
-  if (1 + k <= 0) return INFINITY;  // paraboloid / hyperboloid: defined everywhere
+  if (1 + k <= 0) return INFINITY; // paraboloid / hyperboloid: defined everywhere
   return std::abs(s.radius) / std::sqrt(1 + k);
 }
 
@@ -92,8 +92,10 @@ void find_stop(LensSystem& lens, const SourceLoc& lens_loc, const Report& report
     if (lens.stop_index < 0) {
       lens.stop_index = int(i);
     } else {
-      report.error(lens.surfaces[i].loc, "a second aperture stop (surface " + std::to_string(i + 1) +
-                                             "): a lens has exactly one; make this a `surface`", 4);
+      report.error(lens.surfaces[i].loc,
+                   "a second aperture stop (surface " + std::to_string(i + 1) +
+                       "): a lens has exactly one; make this a `surface`",
+                   4);
       report.diag.add({Diagnostic::Severity::Note, lens.surfaces[size_t(lens.stop_index)].loc,
                        "the first stop is surface " + std::to_string(lens.stop_index + 1), 4});
     }
@@ -105,8 +107,8 @@ void find_stop(LensSystem& lens, const SourceLoc& lens_loc, const Report& report
 
 // Every number within the range the DSL can write (imports could hold anything finite).
 bool numbers_in_range(const Surface& s) {
-  bool ok = in_range(s.radius) && in_range(s.semi_aperture) && in_range(s.asphere.conic) &&
-            in_range(s.coating.index) && in_range(s.coating.design_wavelength_nm) && in_range(s.iris.rotation_deg);
+  bool ok = in_range(s.radius) && in_range(s.semi_aperture) && in_range(s.asphere.conic) && in_range(s.coating.index) &&
+            in_range(s.coating.design_wavelength_nm) && in_range(s.iris.rotation_deg);
   for (double a : s.asphere.a) ok = ok && in_range(a);
   for (double t : s.thickness) ok = ok && in_range(t);
   for (double b : s.medium.dispersion.B) ok = ok && in_range(b);
@@ -119,7 +121,8 @@ bool numbers_in_range(const Surface& s) {
 void check_shape(Surface& s, const SurfaceFieldLocs& f, const std::string& which, const Report& report) {
   if (!std::isfinite(s.radius)) report.error(f.radius, which + ": the radius is not a finite number");
   if ((s.shape == SurfaceShape::Spherical || s.shape == SurfaceShape::CylinderX ||
-       s.shape == SurfaceShape::CylinderY) && s.radius == 0)
+       s.shape == SurfaceShape::CylinderY) &&
+      s.radius == 0)
     report.error(f.radius, which + ": radius 0 does not describe a curved surface; write `flat` for a plane");
   if (s.shape == SurfaceShape::Flat && s.radius != 0) s.radius = 0;
   if (s.shape == SurfaceShape::Asphere)
@@ -236,8 +239,7 @@ void check_sensor(const LensSystem& lens, const SourceMap& map, const Report& re
       break;
     }
   }
-  if (!(lens.sensor.width > 0 && lens.sensor.height > 0 && in_range(lens.sensor.width) &&
-        in_range(lens.sensor.height)))
+  if (!(lens.sensor.width > 0 && lens.sensor.height > 0 && in_range(lens.sensor.width) && in_range(lens.sensor.height)))
     report.error(map.lens, "the sensor needs a positive width and height");
 }
 
@@ -267,7 +269,7 @@ void check_scene(const Scene& sc, int zooms, const SourceMap& map, const Report&
   if (!sc.image_path && !sc.ghosts) report.warning(lens_loc, "the scene models no paths (`paths []`)");
 }
 
-}  // namespace
+} // namespace
 
 double minimum_gap(const LensSystem& lens, int i, int zoom, double* at_height) {
   const Surface& a = lens.surfaces[size_t(i)];
@@ -283,7 +285,10 @@ double minimum_gap(const LensSystem& lens, int i, int zoom, double* at_height) {
       const double za = profile_sag(a, h, m), zb = profile_sag(b, h, m);
       if (!std::isfinite(za) || !std::isfinite(zb)) continue;
       const double gap = t + zb - za;
-      if (gap < best) { best = gap; best_h = h; }
+      if (gap < best) {
+        best = gap;
+        best_h = h;
+      }
     }
   }
   if (at_height) *at_height = best_h;
@@ -294,7 +299,7 @@ double overlap_free_height(const LensSystem& lens, int i) {
   const Surface& a = lens.surfaces[size_t(i)];
   const Surface& b = lens.surfaces[size_t(i) + 1];
   const double hmax = std::min({a.semi_aperture, b.semi_aperture, max_height(a), max_height(b)});
-  auto clear_to = [&](double h) {  // no crossing at heights up to h, at every zoom position
+  auto clear_to = [&](double h) { // no crossing at heights up to h, at every zoom position
     constexpr int kSamples = 64;
     for (int z = 0; z < lens.zoom_count(); ++z) {
       const double t = a.thickness_at(z);
@@ -358,7 +363,7 @@ void validate(LensFile& file, const SourceMap& map, DiagnosticEngine& diag) {
     check_medium(s, file.scene, f, which, report);
     check_coating_and_iris(s, which, report);
   }
-  if (diag.error_count() > errors_before_surfaces) return;  // geometry below needs sane numbers
+  if (diag.error_count() > errors_before_surfaces) return; // geometry below needs sane numbers
 
   // Geometry of the whole lens, then the scene.
   check_crossings(lens, map, report);
@@ -376,4 +381,4 @@ std::vector<std::string> validate_lens_file(LensFile& file) {
   return diag.rendered_warnings();
 }
 
-}  // namespace polyc::frontend
+} // namespace polyc::frontend

@@ -15,8 +15,8 @@ struct SurfaceFieldLocs {
   SourceLoc radius, thickness, medium, semi_aperture;
 };
 struct SourceMap {
-  SourceLoc lens;                          // the `lens` keyword / first line of a table
-  std::vector<SurfaceFieldLocs> surfaces;  // parallel to LensSystem::surfaces (may be shorter)
+  SourceLoc lens;                         // the `lens` keyword / first line of a table
+  std::vector<SurfaceFieldLocs> surfaces; // parallel to LensSystem::surfaces (may be shorter)
   SourceLoc scene_zoom, scene_band, scene_degree;
 };
 
@@ -35,4 +35,4 @@ double minimum_gap(const LensSystem& lens, int i, int zoom, double* at_height = 
 // surfaces do not cross at any zoom position, rounded down to 0.01 mm.
 double overlap_free_height(const LensSystem& lens, int i);
 
-}  // namespace polyc::frontend
+} // namespace polyc::frontend

@@ -16,9 +16,9 @@ std::size_t scalar_size(polyc_scalar s) { return s == POLYC_FLOAT64 ? 8 : 4; }
 void validate(const polyc_module* info, const std::string& origin) {
   if (!info) throw ModuleError(origin + ": " POLYC_MODULE_SYMBOL "() returned no module");
   if (info->abi_version != POLYC_ABI_VERSION)
-    throw ModuleError(origin + ": built for polyc ABI version " +
-                      std::to_string(info->abi_version) + ", this runtime reads version " +
-                      std::to_string(POLYC_ABI_VERSION) + "; recompile it with this polyc");
+    throw ModuleError(origin + ": built for polyc ABI version " + std::to_string(info->abi_version) +
+                      ", this runtime reads version " + std::to_string(POLYC_ABI_VERSION) +
+                      "; recompile it with this polyc");
   if (info->scalar != POLYC_FLOAT32 && info->scalar != POLYC_FLOAT64)
     throw ModuleError(origin + ": unknown scalar type " + std::to_string(info->scalar));
   for (std::uint32_t i = 0; i < info->num_paths; ++i)
@@ -37,8 +37,7 @@ Module Module::open(const std::string& path) {
   std::shared_ptr<void> owner(handle, [](void* h) { dlclose(h); });
   auto entry = reinterpret_cast<polyc_module_fn>(dlsym(handle, POLYC_MODULE_SYMBOL));
   if (!entry)
-    throw ModuleError(path + ": not a polyc module (no " POLYC_MODULE_SYMBOL
-                             " symbol); build it with 'polyc compile'");
+    throw ModuleError(path + ": not a polyc module (no " POLYC_MODULE_SYMBOL " symbol); build it with 'polyc compile'");
   return adopt(entry(), std::move(owner), path);
 }
 
@@ -68,27 +67,23 @@ const polyc_path& Module::path(std::string_view name) const {
 
 void Module::check_scalar(polyc_scalar wanted) const {
   if (scalar() != wanted)
-    throw ModuleError(origin_ + ": module evaluates " +
-                      (scalar() == POLYC_FLOAT32 ? "float" : "double") + ", called with " +
-                      (wanted == POLYC_FLOAT32 ? "float" : "double") + " buffers");
+    throw ModuleError(origin_ + ": module evaluates " + (scalar() == POLYC_FLOAT32 ? "float" : "double") +
+                      ", called with " + (wanted == POLYC_FLOAT32 ? "float" : "double") + " buffers");
 }
 
-void Module::eval(const polyc_path& path, const float* const* inputs, float* const* outputs,
-                  std::size_t count) const {
+void Module::eval(const polyc_path& path, const float* const* inputs, float* const* outputs, std::size_t count) const {
   check_scalar(POLYC_FLOAT32);
-  path.eval(reinterpret_cast<const void* const*>(inputs), reinterpret_cast<void* const*>(outputs),
-            count, path.table);
+  path.eval(reinterpret_cast<const void* const*>(inputs), reinterpret_cast<void* const*>(outputs), count, path.table);
 }
 
 void Module::eval(const polyc_path& path, const double* const* inputs, double* const* outputs,
                   std::size_t count) const {
   check_scalar(POLYC_FLOAT64);
-  path.eval(reinterpret_cast<const void* const*>(inputs), reinterpret_cast<void* const*>(outputs),
-            count, path.table);
+  path.eval(reinterpret_cast<const void* const*>(inputs), reinterpret_cast<void* const*>(outputs), count, path.table);
 }
 
-void Module::eval_paths(std::span<const std::uint32_t> which, const void* const* inputs,
-                        void* const* outputs, std::size_t count) const {
+void Module::eval_paths(std::span<const std::uint32_t> which, const void* const* inputs, void* const* outputs,
+                        std::size_t count) const {
   const std::size_t es = scalar_size(scalar());
   // Output pointer offset of each requested path inside `outputs`.
   std::vector<std::size_t> offset(which.size() + 1, 0);
@@ -116,15 +111,13 @@ void Module::eval_paths(std::span<const std::uint32_t> which, const void* const*
       tables.push_back(p.table);
       outs.insert(outs.end(), outputs + offset[i], outputs + offset[i + 1]);
     }
-    if (k.eval_paths && lead.table)
-      k.eval_paths(inputs, outs.data(), count, tables.data(), tables.size());
-    else
-      lead.eval(inputs, outs.data(), count, lead.table);
+    if (k.eval_paths && lead.table) k.eval_paths(inputs, outs.data(), count, tables.data(), tables.size());
+    else lead.eval(inputs, outs.data(), count, lead.table);
   }
 }
 
-void Module::eval_parallel(const polyc_path& path, const void* const* inputs, void* const* outputs,
-                           std::size_t count, unsigned threads) const {
+void Module::eval_parallel(const polyc_path& path, const void* const* inputs, void* const* outputs, std::size_t count,
+                           unsigned threads) const {
   if (threads == 0) threads = std::max(1u, std::thread::hardware_concurrency());
   // Blocks are multiples of 64 rays so that only the last block runs a vector tail.
   std::size_t block = (count + threads - 1) / threads;
@@ -140,10 +133,8 @@ void Module::eval_parallel(const polyc_path& path, const void* const* inputs, vo
     workers.emplace_back([&, begin, n] {
       std::vector<const void*> in(path.num_inputs);
       std::vector<void*> out(path.num_outputs);
-      for (std::uint32_t i = 0; i < path.num_inputs; ++i)
-        in[i] = static_cast<const char*>(inputs[i]) + begin * es;
-      for (std::uint32_t o = 0; o < path.num_outputs; ++o)
-        out[o] = static_cast<char*>(outputs[o]) + begin * es;
+      for (std::uint32_t i = 0; i < path.num_inputs; ++i) in[i] = static_cast<const char*>(inputs[i]) + begin * es;
+      for (std::uint32_t o = 0; o < path.num_outputs; ++o) out[o] = static_cast<char*>(outputs[o]) + begin * es;
       path.eval(in.data(), out.data(), n, path.table);
     });
   }

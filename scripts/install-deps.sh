@@ -6,7 +6,7 @@ packages=(
   llvm-15-dev llvm-15-tools libllvmspirvlib-15-dev spirv-tools
   pocl-opencl-icd ocl-icd-opencl-dev opencl-headers clinfo
   libopenexr-dev openexr libpng-dev catch2 libcli11-dev zlib1g-dev libzstd-dev
-  clang-14 libclang-rt-14-dev
+  clang-14 libclang-rt-14-dev clang-format
 )
 missing=()
 for p in "${packages[@]}"; do

@@ -36,8 +36,7 @@ struct Measured {
   double scale = 1; // extrapolation factor when a subset was compiled
 };
 
-Measured jit(const std::vector<poly::PolySystem>& systems, const codegen::Options& o,
-             double* eval_ns = nullptr) {
+Measured jit(const std::vector<poly::PolySystem>& systems, const codegen::Options& o, double* eval_ns = nullptr) {
   Measured m;
   double w0 = wall_s();
   runtime::Module module = codegen::compile_jit(systems, o, &m.report);
@@ -51,23 +50,23 @@ Measured jit(const std::vector<poly::PolySystem>& systems, const codegen::Option
     for (auto& r : rays) in.emplace_back(r.begin(), r.end());
     for (auto& v : in) ip.push_back(v.data());
     for (auto& v : out) op.push_back(v.data());
-    *eval_ns = best_cpu(5, [&] {
-                 for (int r = 0; r < 500; ++r) p.eval(ip.data(), op.data(), 1024, p.table);
-               }) * 1e9 / (500.0 * 1024);
+    *eval_ns = best_cpu(
+                   5,
+                   [&] {
+      for (int r = 0; r < 500; ++r) p.eval(ip.data(), op.data(), 1024, p.table);
+                   }) *
+        1e9 / (500.0 * 1024);
   }
   return m;
 }
 
-double cpu_sum(const codegen::StageTimes& t) {
-  return t.plan + t.ir_build + t.optimization + t.machine_code + t.link;
-}
+double cpu_sum(const codegen::StageTimes& t) { return t.plan + t.ir_build + t.optimization + t.machine_code + t.link; }
 
 std::string stages(const Measured& m) {
   const auto& t = m.report.times;
   char buf[200];
-  std::snprintf(buf, sizeof buf, "%.0f / %.0f / %.0f / %.0f / %.0f", 1e3 * t.plan * m.scale,
-                1e3 * t.ir_build * m.scale, 1e3 * t.optimization * m.scale,
-                1e3 * t.machine_code * m.scale, 1e3 * t.link * m.scale);
+  std::snprintf(buf, sizeof buf, "%.0f / %.0f / %.0f / %.0f / %.0f", 1e3 * t.plan * m.scale, 1e3 * t.ir_build * m.scale,
+                1e3 * t.optimization * m.scale, 1e3 * t.machine_code * m.scale, 1e3 * t.link * m.scale);
   return buf;
 }
 
@@ -86,13 +85,14 @@ std::vector<poly::PolySystem> subset(const std::vector<poly::PolySystem>& all, d
 }
 
 void header() {
-  std::printf("| case | degree | paths | terms | kernels | pattern terms | tables: plan / IR / opt / MC / link CPU ms | tables wall ms | "
-              "constants: plan / IR / opt / MC / link CPU ms | constants wall ms | C tables clang-15 -O2 s | C constants gcc -O2 s | C constants / IR tables |\n");
+  std::printf(
+      "| case | degree | paths | terms | kernels | pattern terms | tables: plan / IR / opt / MC / link CPU ms | tables wall ms | "
+      "constants: plan / IR / opt / MC / link CPU ms | constants wall ms | C tables clang-15 -O2 s | C constants gcc -O2 s | C constants / IR tables |\n");
   std::printf("|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
 }
 
-void run_case(const std::string& name, int degree, const std::vector<poly::PolySystem>& systems,
-              const Args& args, double paths_ms) {
+void run_case(const std::string& name, int degree, const std::vector<poly::PolySystem>& systems, const Args& args,
+              double paths_ms) {
   long terms = 0;
   for (const auto& s : systems) terms += s.total_terms();
   codegen::Options tables;
@@ -126,15 +126,16 @@ void run_case(const std::string& name, int degree, const std::vector<poly::PolyS
   std::snprintf(kwall, sizeof kwall, scale > 1.01 ? "%.0f (×%.1f extrapolated)" : "%.0f", 1e3 * k.wall * scale, scale);
   std::printf("| %s%s | %d | %zu | %ld | %zu | %zu | %s | %.0f | %s | %s | %s | %s | %s |\n", name.c_str(),
               paths_ms > 0 ? (" (paths stage " + std::to_string(static_cast<int>(paths_ms)) + " ms)").c_str() : "",
-              degree, systems.size(), terms, t.report.kernels, t.report.pattern_terms, stages(t).c_str(),
-              1e3 * t.wall, stages(k).c_str(), kwall, c_tables.c_str(), c_folded.c_str(), ratio.c_str());
+              degree, systems.size(), terms, t.report.kernels, t.report.pattern_terms, stages(t).c_str(), 1e3 * t.wall,
+              stages(k).c_str(), kwall, c_tables.c_str(), c_folded.c_str(), ratio.c_str());
   std::fflush(stdout);
 }
 
 // -O levels, instruction selectors and threads on one case, both shapes.
 void sweep(const std::vector<poly::PolySystem>& systems, const std::string& name) {
   std::printf("\n### Code generator options on %s (%zu paths)\n\n", name.c_str(), systems.size());
-  std::printf("| shape | -O | IR passes | ISel | threads | kernels | IR instructions | IR build ms | opt ms | MC ms | link ms | wall ms | eval ns/ray |\n");
+  std::printf(
+      "| shape | -O | IR passes | ISel | threads | kernels | IR instructions | IR build ms | opt ms | MC ms | link ms | wall ms | eval ns/ray |\n");
   std::printf("|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
   double scale = 1;
   auto part = subset(systems, 15000, scale);
@@ -145,9 +146,9 @@ void sweep(const std::vector<poly::PolySystem>& systems, const std::string& name
       bool fast;
       unsigned threads;
     };
-    const Variant variants[] = {{0, 0, false, 2}, {0, 0, true, 2}, {1, 0, false, 2}, {1, 1, false, 2},
-                                {2, 0, false, 2}, {2, 2, false, 2}, {2, 2, false, 1}, {3, 3, false, 2},
-                                {2, 0, true, 2}};
+    const Variant variants[] = {{0, 0, false, 2}, {0, 0, true, 2},  {1, 0, false, 2},
+                                {1, 1, false, 2}, {2, 0, false, 2}, {2, 2, false, 2},
+                                {2, 2, false, 1}, {3, 3, false, 2}, {2, 0, true, 2}};
     for (const Variant& v : variants) {
       codegen::Options o;
       o.shape = shape;
@@ -158,12 +159,13 @@ void sweep(const std::vector<poly::PolySystem>& systems, const std::string& name
       double ns = 0;
       Measured m = jit(input, o, &ns);
       const auto& t = m.report.times;
-      std::printf("| %s%s | %d | %s | %s | %u | %zu | %zu | %.0f | %.0f | %.0f | %.0f | %.0f | %.2f |\n",
-                  shape == codegen::CodeShape::shared_tables ? "tables" : "constants",
-                  shape == codegen::CodeShape::shared_tables ? "" : (" (" + std::to_string(input.size()) + " paths)").c_str(),
-                  v.o, v.ir ? ("O" + std::to_string(v.ir)).c_str() : "none", v.fast ? "FastISel" : "SelectionDAG",
-                  v.threads, m.report.kernels, m.report.ir_instructions, 1e3 * t.ir_build, 1e3 * t.optimization,
-                  1e3 * t.machine_code, 1e3 * t.link, 1e3 * m.wall, ns);
+      std::printf(
+          "| %s%s | %d | %s | %s | %u | %zu | %zu | %.0f | %.0f | %.0f | %.0f | %.0f | %.2f |\n",
+          shape == codegen::CodeShape::shared_tables ? "tables" : "constants",
+          shape == codegen::CodeShape::shared_tables ? "" : (" (" + std::to_string(input.size()) + " paths)").c_str(),
+          v.o, v.ir ? ("O" + std::to_string(v.ir)).c_str() : "none", v.fast ? "FastISel" : "SelectionDAG", v.threads,
+          m.report.kernels, m.report.ir_instructions, 1e3 * t.ir_build, 1e3 * t.optimization, 1e3 * t.machine_code,
+          1e3 * t.link, 1e3 * m.wall, ns);
       std::fflush(stdout);
     }
   }
@@ -187,12 +189,12 @@ int main(int argc, char** argv) {
     } else if (s == "--no-source") {
       args.source = false;
     } else {
-      std::fprintf(stderr, "usage: bench_codegen [--degrees 1,3,5,7] [--lenses A,B] [--no-lenses] [--sweep] [--no-source]\n");
+      std::fprintf(stderr,
+                   "usage: bench_codegen [--degrees 1,3,5,7] [--lenses A,B] [--no-lenses] [--sweep] [--no-source]\n");
       return 2;
     }
   }
-  std::printf("target: %s, %u float lanes\n\n",
-              codegen::describe_target(codegen::Options{}).substr(0, 40).c_str(),
+  std::printf("target: %s, %u float lanes\n\n", codegen::describe_target(codegen::Options{}).substr(0, 40).c_str(),
               codegen::resolve_vector_width(codegen::Options{}));
   {
     // The first compile in a process also pays LLVM's start-up (target registration, option

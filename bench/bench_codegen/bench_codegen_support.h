@@ -30,8 +30,7 @@ inline double children_cpu_s() {
 }
 
 // Best (smallest) CPU time of `reps` runs of f.
-template <class F>
-double best_cpu(int reps, F&& f) {
+template <class F> double best_cpu(int reps, F&& f) {
   double best = 1e300;
   for (int r = 0; r < reps; ++r) {
     double t0 = thread_cpu_s();
@@ -48,8 +47,8 @@ struct SourceCompile {
 };
 
 // Compile C text to a shared object with `compiler flags`; times the child process.
-inline SourceCompile compile_c(const std::string& source, const std::string& compiler,
-                               const std::string& flags, const std::string& stem) {
+inline SourceCompile compile_c(const std::string& source, const std::string& compiler, const std::string& flags,
+                               const std::string& stem) {
   SourceCompile r;
   auto dir = std::filesystem::temp_directory_path() / "polyc-bench";
   std::filesystem::create_directories(dir);

@@ -45,8 +45,7 @@ struct Buffers {
 
 // ns per ray of fn on one core: best of 15 CPU-time runs of ~10 ms (the machine is shared; the
 // best run is the one least disturbed).
-template <class F>
-double ns_per_ray(F&& fn) {
+template <class F> double ns_per_ray(F&& fn) {
   int reps = 1;
   for (double t = 0; t < 0.01; reps *= 2) {
     double t0 = thread_cpu_s();
@@ -72,14 +71,14 @@ double fma_ops_per_ray(const polyc_kernel& k, unsigned lanes) {
 }
 
 // `bits`: vector register width used (0: unknown, scalar or compiler-chosen).
-void row(const char* variant, unsigned lanes, unsigned bits, double ns, double flops,
-         const Peak& peak, double limit_ns) {
+void row(const char* variant, unsigned lanes, unsigned bits, double ns, double flops, const Peak& peak,
+         double limit_ns) {
   double peak_gflops = (bits >= 512 ? peak.zmm * 32 : peak.ymm * 16); // float FLOP/s
   if (std::strstr(variant, "double")) peak_gflops /= 2;
   double gflops = flops / ns;
   std::string l = lanes ? std::to_string(lanes) + " × " + std::to_string(bits) + " bit" : "compiler";
-  std::printf("| %s | %s | %.2f | %.1f | %.0f | %.1f | %.0f %% | %.2f | %.2f× |\n", variant, l.c_str(), ns,
-              1e3 / ns, flops, gflops, 100 * gflops / peak_gflops, limit_ns, ns / limit_ns);
+  std::printf("| %s | %s | %.2f | %.1f | %.0f | %.1f | %.0f %% | %.2f | %.2f× |\n", variant, l.c_str(), ns, 1e3 / ns,
+              flops, gflops, 100 * gflops / peak_gflops, limit_ns, ns / limit_ns);
   std::fflush(stdout);
 }
 
@@ -104,8 +103,10 @@ void ghost_table(const Peak& peak, bool quick) {
   std::vector<poly::PolySystem> one = testing::ghost_family(1, {5, 3, 9}, 2012);
   const poly::PolySystem& s = one[0];
   std::printf("\n### One ghost: degree 3, 5 inputs, 9 outputs, %d terms\n\n", s.total_terms());
-  std::printf("FMA-limit: the vector operations per ray (normalization, products, multiply-adds) at the measured FMA rate; double rows against the double peak.\n\n");
-  std::printf("| variant | lanes | ns/ray | Mrays/s/core | FLOPs/ray | GFLOP/s | of FMA peak | FMA-limit ns/ray | ratio |\n");
+  std::printf(
+      "FMA-limit: the vector operations per ray (normalization, products, multiply-adds) at the measured FMA rate; double rows against the double peak.\n\n");
+  std::printf(
+      "| variant | lanes | ns/ray | Mrays/s/core | FLOPs/ray | GFLOP/s | of FMA peak | FMA-limit ns/ray | ratio |\n");
   std::printf("|---|---|---|---|---|---|---|---|---|\n");
 
   double limit8 = 0, flops_ref = 0;
@@ -137,7 +138,8 @@ void ghost_table(const Peak& peak, bool quick) {
     unsigned float_lanes = f64 ? j.w * 2 : j.w; // register width in float lanes
     double rate = float_lanes >= 16 ? peak.zmm : peak.ymm;
     double limit = fma_ops_per_ray(k, j.w) / rate;
-    if (!f64 && j.w == 8 && j.shape == codegen::CodeShape::shared_tables) limit8 = limit, flops_ref = path.flops_per_ray;
+    if (!f64 && j.w == 8 && j.shape == codegen::CodeShape::shared_tables)
+      limit8 = limit, flops_ref = path.flops_per_ray;
     row(j.name, j.w, float_lanes * 32, ns, path.flops_per_ray, peak, limit);
   }
 
@@ -173,7 +175,8 @@ void ghost_table(const Peak& peak, bool quick) {
     codegen::Options o;
     o.shape = cc.shape;
     std::string src = codegen::c_source(one, o);
-    std::string stem = std::string("eval_") + cc.compiler + (cc.shape == codegen::CodeShape::folded_constants ? "_k" : "_t") + cc.flags[2];
+    std::string stem = std::string("eval_") + cc.compiler +
+                       (cc.shape == codegen::CodeShape::folded_constants ? "_k" : "_t") + cc.flags[2];
     SourceCompile sc = compile_c(src, cc.compiler, cc.flags, stem);
     if (!sc.ok) continue;
     CModule cm = load_c(sc.so);
@@ -194,7 +197,8 @@ void ghost_table(const Peak& peak, bool quick) {
 void family_table(const Peak& peak) {
   auto ghosts = testing::ghost_family(861, {5, 3, 9}, 42);
   std::printf("\n### All 861 ghosts (degree 3) on the same rays, table-driven, float\n\n");
-  std::printf("| lanes | entry | block monomials | ns per ray per path | Mrays·paths/s/core | FLOPs/ray/path | of FMA peak |\n|---|---|---|---|---|---|---|\n");
+  std::printf(
+      "| lanes | entry | block monomials | ns per ray per path | Mrays·paths/s/core | FLOPs/ray/path | of FMA peak |\n|---|---|---|---|---|---|---|\n");
   for (unsigned w : {8u, 16u}) {
     for (unsigned block : {0u, 16u, 24u, 64u}) {
       codegen::Options o;
@@ -211,9 +215,9 @@ void family_table(const Peak& peak) {
       if (block == 0)
         ns = ns_per_ray([&] {
                for (const polyc_path& p : m.paths()) p.eval(b.in.data(), b.out.data(), kBatch, p.table);
-             }) / m.paths().size();
-      else
-        ns = ns_per_ray([&] { m.eval_paths(all, b.in.data(), outs.data(), kBatch); }) / m.paths().size();
+             }) /
+             m.paths().size();
+      else ns = ns_per_ray([&] { m.eval_paths(all, b.in.data(), outs.data(), kBatch); }) / m.paths().size();
       // Per path, eval_paths spends only the multiply-adds; the products are shared.
       const polyc_kernel& k = m.kernel_of(m.paths()[0]);
       double flops = block == 0 ? m.paths()[0].flops_per_ray : 2.0 * k.num_terms;
@@ -228,7 +232,8 @@ void family_table(const Peak& peak) {
 // Image paths of higher degree (6 inputs with zoom), one system each.
 void image_table(const Peak& peak) {
   std::printf("\n### Image paths (6 inputs, 9 outputs), float, JIT tables vs interpreted\n\n");
-  std::printf("| degree | terms | monomials | FLOPs/ray | JIT lanes | JIT ns/ray | of FMA peak | interpreted ns/ray | speed-up |\n|---|---|---|---|---|---|---|---|---|\n");
+  std::printf(
+      "| degree | terms | monomials | FLOPs/ray | JIT lanes | JIT ns/ray | of FMA peak | interpreted ns/ray | speed-up |\n|---|---|---|---|---|---|---|---|---|\n");
   for (int degree : {3, 5, 7}) {
     std::vector<poly::PolySystem> one{testing::optics_system({6, degree, 9}, 99, "image")};
     codegen::Options o;
@@ -238,12 +243,13 @@ void image_table(const Peak& peak) {
     double ns = ns_per_ray([&] { path.eval(b.in.data(), b.out.data(), kBatch, path.table); });
     std::vector<double> p(6), out(9);
     double ns_ref = ns_per_ray([&] {
-      for (std::size_t r = 0; r < kBatch; r += 8) {
-        for (int v = 0; v < 6; ++v) p[v] = b.in_d[v][r];
-        poly::evaluate(one[0], p.data(), out.data());
-        b.out_d[0][r] = out[0];
-      }
-    }) * 8;
+                      for (std::size_t r = 0; r < kBatch; r += 8) {
+                        for (int v = 0; v < 6; ++v) p[v] = b.in_d[v][r];
+                        poly::evaluate(one[0], p.data(), out.data());
+                        b.out_d[0][r] = out[0];
+                      }
+                    }) *
+                    8;
     unsigned lanes = m.info().vector_width;
     double peak_gflops = lanes >= 16 ? peak.zmm * 32 : peak.ymm * 16;
     std::printf("| %d | %d | %u | %u | %u | %.2f | %.0f %% | %.0f | %.0f× |\n", degree, one[0].total_terms(),
@@ -256,15 +262,16 @@ void image_table(const Peak& peak) {
 // interpreted polynomial vs the exact tracer of the same path (compiler/optics via paths).
 void lens_table(const Peak& peak) {
   std::printf("\n### Bundled lenses, degree 3, wavelength varying (paths stage systems)\n\n");
-  std::printf("| lens | path | terms | FLOPs/ray | JIT ns/ray | of FMA peak | interpreted ns/ray | exact tracer ns/ray | JIT vs exact |\n");
+  std::printf(
+      "| lens | path | terms | FLOPs/ray | JIT ns/ray | of FMA peak | interpreted ns/ray | exact tracer ns/ray | JIT vs exact |\n");
   std::printf("|---|---|---|---|---|---|---|---|---|\n");
   for (const char* name : {"brendel-tessar", "double-gauss", "canon-anamorphic-42"}) {
     try {
       driver::Options po;
       po.scene.degree = 3;
       po.scene.vary_wavelength = true;
-      const driver::Compilation model =
-          driver::compile(frontend::load_lens(std::string(POLYC_SOURCE_DIR) + "/lenses/" + name + ".lens"), po);
+      const driver::Compilation model = driver::compile(
+          frontend::load_lens(std::string(POLYC_SOURCE_DIR) + "/lenses/" + name + ".lens"), po);
       codegen::Options o;
       runtime::Module m = codegen::compile_jit(model.systems, o);
       // The image path, the first ghost and one from the middle.
@@ -277,12 +284,14 @@ void lens_table(const Peak& peak) {
         double ns = ns_per_ray([&] { path.eval(b.in.data(), b.out.data(), kBatch, path.table); });
         std::vector<double> phys(s.inputs.size()), out(s.outputs.size());
         double interp = ns_per_ray([&] {
-          for (std::size_t r = 0; r < kBatch; r += 4) {
-            for (std::size_t v = 0; v < phys.size(); ++v) phys[v] = b.in_d[v][r];
-            poly::evaluate(s, phys.data(), out.data());
-          }
-        }) * 4;
-        double exact = ns_per_ray([&] {
+                          for (std::size_t r = 0; r < kBatch; r += 4) {
+                            for (std::size_t v = 0; v < phys.size(); ++v) phys[v] = b.in_d[v][r];
+                            poly::evaluate(s, phys.data(), out.data());
+                          }
+                        }) *
+                        4;
+        double exact = ns_per_ray(
+                           [&] {
           for (std::size_t r = 0; r < kBatch; r += 16) {
             for (std::size_t v = 0; v < phys.size(); ++v) phys[v] = b.in_d[v][r];
             volatile auto e = paths::exact_outputs(model.paths[p], model.setup, phys.data()).values.size();
@@ -292,8 +301,8 @@ void lens_table(const Peak& peak) {
         unsigned lanes = m.info().vector_width;
         double peak_gflops = lanes >= 16 ? peak.zmm * 32 : peak.ymm * 16;
         std::printf("| %s | %s | %d | %u | %.2f | %.0f %% | %.0f | %.0f | %.0f× |\n", name, s.name.c_str(),
-                    s.total_terms(), path.flops_per_ray, ns, 100 * path.flops_per_ray / ns / peak_gflops,
-                    interp, exact, exact / ns);
+                    s.total_terms(), path.flops_per_ray, ns, 100 * path.flops_per_ray / ns / peak_gflops, interp, exact,
+                    exact / ns);
         std::fflush(stdout);
       }
     } catch (const std::exception& e) {

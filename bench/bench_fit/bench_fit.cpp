@@ -159,8 +159,8 @@ int main(int argc, char** argv) {
         test_set = fit::test_rays(path, setup, o, &st);
         std::printf("# entrance plane z = %.3f mm, radius %.3f x %.3f mm, field |dx| <= %.4f |dy| <= %.4f; "
                     "%zu of %zu candidates pass (%zu vignetted, %zu failed), %.1f s\n",
-                    setup.plane.z, setup.plane.radius_x, setup.plane.radius_y, setup.plane.max_dx,
-                    setup.plane.max_dy, st.accepted, st.candidates, st.vignetted, st.failed, st.seconds);
+                    setup.plane.z, setup.plane.radius_x, setup.plane.radius_y, setup.plane.max_dx, setup.plane.max_dy,
+                    st.accepted, st.candidates, st.vignetted, st.failed, st.seconds);
         // The domain does not depend on the degree: sample once.
         training_set = fit::sample_path(path, setup, training, fit::stream_seed(seed, 0), o.domain);
         if (pool_size) pool_set = fit::sample_path(path, setup, pool_size, fit::stream_seed(seed, 2), o.domain);
@@ -191,8 +191,7 @@ int main(int argc, char** argv) {
         fit::ExchangeReport xr;
         const fit::FitResult r = fit::fit_exchange(taylor, training_set, pool_set, o.fit, xo, &xr);
         const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count();
-        row(lens_name.c_str(), param, degree, n, fit::cost_of(r.system), fit::measure(r.system, test_set), outputs,
-            s);
+        row(lens_name.c_str(), param, degree, n, fit::cost_of(r.system), fit::measure(r.system, test_set), outputs, s);
         if (pieces > 1) {
           fit::PiecewiseOptions po;
           po.pieces = pieces;

@@ -37,8 +37,8 @@ int main(int argc, char** argv) {
     ExactPathEvaluator exact(poly->compilation.paths, poly->compilation.setup);
     const Iris iris = poly->iris();
     const PathEvaluator& p = *poly->evaluator;
-    std::printf("%-12s %7s %7s %7s %9s %9s %9s %9s %9s %9s\n", "path", "rays", "iris_p",
-                "iris_e", "both", "max|dxy|", "rms|dxy|", "maxT_rel", "maxT_exact", "sumT_p/e");
+    std::printf("%-12s %7s %7s %7s %9s %9s %9s %9s %9s %9s\n", "path", "rays", "iris_p", "iris_e", "both", "max|dxy|",
+                "rms|dxy|", "maxT_rel", "maxT_exact", "sumT_p/e");
     for (std::size_t k = 0; k < p.path_count(); ++k) {
       const EntranceDisc disc = p.entrance(k);
       std::vector<float> x, y, dx, dy, lam;
@@ -86,9 +86,8 @@ int main(int argc, char** argv) {
         max_te = std::max(max_te, double(e.t[r]));
         sum_tp += a.t[r], sum_te += e.t[r];
       }
-      std::printf("%-12s %7zu %7zu %7zu %9zu %9.4f %9.4f %9.4f %9.3g %9.4f\n",
-                  p.path(k).name.c_str(), n, ip, ie, both, maxd, both ? std::sqrt(sum2 / both) : 0.0,
-                  maxt, max_te, sum_te > 0 ? sum_tp / sum_te : 0.0);
+      std::printf("%-12s %7zu %7zu %7zu %9zu %9.4f %9.4f %9.4f %9.3g %9.4f\n", p.path(k).name.c_str(), n, ip, ie, both,
+                  maxd, both ? std::sqrt(sum2 / both) : 0.0, maxt, max_te, sum_te > 0 ? sum_tp / sum_te : 0.0);
     }
     return 0;
   } catch (const std::exception& ex) {

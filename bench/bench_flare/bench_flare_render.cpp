@@ -29,11 +29,9 @@ int main(int argc, char** argv) {
   int width = 1024, height = 1024, degree = 3, threads = 0;
   double dx = 0.05, dy = 0.03;
   app.add_option("lens", lens_path)->required();
-  app.add_option("--backends", backends, "comma-separated: jit, interpreted, opencl, reference")
-      ->capture_default_str();
+  app.add_option("--backends", backends, "comma-separated: jit, interpreted, opencl, reference")->capture_default_str();
   app.add_option("--samples,-n", samples, "rays per ghost (polynomial back ends)")->capture_default_str();
-  app.add_option("--reference-samples", reference_samples, "rays per ghost for exact tracing")
-      ->capture_default_str();
+  app.add_option("--reference-samples", reference_samples, "rays per ghost for exact tracing")->capture_default_str();
   app.add_option("--width", width)->capture_default_str();
   app.add_option("--height", height)->capture_default_str();
   app.add_option("--degree,-d", degree)->capture_default_str();
@@ -56,8 +54,7 @@ int main(int argc, char** argv) {
       }
       const auto t0 = std::chrono::steady_clock::now();
       auto lens = load_flare_lens(lens_path, o);
-      const double setup =
-          std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      const double setup = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       RenderSettings rs;
       rs.film.width = width, rs.film.height = height;
       rs.film.sensor_width_mm = lens->lens().sensor.width;
@@ -74,10 +71,9 @@ int main(int argc, char** argv) {
       const RenderResult r = renderer.render(all, light);
       const double cpu = cpu_seconds() - c0;
       std::fprintf(stderr, "%s: %s\n", name.c_str(), lens->evaluator->describe().c_str());
-      std::printf("| %s | %zu | %llu | %.2f | %.2f | %.2f | %.3g | %.3g | %.3g |\n",
-                  name.c_str(), all.size(),
-                  static_cast<unsigned long long>(rs.samples), setup, r.seconds, cpu,
-                  double(r.rays), r.rays / r.seconds, r.rays / cpu);
+      std::printf("| %s | %zu | %llu | %.2f | %.2f | %.2f | %.3g | %.3g | %.3g |\n", name.c_str(), all.size(),
+                  static_cast<unsigned long long>(rs.samples), setup, r.seconds, cpu, double(r.rays),
+                  r.rays / r.seconds, r.rays / cpu);
       std::fflush(stdout);
     }
     return 0;

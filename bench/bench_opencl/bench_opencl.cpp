@@ -28,9 +28,7 @@ using runtime::opencl::CodeFormat;
 
 namespace {
 
-double now_s() {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
-}
+double now_s() { return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count(); }
 
 double median(std::vector<double> v) {
   std::sort(v.begin(), v.end());
@@ -85,8 +83,8 @@ struct BuildRow {
   std::size_t kernels = 0, bytes = 0;
 };
 
-BuildRow build_once(const std::vector<poly::PolySystem>& systems, codegen::CodeShape shape,
-                    CodeFormat format, const Args& a) {
+BuildRow build_once(const std::vector<poly::PolySystem>& systems, codegen::CodeShape shape, CodeFormat format,
+                    const Args& a) {
   codegen::Options cpu;
   cpu.shape = shape;
   auto options = codegen::opencl::DeviceOptions::from(cpu, format);
@@ -146,9 +144,10 @@ double time_jit(const std::vector<poly::PolySystem>& systems, codegen::CodeShape
 int main(int argc, char** argv) {
   Args a;
   if (!parse(argc, argv, a)) {
-    std::fprintf(stderr, "usage: bench_opencl [--lens FILE] [--degree N] [--rays N] [--all-rays N] "
-                         "[--repeat N] [--device SPEC] [--work-group N] [--spir-ir-opt 0..3] [--pocl-cache] [--no-build] "
-                         "[--no-constants]\n");
+    std::fprintf(stderr,
+                 "usage: bench_opencl [--lens FILE] [--degree N] [--rays N] [--all-rays N] "
+                 "[--repeat N] [--device SPEC] [--work-group N] [--spir-ir-opt 0..3] [--pocl-cache] [--no-build] "
+                 "[--no-constants]\n");
     return 2;
   }
   if (!a.pocl_cache) setenv("POCL_KERNEL_CACHE", "0", 1);
@@ -279,8 +278,7 @@ int main(int argc, char** argv) {
         jit_paths(0, w.paths.size() / 2);
         other.join();
       };
-      std::printf("| %s | %.3g | %.2f | %.2f |", w.name, path_rays, ns([&] { jit_run(1); }),
-                  ns([&] { jit_run(2); }));
+      std::printf("| %s | %.3g | %.2f | %.2f |", w.name, path_rays, ns([&] { jit_run(1); }), ns([&] { jit_run(2); }));
       for (auto& program : programs) {
         program->upload(in_ptr.data(), in_ptr.size(), w.rays);
         program->run(w.paths); // once before timing (buffers sized)

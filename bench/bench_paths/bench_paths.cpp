@@ -9,8 +9,8 @@
 
 #include <algorithm>
 #include <chrono>
-#include <ctime>
 #include <cstdio>
+#include <ctime>
 #include <string>
 #include <vector>
 
@@ -18,9 +18,7 @@ using namespace polyc;
 
 namespace {
 
-double now_s() {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
-}
+double now_s() { return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count(); }
 
 // CPU time of the process (all threads): on a shared machine the honest measure of the work.
 double cpu_s() {
@@ -35,8 +33,7 @@ struct Lens {
 };
 
 // Median of `reps` runs of f (seconds).
-template <class F>
-double median_time(int reps, F&& f) {
+template <class F> double median_time(int reps, F&& f) {
   std::vector<double> t;
   for (int r = 0; r < reps; ++r) {
     const double t0 = now_s();
@@ -61,8 +58,9 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "bench_paths: %s\n", e.what());
     return 1;
   }
-  std::printf("| lens | paths | degree | inputs | threads | enumerate ms | prefix ms | suffix chain ms | ghosts ms | "
-              "expansion ms | cull ms | prune ms | pipeline ms | pipeline CPU ms | per path µs | terms | direct walks ms |\n");
+  std::printf(
+      "| lens | paths | degree | inputs | threads | enumerate ms | prefix ms | suffix chain ms | ghosts ms | "
+      "expansion ms | cull ms | prune ms | pipeline ms | pipeline CPU ms | per path µs | terms | direct walks ms |\n");
   std::printf("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
   for (const Lens& l : lenses) {
     for (int degree : {3, 5}) {
@@ -96,18 +94,20 @@ int main(int argc, char** argv) {
           runs.push_back(std::move(run));
           cpu.push_back(cpu_s() - c0);
         }
-        std::sort(runs.begin(), runs.end(), [](const Run& a, const Run& b) { return a.times.total() < b.times.total(); });
+        std::sort(runs.begin(), runs.end(),
+                  [](const Run& a, const Run& b) { return a.times.total() < b.times.total(); });
         std::sort(cpu.begin(), cpu.end());
         const Run& m = runs[runs.size() / 2]; // the median run
         const paths::ExpandTimings& e = m.c.expansion;
         long terms = 0;
         for (const auto& s : m.c.systems) terms += s.total_terms();
         const double total = m.times.total(), enumerate = m.times.seconds("setup") + m.times.seconds("paths");
-        std::printf("| %s | %zu | %d | %zu | %d | %.1f | %.1f | %.1f | %.1f | %.1f | %.1f | %.1f | %.1f | %.1f | %.0f | %ld | %.0f |\n",
-                    l.name.c_str(), list.size(), degree, setup.inputs.size(), threads, 1e3 * enumerate,
-                    1e3 * e.prefix_s, 1e3 * e.suffix_s, 1e3 * e.ghosts_s, 1e3 * m.times.seconds("expand"),
-                    1e3 * m.times.seconds("cull"), 1e3 * m.times.seconds("prune"), 1e3 * total, 1e3 * cpu[cpu.size() / 2],
-                    1e6 * total / double(list.size()), terms, 1e3 * direct);
+        std::printf(
+            "| %s | %zu | %d | %zu | %d | %.1f | %.1f | %.1f | %.1f | %.1f | %.1f | %.1f | %.1f | %.1f | %.0f | %ld | %.0f |\n",
+            l.name.c_str(), list.size(), degree, setup.inputs.size(), threads, 1e3 * enumerate, 1e3 * e.prefix_s,
+            1e3 * e.suffix_s, 1e3 * e.ghosts_s, 1e3 * m.times.seconds("expand"), 1e3 * m.times.seconds("cull"),
+            1e3 * m.times.seconds("prune"), 1e3 * total, 1e3 * cpu[cpu.size() / 2], 1e6 * total / double(list.size()),
+            terms, 1e3 * direct);
         std::fflush(stdout);
       }
     }

@@ -23,7 +23,7 @@ namespace {
 
 struct Sample {
   std::vector<double> physical;
-  std::vector<double> exact; // x, y, dx, dy at the sensor
+  std::vector<double> exact;       // x, y, dx, dy at the sensor
   double pupil_r = 0, field_r = 0; // normalized radii of the ray's position and direction
 };
 
@@ -130,40 +130,40 @@ int main(int argc, char** argv) {
     auto all = paths::enumerate_paths(file.lens, scene, base.path_options);
     // The image path and `ghosts` ghosts spread evenly over the enumeration order.
     std::vector<const paths::LightPath*> chosen{&all.front()};
-    for (int g = 1; g <= ghosts && all.size() > 1; ++g)
-      chosen.push_back(&all[1 + (all.size() - 2) * g / (ghosts + 1)]);
+    for (int g = 1; g <= ghosts && all.size() > 1; ++g) chosen.push_back(&all[1 + (all.size() - 2) * g / (ghosts + 1)]);
     for (const paths::LightPath* path : chosen) {
       const auto rays = plausible_rays(*path, base, count);
       if (rays.size() < 50) {
-        std::fprintf(stderr, "%s %s: only %zu plausible rays, skipped\n", name.c_str(), path->path.name.c_str(), rays.size());
+        std::fprintf(stderr, "%s %s: only %zu plausible rays, skipped\n", name.c_str(), path->path.name.c_str(),
+                     rays.size());
         continue;
       }
       for (int d = 1; d <= max_degree; d += 2) { // symmetric paths: even degrees add no terms
         paths::ExpansionSetup setup = paths::make_setup(file.lens, scene, d);
         poly::PolySystem full = paths::expand_path(*path, setup);
         for (int variant = 0; variant < 2; ++variant) {
-        poly::PolySystem system = full;
-        if (variant == 1) {
-          passes::prune_terms(system, prune_mm);
-          system.name += "+prune";
-          if (system.total_terms() == full.total_terms()) continue; // nothing to drop
-        }
-        const Errors e = measure(system, rays);
-        codegen::Options options;
-        options.threads = 1;
-        options.precision = codegen::Precision::f32;
-        codegen::CompileReport report;
-        auto m32 = codegen::compile_jit({&system, 1}, options, &report);
-        options.precision = codegen::Precision::f64;
-        auto m64 = codegen::compile_jit({&system, 1}, options);
-        const polyc_path& p32 = m32.path(system.name);
-        const double f32 = ns_per_ray(m32, p32, rays, false);
-        const double f64 = ns_per_ray(m64, m64.path(system.name), rays, true);
-        std::printf("%s,%s,%d,%d,%u,%.2f,%.2f,%.4f,%zu,%.4g,%.4g,%.4g,%.4g,%.4g,%.4g,%.4g\n", name.c_str(),
-                    system.name.c_str(), d, system.total_terms(), p32.flops_per_ray, f32, f64, report.times.total,
-                    rays.size(), e.max_um, e.rms_um, e.max_dir, e.rms_dir, e.max_um_centre, e.max_um_rim_pupil,
-                    e.max_um_rim_field);
-        std::fflush(stdout);
+          poly::PolySystem system = full;
+          if (variant == 1) {
+            passes::prune_terms(system, prune_mm);
+            system.name += "+prune";
+            if (system.total_terms() == full.total_terms()) continue; // nothing to drop
+          }
+          const Errors e = measure(system, rays);
+          codegen::Options options;
+          options.threads = 1;
+          options.precision = codegen::Precision::f32;
+          codegen::CompileReport report;
+          auto m32 = codegen::compile_jit({&system, 1}, options, &report);
+          options.precision = codegen::Precision::f64;
+          auto m64 = codegen::compile_jit({&system, 1}, options);
+          const polyc_path& p32 = m32.path(system.name);
+          const double f32 = ns_per_ray(m32, p32, rays, false);
+          const double f64 = ns_per_ray(m64, m64.path(system.name), rays, true);
+          std::printf("%s,%s,%d,%d,%u,%.2f,%.2f,%.4f,%zu,%.4g,%.4g,%.4g,%.4g,%.4g,%.4g,%.4g\n", name.c_str(),
+                      system.name.c_str(), d, system.total_terms(), p32.flops_per_ray, f32, f64, report.times.total,
+                      rays.size(), e.max_um, e.rms_um, e.max_dir, e.rms_dir, e.max_um_centre, e.max_um_rim_pupil,
+                      e.max_um_rim_field);
+          std::fflush(stdout);
         }
       }
     }

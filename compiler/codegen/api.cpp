@@ -14,9 +14,7 @@ std::string describe_plan(std::span<const poly::PolySystem> systems, const Optio
   return Pipeline(systems, options, nullptr).describe_plan();
 }
 
-unsigned resolve_vector_width(const Options& options) {
-  return resolve_target(options).vector_width;
-}
+unsigned resolve_vector_width(const Options& options) { return resolve_target(options).vector_width; }
 
 std::string describe_target(const Options& options) {
   ResolvedTarget t = resolve_target(options);

@@ -12,10 +12,8 @@ namespace {
 
 std::string literal(double v, bool f64) {
   char buf[40];
-  if (f64)
-    std::snprintf(buf, sizeof buf, "%.17g", v);
-  else
-    std::snprintf(buf, sizeof buf, "%.9gf", static_cast<double>(static_cast<float>(v)));
+  if (f64) std::snprintf(buf, sizeof buf, "%.17g", v);
+  else std::snprintf(buf, sizeof buf, "%.9gf", static_cast<double>(static_cast<float>(v)));
   std::string s = buf;
   if (s.find_first_of(".eEn") == std::string::npos) s.insert(f64 ? s.size() : s.size() - 1, ".0");
   return s;
@@ -37,38 +35,32 @@ std::string c_source(std::span<const poly::PolySystem> systems, const Options& o
     const int n_out = static_cast<int>(k.pattern.outputs.size());
     const unsigned acc = options.accumulators ? options.accumulators : auto_accumulators(n_out);
     const std::vector<double>* table = folded ? &plan.paths[k.paths.front()].table : nullptr;
-    auto coef = [&](std::size_t i) {
-      return table ? literal((*table)[i], f64) : "t[" + std::to_string(i) + "]";
-    };
+    auto coef = [&](std::size_t i) { return table ? literal((*table)[i], f64) : "t[" + std::to_string(i) + "]"; };
     c << "static void " << k.name << "(const void* const* in_, void* const* out_, uint64_t n, "
       << "const void* table_) {\n  const " << T << "* restrict t = (const " << T << "*)table_;\n"
       << "  (void)t;\n";
     for (int i = 0; i < n_in; ++i)
       c << "  const " << T << "* restrict in" << i << " = (const " << T << "*)in_[" << i << "];\n";
-    for (int o = 0; o < n_out; ++o)
-      c << "  " << T << "* restrict out" << o << " = (" << T << "*)out_[" << o << "];\n";
+    for (int o = 0; o < n_out; ++o) c << "  " << T << "* restrict out" << o << " = (" << T << "*)out_[" << o << "];\n";
     // restrict on locals does not reach clang's vectorizer; the pragmas say the same.
     c << "#if defined(__clang__)\n#pragma clang loop vectorize(assume_safety)\n"
       << "#elif defined(__GNUC__)\n#pragma GCC ivdep\n#endif\n"
       << "  for (uint64_t r = 0; r < n; ++r) {\n";
     for (int i = 0; i < n_in; ++i)
-      c << "    const " << T << " u" << i << " = in" << i << "[r] * " << coef(2 * i) << " + "
-        << coef(2 * i + 1) << ";\n";
+      c << "    const " << T << " u" << i << " = in" << i << "[r] * " << coef(2 * i) << " + " << coef(2 * i + 1)
+        << ";\n";
     const std::size_t header = 2 * static_cast<std::size_t>(n_in);
     std::vector<std::string> slot(n_out * acc, "0");
     for (const MonomialNode::Use& use : k.tree.nodes()[0].uses) slot[use.output * acc] = coef(header + use.term);
-    for (std::size_t s = 0; s < slot.size(); ++s)
-      c << "    " << T << " a" << s << " = " << slot[s] << ";\n";
+    for (std::size_t s = 0; s < slot.size(); ++s) c << "    " << T << " a" << s << " = " << slot[s] << ";\n";
     std::vector<unsigned> next(n_out, 0);
     const auto& nodes = k.tree.nodes();
     for (int id : k.tree.depth_first()) {
       if (id == 0) continue;
       const MonomialNode& node = nodes[id];
       std::string m = "m" + std::to_string(id);
-      if (node.degree == 1)
-        c << "    const " << T << " " << m << " = u" << node.variable << ";\n";
-      else
-        c << "    const " << T << " " << m << " = m" << node.parent << " * u" << node.variable << ";\n";
+      if (node.degree == 1) c << "    const " << T << " " << m << " = u" << node.variable << ";\n";
+      else c << "    const " << T << " " << m << " = m" << node.parent << " * u" << node.variable << ";\n";
       for (const MonomialNode::Use& use : node.uses) {
         std::size_t s = use.output * acc + next[use.output]++ % acc;
         c << "    a" << s << " = a" << s << " + " << coef(header + use.term) << " * " << m << ";\n";

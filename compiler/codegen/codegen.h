@@ -30,13 +30,13 @@ struct Options {
   Precision precision = Precision::f32;
   CodeShape shape = CodeShape::shared_tables;
   unsigned vector_width = 0; // lanes per vector; 0 picks from the CPU (AVX-512/AVX2/SSE)
-  int opt_level = 2; // 0..3: the code generator's level (-O0 also means the fast register allocator)
+  int opt_level = 2;         // 0..3: the code generator's level (-O0 also means the fast register allocator)
   // 0..3: LLVM's IR pass pipeline. 0 (none) by default: the IR is emitted as the code generator
   // wants it, and the O2 pipeline measured 3.4x the instructions (it duplicates the kernel body
   // for the staged tail) and 4x the machine-code time for no faster code.
   int ir_opt_level = 0;
-  bool fast_isel = false;    // FastISel instead of SelectionDAG instruction selection
-  unsigned threads = 2;      // modules compiled in parallel
+  bool fast_isel = false; // FastISel instead of SelectionDAG instruction selection
+  unsigned threads = 2;   // modules compiled in parallel
   std::string cpu = "native";
   std::string features; // "+avx2,-avx512f"; empty with cpu=native means the host's features
   // Patterns are merged (missing terms become zero coefficients) when the union has at most

@@ -11,8 +11,7 @@ llvm::Function* declare_cpu_kernel(llvm::Module& m, const KernelSpec& k) {
   if (llvm::Function* f = m.getFunction(name)) return f;
   llvm::LLVMContext& ctx = m.getContext();
   llvm::Type* ptr = llvm::PointerType::get(ctx, 0);
-  auto* type = llvm::FunctionType::get(llvm::Type::getVoidTy(ctx),
-                                       {ptr, ptr, llvm::Type::getInt64Ty(ctx), ptr}, false);
+  auto* type = llvm::FunctionType::get(llvm::Type::getVoidTy(ctx), {ptr, ptr, llvm::Type::getInt64Ty(ctx), ptr}, false);
   llvm::Function* f = llvm::Function::Create(type, llvm::Function::ExternalLinkage, name, m);
   f->setVisibility(llvm::GlobalValue::HiddenVisibility); // reached through the descriptor only
   f->addFnAttr(llvm::Attribute::NoUnwind);
@@ -70,11 +69,11 @@ llvm::Function* emit_cpu_kernel(llvm::Module& m, const TargetDescription& t, con
   llvm::IRBuilder<> b(entry);
   std::vector<llvm::Value*> in_ptr, out_ptr, in_buf, out_buf;
   for (int i = 0; i < n_in; ++i)
-    in_ptr.push_back(b.CreateAlignedLoad(ptr, b.CreateConstInBoundsGEP1_64(ptr, inputs, i),
-                                         llvm::Align(8), "in." + std::to_string(i)));
+    in_ptr.push_back(b.CreateAlignedLoad(ptr, b.CreateConstInBoundsGEP1_64(ptr, inputs, i), llvm::Align(8),
+                                         "in." + std::to_string(i)));
   for (int o = 0; o < n_out; ++o)
-    out_ptr.push_back(b.CreateAlignedLoad(ptr, b.CreateConstInBoundsGEP1_64(ptr, outputs, o),
-                                          llvm::Align(8), "out." + std::to_string(o)));
+    out_ptr.push_back(b.CreateAlignedLoad(ptr, b.CreateConstInBoundsGEP1_64(ptr, outputs, o), llvm::Align(8),
+                                          "out." + std::to_string(o)));
   if (W > 1) {
     auto staging = [&](const char* name) {
       llvm::AllocaInst* a = b.CreateAlloca(lane, nullptr, name);
@@ -88,8 +87,7 @@ llvm::Function* emit_cpu_kernel(llvm::Module& m, const TargetDescription& t, con
   llvm::Value *u_mem = nullptr, *slot_mem = nullptr;
   if (chunked) {
     u_mem = b.CreateAlloca(lane, b.getInt32(n_in), "u.mem");
-    slot_mem = b.CreateAlloca(lane, b.getInt32(static_cast<unsigned>(body.num_accumulator_slots())),
-                              "acc.mem");
+    slot_mem = b.CreateAlloca(lane, b.getInt32(static_cast<unsigned>(body.num_accumulator_slots())), "acc.mem");
     llvm::cast<llvm::AllocaInst>(u_mem)->setAlignment(lane_align);
     llvm::cast<llvm::AllocaInst>(slot_mem)->setAlignment(lane_align);
   }
@@ -111,8 +109,7 @@ llvm::Function* emit_cpu_kernel(llvm::Module& m, const TargetDescription& t, con
     b.CreateCondBr(b.CreateICmpUGE(rem, b.getInt64(W)), body_bb, tail_in);
     // tail.in: zero the staging vectors, then copy the remaining rays in.
     b.SetInsertPoint(tail_in);
-    for (llvm::Value* buf : in_buf)
-      b.CreateAlignedStore(llvm::ConstantFP::get(lane, 0.0), buf, lane_align);
+    for (llvm::Value* buf : in_buf) b.CreateAlignedStore(llvm::ConstantFP::get(lane, 0.0), buf, lane_align);
     tail_copy = llvm::BasicBlock::Create(ctx, "tail.in.copy", f, body_bb);
     b.CreateBr(tail_copy);
     b.SetInsertPoint(tail_copy);
@@ -162,13 +159,10 @@ llvm::Function* emit_cpu_kernel(llvm::Module& m, const TargetDescription& t, con
   }
   std::vector<llvm::Value*> physical;
   for (int k2 = 0; k2 < n_in; ++k2) physical.push_back(b.CreateAlignedLoad(lane, src[k2], elem_align));
-  const std::vector<llvm::Value*> results =
-      body.evaluate(b, m, physical, source, chunks, u_mem, slot_mem, table_arg);
+  const std::vector<llvm::Value*> results = body.evaluate(b, m, physical, source, chunks, u_mem, slot_mem, table_arg);
   for (int o = 0; o < n_out; ++o) b.CreateAlignedStore(results[o], dst[o], elem_align);
-  if (W > 1)
-    b.CreateCondBr(is_tail, tail_out, latch);
-  else
-    b.CreateBr(latch);
+  if (W > 1) b.CreateCondBr(is_tail, tail_out, latch);
+  else b.CreateBr(latch);
 
   b.SetInsertPoint(latch);
   llvm::Value* next = b.CreateAdd(i, b.getInt64(W), "i.next");
@@ -213,9 +207,8 @@ llvm::Function* declare_cpu_paths_kernel(llvm::Module& m, const KernelSpec& k) {
   return f;
 }
 
-llvm::Function* emit_cpu_paths_kernel(llvm::Module& m, const TargetDescription& t,
-                                      const KernelSpec& k, const KernelBody& body,
-                                      unsigned block_monomials) {
+llvm::Function* emit_cpu_paths_kernel(llvm::Module& m, const TargetDescription& t, const KernelSpec& k,
+                                      const KernelBody& body, unsigned block_monomials) {
   llvm::Function* f = declare_cpu_paths_kernel(m, k);
   llvm::LLVMContext& ctx = m.getContext();
   const unsigned W = std::max(1u, t.vector_width);
@@ -316,8 +309,8 @@ llvm::Function* emit_cpu_paths_kernel(llvm::Module& m, const TargetDescription& 
   b.CreateCondBr(b.CreateICmpEQ(rem, b.getInt64(0)), exit, tail_setup);
   b.SetInsertPoint(tail_setup);
   for (int v = 0; v < n_in; ++v)
-    b.CreateAlignedStore(b.CreateInBoundsGEP(T, in_ptr[v], full),
-                         b.CreateConstInBoundsGEP1_64(ptr, in_off, v), llvm::Align(8));
+    b.CreateAlignedStore(b.CreateInBoundsGEP(T, in_ptr[v], full), b.CreateConstInBoundsGEP1_64(ptr, in_off, v),
+                         llvm::Align(8));
   b.CreateBr(tail_paths);
   b.SetInsertPoint(tail_paths);
   llvm::PHINode* tp = b.CreatePHI(i64, 2, "p");

@@ -28,8 +28,7 @@ llvm::Function* declare_cpu_kernel(llvm::Module& m, const KernelSpec& k);
 // through the one-path kernel, path by path.
 std::string paths_kernel_symbol(const KernelSpec& k);
 llvm::Function* declare_cpu_paths_kernel(llvm::Module& m, const KernelSpec& k);
-llvm::Function* emit_cpu_paths_kernel(llvm::Module& m, const TargetDescription& t,
-                                      const KernelSpec& k, const KernelBody& body,
-                                      unsigned block_monomials);
+llvm::Function* emit_cpu_paths_kernel(llvm::Module& m, const TargetDescription& t, const KernelSpec& k,
+                                      const KernelBody& body, unsigned block_monomials);
 
 } // namespace polyc::codegen

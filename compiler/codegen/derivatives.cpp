@@ -27,15 +27,13 @@ int index_of(const std::vector<std::string>& names, const std::string& name, con
   if (it == names.end()) {
     std::string known;
     for (const std::string& n : names) known += (known.empty() ? "" : ", ") + n;
-    throw CodegenError("path '" + s.name + "' has no " + what + " '" + name + "' (it has " +
-                       known + ")");
+    throw CodegenError("path '" + s.name + "' has no " + what + " '" + name + "' (it has " + known + ")");
   }
   return static_cast<int>(it - names.begin());
 }
 } // namespace
 
-poly::PolySystem with_derivatives(const poly::PolySystem& system,
-                                  const std::vector<std::string>& outputs,
+poly::PolySystem with_derivatives(const poly::PolySystem& system, const std::vector<std::string>& outputs,
                                   const std::vector<std::string>& inputs, int order) {
   if (order < 1 || order > 2)
     throw CodegenError("derivative order " + std::to_string(order) + " is not supported (1 or 2)");

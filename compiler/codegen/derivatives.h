@@ -15,8 +15,7 @@ poly::Output derivative(const poly::Output& output, const poly::PolySystem& syst
 // `system` with appended outputs "d(o)/d(i)" for every named output o and input i (all when a
 // list is empty); order 2 also appends "d2(o)/d(i)d(j)" for i <= j. Throws CodegenError on an
 // unknown name or an order outside 1..2.
-poly::PolySystem with_derivatives(const poly::PolySystem& system,
-                                  const std::vector<std::string>& outputs = {},
+poly::PolySystem with_derivatives(const poly::PolySystem& system, const std::vector<std::string>& outputs = {},
                                   const std::vector<std::string>& inputs = {}, int order = 1);
 
 } // namespace polyc::codegen

@@ -21,7 +21,7 @@ struct DescriptorInfo {
 };
 
 // Emits the descriptor and declares (does not define) every kernel entry it points to.
-void emit_descriptor(llvm::Module& m, std::span<const poly::PolySystem> systems,
-                     const ModulePlan& plan, const DescriptorInfo& info);
+void emit_descriptor(llvm::Module& m, std::span<const poly::PolySystem> systems, const ModulePlan& plan,
+                     const DescriptorInfo& info);
 
 } // namespace polyc::codegen

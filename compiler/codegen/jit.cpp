@@ -13,8 +13,7 @@ namespace {
 std::string message(llvm::Error e) { return llvm::toString(std::move(e)); }
 } // namespace
 
-runtime::Module compile_jit(std::span<const poly::PolySystem> systems, const Options& options,
-                            CompileReport* report) {
+runtime::Module compile_jit(std::span<const poly::PolySystem> systems, const Options& options, CompileReport* report) {
   CompileReport local;
   CompileReport& r = report ? *report : local;
   Pipeline pipeline(systems, options, &r);
@@ -41,8 +40,7 @@ runtime::Module compile_jit(std::span<const poly::PolySystem> systems, const Opt
   const polyc_module* info = fn();
   r.times.link += cpu_seconds_since(c0);
   r.times.total += seconds_since(t0);
-  return runtime::Module::adopt(info, std::static_pointer_cast<void>(owner),
-                                "jit:" + options.module_name);
+  return runtime::Module::adopt(info, std::static_pointer_cast<void>(owner), "jit:" + options.module_name);
 }
 
 } // namespace polyc::codegen

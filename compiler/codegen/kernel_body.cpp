@@ -54,13 +54,10 @@ llvm::Value* FoldedCoefficients::get(llvm::IRBuilder<>& b, std::size_t index) {
   return llvm::ConstantFP::get(t, v);
 }
 
-llvm::Value* KernelBody::multiply_add(llvm::IRBuilder<>& b, llvm::Value* x, llvm::Value* y,
-                                      llvm::Value* z) const {
+llvm::Value* KernelBody::multiply_add(llvm::IRBuilder<>& b, llvm::Value* x, llvm::Value* y, llvm::Value* z) const {
   switch (target_.multiply_add) {
-  case MultiplyAdd::fmuladd:
-    return b.CreateIntrinsic(llvm::Intrinsic::fmuladd, {x->getType()}, {x, y, z});
-  case MultiplyAdd::fma:
-    return b.CreateIntrinsic(llvm::Intrinsic::fma, {x->getType()}, {x, y, z});
+  case MultiplyAdd::fmuladd: return b.CreateIntrinsic(llvm::Intrinsic::fmuladd, {x->getType()}, {x, y, z});
+  case MultiplyAdd::fma: return b.CreateIntrinsic(llvm::Intrinsic::fma, {x->getType()}, {x, y, z});
   case MultiplyAdd::contract: {
     llvm::FastMathFlags contract;
     contract.setAllowContract(true);
@@ -74,8 +71,7 @@ llvm::Value* KernelBody::multiply_add(llvm::IRBuilder<>& b, llvm::Value* x, llvm
   return nullptr;
 }
 
-std::vector<llvm::Value*> KernelBody::normalize(llvm::IRBuilder<>& b,
-                                                std::span<llvm::Value* const> physical,
+std::vector<llvm::Value*> KernelBody::normalize(llvm::IRBuilder<>& b, std::span<llvm::Value* const> physical,
                                                 CoefficientSource& c) const {
   std::vector<llvm::Value*> u;
   for (std::size_t i = 0; i < physical.size(); ++i) {
@@ -103,10 +99,9 @@ void KernelBody::accumulate(llvm::IRBuilder<>& b, std::span<llvm::Value* const> 
   auto monomial = [&](auto&& self, int id) -> llvm::Value* {
     if (auto it = value.find(id); it != value.end()) return it->second;
     const MonomialNode& node = nodes[id];
-    llvm::Value* v = node.degree == 1
-                         ? u[node.variable]
-                         : b.CreateFMul(self(self, node.parent), u[node.variable],
-                                        monomial_name(node, kernel_.pattern.num_inputs));
+    llvm::Value* v = node.degree == 1 ? u[node.variable]
+                                      : b.CreateFMul(self(self, node.parent), u[node.variable],
+                                                     monomial_name(node, kernel_.pattern.num_inputs));
     value.emplace(id, v);
     return v;
   };
@@ -124,9 +119,8 @@ void KernelBody::accumulate(llvm::IRBuilder<>& b, std::span<llvm::Value* const> 
   }
 }
 
-KernelBody::MonomialValues KernelBody::monomials(llvm::IRBuilder<>& b,
-                                                std::span<llvm::Value* const> u,
-                                                NodeRange range) const {
+KernelBody::MonomialValues KernelBody::monomials(llvm::IRBuilder<>& b, std::span<llvm::Value* const> u,
+                                                 NodeRange range) const {
   const auto& nodes = kernel_.tree.nodes();
   const auto& order = kernel_.tree.depth_first();
   MonomialValues value(nodes.size(), nullptr);
@@ -143,9 +137,8 @@ KernelBody::MonomialValues KernelBody::monomials(llvm::IRBuilder<>& b,
   return value;
 }
 
-void KernelBody::accumulate_terms(llvm::IRBuilder<>& b, const MonomialValues& values,
-                                  NodeRange range, CoefficientSource& c,
-                                  std::vector<llvm::Value*>& slots) const {
+void KernelBody::accumulate_terms(llvm::IRBuilder<>& b, const MonomialValues& values, NodeRange range,
+                                  CoefficientSource& c, std::vector<llvm::Value*>& slots) const {
   const auto& nodes = kernel_.tree.nodes();
   const auto& order = kernel_.tree.depth_first();
   const std::size_t header = 2 * static_cast<std::size_t>(kernel_.pattern.num_inputs);
@@ -185,13 +178,11 @@ std::vector<NodeRange> KernelBody::monomial_blocks(unsigned max_monomials) const
   return blocks;
 }
 
-std::vector<llvm::Value*> KernelBody::finish(llvm::IRBuilder<>& b,
-                                             const std::vector<llvm::Value*>& slots) const {
+std::vector<llvm::Value*> KernelBody::finish(llvm::IRBuilder<>& b, const std::vector<llvm::Value*>& slots) const {
   std::vector<llvm::Value*> out;
   for (std::size_t o = 0; o < kernel_.pattern.outputs.size(); ++o) {
     // Pairwise, so the combining adds are also independent.
-    std::vector<llvm::Value*> part(slots.begin() + o * accumulators_,
-                                   slots.begin() + (o + 1) * accumulators_);
+    std::vector<llvm::Value*> part(slots.begin() + o * accumulators_, slots.begin() + (o + 1) * accumulators_);
     while (part.size() > 1) {
       std::vector<llvm::Value*> next;
       for (std::size_t i = 0; i + 1 < part.size(); i += 2) next.push_back(b.CreateFAdd(part[i], part[i + 1]));
@@ -268,8 +259,7 @@ llvm::Function* KernelBody::declare_chunk_function(llvm::Module& m, const std::s
   return f;
 }
 
-llvm::Function* KernelBody::emit_chunk_function(llvm::Module& m, const std::string& name,
-                                                NodeRange range,
+llvm::Function* KernelBody::emit_chunk_function(llvm::Module& m, const std::string& name, NodeRange range,
                                                 std::span<const double> folded_table) const {
   llvm::Function* f = declare_chunk_function(m, name);
   llvm::LLVMContext& ctx = m.getContext();

@@ -41,8 +41,7 @@ private:
 // Constants folded into the code (the per-path shape).
 class FoldedCoefficients final : public CoefficientSource {
 public:
-  FoldedCoefficients(const TargetDescription& t, std::span<const double> table)
-      : target_(t), table_(table) {}
+  FoldedCoefficients(const TargetDescription& t, std::span<const double> table) : target_(t), table_(table) {}
   llvm::Value* get(llvm::IRBuilder<>& b, std::size_t index) override;
 
 private:
@@ -63,9 +62,7 @@ public:
       : target_(t), kernel_(kernel), accumulators_(accumulators) {}
 
   unsigned accumulators() const { return accumulators_; }
-  std::size_t num_accumulator_slots() const {
-    return kernel_.pattern.outputs.size() * accumulators_;
-  }
+  std::size_t num_accumulator_slots() const { return kernel_.pattern.outputs.size() * accumulators_; }
 
   // u_i = p_i * (1/scale_i) + (-offset_i/scale_i), one multiply-add per input.
   std::vector<llvm::Value*> normalize(llvm::IRBuilder<>& b, std::span<llvm::Value* const> physical,
@@ -74,15 +71,14 @@ public:
   std::vector<llvm::Value*> start(llvm::IRBuilder<>& b, CoefficientSource& c) const;
   // Multiply-add every term of the monomials in `range` into the slots. Ancestors of the first
   // node are recomputed, so ranges can be emitted in separate functions.
-  void accumulate(llvm::IRBuilder<>& b, std::span<llvm::Value* const> u, NodeRange range,
-                  CoefficientSource& c, std::vector<llvm::Value*>& slots) const;
+  void accumulate(llvm::IRBuilder<>& b, std::span<llvm::Value* const> u, NodeRange range, CoefficientSource& c,
+                  std::vector<llvm::Value*>& slots) const;
   // The two halves of accumulate() for the many-paths kernel: the monomial values of `range`
   // (and their ancestors) once, then the multiply-adds of one path's terms with them.
   using MonomialValues = std::vector<llvm::Value*>; // by node id; null where not computed
-  MonomialValues monomials(llvm::IRBuilder<>& b, std::span<llvm::Value* const> u,
-                           NodeRange range) const;
-  void accumulate_terms(llvm::IRBuilder<>& b, const MonomialValues& values, NodeRange range,
-                        CoefficientSource& c, std::vector<llvm::Value*>& slots) const;
+  MonomialValues monomials(llvm::IRBuilder<>& b, std::span<llvm::Value* const> u, NodeRange range) const;
+  void accumulate_terms(llvm::IRBuilder<>& b, const MonomialValues& values, NodeRange range, CoefficientSource& c,
+                        std::vector<llvm::Value*>& slots) const;
   // Outputs that have a term in `range`.
   std::vector<bool> outputs_in(NodeRange range) const;
   // Depth-first ranges with at most `max_monomials` monomials each.
@@ -93,12 +89,11 @@ public:
   // u_mem / slot_mem (arrays of <W x T> the caller allocates; `table` is passed to the chunks),
   // then the sums. What the CPU loop and the OpenCL work item share.
   std::vector<llvm::Value*> evaluate(llvm::IRBuilder<>& b, llvm::Module& m, std::span<llvm::Value* const> physical,
-                                     CoefficientSource& c, const std::vector<NodeRange>& chunks,
-                                     llvm::Value* u_mem, llvm::Value* slot_mem, llvm::Value* table) const;
+                                     CoefficientSource& c, const std::vector<NodeRange>& chunks, llvm::Value* u_mem,
+                                     llvm::Value* slot_mem, llvm::Value* table) const;
 
   // Sum the partial accumulators of each output.
-  std::vector<llvm::Value*> finish(llvm::IRBuilder<>& b,
-                                   const std::vector<llvm::Value*>& slots) const;
+  std::vector<llvm::Value*> finish(llvm::IRBuilder<>& b, const std::vector<llvm::Value*>& slots) const;
 
   // Depth-first ranges of at most about `max_ops` operations each (one range when it fits).
   std::vector<NodeRange> chunks(unsigned max_ops) const;
@@ -111,8 +106,7 @@ public:
   llvm::Function* declare_chunk_function(llvm::Module& m, const std::string& name) const;
 
   // Multiply-add in the target's chosen form.
-  llvm::Value* multiply_add(llvm::IRBuilder<>& b, llvm::Value* x, llvm::Value* y,
-                            llvm::Value* z) const;
+  llvm::Value* multiply_add(llvm::IRBuilder<>& b, llvm::Value* x, llvm::Value* y, llvm::Value* z) const;
 
 private:
   TargetDescription target_;

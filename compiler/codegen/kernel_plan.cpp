@@ -46,21 +46,21 @@ void validate(const poly::PolySystem& s, std::size_t index) {
   for (const poly::Variable& v : s.inputs) {
     if (v.name.empty()) throw CodegenError(where + ": an input has no name");
     if (!std::isfinite(v.offset) || !std::isfinite(v.scale) || v.scale == 0.0)
-      throw CodegenError(where + ": input '" + v.name + "' has offset " + std::to_string(v.offset) +
-                         " and scale " + std::to_string(v.scale) +
-                         "; the scale must be finite and nonzero");
+      throw CodegenError(where + ": input '" + v.name + "' has offset " + std::to_string(v.offset) + " and scale " +
+                         std::to_string(v.scale) + "; the scale must be finite and nonzero");
   }
   for (const poly::Output& o : s.outputs) {
     if (o.name.empty()) throw CodegenError(where + ": an output has no name");
     for (const poly::Term& t : o.terms) {
       if (!std::isfinite(t.coefficient))
-        throw CodegenError(where + ", output '" + o.name + "': coefficient " +
-                           std::to_string(t.coefficient) + " is not finite");
+        throw CodegenError(where + ", output '" + o.name + "': coefficient " + std::to_string(t.coefficient) +
+                           " is not finite");
       for (int v = n; v < poly::kMaxVariables; ++v)
         if (t.exponents[v] != 0)
-          throw CodegenError(where + ", output '" + o.name + "': a term has a nonzero exponent of "
-                             "variable " + std::to_string(v) + " but the system has only " +
-                             std::to_string(n) + " inputs");
+          throw CodegenError(where + ", output '" + o.name +
+                             "': a term has a nonzero exponent of "
+                             "variable " +
+                             std::to_string(v) + " but the system has only " + std::to_string(n) + " inputs");
       if (total_degree(t.exponents, n) > poly::kMaxDegree)
         throw CodegenError(where + ", output '" + o.name + "': a term exceeds degree " +
                            std::to_string(poly::kMaxDegree));
@@ -113,14 +113,12 @@ Pattern pattern_union(const Pattern& a, const Pattern& b) {
   const int n = a.num_inputs;
   auto less = [n](const auto& x, const auto& y) { return graded_less(x, y, n); };
   for (std::size_t o = 0; o < a.outputs.size(); ++o)
-    std::set_union(a.outputs[o].begin(), a.outputs[o].end(), b.outputs[o].begin(),
-                   b.outputs[o].end(), std::back_inserter(u.outputs[o]), less);
+    std::set_union(a.outputs[o].begin(), a.outputs[o].end(), b.outputs[o].begin(), b.outputs[o].end(),
+                   std::back_inserter(u.outputs[o]), less);
   return u;
 }
 
-std::size_t union_terms(const Pattern& a, const Pattern& b) {
-  return pattern_union(a, b).num_terms();
-}
+std::size_t union_terms(const Pattern& a, const Pattern& b) { return pattern_union(a, b).num_terms(); }
 
 unsigned auto_accumulators(int num_outputs) {
   return static_cast<unsigned>(std::clamp((8 + num_outputs - 1) / num_outputs, 1, 4));
@@ -137,24 +135,20 @@ unsigned flops_per_ray(const KernelSpec& k) {
 
 namespace {
 
-std::string count(std::size_t n, const char* noun) {
-  return std::to_string(n) + " " + noun + (n == 1 ? "" : "s");
-}
+std::string count(std::size_t n, const char* noun) { return std::to_string(n) + " " + noun + (n == 1 ? "" : "s"); }
 
 // kernel k0 shared: 5 inputs, 9 outputs, degree 3, 144 terms [16 16 ...], 48 monomials,
 // 42 multiplies, 320 FLOPs/ray, 1 accumulator, 861 paths[, multi-path entry]
 // (accumulators and the multi-path entry are set by the code generator after planning).
 std::string kernel_line(const KernelSpec& k) {
   const Pattern& p = k.pattern;
-  std::string line = "kernel " + k.name + (k.folded ? " folded" : " shared") + ": " +
-                     std::to_string(p.num_inputs) + " inputs, " + std::to_string(p.outputs.size()) +
-                     " outputs, degree " + std::to_string(p.degree) + ", " + std::to_string(p.num_terms()) +
-                     " terms [";
-  for (std::size_t o = 0; o < p.outputs.size(); ++o)
-    line += (o ? " " : "") + std::to_string(p.outputs[o].size());
+  std::string line = "kernel " + k.name + (k.folded ? " folded" : " shared") + ": " + std::to_string(p.num_inputs) +
+                     " inputs, " + std::to_string(p.outputs.size()) + " outputs, degree " + std::to_string(p.degree) +
+                     ", " + std::to_string(p.num_terms()) + " terms [";
+  for (std::size_t o = 0; o < p.outputs.size(); ++o) line += (o ? " " : "") + std::to_string(p.outputs[o].size());
   line += "], " + std::to_string(k.tree.monomials()) + " monomials, " + std::to_string(k.tree.multiplies()) +
-          " multiplies, " + std::to_string(flops_per_ray(k)) + " FLOPs/ray, " +
-          count(k.accumulators, "accumulator") + ", " + count(k.paths.size(), "path");
+          " multiplies, " + std::to_string(flops_per_ray(k)) + " FLOPs/ray, " + count(k.accumulators, "accumulator") +
+          ", " + count(k.paths.size(), "path");
   if (k.multi_path) line += ", multi-path entry";
   return line;
 }
@@ -179,15 +173,13 @@ std::string to_text(const ModulePlan& plan) {
   return text;
 }
 
-ModulePlan plan_module(std::span<const poly::PolySystem> systems, bool fold_constants,
-                       double union_slack) {
+ModulePlan plan_module(std::span<const poly::PolySystem> systems, bool fold_constants, double union_slack) {
   if (systems.empty()) throw CodegenError("nothing to compile: no polynomial systems were given");
   std::set<std::string> names;
   for (std::size_t i = 0; i < systems.size(); ++i) {
     validate(systems[i], i);
     if (!systems[i].name.empty() && !names.insert(systems[i].name).second)
-      throw CodegenError("two paths are called '" + systems[i].name +
-                         "'; path names must be unique within a module");
+      throw CodegenError("two paths are called '" + systems[i].name + "'; path names must be unique within a module");
   }
 
   std::vector<Coefficients> coeffs;
@@ -209,17 +201,13 @@ ModulePlan plan_module(std::span<const poly::PolySystem> systems, bool fold_cons
   } else {
     // Exact patterns first.
     for (std::size_t i = 0; i < systems.size(); ++i) {
-      auto it = std::find_if(groups.begin(), groups.end(),
-                             [&](const Group& g) { return g.pattern == patterns[i]; });
-      if (it != groups.end())
-        it->paths.push_back(static_cast<int>(i));
-      else
-        groups.push_back({patterns[i], {static_cast<int>(i)}, patterns[i].num_terms()});
+      auto it = std::find_if(groups.begin(), groups.end(), [&](const Group& g) { return g.pattern == patterns[i]; });
+      if (it != groups.end()) it->paths.push_back(static_cast<int>(i));
+      else groups.push_back({patterns[i], {static_cast<int>(i)}, patterns[i].num_terms()});
     }
     // Then unions of nearly equal patterns, most-used first so small groups join large ones.
-    std::stable_sort(groups.begin(), groups.end(), [](const Group& a, const Group& b) {
-      return a.paths.size() > b.paths.size();
-    });
+    std::stable_sort(groups.begin(), groups.end(),
+                     [](const Group& a, const Group& b) { return a.paths.size() > b.paths.size(); });
     std::vector<Group> merged;
     for (Group& g : groups) {
       Group* best = nullptr;
@@ -227,8 +215,7 @@ ModulePlan plan_module(std::span<const poly::PolySystem> systems, bool fold_cons
       for (Group& m : merged) {
         if (!same_shape(m.pattern, g.pattern)) continue;
         std::size_t u = union_terms(m.pattern, g.pattern);
-        double limit = (1.0 + union_slack) *
-                       static_cast<double>(std::min(m.smallest_member, g.smallest_member));
+        double limit = (1.0 + union_slack) * static_cast<double>(std::min(m.smallest_member, g.smallest_member));
         if (static_cast<double>(u) <= limit && (!best || u < best_terms)) best = &m, best_terms = u;
       }
       if (best) {

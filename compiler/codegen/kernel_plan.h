@@ -32,8 +32,8 @@ struct KernelSpec {
   std::string name; // symbol-safe: "k0", "k1", ... or the path name when folded
   Pattern pattern;
   MonomialTree tree;
-  std::vector<int> paths; // indices into the system list
-  bool folded = false;    // coefficients are constants (exactly one path)
+  std::vector<int> paths;    // indices into the system list
+  bool folded = false;       // coefficients are constants (exactly one path)
   unsigned accumulators = 1; // partial sums per output (set by the code generator)
   bool multi_path = false;   // a many-paths entry (polyc_paths_fn) is compiled too
 };
@@ -53,8 +53,7 @@ struct ModulePlan {
 };
 
 // Validate the systems (throws CodegenError naming the path) and group them into kernels.
-ModulePlan plan_module(std::span<const poly::PolySystem> systems, bool fold_constants,
-                       double union_slack);
+ModulePlan plan_module(std::span<const poly::PolySystem> systems, bool fold_constants, double union_slack);
 
 // The plan as text, one line per kernel (its pattern and cost) and one per path (its kernel), in
 // plan order: the dump after the planning stage.

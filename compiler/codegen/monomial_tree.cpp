@@ -28,9 +28,7 @@ MonomialTree::MonomialTree(const Pattern& pattern) {
   // Lower degrees first, so every used divisor of a monomial exists when it is placed.
   std::vector<poly::Exponents> order;
   for (const auto& [e, uses] : used) order.push_back(e);
-  std::stable_sort(order.begin(), order.end(), [n](const auto& a, const auto& b) {
-    return graded_less(a, b, n);
-  });
+  std::stable_sort(order.begin(), order.end(), [n](const auto& a, const auto& b) { return graded_less(a, b, n); });
 
   // Recursively place e; its parent is a used divisor when one exists, else an intermediate.
   auto place = [&](auto&& self, const poly::Exponents& e) -> int {
@@ -71,9 +69,8 @@ MonomialTree::MonomialTree(const Pattern& pattern) {
 
   // Children by variable, then depth first with an explicit stack (pre-order).
   for (MonomialNode& node : nodes_)
-    std::sort(node.children.begin(), node.children.end(), [this](int a, int b) {
-      return nodes_[a].variable < nodes_[b].variable;
-    });
+    std::sort(node.children.begin(), node.children.end(),
+              [this](int a, int b) { return nodes_[a].variable < nodes_[b].variable; });
   std::vector<int> stack{0};
   while (!stack.empty()) {
     int id = stack.back();

@@ -29,9 +29,9 @@
 namespace polyc::codegen {
 
 std::uint64_t now_ns() {
-  return static_cast<std::uint64_t>(std::chrono::duration_cast<std::chrono::nanoseconds>(
-                                        std::chrono::steady_clock::now().time_since_epoch())
-                                        .count());
+  return static_cast<std::uint64_t>(
+      std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now().time_since_epoch())
+          .count());
 }
 double seconds_since(std::uint64_t start_ns) { return (now_ns() - start_ns) * 1e-9; }
 
@@ -96,22 +96,18 @@ ResolvedTarget resolve_target(const Options& options) {
   if (!options.features.empty()) t.features += (t.features.empty() ? "" : ",") + options.features;
 
   unsigned bits = 128;
-  if (has_feature(t.features, "avx512f"))
-    bits = 512;
-  else if (has_feature(t.features, "avx") || has_feature(t.features, "avx2"))
-    bits = 256;
+  if (has_feature(t.features, "avx512f")) bits = 512;
+  else if (has_feature(t.features, "avx") || has_feature(t.features, "avx2")) bits = 256;
   const unsigned elem = options.precision == Precision::f64 ? 64 : 32;
   t.vector_width = options.vector_width ? options.vector_width : bits / elem;
   if (t.vector_width & (t.vector_width - 1) || t.vector_width > 64)
-    throw CodegenError("vector width " + std::to_string(t.vector_width) +
-                       " is not a power of two up to 64");
+    throw CodegenError("vector width " + std::to_string(t.vector_width) + " is not a power of two up to 64");
   t.description.precision = options.precision;
   t.description.vector_width = t.vector_width;
   return t;
 }
 
-std::unique_ptr<llvm::TargetMachine> make_target_machine(const ResolvedTarget& t,
-                                                         const Options& options) {
+std::unique_ptr<llvm::TargetMachine> make_target_machine(const ResolvedTarget& t, const Options& options) {
   initialize_llvm();
   std::string error;
   const llvm::Target* target = llvm::TargetRegistry::lookupTarget(t.triple, error);
@@ -119,8 +115,7 @@ std::unique_ptr<llvm::TargetMachine> make_target_machine(const ResolvedTarget& t
   llvm::TargetOptions to;
   to.EnableFastISel = options.fast_isel;
   std::unique_ptr<llvm::TargetMachine> tm(target->createTargetMachine(
-      t.triple, t.cpu, t.features, to, llvm::Reloc::PIC_, llvm::None,
-      codegen_level(options.opt_level)));
+      t.triple, t.cpu, t.features, to, llvm::Reloc::PIC_, llvm::None, codegen_level(options.opt_level)));
   if (!tm) throw CodegenError("LLVM cannot generate code for cpu '" + t.cpu + "'");
   // FastISel is otherwise on at -O0 and off above: make the option mean what it says.
   tm->setFastISel(options.fast_isel);
@@ -134,8 +129,7 @@ struct Pipeline::Item {
   std::function<void(llvm::Module&)> emit;
 };
 
-Pipeline::Pipeline(std::span<const poly::PolySystem> systems, const Options& options,
-                   CompileReport* report)
+Pipeline::Pipeline(std::span<const poly::PolySystem> systems, const Options& options, CompileReport* report)
     : systems_(systems), options_(options), report_(report ? report : &own_report_) {
   *report_ = CompileReport{};
   std::uint64_t t0 = thread_cpu_ns();
@@ -184,9 +178,8 @@ std::vector<Pipeline::Item> Pipeline::items(bool typed_tables) const {
   info.vector_width = target_.vector_width;
   info.folded = options_.shape == CodeShape::folded_constants;
   info.typed_tables = typed_tables;
-  items.push_back({systems_.size() * 4 + 16, [this, info](llvm::Module& m) {
-                     emit_descriptor(m, systems_, plan_, info);
-                   }});
+  items.push_back(
+      {systems_.size() * 4 + 16, [this, info](llvm::Module& m) { emit_descriptor(m, systems_, plan_, info); }});
   for (const KernelSpec& k : plan_.kernels) {
     KernelBody body(t, k, k.accumulators);
     std::vector<NodeRange> chunks = body.chunks(options_.max_function_ops);
@@ -236,9 +229,8 @@ void set_function_attributes(llvm::Module& m, const ResolvedTarget& t, const Opt
 
 
 // Build, verify, optimize one module; then hand it to `lower` (object or text).
-void compile_module(const std::string& name, bool keep_names,
-                    const std::function<void(llvm::Module&)>& build, const ResolvedTarget& t,
-                    const Options& options, Timers& timers,
+void compile_module(const std::string& name, bool keep_names, const std::function<void(llvm::Module&)>& build,
+                    const ResolvedTarget& t, const Options& options, Timers& timers,
                     const std::function<void(llvm::Module&, llvm::TargetMachine&)>& lower) {
   llvm::LLVMContext ctx;
   ctx.setDiscardValueNames(!keep_names); // names only matter in printed IR
@@ -271,8 +263,7 @@ void compile_module(const std::string& name, bool keep_names,
   timers.functions += functions;
 }
 
-void emit_file(llvm::Module& m, llvm::TargetMachine& tm, llvm::CodeGenFileType type,
-               llvm::SmallVector<char, 0>& out) {
+void emit_file(llvm::Module& m, llvm::TargetMachine& tm, llvm::CodeGenFileType type, llvm::SmallVector<char, 0>& out) {
   llvm::raw_svector_ostream os(out);
   llvm::legacy::PassManager pm;
   if (tm.addPassesToEmitFile(pm, os, nullptr, type))
@@ -308,8 +299,7 @@ std::vector<llvm::SmallVector<char, 0>> Pipeline::objects(std::size_t partitions
   // Longest item first into the lightest bin (LPT), so modules take similar time.
   std::vector<std::size_t> order(all.size());
   for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
-  std::stable_sort(order.begin(), order.end(),
-                   [&](std::size_t a, std::size_t b) { return all[a].cost > all[b].cost; });
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return all[a].cost > all[b].cost; });
   std::vector<std::vector<std::size_t>> bins(partitions);
   std::vector<std::size_t> load(partitions, 0);
   for (std::size_t i : order) {
@@ -319,8 +309,7 @@ std::vector<llvm::SmallVector<char, 0>> Pipeline::objects(std::size_t partitions
   }
   std::vector<std::size_t> bin_order(partitions);
   for (std::size_t i = 0; i < partitions; ++i) bin_order[i] = i;
-  std::sort(bin_order.begin(), bin_order.end(),
-            [&](std::size_t a, std::size_t b) { return load[a] > load[b]; });
+  std::sort(bin_order.begin(), bin_order.end(), [&](std::size_t a, std::size_t b) { return load[a] > load[b]; });
 
   std::vector<llvm::SmallVector<char, 0>> objects(partitions);
   Timers timers;
@@ -334,12 +323,10 @@ std::vector<llvm::SmallVector<char, 0>> Pipeline::objects(std::size_t partitions
         compile_module(
             options_.module_name + "." + std::to_string(bin), false,
             [&](llvm::Module& m) {
-              for (std::size_t i : bins[bin]) all[i].emit(m);
+          for (std::size_t i : bins[bin]) all[i].emit(m);
             },
             target_, options_, timers,
-            [&](llvm::Module& m, llvm::TargetMachine& tm) {
-              emit_file(m, tm, llvm::CGFT_ObjectFile, objects[bin]);
-            });
+            [&](llvm::Module& m, llvm::TargetMachine& tm) { emit_file(m, tm, llvm::CGFT_ObjectFile, objects[bin]); });
       } catch (...) {
         std::lock_guard lock(failure_mutex);
         if (!failure) failure = std::current_exception();
@@ -375,18 +362,17 @@ std::string Pipeline::single(EmitKind kind) {
   compile_module(
       options_.module_name, true,
       [&](llvm::Module& m) {
-        for (const Item& item : all) item.emit(m);
+    for (const Item& item : all) item.emit(m);
       },
       target_, options_, timers,
       [&](llvm::Module& m, llvm::TargetMachine& tm) {
-        if (kind == EmitKind::llvm) {
-          llvm::raw_svector_ostream os(out);
-          m.print(os, nullptr);
-        } else {
-          emit_file(m, tm, kind == EmitKind::assembly ? llvm::CGFT_AssemblyFile : llvm::CGFT_ObjectFile,
-                    out);
-        }
-      });
+    if (kind == EmitKind::llvm) {
+      llvm::raw_svector_ostream os(out);
+      m.print(os, nullptr);
+    } else {
+      emit_file(m, tm, kind == EmitKind::assembly ? llvm::CGFT_AssemblyFile : llvm::CGFT_ObjectFile, out);
+    }
+  });
   report_->times.ir_build += timers.times.ir_build;
   report_->times.optimization += timers.times.optimization;
   report_->times.machine_code += timers.times.machine_code;

@@ -14,7 +14,7 @@
 namespace llvm {
 class Module;
 class TargetMachine;
-}
+} // namespace llvm
 
 namespace polyc::codegen {
 
@@ -25,13 +25,11 @@ struct ResolvedTarget {
 };
 
 ResolvedTarget resolve_target(const Options& options);
-std::unique_ptr<llvm::TargetMachine> make_target_machine(const ResolvedTarget& target,
-                                                         const Options& options);
+std::unique_ptr<llvm::TargetMachine> make_target_machine(const ResolvedTarget& target, const Options& options);
 
 class Pipeline {
 public:
-  Pipeline(std::span<const poly::PolySystem> systems, const Options& options,
-           CompileReport* report);
+  Pipeline(std::span<const poly::PolySystem> systems, const Options& options, CompileReport* report);
   ~Pipeline();
 
   // ELF objects of the module split into about `partitions` parts (compiled on options.threads).

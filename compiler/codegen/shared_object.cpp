@@ -25,8 +25,8 @@ struct TempDir {
   std::filesystem::path path;
   TempDir() {
     std::string tmpl = (std::filesystem::temp_directory_path() / "polyc-XXXXXX").string();
-    if (!mkdtemp(tmpl.data())) throw CodegenError("cannot create a temporary directory in " +
-                                                  std::filesystem::temp_directory_path().string());
+    if (!mkdtemp(tmpl.data()))
+      throw CodegenError("cannot create a temporary directory in " + std::filesystem::temp_directory_path().string());
     path = tmpl;
   }
   ~TempDir() {
@@ -63,8 +63,7 @@ int run(const std::vector<std::string>& argv, const std::filesystem::path& log, 
 } // namespace
 
 void compile_shared_object(std::span<const poly::PolySystem> systems, const Options& options,
-                           const std::string& so_path, CompileReport* report,
-                           const std::string& linker) {
+                           const std::string& so_path, CompileReport* report, const std::string& linker) {
   CompileReport local;
   CompileReport& r = report ? *report : local;
   Pipeline pipeline(systems, options, &r);

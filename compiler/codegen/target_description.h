@@ -16,7 +16,7 @@ enum class MultiplyAdd { fmuladd, fma, contract };
 
 struct TargetDescription {
   Precision precision = Precision::f32;
-  unsigned vector_width = 8;       // lanes of <W x T>; 1 emits scalar code
+  unsigned vector_width = 8;          // lanes of <W x T>; 1 emits scalar code
   unsigned pointer_address_space = 0; // 1 for OpenCL __global buffers
   CallingConvention calling_convention = CallingConvention::c;
   MultiplyAdd multiply_add = MultiplyAdd::fmuladd;

@@ -18,9 +18,7 @@
 namespace polyc::driver {
 namespace {
 
-double now_s() {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
-}
+double now_s() { return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count(); }
 
 // Runs one stage and reports it: the hook is the only place a stage is timed or printed.
 template <class Body, class Dump>
@@ -184,8 +182,9 @@ std::string cull_dump(const Compilation& c) {
 }
 
 std::string degree_dump(const Compilation& c) {
-  const std::string head = !c.degree_report.empty() ? c.degree_report
-                           : "every path at degree " + std::to_string(c.setup.degree) + " (no per-path choice)\n";
+  const std::string head = !c.degree_report.empty()
+                               ? c.degree_report
+                               : "every path at degree " + std::to_string(c.setup.degree) + " (no per-path choice)\n";
   return head + systems_text(c.systems);
 }
 
@@ -301,18 +300,22 @@ std::string Instrumentation::format_times() const {
 
 LensFile load(const std::string& path, const std::string& format, Instrumentation* instrumentation) {
   LensFile file;
-  stage("lens", instrumentation, [&] { file = frontend::load_lens(path, format); },
-        [&] { return frontend::print_lens_normalized(file); });
+  stage(
+      "lens", instrumentation, [&] { file = frontend::load_lens(path, format); },
+      [&] { return frontend::print_lens_normalized(file); });
   return file;
 }
 
 Compilation compile(LensFile file, const Options& o, Instrumentation* in) {
   Compilation c;
   c.file = std::make_shared<const LensFile>(std::move(file));
-  stage("setup", in, [&] { resolve_setup(c, o); }, [&] { return format_setup(c); });
-  stage("paths", in, [&] { select_paths(c, o); }, [&] { return format_paths(c); });
+  stage(
+      "setup", in, [&] { resolve_setup(c, o); }, [&] { return format_setup(c); });
+  stage(
+      "paths", in, [&] { select_paths(c, o); }, [&] { return format_paths(c); });
   if (!o.expand) return c;
-  stage("expand", in, [&] { expand(c, o); }, [&] { return systems_text(c.systems); });
+  stage(
+      "expand", in, [&] { expand(c, o); }, [&] { return systems_text(c.systems); });
   run_passes(c, pass_names(), o, in);
   return c;
 }
@@ -328,12 +331,22 @@ void run_passes(Compilation& c, const std::vector<std::string>& names, const Opt
                             : name == "fit"  ? o.fit.has_value()
                                              : false;
     if (needs_lens && !c.file) throw std::invalid_argument("the " + name + " pass needs the lens (the exact tracer)");
-    if (name == "cull") stage("cull", in, [&] { cull(c, o); }, [&] { return cull_dump(c); });
-    else if (name == "degree") stage("degree", in, [&] { choose_degrees(c, o.degree); }, [&] { return degree_dump(c); });
-    else if (name == "prune") stage("prune", in, [&] { prune(c); }, [&] { return prune_dump(c); });
+    if (name == "cull")
+      stage(
+          "cull", in, [&] { cull(c, o); }, [&] { return cull_dump(c); });
+    else if (name == "degree")
+      stage(
+          "degree", in, [&] { choose_degrees(c, o.degree); }, [&] { return degree_dump(c); });
+    else if (name == "prune")
+      stage(
+          "prune", in, [&] { prune(c); }, [&] { return prune_dump(c); });
     else if (name == "fit")
-      stage("fit", in, [&] { if (o.fit) c.accuracy = fit::fit_lens_systems(c.lens(), c.setup.scene, c.systems, *o.fit); },
-            [&] { return fit::format_accuracy(c.systems, c.accuracy) + systems_text(c.systems); });
+      stage(
+          "fit", in,
+          [&] {
+        if (o.fit) c.accuracy = fit::fit_lens_systems(c.lens(), c.setup.scene, c.systems, *o.fit);
+          },
+          [&] { return fit::format_accuracy(c.systems, c.accuracy) + systems_text(c.systems); });
     else throw std::invalid_argument("unknown pass '" + name + "' (passes: cull, degree, prune, fit)");
   }
 }

@@ -125,8 +125,8 @@ private:
 struct Compilation {
   std::shared_ptr<const LensFile> file; // null for systems read from a CSV without a lens
   const LensSystem& lens() const { return file->lens; }
-  paths::ExpansionSetup setup;            // setup.scene: the resolved scene, setup.degree: built
-  std::vector<paths::LightPath> paths;    // parallel to systems once expanded
+  paths::ExpansionSetup setup;         // setup.scene: the resolved scene, setup.degree: built
+  std::vector<paths::LightPath> paths; // parallel to systems once expanded
   std::vector<poly::PolySystem> systems;
   std::vector<passes::GhostEnergy> culled;    // dropped ghosts, with their estimates
   std::vector<passes::GhostEnergy> estimates; // every ghost's estimate (when T was built)
@@ -134,7 +134,7 @@ struct Compilation {
   std::string degree_report;                  // what it chose, for the user
   bool use_double = false;                    // error bound: float rounding would exceed it
   passes::PruneStats pruning;
-  std::vector<fit::PathAccuracy> accuracy;    // the "fit" stage's comparison (fitted paths)
+  std::vector<fit::PathAccuracy> accuracy; // the "fit" stage's comparison (fitted paths)
   paths::ExpandTimings expansion;
 };
 

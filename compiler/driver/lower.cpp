@@ -4,8 +4,7 @@
 
 namespace polyc::driver {
 
-void print_back_end(std::span<const poly::PolySystem> systems, const codegen::Options& options,
-                    Instrumentation& in) {
+void print_back_end(std::span<const poly::PolySystem> systems, const codegen::Options& options, Instrumentation& in) {
   if (in.wants("plan")) {
     const std::string plan = codegen::describe_plan(systems, options);
     in.print("plan", [&] { return plan; });

@@ -13,8 +13,7 @@ namespace {
 void header(std::ostringstream& o, const Compilation& m) {
   const LensSystem& lens = m.lens();
   const int n = int(lens.surfaces.size()), r = paths::reflecting_surface_count(lens);
-  o << "lens: " << (lens.name.empty() ? "(unnamed)" : lens.name) << ", " << n << " surfaces, " << r
-    << " can reflect";
+  o << "lens: " << (lens.name.empty() ? "(unnamed)" : lens.name) << ", " << n << " surfaces, " << r << " can reflect";
   if (lens.stop_index >= 0) o << ", stop: surface " << lens.stop_index + 1;
   o << "\n";
   int image = 0, ghosts = 0;
@@ -80,7 +79,8 @@ std::string format_stats(const Compilation& m, bool per_path, double rel_toleran
   };
   o << "terms per total degree:    ";
   for (int d = 0; d <= N; ++d) o << " " << std::setw(6) << ("d" + std::to_string(d));
-  o << " " << std::setw(8) << "all" << "\n";
+  o << " " << std::setw(8) << "all"
+    << "\n";
   std::vector<std::string> order;
   std::map<std::string, std::vector<long>> totals;
   std::vector<long> all(size_t(N) + 1, 0);

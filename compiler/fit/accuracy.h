@@ -13,13 +13,13 @@ namespace polyc::fit {
 
 struct OutputError {
   std::string name;
-  double max_abs = 0, rms = 0; // output units (mm for positions)
+  double max_abs = 0, rms = 0;  // output units (mm for positions)
   std::size_t worst_sample = 0; // index of the sample with the largest error
 };
 
 struct Accuracy {
-  std::vector<OutputError> outputs; // in the system's output order (outputs the samples lack: skipped)
-  bool has_position = false;        // outputs "x" and "y" both present
+  std::vector<OutputError> outputs;          // in the system's output order (outputs the samples lack: skipped)
+  bool has_position = false;                 // outputs "x" and "y" both present
   double position_max = 0, position_rms = 0; // |(Δx, Δy)|, mm
   std::size_t samples = 0;
   const OutputError* find(const std::string& name) const;

@@ -91,15 +91,14 @@ void check_problem(const Basis& basis, const std::vector<double>& u, const std::
     double lo = HUGE_VAL, hi = -HUGE_VAL;
     for (std::size_t i = 0; i < m; ++i) {
       const double x = u[i * V + v];
-      if (!std::isfinite(x))
-        throw FitError("fit: training ray " + std::to_string(i) + " has a non-finite input");
+      if (!std::isfinite(x)) throw FitError("fit: training ray " + std::to_string(i) + " has a non-finite input");
       lo = std::min(lo, x);
       hi = std::max(hi, x);
     }
     if (!(hi - lo > 1e-9 * std::max(1.0, std::abs(hi)))) {
       const std::string name = v < int(inputs.size()) ? inputs[v].name : "u" + std::to_string(v);
-      throw FitError("fit: degenerate domain for output '" + label + "': input '" + name +
-                     "' takes a single value (" + std::to_string(lo) + " normalized) on all " + std::to_string(m) +
+      throw FitError("fit: degenerate domain for output '" + label + "': input '" + name + "' takes a single value (" +
+                     std::to_string(lo) + " normalized) on all " + std::to_string(m) +
                      " training rays, but the basis has terms in it (sample it over a range, or make it a "
                      "constant of the model)");
     }
@@ -304,9 +303,8 @@ BasisFit fit_basis(const Basis& basis, const std::vector<double>& u, const std::
 }
 
 std::vector<std::size_t> select_terms(const Basis& basis, const std::vector<double>& u,
-                                      const std::vector<double>& targets, std::size_t budget,
-                                      const FitOptions& options, const std::string& label,
-                                      const std::vector<poly::Variable>& inputs) {
+                                      const std::vector<double>& targets, std::size_t budget, const FitOptions& options,
+                                      const std::string& label, const std::vector<poly::Variable>& inputs) {
   std::vector<std::size_t> kept(basis.size());
   for (std::size_t j = 0; j < kept.size(); ++j) kept[j] = j;
   if (budget == 0 || budget >= basis.size()) return kept;
@@ -414,21 +412,21 @@ FitResult fit_system(const poly::PolySystem& model, const SampleSet& training, c
       // dropped terms.
       for (std::size_t i = 0; i < m; ++i) targets[i] = training.value(i)[column];
       corrected = false;
-      const std::vector<std::size_t> keep =
-          select_terms(basis, u, targets, options.term_budget, options, out.name, model.inputs);
+      const std::vector<std::size_t> keep = select_terms(basis, u, targets, options.term_budget, options, out.name,
+                                                         model.inputs);
       Basis reduced;
       reduced.variables = V;
       for (std::size_t j : keep) reduced.monomials.push_back(basis.monomials[j]);
       basis = reduced;
     }
     if (options.functions == BasisFunctions::Legendre) {
-      if (legendre_closed(basis))
-        basis.functions = BasisFunctions::Legendre;
-      else
-        report.note = "monomial basis (the pattern is not closed under lowering exponents by two)";
+      if (legendre_closed(basis)) basis.functions = BasisFunctions::Legendre;
+      else report.note = "monomial basis (the pattern is not closed under lowering exponents by two)";
     }
-    const std::vector<double>* start =
-        warm_start && options.term_budget == 0 && k < warm_start->size() && (*warm_start)[k].size() == basis.size() ? &(*warm_start)[k] : nullptr;
+    const std::vector<double>* start = warm_start && options.term_budget == 0 && k < warm_start->size() &&
+                                               (*warm_start)[k].size() == basis.size()
+                                           ? &(*warm_start)[k]
+                                           : nullptr;
     const BasisFit bf = fit_basis(basis, u, targets, options.norm, options, out.name, model.inputs, start);
     result.basis_coefficients[k] = bf.coefficients;
     const std::vector<double> mono = to_monomial_coefficients(basis, bf.coefficients);
@@ -521,8 +519,9 @@ FitResult fit_exchange(const poly::PolySystem& model, SampleSet training, const 
     rep.pool_max.push_back(excess);
     if (worst.empty() || round == exchange.rounds) break;
     const std::size_t take = std::min(budget, worst.size());
-    std::partial_sort(worst.begin(), worst.begin() + take, worst.end(),
-                      [](const auto& a, const auto& b) { return a.first > b.first || (a.first == b.first && a.second < b.second); });
+    std::partial_sort(worst.begin(), worst.begin() + take, worst.end(), [](const auto& a, const auto& b) {
+      return a.first > b.first || (a.first == b.first && a.second < b.second);
+    });
     for (std::size_t t = 0; t < take; ++t) training.append(pool.input(worst[t].second), pool.value(worst[t].second));
     rep.added += take;
     ++rep.rounds;

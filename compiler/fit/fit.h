@@ -32,7 +32,7 @@ enum class BasisChoice {
 struct FitOptions {
   Norm norm = Norm::Minimax;
   BasisChoice basis = BasisChoice::Pattern;
-  int degree = -1; // Symmetric: total degree (default: the model's)
+  int degree = -1;                                     // Symmetric: total degree (default: the model's)
   BasisFunctions functions = BasisFunctions::Legendre; // solve in Legendre products when closed
   std::size_t term_budget = 0; // > 0: keep at most this many terms per output (backward elimination)
   // Fit the difference to the model (warm start from its Taylor coefficients) when the basis
@@ -50,7 +50,7 @@ struct FitOptions {
 
 struct OutputFit {
   std::string name;
-  bool fitted = false;  // false: kept the model's terms (not in options.outputs or not sampled)
+  bool fitted = false; // false: kept the model's terms (not in options.outputs or not sampled)
   std::size_t basis_size = 0, terms = 0;
   double train_max = 0, train_rms = 0; // output units, over the training rays
   double lower_bound = 0;              // Minimax: Lawson's lower bound on the best maximum error
@@ -83,14 +83,14 @@ FitResult fit_system(const poly::PolySystem& model, const SampleSet& training, c
 // Finite training sets otherwise leave the fit free to overshoot between their rays, most at
 // the rim of the domain, where the rays are sparse and the error of a minimax fit peaks.
 struct ExchangeOptions {
-  int rounds = 4;           // refits at most
-  double tolerance = 0.02;  // relative excess over the training maximum that counts as a violation
+  int rounds = 4;            // refits at most
+  double tolerance = 0.02;   // relative excess over the training maximum that counts as a violation
   std::size_t max_added = 0; // per round; 0: a twentieth of the training set
 };
 struct ExchangeReport {
   int rounds = 0;
-  std::size_t added = 0;           // pool rays moved into the training set
-  std::vector<double> pool_max;    // per round, the largest error over the pool relative to the training max
+  std::size_t added = 0;        // pool rays moved into the training set
+  std::vector<double> pool_max; // per round, the largest error over the pool relative to the training max
 };
 FitResult fit_exchange(const poly::PolySystem& model, SampleSet training, const SampleSet& pool,
                        const FitOptions& options, const ExchangeOptions& exchange = {},
@@ -110,16 +110,15 @@ struct BasisFit {
 
 // One target over one basis. `u` is m × basis.variables, `targets` m values. `label` names the
 // output in error messages; `start` (coefficients in the basis functions) warm-starts a minimax fit.
-BasisFit fit_basis(const Basis& basis, const std::vector<double>& u, const std::vector<double>& targets,
-                   Norm norm, const FitOptions& options, const std::string& label,
-                   const std::vector<poly::Variable>& inputs = {}, const std::vector<double>* start = nullptr);
+BasisFit fit_basis(const Basis& basis, const std::vector<double>& u, const std::vector<double>& targets, Norm norm,
+                   const FitOptions& options, const std::string& label, const std::vector<poly::Variable>& inputs = {},
+                   const std::vector<double>* start = nullptr);
 
 // Backward elimination to `budget` terms by the least-squares criterion: repeatedly drop the
 // term whose removal raises the residual sum of squares least, computed on the compressed
 // problem (R, Qᵀb) of the full basis. Returns the kept indices into basis.monomials, ascending.
 std::vector<std::size_t> select_terms(const Basis& basis, const std::vector<double>& u,
-                                      const std::vector<double>& targets, std::size_t budget,
-                                      const FitOptions& options, const std::string& label,
-                                      const std::vector<poly::Variable>& inputs = {});
+                                      const std::vector<double>& targets, std::size_t budget, const FitOptions& options,
+                                      const std::string& label, const std::vector<poly::Variable>& inputs = {});
 
 } // namespace polyc::fit

@@ -8,8 +8,7 @@
 namespace polyc::fit {
 
 StreamingQR::StreamingQR(int n, int rhs)
-    : n_(n), rhs_(rhs), R_(std::size_t(n) * n, 0.0), z_(std::size_t(n) * rhs, 0.0), rss_(rhs, 0.0),
-      colnorm2_(n, 0.0) {
+    : n_(n), rhs_(rhs), R_(std::size_t(n) * n, 0.0), z_(std::size_t(n) * rhs, 0.0), rss_(rhs, 0.0), colnorm2_(n, 0.0) {
   if (n < 1 || rhs < 1) throw FitError("fit: a least-squares problem needs at least one unknown");
 }
 

@@ -39,7 +39,7 @@ public:
   double residual_sum_of_squares(int r = 0) const { return rss_[r]; }
   // The compressed problem: min ||A c − b||² = ||R c − z||² + rss, for subset selection.
   const std::vector<double>& r_factor() const { return R_; } // row-major n × n, upper triangular
-  const std::vector<double>& qtb() const { return z_; }       // column-major n × rhs
+  const std::vector<double>& qtb() const { return z_; }      // column-major n × rhs
   double column_norm(int j) const;
 
 private:

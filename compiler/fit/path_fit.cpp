@@ -23,9 +23,8 @@ PathFit fit_path(const paths::LightPath& path, const paths::ExpansionSetup& setu
                  const PathFitOptions& options) {
   PathFit r;
   auto t0 = std::chrono::steady_clock::now();
-  const SampleSet training = sample_path(path, setup, options.training,
-                                         stream_seed(options.seed, kTrainingStream), options.domain,
-                                         &r.training_stats);
+  const SampleSet training = sample_path(path, setup, options.training, stream_seed(options.seed, kTrainingStream),
+                                         options.domain, &r.training_stats);
   const SampleSet test = test_rays(path, setup, options, &r.test_stats);
   SampleSet pool;
   if (options.pool > 0 && options.fit.norm == Norm::Minimax)

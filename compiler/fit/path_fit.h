@@ -19,12 +19,12 @@ struct PathFitOptions {
   // Minimax: a pool of further rays for the exchange (fit_exchange); 0 fits the training rays only.
   std::size_t pool = 0;
   ExchangeOptions exchange;
-  bool measure_taylor = true;                   // also measure the Taylor system on the test rays
+  bool measure_taylor = true; // also measure the Taylor system on the test rays
 };
 
 struct PathFit {
-  FitResult fit;               // fit.system: the fitted PolySystem
-  Accuracy taylor, fitted;     // on the test rays (taylor: when measured)
+  FitResult fit;           // fit.system: the fitted PolySystem
+  Accuracy taylor, fitted; // on the test rays (taylor: when measured)
   SamplingStats training_stats, test_stats, pool_stats;
   ExchangeReport exchange;
   double sample_seconds = 0, fit_seconds = 0;

@@ -16,8 +16,8 @@ namespace polyc::fit {
 // compiled system's own figures travel in its PolySystem::accuracy.
 struct PathAccuracy {
   std::string path;
-  std::string method = "taylor"; // what the compiled system is: taylor, lsq, minimax
-  bool fitted = false;           // false: the Taylor system was kept (note says why)
+  std::string method = "taylor";    // what the compiled system is: taylor, lsq, minimax
+  bool fitted = false;              // false: the Taylor system was kept (note says why)
   Accuracy taylor, fitted_accuracy; // on the same test rays
   std::size_t taylor_flops = 0, fitted_flops = 0;
   double seconds = 0;
@@ -25,8 +25,8 @@ struct PathAccuracy {
 };
 
 struct LensFitOptions {
-  PathFitOptions path;   // rays, seed, domain, fit options (path.fit.norm: lsq | minimax)
-  bool fit = true;       // false: only measure the Taylor systems
+  PathFitOptions path;     // rays, seed, domain, fit options (path.fit.norm: lsq | minimax)
+  bool fit = true;         // false: only measure the Taylor systems
   bool keep_better = true; // keep Taylor where the fit measures worse on the test rays
   bool ghosts = true;      // false: fit the image path only, measure the ghosts' Taylor systems
   // Paths that are only measured (not fitted) sample their test rays with these options (test,

@@ -102,11 +102,9 @@ SampleSet sample_path(const paths::LightPath& path, const paths::ExpansionSetup&
     std::vector<std::thread> pool;
     std::atomic<std::size_t> next{0};
     auto worker = [&] {
-      for (std::size_t i; (i = next++) < wave;)
-        chunks[i] = trace_chunk(path, setup, seed, next_chunk + i, domain, K);
+      for (std::size_t i; (i = next++) < wave;) chunks[i] = trace_chunk(path, setup, seed, next_chunk + i, domain, K);
     };
-    if (threads == 1)
-      worker();
+    if (threads == 1) worker();
     else {
       for (int t = 0; t < threads; ++t) pool.emplace_back(worker);
       for (auto& t : pool) t.join();

@@ -20,8 +20,8 @@ struct DomainOptions {
   // of the stop land beyond the paraxial pupil (pupil aberration); the semi-apertures decide.
   double position_margin = 1.25;
   FieldShape field = FieldShape::Box;
-  double field_scale = 1.0;  // share of the field (1: the whole frame)
-  double pupil_scale = 1.0;  // share of the position range (1: every ray that passes)
+  double field_scale = 1.0;    // share of the field (1: the whole frame)
+  double pupil_scale = 1.0;    // share of the position range (1: every ray that passes)
   bool keep_vignetted = false; // true: keep rays that are vignetted but traced (never missed/TIR)
   int threads = 1;
   std::size_t max_candidates = 50'000'000; // give up (with an error) beyond this many draws

@@ -18,8 +18,8 @@ enum class SplitBy {
 
 struct PiecewiseSystem {
   SplitBy split = SplitBy::Pupil;
-  int u_input = 0, v_input = 1;  // the two inputs whose normalized radius selects the piece
-  std::vector<double> breaks;    // ascending ring boundaries in ρ (pieces.size() − 1 of them)
+  int u_input = 0, v_input = 1; // the two inputs whose normalized radius selects the piece
+  std::vector<double> breaks;   // ascending ring boundaries in ρ (pieces.size() − 1 of them)
   std::vector<poly::PolySystem> pieces;
 
   std::size_t piece_of(const double* physical) const;

@@ -40,8 +40,7 @@ poly::TpsSystem expand_element(ElementKind kind, const ElementParameters& p, int
 inline constexpr double kTermCountTolerance = 1e-12;
 
 // counts[k][d]: nonzero terms of total degree d (0..N) in output k.
-std::vector<std::vector<int>> term_counts(const poly::TpsSystem& system,
-                                          double rel_tolerance = kTermCountTolerance);
+std::vector<std::vector<int>> term_counts(const poly::TpsSystem& system, double rel_tolerance = kTermCountTolerance);
 
 // The `polyc stats` table: one line per output, "NAME c1 c2 … cN" (terms of degree 1..N; the
 // constant term is not listed). Shared by the element mode and the lens mode of the command.

@@ -80,7 +80,8 @@ PathExpansion expand_path(const Path& path, const ExpansionSpace& space) {
   const Tps lambda = lambda_variable(space), zoom = zoom_variable(space);
   PathExpansion out;
   auto observer = [&](const Event& e, std::size_t, const Ray<Tps>& r, const InterfaceHit<Tps>*) {
-    if (e.kind == EventKind::Record) out.records.push_back({e.label, e.surface, to_system(r, table_of(space)), r.direction});
+    if (e.kind == EventKind::Record)
+      out.records.push_back({e.label, e.surface, to_system(r, table_of(space)), r.direction});
   };
   const TraceStatus status = transfer(path, ray, lambda, zoom, observer);
   if (!status.ok()) throw ExpansionError(failure_message(path, status));
@@ -89,8 +90,7 @@ PathExpansion expand_path(const Path& path, const ExpansionSpace& space) {
   return out;
 }
 
-TpsSystem element_system(const Event& event, const ExpansionSpace& space, const Ray<double>& at,
-                         int* direction_out) {
+TpsSystem element_system(const Event& event, const ExpansionSpace& space, const Ray<double>& at, int* direction_out) {
   ExpansionSpace local = space;
   local.centre = at;
   local.scale = {1, 1, 1, 1};

@@ -75,6 +75,6 @@ poly::TpsSystem compose_path(const Path& path, const ExpansionSpace& space);
 
 // Output names of a ray system.
 inline const std::array<const char*, 4> kRayOutputNames{POLYC_OUTPUT_X, POLYC_OUTPUT_Y, POLYC_OUTPUT_DX,
-                                                      POLYC_OUTPUT_DY};
+                                                        POLYC_OUTPUT_DY};
 
 } // namespace polyc::optics

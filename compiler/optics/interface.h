@@ -60,8 +60,7 @@ InterfaceStatus apply_interface(const SurfaceGeometry& g, bool reflect, const S&
   if (intersect_surface(g, ray, dz, h.surface) != HitStatus::Ok) return InterfaceStatus::Missed;
   S dx = ray.dx, dy = ray.dy, dz2 = dz;
   const S eta = reflect ? S(1.0) : S(n1 / n2);
-  if (!redirect(reflect, eta, h.surface.nx, h.surface.ny, h.surface.nz, dx, dy, dz2, &h.cos_incidence,
-                &h.cos_exit))
+  if (!redirect(reflect, eta, h.surface.nx, h.surface.ny, h.surface.nz, dx, dy, dz2, &h.cos_incidence, &h.cos_exit))
     return InterfaceStatus::TotalInternalReflection;
   if (!(value(dz2) != 0.0)) return InterfaceStatus::Missed; // grazing exit: parallel to the plane
   if (g.flat()) {

@@ -22,8 +22,8 @@ template <class S> S direction_z(const Ray<S>& r) {
 // A direction is valid when dx² + dy² < 1 strictly (dz = 0 runs parallel to every plane).
 template <class S> bool valid_direction(const Ray<S>& r) {
   const double dx = value(r.dx), dy = value(r.dy);
-  return std::isfinite(dx) && std::isfinite(dy) && std::isfinite(value(r.x)) &&
-         std::isfinite(value(r.y)) && dx * dx + dy * dy < 1.0;
+  return std::isfinite(dx) && std::isfinite(dy) && std::isfinite(value(r.x)) && std::isfinite(value(r.y)) &&
+         dx * dx + dy * dy < 1.0;
 }
 
 } // namespace polyc::optics

@@ -17,9 +17,9 @@ struct RayCsvError : std::runtime_error {
 };
 
 struct RayRow {
-  Ray<double> ray;  // direction +1: input rays travel towards the lens
+  Ray<double> ray;      // direction +1: input rays travel towards the lens
   double lambda_nm = 0; // only when the table has a lambda_nm column
-  int line = 0;     // 1-based line in the input, for messages
+  int line = 0;         // 1-based line in the input, for messages
 };
 
 struct RayTable {

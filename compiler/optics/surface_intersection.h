@@ -11,8 +11,8 @@ namespace polyc::optics {
 
 // The intersection in the surface's local frame: vertex at the origin, z along the axis.
 template <class S> struct SurfaceHit {
-  S t = 0.0;                   // signed path length from the vertex-plane point to the hit
-  S x = 0.0, y = 0.0, z = 0.0; // the hit point (z: sag at the hit, relative to the vertex)
+  S t = 0.0;                      // signed path length from the vertex-plane point to the hit
+  S x = 0.0, y = 0.0, z = 0.0;    // the hit point (z: sag at the hit, relative to the vertex)
   S nx = 0.0, ny = 0.0, nz = 1.0; // unit normal, oriented so that nz > 0 (towards +z)
 };
 
@@ -22,8 +22,8 @@ template <class S> struct SurfaceHit {
 struct SurfaceGeometry {
   double curvature = 0.0; // 1 / radius; 0 for flat
   bool curved_x = true, curved_y = true;
-  double kappa = 1.0;                // 1 + conic constant
-  std::array<double, 4> a{};         // A4..A10 of an even asphere
+  double kappa = 1.0;        // 1 + conic constant
+  std::array<double, 4> a{}; // A4..A10 of an even asphere
   bool polynomial() const { return a[0] != 0.0 || a[1] != 0.0 || a[2] != 0.0 || a[3] != 0.0; }
   bool flat() const { return curvature == 0.0 && !polynomial(); }
 };
@@ -138,8 +138,7 @@ struct NewtonReport {
 // iteration reaches the exact truncated Taylor expansion; it stops when a step is at rounding level
 // relative to t (for a series: every coefficient), or after max_iterations.
 template <class S>
-NewtonReport newton_asphere(const SurfaceGeometry& g, const Ray<S>& r, const S& dz, S& t,
-                            int max_iterations = 64) {
+NewtonReport newton_asphere(const SurfaceGeometry& g, const Ray<S>& r, const S& dz, S& t, int max_iterations = 64) {
   NewtonReport report;
   for (int k = 0; k < max_iterations; ++k) {
     const S hx = r.x + t * r.dx, hy = r.y + t * r.dy;

@@ -28,14 +28,10 @@ template <class S> S distance_of(const Event& e, const S& zoom) {
 
 // Apply one event. For interfaces `hit` (if given) receives the intersection and the angles.
 template <class S>
-RayStatus apply_event(const Event& e, Ray<S>& ray, const S& lambda_nm, const S& zoom,
-                      InterfaceHit<S>* hit = nullptr) {
+RayStatus apply_event(const Event& e, Ray<S>& ray, const S& lambda_nm, const S& zoom, InterfaceHit<S>* hit = nullptr) {
   switch (e.kind) {
-  case EventKind::Propagate:
-    propagate(ray, distance_of(e, zoom));
-    return RayStatus::Ok;
-  case EventKind::Record:
-    return RayStatus::Ok;
+  case EventKind::Propagate: propagate(ray, distance_of(e, zoom)); return RayStatus::Ok;
+  case EventKind::Record: return RayStatus::Ok;
   case EventKind::Refract:
   case EventKind::Reflect: {
     const bool reflect = e.kind == EventKind::Reflect;

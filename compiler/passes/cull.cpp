@@ -36,7 +36,8 @@ double linear(const poly::Output& o, int v) {
 } // namespace
 
 GhostEnergy estimate_energy(const poly::PolySystem& s, const Sensor& sensor) {
-  const int ox = output_index(s, POLYC_OUTPUT_X), oy = output_index(s, POLYC_OUTPUT_Y), ot = output_index(s, POLYC_OUTPUT_T);
+  const int ox = output_index(s, POLYC_OUTPUT_X), oy = output_index(s, POLYC_OUTPUT_Y),
+            ot = output_index(s, POLYC_OUTPUT_T);
   const int ix = input_index(s, POLYC_INPUT_X), iy = input_index(s, POLYC_INPUT_Y);
   if (ox < 0 || oy < 0 || ot < 0 || ix < 0 || iy < 0)
     throw std::invalid_argument("energy estimate of " + s.name + " needs outputs x, y, T and inputs x, y");

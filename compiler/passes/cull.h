@@ -27,8 +27,8 @@ struct GhostEnergy {
 GhostEnergy estimate_energy(const poly::PolySystem& system, const Sensor& sensor);
 
 struct CullResult {
-  std::vector<size_t> kept;        // indices of the systems kept, in order
-  std::vector<GhostEnergy> dropped; // the ghosts below the threshold, with their estimates
+  std::vector<size_t> kept;           // indices of the systems kept, in order
+  std::vector<GhostEnergy> dropped;   // the ghosts below the threshold, with their estimates
   std::vector<GhostEnergy> estimates; // every ghost, in input order
 };
 

@@ -4,9 +4,9 @@
 #include "compiler/passes/prune.h"
 #include "polyc/polyc.h"
 
+#include <array>
 #include <cmath>
 #include <cstdio>
-#include <array>
 #include <map>
 #include <numbers>
 
@@ -143,7 +143,8 @@ std::string describe_degrees(const std::vector<DegreeChoice>& choices, int built
   for (std::size_t d = 0; d < histogram.size(); ++d)
     if (histogram[d]) s += " " + std::to_string(d) + ":" + std::to_string(histogram[d]);
   if (unmet)
-    s += " (" + std::to_string(unmet) + " paths miss the tolerance even at degree " + std::to_string(built_degree) + ")";
+    s += " (" + std::to_string(unmet) + " paths miss the tolerance even at degree " + std::to_string(built_degree) +
+         ")";
   return s + "\n";
 }
 

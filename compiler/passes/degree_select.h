@@ -18,12 +18,12 @@ std::vector<std::vector<double>> sample_rays(const paths::ExpansionSetup& setup,
 
 struct DegreeChoice {
   std::string path;
-  int degree = 0;             // the chosen degree
-  bool met = false;           // false: no candidate degree meets the criterion
-  int first_degree = 0;       // error[i] is the error of degree first_degree + i
-  std::vector<double> error;  // per candidate degree, in the chooser's measure
-  double rounding_mm = 0;     // position choosers: max |float − double| at the chosen degree
-  int rays = 0;               // sample rays the exact tracer carried
+  int degree = 0;            // the chosen degree
+  bool met = false;          // false: no candidate degree meets the criterion
+  int first_degree = 0;      // error[i] is the error of degree first_degree + i
+  std::vector<double> error; // per candidate degree, in the chooser's measure
+  double rounding_mm = 0;    // position choosers: max |float − double| at the chosen degree
+  int rays = 0;              // sample rays the exact tracer carried
   double error_at(int degree) const { return error[std::size_t(degree - first_degree)]; }
 };
 

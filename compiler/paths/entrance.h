@@ -14,9 +14,9 @@ namespace polyc::paths {
 
 struct EntrancePlane {
   std::string parameterization = "pupil"; // "pupil" | "vertex"
-  double z = 0;                            // mm from the first vertex (+z towards the sensor)
-  double radius_x = 1, radius_y = 1;       // pupil (or first clear) semi-aperture, mm
-  double max_dx = 0.1, max_dy = 0.1;       // field: largest direction component of the light
+  double z = 0;                           // mm from the first vertex (+z towards the sensor)
+  double radius_x = 1, radius_y = 1;      // pupil (or first clear) semi-aperture, mm
+  double max_dx = 0.1, max_dy = 0.1;      // field: largest direction component of the light
   // Paraxial entrance pupil position per meridian (they differ for anamorphic front groups;
   // the plane used is their mean).
   double pupil_z_x = 0, pupil_z_y = 0;

@@ -108,8 +108,8 @@ WalkOptions walk_options(const ExpansionSetup& s) { return {s.transmittance, s.s
 
 void require(const WalkStatus& w, const std::string& path) {
   if (!w.ok())
-    throw std::runtime_error("cannot expand " + path + ": the axial ray " + optics::describe(w.fatal) +
-                             " (event " + std::to_string(w.fatal.event) + ")");
+    throw std::runtime_error("cannot expand " + path + ": the axial ray " + optics::describe(w.fatal) + " (event " +
+                             std::to_string(w.fatal.event) + ")");
 }
 
 // The final quantities of a path, before naming and derivatives.
@@ -154,7 +154,8 @@ struct SuffixMap {
   int stops = 0;
 };
 
-SuffixMap to_suffix(const Outcome& o, const ExpansionSetup& s, const std::shared_ptr<const poly::MonomialTable>& table) {
+SuffixMap to_suffix(const Outcome& o, const ExpansionSetup& s,
+                    const std::shared_ptr<const poly::MonomialTable>& table) {
   SuffixMap m;
   std::vector<Tps> out = {o.x, o.y};
   if (s.sensor_direction) {
@@ -251,19 +252,19 @@ std::string to_text(const ExpansionSetup& s) {
   std::ostringstream o;
   o << "setup: degree " << s.degree << ", " << s.inputs.size() << " inputs\n";
   for (const poly::Variable& v : s.inputs)
-    o << "  input " << v.name << ": offset " << format_number(v.offset) << ", scale " << format_number(v.scale)
-      << "\n";
+    o << "  input " << v.name << ": offset " << format_number(v.offset) << ", scale " << format_number(v.scale) << "\n";
   if (s.layout.lambda < 0) o << "  fixed lambda " << format_number(s.scene.lambda_nm) << " nm\n";
   if (s.layout.zoom < 0) o << "  fixed zoom position " << s.path_options.zoom << "\n";
   const EntrancePlane& e = s.plane;
   o << "entrance plane: " << e.parameterization << " at z " << format_number(e.z) << " mm, radius "
-    << format_number(e.radius_x) << " x " << format_number(e.radius_y) << " mm, field |dx| <= "
-    << format_number(e.max_dx) << ", |dy| <= " << format_number(e.max_dy) << "\n";
+    << format_number(e.radius_x) << " x " << format_number(e.radius_y)
+    << " mm, field |dx| <= " << format_number(e.max_dx) << ", |dy| <= " << format_number(e.max_dy) << "\n";
   o << "  paraxial pupil z: x " << format_number(e.pupil_z_x) << " mm, y " << format_number(e.pupil_z_y) << " mm\n";
   for (const std::string& n : e.notes) o << "  note: " << n << "\n";
   o << "outputs: " << POLYC_OUTPUT_X << ", " << POLYC_OUTPUT_Y;
   if (s.sensor_direction) o << ", " << POLYC_OUTPUT_DX << ", " << POLYC_OUTPUT_DY;
-  if (s.stop_passes) o << ", " << names::stop_output(1, 'x') << ", " << names::stop_output(1, 'y') << " ... per stop pass";
+  if (s.stop_passes)
+    o << ", " << names::stop_output(1, 'x') << ", " << names::stop_output(1, 'y') << " ... per stop pass";
   if (s.transmittance) o << ", " << POLYC_OUTPUT_T;
   if (s.jacobian)
     o << ", " << names::jacobian_output(POLYC_OUTPUT_X, "<input>") << ", "
@@ -363,7 +364,8 @@ std::vector<poly::PolySystem> expand_all(const LensSystem& lens, const Expansion
       require(walk(seg.image, 0, seg.vertex[0], st, p.lambda, p.zoom, walk_options(s), &p.indices), POLYC_PATH_IMAGE);
       for (int k = 0; k < n; ++k) {
         if (ghosts && can_reflect(lens, k)) at_vertex[size_t(k)] = st;
-        require(walk(seg.image, seg.vertex[size_t(k)], seg.vertex[size_t(k) + 1], st, p.lambda, p.zoom, walk_options(s), &p.indices),
+        require(walk(seg.image, seg.vertex[size_t(k)], seg.vertex[size_t(k) + 1], st, p.lambda, p.zoom, walk_options(s),
+                     &p.indices),
                 POLYC_PATH_IMAGE);
       }
       require(walk(seg.image, seg.vertex[size_t(n)], seg.image.path.events.size(), st, p.lambda, p.zoom,
@@ -399,7 +401,8 @@ std::vector<poly::PolySystem> expand_all(const LensSystem& lens, const Expansion
       if (ord < 0) continue;
       PathState<Tps> turned = st;
       require(walk(seg.turn[size_t(i)], turned, p.lambda, p.zoom, walk_options(s), &p.indices), ghost_name(i, j));
-      if (turned.ray.direction != +1) throw std::logic_error("ghost ray does not travel forwards after two reflections");
+      if (turned.ray.direction != +1)
+        throw std::logic_error("ghost ray does not travel forwards after two reflections");
       systems[size_t(ord)] = to_system(compose_suffix(turned, suffix[size_t(i)], s, table), s, ghost_name(i, j));
       compositions.fetch_add(1);
     }

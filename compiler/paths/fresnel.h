@@ -20,19 +20,16 @@ struct CoatingLayer {
 
 namespace detail {
 inline double scalar_value(double v) { return v; }
-template <class S>
-double scalar_value(const S& v) {
+template <class S> double scalar_value(const S& v) {
   return value(v); // Tps: the constant part (ADL: polyc::poly::value)
 }
-template <class S>
-constexpr bool is_double = std::is_same_v<S, double>;
+template <class S> constexpr bool is_double = std::is_same_v<S, double>;
 } // namespace detail
 
 // cos of the refraction angle for light from n1 into n2 at incidence cos_i; returns false on
 // total internal reflection (only possible for S = double away from the axis: an expansion at
 // the axis never meets it).
-template <class S>
-bool cos_transmitted(const S& cos_i, const S& n1, const S& n2, S& cos_t) {
+template <class S> bool cos_transmitted(const S& cos_i, const S& n1, const S& n2, S& cos_t) {
   using std::sqrt;
   const S ratio = n1 / n2;
   const S arg = 1.0 - ratio * ratio * (1.0 - cos_i * cos_i);
@@ -47,16 +44,14 @@ bool cos_transmitted(const S& cos_i, const S& n1, const S& n2, S& cos_t) {
 
 // Amplitude reflection coefficients of one bare interface, with a consistent sign convention
 // for s and p so that they combine in the thin-film formula.
-template <class S>
-void amplitude_coefficients(const S& n1, const S& cos1, const S& n2, const S& cos2, S& rs, S& rp) {
+template <class S> void amplitude_coefficients(const S& n1, const S& cos1, const S& n2, const S& cos2, S& rs, S& rp) {
   rs = (n1 * cos1 - n2 * cos2) / (n1 * cos1 + n2 * cos2);
   rp = (n2 * cos1 - n1 * cos2) / (n2 * cos1 + n1 * cos2);
 }
 
 // Reflectance of a single lossless film between two media, from the two interface amplitudes
 // and the round-trip phase 2δ: R = (r01² + r12² + 2 r01 r12 cos 2δ) / (1 + r01² r12² + 2 r01 r12 cos 2δ).
-template <class S>
-S film_reflectance(const S& r01, const S& r12, const S& cos_2delta) {
+template <class S> S film_reflectance(const S& r01, const S& r12, const S& cos_2delta) {
   const S cross = 2.0 * r01 * r12 * cos_2delta;
   return (r01 * r01 + r12 * r12 + cross) / (1.0 + r01 * r01 * r12 * r12 + cross);
 }
@@ -64,8 +59,7 @@ S film_reflectance(const S& r01, const S& r12, const S& cos_2delta) {
 // Unpolarized reflectance for light in n1 meeting the interface to n2 at incidence cos_i,
 // at wavelength lambda_nm (only the coating uses it). Total internal reflection gives 1.
 template <class S>
-S reflectance(const S& cos_i, const S& n1, const S& n2, const CoatingLayer& coating,
-              const S& lambda_nm) {
+S reflectance(const S& cos_i, const S& n1, const S& n2, const CoatingLayer& coating, const S& lambda_nm) {
   using std::cos;
   S cos_t = cos_i;
   if (!cos_transmitted(cos_i, n1, n2, cos_t)) return S(1.0);

@@ -17,11 +17,11 @@ using optics::EventKind;
 
 optics::Shape to_optics_shape(SurfaceShape s) {
   switch (s) {
-    case SurfaceShape::Spherical: return optics::Shape::Spherical;
-    case SurfaceShape::Flat: return optics::Shape::Flat;
-    case SurfaceShape::CylinderX: return optics::Shape::CylinderX;
-    case SurfaceShape::CylinderY: return optics::Shape::CylinderY;
-    case SurfaceShape::Asphere: return optics::Shape::Asphere;
+  case SurfaceShape::Spherical: return optics::Shape::Spherical;
+  case SurfaceShape::Flat: return optics::Shape::Flat;
+  case SurfaceShape::CylinderX: return optics::Shape::CylinderX;
+  case SurfaceShape::CylinderY: return optics::Shape::CylinderY;
+  case SurfaceShape::Asphere: return optics::Shape::Asphere;
   }
   return optics::Shape::Flat;
 }
@@ -204,8 +204,7 @@ ZoomQuadratic zoom_quadratic(const Surface& surface, int zoom_count) {
   }
   const double m[3][3] = {{s[0], s[1], s[2]}, {s[1], s[2], s[3]}, {s[2], s[3], s[4]}};
   auto det3 = [](const double a[3][3]) {
-    return a[0][0] * (a[1][1] * a[2][2] - a[1][2] * a[2][1]) -
-           a[0][1] * (a[1][0] * a[2][2] - a[1][2] * a[2][0]) +
+    return a[0][0] * (a[1][1] * a[2][2] - a[1][2] * a[2][1]) - a[0][1] * (a[1][0] * a[2][2] - a[1][2] * a[2][0]) +
            a[0][2] * (a[1][0] * a[2][1] - a[1][1] * a[2][0]);
   };
   const double det = det3(m);
@@ -320,8 +319,7 @@ SharedSegments shared_segments(const LensSystem& lens, const PathOptions& option
   return seg;
 }
 
-std::vector<LightPath> enumerate_paths(const LensSystem& lens, const Scene& scene,
-                                       const PathOptions& options) {
+std::vector<LightPath> enumerate_paths(const LensSystem& lens, const Scene& scene, const PathOptions& options) {
   std::vector<LightPath> paths;
   if (scene.image_path) paths.push_back(image_path(lens, options));
   if (scene.ghosts) {
@@ -335,9 +333,7 @@ std::vector<LightPath> enumerate_paths(const LensSystem& lens, const Scene& scen
   return paths;
 }
 
-std::string ghost_name(int i, int j) {
-  return names::ghost_path(i + 1, j + 1);
-}
+std::string ghost_name(int i, int j) { return names::ghost_path(i + 1, j + 1); }
 
 LightPath path_named(const LensSystem& lens, const std::string& name, const PathOptions& options) {
   const PathSelector sel = parse_path_selector(name, lens); // throws on a bad name
@@ -352,8 +348,8 @@ PathSelector parse_path_selector(const std::string& text, const LensSystem& lens
   if (text.rfind("ghost:", 0) == 0) rest = text.substr(6);
   else if (text.rfind("ghost_", 0) == 0) rest = text.substr(6);
   else
-    throw std::invalid_argument("unknown path '" + text + "' (expected image or ghost:I,J with 1 <= I < J <= " +
-                                std::to_string(n) + ")");
+    throw std::invalid_argument("unknown path '" + text +
+                                "' (expected image or ghost:I,J with 1 <= I < J <= " + std::to_string(n) + ")");
   for (char& c : rest)
     if (c == '_') c = ',';
   int a = 0, b = 0;
@@ -385,11 +381,11 @@ std::string medium_name(const LensSystem& lens, const Dispersion* d) {
 
 const char* shape_name(optics::Shape s) {
   switch (s) {
-    case optics::Shape::Spherical: return "spherical";
-    case optics::Shape::Flat: return "flat";
-    case optics::Shape::CylinderX: return "cylinder-x";
-    case optics::Shape::CylinderY: return "cylinder-y";
-    case optics::Shape::Asphere: return "asphere";
+  case optics::Shape::Spherical: return "spherical";
+  case optics::Shape::Flat: return "flat";
+  case optics::Shape::CylinderX: return "cylinder-x";
+  case optics::Shape::CylinderY: return "cylinder-y";
+  case optics::Shape::Asphere: return "asphere";
   }
   return "?";
 }
@@ -400,41 +396,39 @@ std::string describe(const LightPath& lp, const LensSystem& lens) {
   using frontend::format_number;
   std::ostringstream o;
   o << "path " << lp.path.name;
-  if (lp.ghost)
-    o << ": reflects at " << lp.first + 1 << ", then at " << lp.second + 1;
-  o << "; " << lp.stop_passes << " stop pass" << (lp.stop_passes == 1 ? "" : "es") << ", "
-    << lp.path.events.size() << " events\n";
+  if (lp.ghost) o << ": reflects at " << lp.first + 1 << ", then at " << lp.second + 1;
+  o << "; " << lp.stop_passes << " stop pass" << (lp.stop_passes == 1 ? "" : "es") << ", " << lp.path.events.size()
+    << " events\n";
   for (size_t k = 0; k < lp.path.events.size(); ++k) {
     const Event& e = lp.path.events[k];
     switch (e.kind) {
-      case EventKind::Propagate:
-        o << "  propagate " << format_number(e.distance);
-        if (e.distance_t1 != 0 || e.distance_t2 != 0) {
-          auto term = [&](double c, const char* power) {
-            o << (c < 0 ? " - " : " + ") << format_number(std::abs(c)) << " " << power;
-          };
-          term(e.distance_t1, "t");
-          term(e.distance_t2, "t^2");
-        }
-        o << " mm in " << medium_name(lens, e.before) << "\n";
-        break;
-      case EventKind::Refract:
-      case EventKind::Reflect:
-        o << "  " << (e.kind == EventKind::Refract ? "refract" : "reflect") << " surface "
-          << e.surface + 1 << " " << shape_name(e.shape);
-        if (e.shape != optics::Shape::Flat) o << " R=" << format_number(e.radius);
-        if (e.kind == EventKind::Refract)
-          o << " " << medium_name(lens, e.before) << " -> " << medium_name(lens, e.after);
-        else
-          o << " in " << medium_name(lens, e.before) << " off " << medium_name(lens, lp.beyond[k]);
-        if (e.coated) o << " coated n=" << format_number(e.coating_index) << "@" << format_number(e.coating_design_nm) << "nm";
-        o << "\n";
-        break;
-      case EventKind::Record:
-        o << "  record " << e.label;
-        if (e.surface < int(lens.surfaces.size())) o << " at surface " << e.surface + 1;
-        o << "\n";
-        break;
+    case EventKind::Propagate:
+      o << "  propagate " << format_number(e.distance);
+      if (e.distance_t1 != 0 || e.distance_t2 != 0) {
+        auto term = [&](double c, const char* power) {
+          o << (c < 0 ? " - " : " + ") << format_number(std::abs(c)) << " " << power;
+        };
+        term(e.distance_t1, "t");
+        term(e.distance_t2, "t^2");
+      }
+      o << " mm in " << medium_name(lens, e.before) << "\n";
+      break;
+    case EventKind::Refract:
+    case EventKind::Reflect:
+      o << "  " << (e.kind == EventKind::Refract ? "refract" : "reflect") << " surface " << e.surface + 1 << " "
+        << shape_name(e.shape);
+      if (e.shape != optics::Shape::Flat) o << " R=" << format_number(e.radius);
+      if (e.kind == EventKind::Refract) o << " " << medium_name(lens, e.before) << " -> " << medium_name(lens, e.after);
+      else o << " in " << medium_name(lens, e.before) << " off " << medium_name(lens, lp.beyond[k]);
+      if (e.coated)
+        o << " coated n=" << format_number(e.coating_index) << "@" << format_number(e.coating_design_nm) << "nm";
+      o << "\n";
+      break;
+    case EventKind::Record:
+      o << "  record " << e.label;
+      if (e.surface < int(lens.surfaces.size())) o << " at surface " << e.surface + 1;
+      o << "\n";
+      break;
     }
   }
   return o.str();

@@ -51,12 +51,10 @@ struct LightPath {
 
 LightPath image_path(const LensSystem& lens, const PathOptions& options);
 // first_reflection = J, second_reflection = I (0-based), I < J, both can_reflect.
-LightPath ghost_path(const LensSystem& lens, int second_reflection, int first_reflection,
-                     const PathOptions& options);
+LightPath ghost_path(const LensSystem& lens, int second_reflection, int first_reflection, const PathOptions& options);
 
 // All paths the scene asks for: the image path first, then ghosts ordered by J then I.
-std::vector<LightPath> enumerate_paths(const LensSystem& lens, const Scene& scene,
-                                       const PathOptions& options);
+std::vector<LightPath> enumerate_paths(const LensSystem& lens, const Scene& scene, const PathOptions& options);
 
 // The pieces that paths have in common, for the shared expansion (expand.h). Ghost (I, J) is
 //   image[0, vertex[J]) + chain[J][0, arrive[J][I]) + turn[I] + image[leave[I], end)
@@ -67,7 +65,7 @@ struct SharedSegments {
   std::vector<std::size_t> leave;  // [k]: the image event that leaves vertex k (propagate k -> k+1)
   std::vector<LightPath> chain;    // [J]: reflect at J, then back towards the object (empty if J cannot reflect)
   std::vector<std::vector<std::size_t>> arrive; // [J][k]: chain[J] index on arriving at vertex k < J
-  std::vector<LightPath> turn;     // [I]: the second reflection at I (travelling backwards)
+  std::vector<LightPath> turn;                  // [I]: the second reflection at I (travelling backwards)
 };
 SharedSegments shared_segments(const LensSystem& lens, const PathOptions& options);
 

@@ -14,15 +14,11 @@
 
 namespace polyc::paths {
 
-template <class S>
-struct StopPass {
-  S x, y;
-};
+template <class S> struct StopPass { S x, y; };
 
 // The ray plus what was accumulated on the way. The sensor outputs are the final ray itself
 // (every path ends at the sensor plane).
-template <class S>
-struct PathState {
+template <class S> struct PathState {
   optics::Ray<S> ray;
   S transmittance = 1.0;
   std::vector<StopPass<S>> stops; // in the order they are passed
@@ -35,8 +31,7 @@ inline CoatingLayer coating_of(const optics::Event& e) {
 
 // n(λ) of the media of a lens, computed once per expansion (with λ a series, each index is a
 // few divisions and a square root of series); read-only, so threads may share it.
-template <class S>
-class IndexTable {
+template <class S> class IndexTable {
 public:
   void add(const Dispersion* medium, const S& lambda_nm) {
     if (!find(medium)) entries_.push_back({medium, optics::index_of(medium, lambda_nm)});
@@ -51,8 +46,7 @@ private:
   std::vector<std::pair<const Dispersion*, S>> entries_;
 };
 
-template <class S>
-S index_for(const Dispersion* medium, const S& lambda_nm, const IndexTable<S>* table) {
+template <class S> S index_for(const Dispersion* medium, const S& lambda_nm, const IndexTable<S>* table) {
   if (table)
     if (const S* n = table->find(medium)) return *n;
   return optics::index_of(medium, lambda_nm);
@@ -79,23 +73,23 @@ struct WalkOptions {
 
 // What went wrong on the way, plus (S = double) the first semi-aperture the ray passed outside.
 struct WalkStatus {
-  optics::TraceStatus fatal;      // missed, TIR, bad input: the state is then incomplete
-  optics::TraceStatus vignetted;  // first vignetting (only computed for S = double)
+  optics::TraceStatus fatal;     // missed, TIR, bad input: the state is then incomplete
+  optics::TraceStatus vignetted; // first vignetting (only computed for S = double)
   bool ok() const { return fatal.ok(); }
 };
 
 // What the paths stage adds to optics::transfer's loop, as its observer: the first semi-aperture
 // the ray passes outside (S = double only, the exact tracer's rule: the series have no
 // apertures), the stop passes and the Fresnel product.
-template <class S>
-class WalkObserver {
+template <class S> class WalkObserver {
 public:
   WalkObserver(const LightPath& segment, PathState<S>& state, const S& lambda_nm, const WalkOptions& options,
                const IndexTable<S>* indices, optics::TraceStatus& vignetted)
       : segment_(segment), state_(state), lambda_nm_(lambda_nm), options_(options), indices_(indices),
         vignetted_(vignetted) {}
 
-  void operator()(const optics::Event& e, std::size_t i, const optics::Ray<S>& ray, const optics::InterfaceHit<S>* hit) {
+  void operator()(const optics::Event& e, std::size_t i, const optics::Ray<S>& ray,
+                  const optics::InterfaceHit<S>* hit) {
     if constexpr (std::is_same_v<S, double>) {
       if (vignetted_.ok() && optics::outside_semi_aperture(e, ray, hit))
         vignetted_ = {optics::RayStatus::Vignetted, e.surface, int(i)};
@@ -116,9 +110,8 @@ private:
 
 // Walk events [begin, end) of `segment`, updating `state`: optics::transfer with a WalkObserver.
 template <class S>
-WalkStatus walk(const LightPath& segment, std::size_t begin, std::size_t end, PathState<S>& state,
-                const S& lambda_nm, const S& zoom, const WalkOptions& options = {},
-                const IndexTable<S>* indices = nullptr) {
+WalkStatus walk(const LightPath& segment, std::size_t begin, std::size_t end, PathState<S>& state, const S& lambda_nm,
+                const S& zoom, const WalkOptions& options = {}, const IndexTable<S>* indices = nullptr) {
   WalkStatus status;
   status.fatal = optics::transfer(segment.path, begin, end, state.ray, lambda_nm, zoom,
                                   WalkObserver<S>(segment, state, lambda_nm, options, indices, status.vignetted));

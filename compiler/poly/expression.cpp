@@ -21,9 +21,7 @@ public:
   }
 
 private:
-  [[noreturn]] void fail(const std::string& what) const {
-    throw ExpressionError(what, static_cast<int>(pos_) + 1);
-  }
+  [[noreturn]] void fail(const std::string& what) const { throw ExpressionError(what, static_cast<int>(pos_) + 1); }
   void skip() {
     while (pos_ < text_.size() && std::isspace(static_cast<unsigned char>(text_[pos_]))) ++pos_;
   }
@@ -101,7 +99,8 @@ private:
     }
     if (std::isalpha(static_cast<unsigned char>(c)) || c == '_') {
       const std::size_t at = pos_;
-      while (pos_ < text_.size() && (std::isalnum(static_cast<unsigned char>(text_[pos_])) || text_[pos_] == '_')) ++pos_;
+      while (pos_ < text_.size() && (std::isalnum(static_cast<unsigned char>(text_[pos_])) || text_[pos_] == '_'))
+        ++pos_;
       const std::string name = text_.substr(at, pos_ - at);
       for (std::size_t v = 0; v < vars_.size(); ++v)
         if (vars_[v] == name) return Tps::variable(table_, static_cast<int>(v));
@@ -109,8 +108,8 @@ private:
         Tps arg = expr();
         if (!accept(')')) fail("expected `)` after the argument of " + name);
         using Fn = Tps (*)(const Tps&);
-        static const std::pair<const char*, Fn> functions[] = {
-            {"sqrt", &sqrt}, {"exp", &exp}, {"log", &log}, {"sin", &sin}, {"cos", &cos}, {"atan", &atan}};
+        static const std::pair<const char*, Fn> functions[] = {{"sqrt", &sqrt}, {"exp", &exp}, {"log", &log},
+                                                               {"sin", &sin},   {"cos", &cos}, {"atan", &atan}};
         for (const auto& f : functions) // (clang 14 cannot capture a structured binding)
           if (name == f.first) return call([&] { return f.second(arg); }, at);
         pos_ = at;

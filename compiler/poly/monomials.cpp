@@ -37,8 +37,7 @@ MonomialTable::MonomialTable(int variables, int degree) : variables_(variables),
     throw TpsError("Tps: variable count " + std::to_string(variables) + " out of range 1.." +
                    std::to_string(kMaxVariables));
   if (degree < 0 || degree > kMaxDegree)
-    throw TpsError("Tps: degree " + std::to_string(degree) + " out of range 0.." +
-                   std::to_string(kMaxDegree));
+    throw TpsError("Tps: degree " + std::to_string(degree) + " out of range 0.." + std::to_string(kMaxDegree));
   const int V = variables, N = degree;
 
   // count_[v][d] = C(d + V-v-1, V-v-1): monomials of degree exactly d in variables v..V-1.

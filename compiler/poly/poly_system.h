@@ -27,7 +27,7 @@ struct Term {
 };
 
 struct Output {
-  std::string name; // "x", "y", "dx", "dy", "stop1_x", "T", ...
+  std::string name;        // "x", "y", "dx", "dy", "stop1_x", "T", ...
   std::vector<Term> terms; // graded order (total degree, then the Tps monomial order)
 };
 

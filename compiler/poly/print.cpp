@@ -43,8 +43,7 @@ constexpr const char* kAccuracyTag = "# accuracy,";
 constexpr const char* kInputTag = "# input,";
 
 // A number field of a comment line; `fail` on anything else.
-template <class Fail>
-double read_number(const std::string& x, const std::string& what, Fail fail) {
+template <class Fail> double read_number(const std::string& x, const std::string& what, Fail fail) {
   char* end = nullptr;
   const double v = std::strtod(x.c_str(), &end);
   if (x.empty() || end != x.c_str() + x.size() || std::isnan(v)) fail(what + " `" + x + "` is not a number");
@@ -56,8 +55,7 @@ struct InputScaling {
   std::string path, name;
   double offset = 0, scale = 1;
 };
-template <class Fail>
-InputScaling read_input_scaling(const std::vector<std::string>& f, Fail fail) {
+template <class Fail> InputScaling read_input_scaling(const std::vector<std::string>& f, Fail fail) {
   if (f.size() != 5) fail("expected `# input,path,name,offset,scale`");
   InputScaling s{f[1], f[2], read_number(f[3], "offset", fail), read_number(f[4], "scale", fail)};
   if (!std::isfinite(s.offset) || !std::isfinite(s.scale) || s.scale == 0.0)
@@ -75,8 +73,7 @@ std::string json_escape(const std::string& s) {
 }
 
 // `# accuracy,<path>,<method>,<max_error_mm>,<rms_error_mm>,<rays>` split at the commas.
-template <class Fail>
-std::pair<std::string, Accuracy> read_accuracy(const std::vector<std::string>& f, Fail fail) {
+template <class Fail> std::pair<std::string, Accuracy> read_accuracy(const std::vector<std::string>& f, Fail fail) {
   if (f.size() != 6) fail("expected `# accuracy,path,method,max_error_mm,rms_error_mm,rays`");
   Accuracy a;
   a.method = f[2];
@@ -84,8 +81,7 @@ std::pair<std::string, Accuracy> read_accuracy(const std::vector<std::string>& f
   a.max_error = read_number(f[3], "max_error_mm", fail);
   a.rms_error = read_number(f[4], "rms_error_mm", fail);
   auto [p, ec] = std::from_chars(f[5].data(), f[5].data() + f[5].size(), a.rays);
-  if (ec != std::errc() || p != f[5].data() + f[5].size() || f[5].empty())
-    fail("rays `" + f[5] + "` is not a count");
+  if (ec != std::errc() || p != f[5].data() + f[5].size() || f[5].empty()) fail("rays `" + f[5] + "` is not a count");
   return {f[1], std::move(a)};
 }
 
@@ -103,7 +99,8 @@ std::vector<std::string> variable_names(int variables, const std::vector<std::st
 }
 
 std::string to_text(const Tps& series, const std::vector<std::string>& names) {
-  if (!series.has_table()) return series.constant_term() == 0.0 ? "0\n" : format_coefficient(series.constant_term(), 15) + "\n";
+  if (!series.has_table())
+    return series.constant_term() == 0.0 ? "0\n" : format_coefficient(series.constant_term(), 15) + "\n";
   const auto n = variable_names(series.variables(), names);
   const MonomialTable& t = *series.table();
   std::string s;
@@ -122,8 +119,8 @@ PolySystem to_poly_system(const TpsSystem& system, std::string name, std::vector
   p.degree = system.degree();
   const int V = system.variables();
   if (inputs.size() != static_cast<std::size_t>(V))
-    throw TpsError("to_poly_system: " + std::to_string(inputs.size()) + " inputs for a system in " +
-                   std::to_string(V) + " variables");
+    throw TpsError("to_poly_system: " + std::to_string(inputs.size()) + " inputs for a system in " + std::to_string(V) +
+                   " variables");
   p.inputs = std::move(inputs);
   const auto names = variable_names(static_cast<int>(system.size()), output_names);
   for (std::size_t k = 0; k < system.size(); ++k) {
@@ -156,12 +153,13 @@ std::string to_text(const PolySystem& system) {
   std::vector<std::string> names;
   for (const Variable& v : system.inputs) {
     names.push_back(v.name);
-    out << "  input " << v.name << " = (" << v.name << "_physical - " << format_coefficient(v.offset, 6)
-        << ") / " << format_coefficient(v.scale, 6) << "\n";
+    out << "  input " << v.name << " = (" << v.name << "_physical - " << format_coefficient(v.offset, 6) << ") / "
+        << format_coefficient(v.scale, 6) << "\n";
   }
   for (const Output& o : system.outputs) {
     out << "  output " << o.name << " (" << o.terms.size() << " terms)\n";
-    for (const Term& t : o.terms) out << "    " << format_coefficient(t.coefficient, 15) << monomial_text(t.exponents, names) << "\n";
+    for (const Term& t : o.terms)
+      out << "    " << format_coefficient(t.coefficient, 15) << monomial_text(t.exponents, names) << "\n";
   }
   return out.str();
 }
@@ -210,9 +208,10 @@ void write_json(std::ostream& out, const std::vector<PolySystem>& systems) {
       out << (v ? ", " : "") << "{\"name\": \"" << json_escape(s.inputs[v].name)
           << "\", \"offset\": " << format_coefficient(s.inputs[v].offset, 16)
           << ", \"scale\": " << format_coefficient(s.inputs[v].scale, 16) << "}";
-    out << "],\n   \"accuracy\": {\"method\": \"" << json_escape(s.accuracy.method) << "\", \"max_error_mm\": "
-        << json_number(s.accuracy.measured(), s.accuracy.max_error) << ", \"rms_error_mm\": "
-        << json_number(s.accuracy.measured(), s.accuracy.rms_error) << ", \"rays\": " << s.accuracy.rays << "},";
+    out << "],\n   \"accuracy\": {\"method\": \"" << json_escape(s.accuracy.method)
+        << "\", \"max_error_mm\": " << json_number(s.accuracy.measured(), s.accuracy.max_error)
+        << ", \"rms_error_mm\": " << json_number(s.accuracy.measured(), s.accuracy.rms_error)
+        << ", \"rays\": " << s.accuracy.rays << "},";
     out << "\n   \"outputs\": [\n";
     for (std::size_t k = 0; k < s.outputs.size(); ++k) {
       const Output& o = s.outputs[k];
@@ -292,11 +291,13 @@ std::vector<PolySystem> read_csv(std::istream& in, const std::string& filename) 
       const std::string& x = f[2 + v];
       auto [p, ec] = std::from_chars(x.data(), x.data() + x.size(), e);
       if (ec != std::errc() || p != x.data() + x.size() || e < 0 || e > kMaxDegree)
-        fail(lineno, "exponent `" + x + "` of " + header[2 + v] + " is not an integer in 0.." + std::to_string(kMaxDegree));
+        fail(lineno,
+             "exponent `" + x + "` of " + header[2 + v] + " is not an integer in 0.." + std::to_string(kMaxDegree));
       term.exponents[v] = static_cast<std::uint8_t>(e);
       degree += e;
     }
-    if (degree > kMaxDegree) fail(lineno, "total degree " + std::to_string(degree) + " exceeds " + std::to_string(kMaxDegree));
+    if (degree > kMaxDegree)
+      fail(lineno, "total degree " + std::to_string(degree) + " exceeds " + std::to_string(kMaxDegree));
     const std::string& c = f.back();
     char* end = nullptr;
     term.coefficient = std::strtod(c.c_str(), &end);
@@ -305,7 +306,8 @@ std::vector<PolySystem> read_csv(std::istream& in, const std::string& filename) 
     s.degree = std::max(s.degree, degree);
     out->terms.push_back(term);
   }
-  if (systems.empty()) fail(lineno, "no term rows: expected rows `path,output,<exponents...>,coefficient` after the header");
+  if (systems.empty())
+    fail(lineno, "no term rows: expected rows `path,output,<exponents...>,coefficient` after the header");
   for (const auto& [at, s] : scalings) {
     auto it = by_name.find(s.path);
     if (it == by_name.end()) fail(at, "input scaling of path `" + s.path + "`, which has no terms in this file");

@@ -14,8 +14,8 @@ class TpsOps {
 public:
   // r[block da+db] += scale * (a[block da] * b[block db]), skipping zero coefficients so that
   // structurally zero terms stay exactly zero.
-  static void block_mul_acc(const MonomialTable& t, const double* a, int da, const double* b, int db,
-                            double* r, double scale) {
+  static void block_mul_acc(const MonomialTable& t, const double* a, int da, const double* b, int db, double* r,
+                            double scale) {
     const std::size_t na = t.block_size(da), nb = t.block_size(db);
     const double* A = a + t.block_begin(da);
     const double* B = b + t.block_begin(db);
@@ -121,9 +121,8 @@ void Tps::adopt(const Tps& other) {
 
 void Tps::check_compatible(const Tps& other) const {
   if (table_ && other.table_ && table_ != other.table_)
-    throw TpsError("Tps: mismatched series: (V=" + std::to_string(variables()) +
-                   ", N=" + std::to_string(degree()) + ") with (V=" +
-                   std::to_string(other.variables()) + ", N=" + std::to_string(other.degree()) + ")");
+    throw TpsError("Tps: mismatched series: (V=" + std::to_string(variables()) + ", N=" + std::to_string(degree()) +
+                   ") with (V=" + std::to_string(other.variables()) + ", N=" + std::to_string(other.degree()) + ")");
 }
 
 double Tps::coefficient(std::size_t i) const {
@@ -302,8 +301,7 @@ Tps sqrt(const Tps& a) {
   B[0] = b0;
   const double inv = 1.0 / (2.0 * b0);
   for (int d = 1; d <= t.degree(); ++d) {
-    for (int k = 1; 2 * k <= d; ++k)
-      TpsOps::block_mul_acc(t, B, k, B, d - k, B, 2 * k == d ? -1.0 : -2.0);
+    for (int k = 1; 2 * k <= d; ++k) TpsOps::block_mul_acc(t, B, k, B, d - k, B, 2 * k == d ? -1.0 : -2.0);
     const std::size_t begin = t.block_begin(d), end = t.block_begin(d + 1);
     for (std::size_t i = begin; i < end; ++i)
       if (B[i] != 0.0 || A[i] != 0.0) B[i] = (A[i] + B[i]) * inv;
@@ -326,8 +324,8 @@ Tps pow(const Tps& a, double p) {
     return result;
   }
   if (a0 <= 0.0)
-    throw TpsError("Tps: pow with a non-integer exponent needs a positive constant part (got " +
-                   std::to_string(a0) + ")");
+    throw TpsError("Tps: pow with a non-integer exponent needs a positive constant part (got " + std::to_string(a0) +
+                   ")");
   // a^p = a0^p (1 + h/a0)^p: binomial series.
   const int N = a.degree();
   std::vector<double> c(N + 1);

@@ -25,8 +25,7 @@ public:
   Tps(int variables, int degree) : Tps(MonomialTable::get(variables, degree)) {}
 
   // The series value_at_origin + u_v (the v-th independent variable expanded around a point).
-  static Tps variable(const std::shared_ptr<const MonomialTable>& table, int v,
-                      double value_at_origin = 0.0);
+  static Tps variable(const std::shared_ptr<const MonomialTable>& table, int v, double value_at_origin = 0.0);
   static Tps variable(int variables, int degree, int v, double value_at_origin = 0.0) {
     return variable(MonomialTable::get(variables, degree), v, value_at_origin);
   }

@@ -20,16 +20,14 @@ std::vector<Tps> compose_all(const std::vector<const Tps*>& outer, const std::ve
   std::shared_ptr<const MonomialTable> inner_table;
   for (const Tps& f : inner) {
     if (!f.has_table()) continue;
-    if (inner_table && inner_table != f.table())
-      throw TpsError("compose: the inner series have mismatched (V, N)");
+    if (inner_table && inner_table != f.table()) throw TpsError("compose: the inner series have mismatched (V, N)");
     inner_table = f.table();
   }
   if (!inner_table) throw TpsError("compose: the inner map has no series with a table");
   std::shared_ptr<const MonomialTable> outer_table;
   for (const Tps* g : outer) {
     if (!g->has_table()) continue;
-    if (outer_table && outer_table != g->table())
-      throw TpsError("compose: the outer series have mismatched (V, N)");
+    if (outer_table && outer_table != g->table()) throw TpsError("compose: the outer series have mismatched (V, N)");
     outer_table = g->table();
   }
   for (const Tps* g : outer) {
@@ -40,8 +38,8 @@ std::vector<Tps> compose_all(const std::vector<const Tps*>& outer, const std::ve
   if (!outer_table) return result;
   const MonomialTable& t = *outer_table;
   if (static_cast<std::size_t>(t.variables()) != inner.size())
-    throw TpsError("compose: the outer map has " + std::to_string(t.variables()) +
-                   " variables but the inner map has " + std::to_string(inner.size()) + " outputs");
+    throw TpsError("compose: the outer map has " + std::to_string(t.variables()) + " variables but the inner map has " +
+                   std::to_string(inner.size()) + " outputs");
 
   // Monomials to visit: those with a nonzero outer coefficient, and their ancestors.
   bool nilpotent = true; // inner without constant parts: products beyond degree N vanish
@@ -132,8 +130,6 @@ std::vector<double> TpsSystem::constant_part() const {
   return c;
 }
 
-Tps compose(const Tps& g, const std::vector<Tps>& inner) {
-  return compose_all({&g}, inner).front();
-}
+Tps compose(const Tps& g, const std::vector<Tps>& inner) { return compose_all({&g}, inner).front(); }
 
 } // namespace polyc::poly

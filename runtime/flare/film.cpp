@@ -43,8 +43,7 @@ Filter Filter::parse(const std::string& text) {
   if (kind == "box") f.kind = Kind::Box, f.radius = 0.5;
   else if (kind == "tent") f.kind = Kind::Tent, f.radius = 1.0;
   else if (kind == "gaussian") f.kind = Kind::Gaussian, f.radius = 1.5;
-  else
-    throw std::invalid_argument("filter '" + text + "': expected box, tent or gaussian[:RADIUS]");
+  else throw std::invalid_argument("filter '" + text + "': expected box, tent or gaussian[:RADIUS]");
   if (colon != std::string::npos) {
     std::size_t used = 0;
     try {
@@ -61,7 +60,10 @@ Filter Filter::parse(const std::string& text) {
 std::string Filter::describe() const {
   char buf[48];
   std::snprintf(buf, sizeof buf, "%s radius %g px",
-                kind == Kind::Box ? "box" : kind == Kind::Tent ? "tent" : "gaussian", radius);
+                kind == Kind::Box    ? "box"
+                : kind == Kind::Tent ? "tent"
+                                     : "gaussian",
+                radius);
   return buf;
 }
 
@@ -79,8 +81,8 @@ double Filter::evaluate(double t) const {
   return 0.0;
 }
 
-void Image::splat(double px, double py, const std::array<float, 3>& value, const Filter& filter,
-                  int row_begin, int row_end) {
+void Image::splat(double px, double py, const std::array<float, 3>& value, const Filter& filter, int row_begin,
+                  int row_end) {
   if (!std::isfinite(px) || !std::isfinite(py)) return;
   const double r = filter.radius + 1.0;
   if (py < row_begin - r || py > row_end + r || px < -r || px > width_ + r) return;
@@ -125,8 +127,7 @@ void Image::splat(double px, double py, const std::array<float, 3>& value, const
 }
 
 void Image::add(const Image& other) {
-  if (other.width_ != width_ || other.height_ != height_)
-    throw std::invalid_argument("Image::add: size mismatch");
+  if (other.width_ != width_ || other.height_ != height_) throw std::invalid_argument("Image::add: size mismatch");
   for (std::size_t k = 0; k < rgb_.size(); ++k) rgb_[k] += other.rgb_[k];
 }
 
@@ -147,8 +148,7 @@ double Image::max_value() const {
 }
 
 SplatPyramid::SplatPyramid(int width, int height) {
-  for (int l = 0; l < kLevels; ++l)
-    levels_.emplace_back((width + (1 << l) - 1) >> l, (height + (1 << l) - 1) >> l);
+  for (int l = 0; l < kLevels; ++l) levels_.emplace_back((width + (1 << l) - 1) >> l, (height + (1 << l) - 1) >> l);
 }
 
 int SplatPyramid::level_for(double radius) {
@@ -157,8 +157,8 @@ int SplatPyramid::level_for(double radius) {
   return l;
 }
 
-void SplatPyramid::splat(double px, double py, double radius, const std::array<float, 3>& value,
-                         Filter::Kind kind, int band, int bands) {
+void SplatPyramid::splat(double px, double py, double radius, const std::array<float, 3>& value, Filter::Kind kind,
+                         int band, int bands) {
   const int l = level_for(radius);
   Image& im = levels_[std::size_t(l)];
   const double s = 1.0 / double(1 << l);

@@ -50,8 +50,7 @@ public:
 
   // Adds `value` (already divided by the pixel area) spread by `filter` around (px, py),
   // touching only rows in [row_begin, row_end) — the renderer gives each thread a band.
-  void splat(double px, double py, const std::array<float, 3>& value, const Filter& filter,
-             int row_begin, int row_end);
+  void splat(double px, double py, const std::array<float, 3>& value, const Filter& filter, int row_begin, int row_end);
   void splat(double px, double py, const std::array<float, 3>& value, const Filter& filter) {
     splat(px, py, value, filter, 0, height_);
   }
@@ -78,8 +77,8 @@ public:
   static int level_for(double radius);
   // Rows are split into `bands` bands per level; this call touches only band `band` of the
   // splat's level (a thread per band, as for Image::splat with rows).
-  void splat(double px, double py, double radius, const std::array<float, 3>& value,
-             Filter::Kind kind, int band, int bands);
+  void splat(double px, double py, double radius, const std::array<float, 3>& value, Filter::Kind kind, int band,
+             int bands);
   // Base image plus the upsampled levels.
   Image resolve() const;
 

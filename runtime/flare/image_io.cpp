@@ -32,8 +32,8 @@ double srgb_encode(double v) {
 
 } // namespace
 
-void write_exr(const std::string& path, const Image& image,
-               const std::map<std::string, std::string>& metadata, ExrPixelType type) {
+void write_exr(const std::string& path, const Image& image, const std::map<std::string, std::string>& metadata,
+               ExrPixelType type) {
   const int w = image.width(), h = image.height();
   if (w <= 0 || h <= 0) throw std::runtime_error(path + ": cannot write an empty image");
   try {
@@ -144,8 +144,8 @@ void write_png_preview(const std::string& path, const Image& image, const ToneMa
     throw std::runtime_error(path + ": libpng failed while writing");
   }
   png_init_io(png, file.get());
-  png_set_IHDR(png, info, w, h, 8, PNG_COLOR_TYPE_RGB, PNG_INTERLACE_NONE,
-               PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
+  png_set_IHDR(png, info, w, h, 8, PNG_COLOR_TYPE_RGB, PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT,
+               PNG_FILTER_TYPE_DEFAULT);
   png_set_sRGB_gAMA_and_cHRM(png, info, PNG_sRGB_INTENT_PERCEPTUAL);
   png_write_info(png, info);
   png_write_image(png, rows.data());

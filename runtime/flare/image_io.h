@@ -12,8 +12,7 @@ enum class ExrPixelType { Half, Float };
 
 // Writes linear RGB with one string attribute per metadata entry (e.g. "lens", "light",
 // "samples"). Throws std::runtime_error with the file name on failure.
-void write_exr(const std::string& path, const Image& image,
-               const std::map<std::string, std::string>& metadata,
+void write_exr(const std::string& path, const Image& image, const std::map<std::string, std::string>& metadata,
                ExrPixelType type = ExrPixelType::Float);
 
 // Reads R, G, B of an EXR; string attributes land in *metadata when given.

@@ -14,8 +14,7 @@ Iris::Iris(double radius_mm, int blades, double rotation_deg)
   if (!(radius_mm > 0.0) || !std::isfinite(radius_mm))
     throw std::invalid_argument("iris radius must be a positive number of mm");
   if (blades != 0 && (blades < 3 || blades > 64))
-    throw std::invalid_argument("iris blades must be 0 (circle) or 3..64, got " +
-                                std::to_string(blades));
+    throw std::invalid_argument("iris blades must be 0 (circle) or 3..64, got " + std::to_string(blades));
   if (blades == 0) return;
   const double pi = std::numbers::pi;
   apothem_ = radius_mm * std::cos(pi / blades);
@@ -34,11 +33,8 @@ double Iris::area() const {
 
 std::string Iris::describe() const {
   char buf[96];
-  if (blades_ == 0)
-    std::snprintf(buf, sizeof buf, "circle r=%g mm", radius_);
-  else
-    std::snprintf(buf, sizeof buf, "%d blades r=%g mm rot=%g deg", blades_, radius_,
-                  rotation_deg_);
+  if (blades_ == 0) std::snprintf(buf, sizeof buf, "circle r=%g mm", radius_);
+  else std::snprintf(buf, sizeof buf, "%d blades r=%g mm rot=%g deg", blades_, radius_, rotation_deg_);
   return buf;
 }
 

@@ -20,11 +20,9 @@ void Light::validate() const {
 std::string Light::describe() const {
   char buf[160];
   if (distance_mm > 0)
-    std::snprintf(buf, sizeof buf, "point at %g mm, direction (%g, %g), %g lux, ", distance_mm,
-                  dx, dy, illuminance_lux);
-  else
-    std::snprintf(buf, sizeof buf, "point at infinity, direction (%g, %g), %g lux, ", dx, dy,
+    std::snprintf(buf, sizeof buf, "point at %g mm, direction (%g, %g), %g lux, ", distance_mm, dx, dy,
                   illuminance_lux);
+  else std::snprintf(buf, sizeof buf, "point at infinity, direction (%g, %g), %g lux, ", dx, dy, illuminance_lux);
   return buf + spectrum.describe();
 }
 

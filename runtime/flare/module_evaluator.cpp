@@ -12,8 +12,7 @@ ModuleEvaluator::ModuleEvaluator(runtime::Module module, const std::vector<std::
     : module_(std::move(module)) {
   if (!module_) throw std::invalid_argument("no module to render with");
   if (module_.scalar() != POLYC_FLOAT32)
-    throw std::invalid_argument(module_.origin() +
-                                ": the flare renderer needs a float module (compile with f32)");
+    throw std::invalid_argument(module_.origin() + ": the flare renderer needs a float module (compile with f32)");
   std::vector<const polyc_path*> chosen;
   if (names.empty())
     for (const polyc_path& p : module_.paths()) chosen.push_back(&p);
@@ -28,8 +27,7 @@ ModuleEvaluator::ModuleEvaluator(runtime::Module module, const std::vector<std::
   }
 }
 
-void ModuleEvaluator::evaluate(std::size_t index, const RayBatch& rays,
-                               const PathOutputs& out) const {
+void ModuleEvaluator::evaluate(std::size_t index, const RayBatch& rays, const PathOutputs& out) const {
   const PathBinding& b = paths_[index].binding;
   const std::size_t n = rays.count;
   // Per-thread scratch for fixed inputs and for outputs the renderer does not read.
@@ -60,8 +58,7 @@ std::string ModuleEvaluator::describe() const {
   std::string cpu = module_.info().target ? module_.info().target : "";
   cpu = cpu.substr(0, cpu.find(' '));
   return std::string("compiled polynomials (") + module_.info().producer + ", " + cpu + ", " +
-         std::to_string(module_.info().vector_width) + " lanes), degree " +
-         std::to_string(degree);
+         std::to_string(module_.info().vector_width) + " lanes), degree " + std::to_string(degree);
 }
 
 } // namespace polyc::flare

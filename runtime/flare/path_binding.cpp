@@ -11,8 +11,7 @@
 namespace polyc::flare {
 
 PathBinding PathBinding::bind(const std::string& path, const std::vector<Input>& inputs,
-                              const std::vector<std::string>& outputs,
-                              const std::map<std::string, double>& fixed) {
+                              const std::vector<std::string>& outputs, const std::map<std::string, double>& fixed) {
   PathBinding b;
   b.info.name = path;
   b.inputs = inputs;
@@ -60,8 +59,7 @@ PathBinding PathBinding::bind(const std::string& path, const std::vector<Input>&
   if (b.out_x < 0 || b.out_y < 0) throw std::invalid_argument("path " + path + ": needs sensor outputs x and y");
   for (int s = 0; s < b.info.stop_passes; ++s)
     if (b.out_stop_x[s] < 0 || b.out_stop_y[s] < 0)
-      throw std::invalid_argument("path " + path + ": stop pass " + std::to_string(s + 1) +
-                                  " lacks its x or y output");
+      throw std::invalid_argument("path " + path + ": stop pass " + std::to_string(s + 1) + " lacks its x or y output");
   return b;
 }
 
@@ -94,7 +92,8 @@ std::string to_text(const PathBinding& b) {
   static const char* const kSource[] = {"ray x", "ray y", "ray dx", "ray dy", "ray wavelength"};
   std::string s = "path " + b.info.name;
   if (b.info.ghost_i > 0)
-    s += " (ghost: reflects at surface " + std::to_string(b.info.ghost_j) + ", then " + std::to_string(b.info.ghost_i) + ")";
+    s += " (ghost: reflects at surface " + std::to_string(b.info.ghost_j) + ", then " + std::to_string(b.info.ghost_i) +
+         ")";
   s += "\n";
   char line[256];
   for (std::size_t k = 0; k < b.inputs.size(); ++k) {

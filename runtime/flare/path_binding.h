@@ -17,9 +17,9 @@ struct PathBinding {
   PathInfo info;
   std::vector<Input> inputs;             // the path's inputs, in order
   std::vector<std::string> output_names; // and its outputs
-  EntranceDisc disc;                // x, y normalization: where the path was expanded
-  std::vector<int> input_source;    // per input: 0..4 = x, y, dx, dy, lambda; -1: a fixed value
-  std::vector<double> input_fixed;  // the value where input_source is -1
+  EntranceDisc disc;                     // x, y normalization: where the path was expanded
+  std::vector<int> input_source;         // per input: 0..4 = x, y, dx, dy, lambda; -1: a fixed value
+  std::vector<double> input_fixed;       // the value where input_source is -1
   std::size_t outputs = 0;
   int out_x = -1, out_y = -1, out_t = -1;
   int out_stop_x[kMaxStopPasses] = {-1, -1, -1}, out_stop_y[kMaxStopPasses] = {-1, -1, -1};
@@ -28,8 +28,7 @@ struct PathBinding {
   // stopK_x / stopK_y (K = 1..3) and optionally T. Throws std::invalid_argument naming the path
   // and what it cannot map.
   static PathBinding bind(const std::string& path, const std::vector<Input>& inputs,
-                          const std::vector<std::string>& outputs,
-                          const std::map<std::string, double>& fixed = {});
+                          const std::vector<std::string>& outputs, const std::map<std::string, double>& fixed = {});
 
   // One pointer per output: the renderer's arrays for what it reads, `scratch` (n floats per
   // output) for the rest.

@@ -11,11 +11,11 @@ namespace polyc::flare {
 constexpr int kMaxStopPasses = 3; // a two-bounce ghost meets the stop once or three times
 
 struct PathInfo {
-  std::string name;                                 // "image", "ghost_3_7"
+  std::string name; // "image", "ghost_3_7"
   // Ghost "ghost_I_J": it reflects first at surface J, then at I < J (lens-file numbers, 1-based);
   // -1 for the image path.
   int ghost_i = -1, ghost_j = -1;
-  int stop_passes = 0;                              // recorded stop positions per ray
+  int stop_passes = 0;          // recorded stop positions per ray
   bool uses_wavelength = false; // false: the path was built at one wavelength; lambda is ignored
 };
 

@@ -33,11 +33,9 @@ void ProgressBar::draw(std::uint64_t done) {
   char bar[kWidth + 1];
   for (int i = 0; i < kWidth; ++i) bar[i] = i < filled ? '#' : '.';
   bar[kWidth] = 0;
-  const double elapsed =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+  const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
   const double eta = f > 0 ? elapsed * (1.0 - f) / f : 0.0;
-  std::fprintf(stderr, "\r%s [%s] %3.0f%% %6.1fs  eta %5.1fs", label_.c_str(), bar, 100.0 * f,
-               elapsed, eta);
+  std::fprintf(stderr, "\r%s [%s] %3.0f%% %6.1fs  eta %5.1fs", label_.c_str(), bar, 100.0 * f, elapsed, eta);
   std::fflush(stderr);
 }
 

@@ -18,21 +18,18 @@ PupilDensity::PupilDensity(double x0, double y0, double x1, double y1)
   build_cdfs(std::vector<double>(std::size_t(n) * n, 1.0));
 }
 
-PupilDensity::PupilDensity(double x0, double y0, double x1, double y1,
-                           const std::vector<double>& sx, const std::vector<double>& sy,
-                           const std::vector<std::uint8_t>& live, bool importance)
+PupilDensity::PupilDensity(double x0, double y0, double x1, double y1, const std::vector<double>& sx,
+                           const std::vector<double>& sy, const std::vector<std::uint8_t>& live, bool importance)
     : x0_(x0), y0_(y0), x1_(x1), y1_(y1), ratio_(std::size_t(n) * n, -1.0f) {
   const double cell_area = area() / (double(n) * n);
   std::vector<std::uint8_t> live_cell(std::size_t(n) * n, 0);
   std::vector<double> known;
   for (int j = 0; j < n; ++j)
     for (int i = 0; i < n; ++i) {
-      const std::size_t a = node(i, j), b = node(i + 1, j), c = node(i + 1, j + 1),
-                        d = node(i, j + 1);
+      const std::size_t a = node(i, j), b = node(i + 1, j), c = node(i + 1, j + 1), d = node(i, j + 1);
       live_cell[cell(i, j)] = live[a] | live[b] | live[c] | live[d];
       // Mapped quadrilateral's area: half the cross product of its diagonals.
-      const double area = 0.5 * std::abs((sx[c] - sx[a]) * (sy[d] - sy[b]) -
-                                         (sy[c] - sy[a]) * (sx[d] - sx[b]));
+      const double area = 0.5 * std::abs((sx[c] - sx[a]) * (sy[d] - sy[b]) - (sy[c] - sy[a]) * (sx[d] - sx[b]));
       if (std::isfinite(area)) {
         ratio_[cell(i, j)] = static_cast<float>(area / cell_area);
         if (live_cell[cell(i, j)]) known.push_back(area / cell_area);
@@ -46,8 +43,7 @@ PupilDensity::PupilDensity(double x0, double y0, double x1, double y1,
       if (live_cell[cell(i, j)])
         for (int dj = -1; dj <= 1; ++dj)
           for (int di = -1; di <= 1; ++di)
-            if (i + di >= 0 && i + di < n && j + dj >= 0 && j + dj < n)
-              grown[cell(i + di, j + dj)] = 1;
+            if (i + di >= 0 && i + di < n && j + dj >= 0 && j + dj < n) grown[cell(i + di, j + dj)] = 1;
   live_cells_ = static_cast<int>(std::count(grown.begin(), grown.end(), 1));
   if (live_cells_ == 0) { // nothing seen: uniform, the samples will find what there is
     build_cdfs(std::vector<double>(std::size_t(n) * n, 1.0));

@@ -18,13 +18,12 @@ public:
   // is invalid) and whether the node's ray passes the iris and lands near the film.
   // importance = false keeps the density uniform but still records the footprints.
   PupilDensity(double x0, double y0, double x1, double y1, const std::vector<double>& sensor_x,
-               const std::vector<double>& sensor_y, const std::vector<std::uint8_t>& live,
-               bool importance);
+               const std::vector<double>& sensor_y, const std::vector<std::uint8_t>& live, bool importance);
 
   struct Point {
     double x, y;
-    double pdf;   // per mm² of entrance plane
-    float ratio;  // sensor mm² per pupil mm² around the point; < 0 unknown
+    double pdf;  // per mm² of entrance plane
+    float ratio; // sensor mm² per pupil mm² around the point; < 0 unknown
   };
   // Maps a point of the unit square (a stratified sample) into the rectangle.
   Point warp(double u, double v) const;

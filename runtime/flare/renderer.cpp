@@ -63,8 +63,8 @@ FilmGeometry near_film(const FilmGeometry& film) {
 // Per-worker buffers for one batch of rays.
 struct FlareRenderer::Scratch {
   explicit Scratch(std::size_t n) {
-    for (auto* v : {&x, &y, &dx, &dy, &lambda, &sx, &sy, &t, &sx0, &sy0, &sx1, &sy1, &sx2, &sy2,
-                    &irradiance, &pdf, &ratio, &red, &green, &blue, &luma})
+    for (auto* v : {&x,   &y,   &dx,  &dy,         &lambda, &sx,    &sy,  &t,     &sx0,  &sy0, &sx1,
+                    &sy1, &sx2, &sy2, &irradiance, &pdf,    &ratio, &red, &green, &blue, &luma})
       v->assign(n, 0.0f);
     valid.assign(n, 0);
   }
@@ -77,9 +77,7 @@ struct FlareRenderer::Scratch {
     o.valid = valid.data();
     return o;
   }
-  RayBatch batch(std::size_t n) const {
-    return {n, x.data(), y.data(), dx.data(), dy.data(), lambda.data()};
-  }
+  RayBatch batch(std::size_t n) const { return {n, x.data(), y.data(), dx.data(), dy.data(), lambda.data()}; }
   // Fills entry k with the light's ray through (x, y) at wavelength nm.
   void set_ray(std::size_t k, const Light& light, double px, double py, float nm) {
     const Light::EntranceRay r = light.ray_at(px, py);
@@ -87,8 +85,8 @@ struct FlareRenderer::Scratch {
     lambda[k] = nm;
     irradiance[k] = float(r.irradiance_factor);
   }
-  std::vector<float> x, y, dx, dy, lambda, sx, sy, t, sx0, sy0, sx1, sy1, sx2, sy2, irradiance,
-      pdf, ratio, red, green, blue, luma;
+  std::vector<float> x, y, dx, dy, lambda, sx, sy, t, sx0, sy0, sx1, sy1, sx2, sy2, irradiance, pdf, ratio, red, green,
+      blue, luma;
   std::vector<std::uint8_t> valid;
 };
 
@@ -99,19 +97,16 @@ double RenderResult::total_flux() const {
 }
 
 FlareRenderer::FlareRenderer(const PathEvaluator& lens, RenderSettings settings)
-    : lens_(lens), settings_(std::move(settings)),
-      pool_(std::make_unique<WorkerPool>(settings_.threads)) {
+    : lens_(lens), settings_(std::move(settings)), pool_(std::make_unique<WorkerPool>(settings_.threads)) {
   if (settings_.tile == 0) settings_.tile = 1024;
   settings_.wavelengths_per_sample = std::clamp(settings_.wavelengths_per_sample, 1u, 64u);
   settings_.tile = std::max(settings_.tile, settings_.wavelengths_per_sample);
   settings_.pilot_grid = std::clamp(settings_.pilot_grid, 4, 256);
   if (settings_.samples == 0) throw std::invalid_argument("samples must be > 0");
-  if (settings_.film.width <= 0 || settings_.film.height <= 0 ||
-      !(settings_.film.sensor_width_mm > 0))
+  if (settings_.film.width <= 0 || settings_.film.height <= 0 || !(settings_.film.sensor_width_mm > 0))
     throw std::invalid_argument("film size must be positive");
   const int nodes = PupilDensity::kCells + 1;
-  const std::size_t n = std::max({std::size_t(settings_.tile),
-                                  std::size_t(settings_.pilot_grid) * settings_.pilot_grid,
+  const std::size_t n = std::max({std::size_t(settings_.tile), std::size_t(settings_.pilot_grid) * settings_.pilot_grid,
                                   std::size_t(nodes) * nodes});
   for (int w = 0; w < pool_->size(); ++w) scratch_.push_back(std::make_unique<Scratch>(n));
 }
@@ -133,8 +128,7 @@ PathStats FlareRenderer::pilot(std::size_t path, const Light& light, Scratch& s)
   const int g = settings_.pilot_grid;
   const double cell = 2.0 * disc.radius / g;
   const double left = disc.center_x - disc.radius, bottom = disc.center_y - disc.radius;
-  std::vector<float> wavelengths = {
-      static_cast<float>(0.5 * (light.spectrum.min_nm() + light.spectrum.max_nm()))};
+  std::vector<float> wavelengths = {static_cast<float>(0.5 * (light.spectrum.min_nm() + light.spectrum.max_nm()))};
   if (info.uses_wavelength)
     wavelengths = {static_cast<float>(light.spectrum.min_nm()), wavelengths[0],
                    static_cast<float>(light.spectrum.max_nm())};
@@ -146,23 +140,19 @@ PathStats FlareRenderer::pilot(std::size_t path, const Light& light, Scratch& s)
     }
   struct Box {
     int i0 = 1 << 30, i1 = -1, j0 = 1 << 30, j1 = -1;
-    void add(int i, int j) {
-      i0 = std::min(i0, i), i1 = std::max(i1, i), j0 = std::min(j0, j), j1 = std::max(j1, j);
-    }
+    void add(int i, int j) { i0 = std::min(i0, i), i1 = std::max(i1, i), j0 = std::min(j0, j), j1 = std::max(j1, j); }
   } through, landing;
   const FilmGeometry near = near_film(settings_.film);
   const PathOutputs out = s.outputs();
   double flux = 0;
   for (float nm : wavelengths) {
     for (std::size_t k = 0; k < cells.size(); ++k)
-      s.set_ray(k, light, left + (cells[k].first + 0.5) * cell,
-                bottom + (cells[k].second + 0.5) * cell, nm);
+      s.set_ray(k, light, left + (cells[k].first + 0.5) * cell, bottom + (cells[k].second + 0.5) * cell, nm);
     lens_.evaluate(path, s.batch(cells.size()), out);
     for (std::size_t k = 0; k < cells.size(); ++k) {
       if (!out.valid[k] || !passes_iris(settings_.iris, out, info.stop_passes, k)) continue;
       through.add(cells[k].first, cells[k].second);
-      if (on_film(near, out.sensor_x[k], out.sensor_y[k]))
-        landing.add(cells[k].first, cells[k].second);
+      if (on_film(near, out.sensor_x[k], out.sensor_y[k])) landing.add(cells[k].first, cells[k].second);
       if (on_film(settings_.film, out.sensor_x[k], out.sensor_y[k]))
         flux += std::max(0.0f, out.transmittance[k]) * s.irradiance[k];
     }
@@ -182,8 +172,7 @@ PathStats FlareRenderer::pilot(std::size_t path, const Light& light, Scratch& s)
 }
 
 // The path on the PupilDensity's node grid at the band's middle: footprints and liveness.
-PupilDensity FlareRenderer::pupil_density(std::size_t path, const PathStats& st,
-                                          const Light& light, Scratch& s) const {
+PupilDensity FlareRenderer::pupil_density(std::size_t path, const PathStats& st, const Light& light, Scratch& s) const {
   if (!settings_.importance && !settings_.adaptive_filter)
     return PupilDensity(st.rect_x0, st.rect_y0, st.rect_x1, st.rect_y1);
   constexpr int n = PupilDensity::kCells;
@@ -205,25 +194,19 @@ PupilDensity FlareRenderer::pupil_density(std::size_t path, const PathStats& st,
     live[r] = out.valid[r] && passes_iris(settings_.iris, out, info.stop_passes, r) &&
               on_film(near, out.sensor_x[r], out.sensor_y[r]);
   }
-  return PupilDensity(st.rect_x0, st.rect_y0, st.rect_x1, st.rect_y1, sx, sy, live,
-                      settings_.importance);
+  return PupilDensity(st.rect_x0, st.rect_y0, st.rect_x1, st.rect_y1, sx, sy, live, settings_.importance);
 }
 
-std::vector<PathStats> FlareRenderer::survey(const std::vector<std::size_t>& paths,
-                                             const Light& light) {
+std::vector<PathStats> FlareRenderer::survey(const std::vector<std::size_t>& paths, const Light& light) {
   light.validate();
   for (std::size_t p : paths) {
     if (p >= lens_.path_count()) throw std::out_of_range("path index out of range");
     const EntranceDisc d = settings_.entrance ? *settings_.entrance : lens_.entrance(p);
-    if (!(d.radius > 0) || !std::isfinite(d.radius) || !std::isfinite(d.center_x) ||
-        !std::isfinite(d.center_y))
-      throw std::invalid_argument("path " + lens_.path(p).name +
-                                  ": its entrance disc needs a finite radius > 0 mm");
+    if (!(d.radius > 0) || !std::isfinite(d.radius) || !std::isfinite(d.center_x) || !std::isfinite(d.center_y))
+      throw std::invalid_argument("path " + lens_.path(p).name + ": its entrance disc needs a finite radius > 0 mm");
   }
   std::vector<PathStats> out(paths.size());
-  pool_->run(paths.size(), [&](std::size_t k, int worker) {
-    out[k] = pilot(paths[k], light, *scratch_[worker]);
-  });
+  pool_->run(paths.size(), [&](std::size_t k, int worker) { out[k] = pilot(paths[k], light, *scratch_[worker]); });
   return out;
 }
 
@@ -284,8 +267,7 @@ RenderResult FlareRenderer::render(const std::vector<std::size_t>& paths, const 
     std::size_t n = 0;
     for (std::uint32_t k = 0; k < m; ++k) {
       const std::uint64_t stratum = first + k;
-      if (k > 0 && stratum % kStreamBlock == 0)
-        rng = Pcg32::for_tile(settings_.seed, p.path, stratum / kStreamBlock);
+      if (k > 0 && stratum % kStreamBlock == 0) rng = Pcg32::for_tile(settings_.seed, p.path, stratum / kStreamBlock);
       const double u1 = (double(stratum % p.nx) + rng.uniform()) / p.nx;
       const double v1 = (double(stratum / p.nx) + rng.uniform()) / p.ny;
       // Wavelengths (in CDF space): one in each 1/K of the band, sharing a random offset, so
@@ -322,8 +304,8 @@ RenderResult FlareRenderer::render(const std::vector<std::size_t>& paths, const 
       // Density correction: the sample stands for 1 / (pdf · strata) mm² of entrance plane,
       // shared by its `lambdas` wavelengths; dividing by the pixel area gives illuminance.
       const double pupil_area = 1.0 / (double(s.pdf[r]) * double(p.strata));
-      const double weight = std::max(0.0f, out.transmittance[r]) * s.irradiance[r] *
-                            pupil_area / p.lambdas / pixel_area;
+      const double weight = std::max(0.0f, out.transmittance[r]) * s.irradiance[r] * pupil_area / p.lambdas /
+                            pixel_area;
       const double rgb[3] = {s.red[r], s.green[r], s.blue[r]}, y = s.luma[r];
       const double sx = out.sensor_x[r], sy = out.sensor_y[r];
       if (on_film(film, sx, sy)) {
@@ -336,20 +318,18 @@ RenderResult FlareRenderer::render(const std::vector<std::size_t>& paths, const 
         radius = std::clamp(std::sqrt(s.ratio[r] * pupil_area / pixel_area), radius,
                             std::max(radius, settings_.max_filter_radius));
       const double px = film.column(sx), py = film.row(sy), reach = radius + 1.0;
-      if (!(px > -reach && px < film.width + reach && py > -reach && py < film.height + reach))
-        continue;
-      res.splats.push_back({float(px), float(py), float(radius),
-                            {float(weight * rgb[0]), float(weight * rgb[1]),
-                             float(weight * rgb[2])}});
+      if (!(px > -reach && px < film.width + reach && py > -reach && py < film.height + reach)) continue;
+      res.splats.push_back({float(px),
+                            float(py),
+                            float(radius),
+                            {float(weight * rgb[0]), float(weight * rgb[1]), float(weight * rgb[2])}});
     }
   };
 
   const int bands = pool_->size();
   for (std::size_t begin = 0; begin < units.size(); begin += round) {
     const std::size_t count = std::min(round, units.size() - begin);
-    pool_->run(count, [&](std::size_t k, int worker) {
-      run_unit(units[begin + k], slots[k], *scratch_[worker]);
-    });
+    pool_->run(count, [&](std::size_t k, int worker) { run_unit(units[begin + k], slots[k], *scratch_[worker]); });
     pool_->run(bands, [&](std::size_t b, int) {
       for (std::size_t k = 0; k < count; ++k)
         for (const Splat& sp : slots[k].splats)
@@ -367,8 +347,7 @@ RenderResult FlareRenderer::render(const std::vector<std::size_t>& paths, const 
   }
   progress.finish();
   result.image = pyramid.resolve();
-  result.seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return result;
 }
 
@@ -376,9 +355,8 @@ std::vector<std::size_t> brightest_paths(const std::vector<PathStats>& survey, s
   std::vector<std::size_t> order(survey.size());
   std::iota(order.begin(), order.end(), 0);
   // Ties broken by evaluator index so the choice is deterministic.
-  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
-    return survey[a].pilot_flux > survey[b].pilot_flux;
-  });
+  std::stable_sort(order.begin(), order.end(),
+                   [&](std::size_t a, std::size_t b) { return survey[a].pilot_flux > survey[b].pilot_flux; });
   order.resize(std::min(k, order.size()));
   std::vector<std::size_t> paths;
   for (std::size_t i : order) paths.push_back(survey[i].path);

@@ -54,12 +54,12 @@ struct RenderSettings {
 struct PathStats {
   std::size_t path = 0; // index in the evaluator
   std::string name;
-  std::uint64_t samples = 0; // drawn in the sampling rectangle
-  std::uint64_t rays = 0;    // inside the entrance disc: evaluated
-  std::uint64_t through = 0; // valid and inside the iris at every pass
-  std::uint64_t passed = 0;  // ... and landing on the film
-  double flux = 0.0;         // luminous flux on the film, lux·mm² (µlm)
-  double pilot_flux = 0.0;   // the pilot grid's estimate of the same
+  std::uint64_t samples = 0;                                 // drawn in the sampling rectangle
+  std::uint64_t rays = 0;                                    // inside the entrance disc: evaluated
+  std::uint64_t through = 0;                                 // valid and inside the iris at every pass
+  std::uint64_t passed = 0;                                  // ... and landing on the film
+  double flux = 0.0;                                         // luminous flux on the film, lux·mm² (µlm)
+  double pilot_flux = 0.0;                                   // the pilot grid's estimate of the same
   double rect_x0 = 0, rect_y0 = 0, rect_x1 = 0, rect_y1 = 0; // sampling rectangle, mm
 };
 
@@ -85,8 +85,7 @@ public:
 private:
   struct Scratch;
   PathStats pilot(std::size_t path, const Light& light, Scratch& scratch) const;
-  PupilDensity pupil_density(std::size_t path, const PathStats& st, const Light& light,
-                             Scratch& scratch) const;
+  PupilDensity pupil_density(std::size_t path, const PathStats& st, const Light& light, Scratch& scratch) const;
 
   const PathEvaluator& lens_;
   RenderSettings settings_;

@@ -28,8 +28,7 @@ double parse_number(const std::string& s, const std::string& whole) {
   return v;
 }
 
-std::vector<std::pair<double, double>> parse_pairs(const std::string& list,
-                                                   const std::string& whole) {
+std::vector<std::pair<double, double>> parse_pairs(const std::string& list, const std::string& whole) {
   std::vector<std::pair<double, double>> out;
   std::size_t start = 0;
   while (start <= list.size()) {
@@ -38,10 +37,8 @@ std::vector<std::pair<double, double>> parse_pairs(const std::string& list,
     const std::string item = list.substr(start, end - start);
     const std::size_t eq = item.find('=');
     if (eq == std::string::npos)
-      throw std::invalid_argument("spectrum '" + whole + "': expected NM=WEIGHT, got '" + item +
-                                  "'");
-    out.emplace_back(parse_number(item.substr(0, eq), whole),
-                     parse_number(item.substr(eq + 1), whole));
+      throw std::invalid_argument("spectrum '" + whole + "': expected NM=WEIGHT, got '" + item + "'");
+    out.emplace_back(parse_number(item.substr(0, eq), whole), parse_number(item.substr(eq + 1), whole));
     start = end + 1;
   }
   return out;
@@ -51,11 +48,11 @@ void check_points(const std::vector<std::pair<double, double>>& p, const char* w
   if (p.empty()) throw std::invalid_argument(std::string(what) + " spectrum needs a point");
   for (const auto& [nm, w] : p) {
     if (!(nm > 100.0 && nm < 5000.0))
-      throw std::invalid_argument(std::string(what) + " spectrum: wavelength " +
-                                  std::to_string(nm) + " nm outside 100..5000 nm");
+      throw std::invalid_argument(std::string(what) + " spectrum: wavelength " + std::to_string(nm) +
+                                  " nm outside 100..5000 nm");
     if (!(w >= 0.0) || !std::isfinite(w))
-      throw std::invalid_argument(std::string(what) + " spectrum: weight at " +
-                                  std::to_string(nm) + " nm must be finite and >= 0");
+      throw std::invalid_argument(std::string(what) + " spectrum: weight at " + std::to_string(nm) +
+                                  " nm must be finite and >= 0");
   }
 }
 
@@ -65,16 +62,14 @@ Xyz cie1931_cmf(double nm) {
   // Wyman, Sloan, Shirley 2013, "Simple analytic approximations to the CIE XYZ colour matching
   // functions", multi-lobe fit: weights, means and left/right widths in nm.
   Xyz c;
-  c.x = 1.056 * lobe(nm, 599.8, 37.9, 31.0) + 0.362 * lobe(nm, 442.0, 16.0, 26.7) -
-        0.065 * lobe(nm, 501.1, 20.4, 26.2);
+  c.x = 1.056 * lobe(nm, 599.8, 37.9, 31.0) + 0.362 * lobe(nm, 442.0, 16.0, 26.7) - 0.065 * lobe(nm, 501.1, 20.4, 26.2);
   c.y = 0.821 * lobe(nm, 568.8, 46.9, 40.5) + 0.286 * lobe(nm, 530.9, 16.3, 31.1);
   c.z = 1.217 * lobe(nm, 437.0, 11.8, 36.0) + 0.681 * lobe(nm, 459.0, 26.0, 13.8);
   return c;
 }
 
 Rgb xyz_to_linear_srgb(const Xyz& c) {
-  return {3.2404542 * c.x - 1.5371385 * c.y - 0.4985314 * c.z,
-          -0.9692660 * c.x + 1.8760108 * c.y + 0.0415560 * c.z,
+  return {3.2404542 * c.x - 1.5371385 * c.y - 0.4985314 * c.z, -0.9692660 * c.x + 1.8760108 * c.y + 0.0415560 * c.z,
           0.0556434 * c.x - 0.2040259 * c.y + 1.0572252 * c.z};
 }
 
@@ -88,8 +83,7 @@ double planck_radiance(double nm, double kelvin) {
 
 Spectrum Spectrum::blackbody(double kelvin) {
   if (!(kelvin >= 500.0 && kelvin <= 1e6))
-    throw std::invalid_argument("blackbody temperature " + std::to_string(kelvin) +
-                                " K outside 500..1e6 K");
+    throw std::invalid_argument("blackbody temperature " + std::to_string(kelvin) + " K outside 500..1e6 K");
   Spectrum s;
   s.kelvin_ = kelvin;
   return s;
@@ -101,8 +95,7 @@ Spectrum Spectrum::table(std::vector<std::pair<double, double>> points) {
   std::sort(points.begin(), points.end());
   for (std::size_t i = 1; i < points.size(); ++i)
     if (points[i].first == points[i - 1].first)
-      throw std::invalid_argument("table spectrum: wavelength " +
-                                  std::to_string(points[i].first) + " nm given twice");
+      throw std::invalid_argument("table spectrum: wavelength " + std::to_string(points[i].first) + " nm given twice");
   Spectrum s;
   s.points_ = std::move(points);
   s.min_nm_ = s.points_.front().first;
@@ -193,8 +186,7 @@ double Spectrum::integrate_power() const {
   }
   const int n = std::max(2, 2 * static_cast<int>(std::ceil((max_nm_ - min_nm_) / 0.5)));
   const double h = (max_nm_ - min_nm_) / n;
-  for (int i = 0; i <= n; ++i)
-    sum += (i == 0 || i == n ? 1.0 : (i % 2 ? 4.0 : 2.0)) * h / 3.0 * power(min_nm_ + i * h);
+  for (int i = 0; i <= n; ++i) sum += (i == 0 || i == n ? 1.0 : (i % 2 ? 4.0 : 2.0)) * h / 3.0 * power(min_nm_ + i * h);
   return sum;
 }
 

@@ -56,8 +56,8 @@ std::string error_name(int code) {
 
 void check(cl_int code, const char* what) {
   if (code != CL_SUCCESS)
-    throw OpenCLError(std::string("OpenCL: ") + what + " failed: " + error_name(code) + " (" +
-                      std::to_string(code) + ")");
+    throw OpenCLError(std::string("OpenCL: ") + what + " failed: " + error_name(code) + " (" + std::to_string(code) +
+                      ")");
 }
 
 namespace {
@@ -102,10 +102,9 @@ std::vector<cl_platform_id> platforms() {
   cl_uint n = 0;
   cl_int status = clGetPlatformIDs(0, nullptr, &n);
   if (status == -1001 /* CL_PLATFORM_NOT_FOUND_KHR */ || (status == CL_SUCCESS && n == 0))
-    throw NoPlatformError(
-        "no OpenCL platform: the ICD loader found no OpenCL driver (Debian: install "
-        "pocl-opencl-icd; the loader reads /etc/OpenCL/vendors/*.icd, or the directory in "
-        "OCL_ICD_VENDORS). The CPU JIT does not need OpenCL: use --device cpu");
+    throw NoPlatformError("no OpenCL platform: the ICD loader found no OpenCL driver (Debian: install "
+                          "pocl-opencl-icd; the loader reads /etc/OpenCL/vendors/*.icd, or the directory in "
+                          "OCL_ICD_VENDORS). The CPU JIT does not need OpenCL: use --device cpu");
   check(status, "clGetPlatformIDs");
   std::vector<cl_platform_id> ids(n);
   check(clGetPlatformIDs(n, ids.data(), nullptr), "clGetPlatformIDs");
@@ -115,8 +114,8 @@ std::vector<cl_platform_id> platforms() {
 } // namespace
 
 std::string DeviceInfo::label() const {
-  return std::to_string(platform) + ":" + std::to_string(device) + " " + name + " (" +
-         platform_name + ", " + version + ")";
+  return std::to_string(platform) + ":" + std::to_string(device) + " " + name + " (" + platform_name + ", " + version +
+         ")";
 }
 
 std::vector<DeviceInfo> list_devices() {
@@ -188,8 +187,7 @@ DeviceInfo select_device(const std::string& spec) {
   const std::string want = lower(spec);
   for (const DeviceInfo& info : all)
     for (const std::string* text : {&info.name, &info.platform_name, &info.platform_version, &info.version})
-      if (lower(*text).find(want) != std::string::npos)
-      return info;
+      if (lower(*text).find(want) != std::string::npos) return info;
   throw OpenCLError("OpenCL: no device matches '" + spec + "'; the devices are:" + listing());
 }
 

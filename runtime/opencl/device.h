@@ -13,8 +13,8 @@ struct DeviceInfo {
   std::string platform_name, platform_version;
   std::string name, version, driver, type; // type: "CPU", "GPU", "accelerator", "other"
   std::string extensions, il_version;      // il_version: "SPIR-V_1.2 ..." or empty
-  bool spir = false; // cl_khr_spir: takes SPIR 1.2 bitcode
-  bool il = false;   // takes SPIR-V through clCreateProgramWithIL
+  bool spir = false;                       // cl_khr_spir: takes SPIR 1.2 bitcode
+  bool il = false;                         // takes SPIR-V through clCreateProgramWithIL
   bool fp64 = false;
   unsigned compute_units = 0;
   unsigned base_address_align_bits = 0;

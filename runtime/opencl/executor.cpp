@@ -16,9 +16,7 @@ namespace polyc::runtime::opencl {
 
 namespace {
 
-double now_s() {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
-}
+double now_s() { return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count(); }
 
 std::size_t round_up(std::size_t n, std::size_t m) { return (n + m - 1) / m * m; }
 
@@ -31,8 +29,7 @@ cl_device_id device_id(const DeviceInfo& info) {
   cl_uint m = 0;
   check(clGetDeviceIDs(platforms[info.platform], CL_DEVICE_TYPE_ALL, 0, nullptr, &m), "clGetDeviceIDs");
   std::vector<cl_device_id> devices(m);
-  check(clGetDeviceIDs(platforms[info.platform], CL_DEVICE_TYPE_ALL, m, devices.data(), nullptr),
-        "clGetDeviceIDs");
+  check(clGetDeviceIDs(platforms[info.platform], CL_DEVICE_TYPE_ALL, m, devices.data(), nullptr), "clGetDeviceIDs");
   if (info.device >= m) throw OpenCLError("OpenCL: device " + info.label() + " vanished");
   return devices[info.device];
 }
@@ -112,7 +109,7 @@ struct Program::State {
   cl_mem in = nullptr, out = nullptr;
   std::size_t in_bytes = 0, out_bytes = 0;
   std::size_t stride = 0, count = 0, inputs = 0; // of the uploaded rays
-  std::vector<std::uint32_t> last_paths;          // of the last run
+  std::vector<std::uint32_t> last_paths;         // of the last run
   std::mutex mutex;
 
   ~State() {
@@ -126,8 +123,7 @@ struct Program::State {
   }
 
   std::string where() const {
-    return std::string(format_title(image.format)) + " program '" + image.name + "' on " +
-           exec->info.label();
+    return std::string(format_title(image.format)) + " program '" + image.name + "' on " + exec->info.label();
   }
 
   // A buffer of at least `bytes` (grown, never shrunk).
@@ -177,8 +173,7 @@ struct Program::State {
   void launch(std::uint32_t k, std::uint32_t first_slot, std::uint32_t slots, std::uint32_t out_row) {
     Kernel& kn = kernels[k];
     const std::size_t W = std::max<std::uint32_t>(1, image.vector_width);
-    const cl_uint args[] = {static_cast<cl_uint>(stride), static_cast<cl_uint>(count),
-                            kn.table_stride, out_row};
+    const cl_uint args[] = {static_cast<cl_uint>(stride), static_cast<cl_uint>(count), kn.table_stride, out_row};
     check(clSetKernelArg(kn.kernel, 0, sizeof(cl_mem), &in), "clSetKernelArg");
     check(clSetKernelArg(kn.kernel, 1, sizeof(cl_mem), &out), "clSetKernelArg");
     check(clSetKernelArg(kn.kernel, 2, sizeof(cl_mem), &kn.tables), "clSetKernelArg");
@@ -188,8 +183,7 @@ struct Program::State {
     const std::size_t offset[2] = {0, first_slot};
     const std::size_t global[2] = {round_up(items, kn.work_group), slots};
     const std::size_t local[2] = {kn.work_group, 1};
-    cl_int status = clEnqueueNDRangeKernel(exec->queue, kn.kernel, 2, offset, global, local, 0,
-                                           nullptr, nullptr);
+    cl_int status = clEnqueueNDRangeKernel(exec->queue, kn.kernel, 2, offset, global, local, 0, nullptr, nullptr);
     if (status != CL_SUCCESS)
       throw OpenCLError("OpenCL: launching " + image.kernels[k].name + " of " + where() +
                         " failed: " + error_name(status));
@@ -203,9 +197,8 @@ struct Program::State {
                           std::to_string(image.paths.size()) + " paths)");
       const KernelImage& k = image.kernels[image.paths[p].kernel];
       if (k.num_inputs != inputs)
-        throw OpenCLError("OpenCL: path '" + image.paths[p].name + "' has " +
-                          std::to_string(k.num_inputs) + " inputs but " + std::to_string(inputs) +
-                          " were uploaded");
+        throw OpenCLError("OpenCL: path '" + image.paths[p].name + "' has " + std::to_string(k.num_inputs) +
+                          " inputs but " + std::to_string(inputs) + " were uploaded");
     }
     reserve(out, out_bytes, rows_of(paths) * stride * scalar_bytes, CL_MEM_WRITE_ONLY);
     // Consecutive slots of one kernel become one launch.
@@ -229,8 +222,8 @@ struct Program::State {
     if (rows == 0 || count == 0) return;
     cl_int status = CL_SUCCESS;
     const std::size_t bytes = rows * stride * scalar_bytes;
-    auto* mapped = static_cast<const unsigned char*>(clEnqueueMapBuffer(
-        exec->queue, out, CL_TRUE, CL_MAP_READ, 0, bytes, 0, nullptr, nullptr, &status));
+    auto* mapped = static_cast<const unsigned char*>(
+        clEnqueueMapBuffer(exec->queue, out, CL_TRUE, CL_MAP_READ, 0, bytes, 0, nullptr, nullptr, &status));
     check(status, "clEnqueueMapBuffer (outputs)");
     for (std::size_t r = 0; r < rows; ++r)
       std::memcpy(host[r], mapped + r * stride * scalar_bytes, count * scalar_bytes);
@@ -246,8 +239,8 @@ Program::~Program() = default;
 const ProgramImage& Program::image() const { return state_->image; }
 const DeviceInfo& Program::device() const { return state_->exec->info; }
 
-void Program::eval(std::span<const std::uint32_t> paths, const void* const* inputs,
-                   void* const* outputs, std::size_t count) {
+void Program::eval(std::span<const std::uint32_t> paths, const void* const* inputs, void* const* outputs,
+                   std::size_t count) {
   if (paths.empty()) return;
   std::lock_guard lock(state_->mutex);
   const auto& image = state_->image;
@@ -258,8 +251,7 @@ void Program::eval(std::span<const std::uint32_t> paths, const void* const* inpu
   state_->download(outputs);
 }
 
-void Program::eval(std::uint32_t path, const void* const* inputs, void* const* outputs,
-                   std::size_t count) {
+void Program::eval(std::uint32_t path, const void* const* inputs, void* const* outputs, std::size_t count) {
   eval(std::span<const std::uint32_t>(&path, 1), inputs, outputs, count);
 }
 
@@ -283,12 +275,12 @@ std::shared_ptr<Program> Executor::build(const ProgramImage& image, BuildTimes* 
   ps->image = image;
   ps->scalar_bytes = image.scalar == POLYC_FLOAT64 ? 8 : 4;
   if (image.scalar == POLYC_FLOAT64 && !s.info.fp64)
-    throw OpenCLError("OpenCL: " + s.info.label() + " has no double precision (cl_khr_fp64); "
+    throw OpenCLError("OpenCL: " + s.info.label() +
+                      " has no double precision (cl_khr_fp64); "
                       "compile with float precision");
   {
     std::lock_guard lock(s.mutex);
-    const std::string key =
-        std::string(format_name(image.format)) + '\n' + image.build_options + '\n' + image.code;
+    const std::string key = std::string(format_name(image.format)) + '\n' + image.build_options + '\n' + image.code;
     for (const State::Cached& c : s.cache)
       if (c.key == key) {
         ps->program = c.program;
@@ -298,12 +290,10 @@ std::shared_ptr<Program> Executor::build(const ProgramImage& image, BuildTimes* 
       }
     if (!ps->program) {
       if (!accepts(s.info, image.format))
-        throw OpenCLError(std::string("OpenCL: ") + s.info.label() + " does not take " +
-                          format_title(image.format) +
-                          (image.format == CodeFormat::spir ? " (it reports no cl_khr_spir)"
-                                                            : " (it reports no SPIR-V IL version)") +
-                          "; compile for --target=" +
-                          format_name(preferred_format(s.info)) + " instead");
+        throw OpenCLError(
+            std::string("OpenCL: ") + s.info.label() + " does not take " + format_title(image.format) +
+            (image.format == CodeFormat::spir ? " (it reports no cl_khr_spir)" : " (it reports no SPIR-V IL version)") +
+            "; compile for --target=" + format_name(preferred_format(s.info)) + " instead");
       double t0 = now_s();
       cl_int status = CL_SUCCESS;
       cl_program program = nullptr;
@@ -312,14 +302,11 @@ std::shared_ptr<Program> Executor::build(const ProgramImage& image, BuildTimes* 
       case CodeFormat::spir: {
         const auto* bytes = reinterpret_cast<const unsigned char*>(image.code.data());
         cl_int binary_status = CL_SUCCESS;
-        program = clCreateProgramWithBinary(s.context, 1, &s.device, &length, &bytes,
-                                            &binary_status, &status);
+        program = clCreateProgramWithBinary(s.context, 1, &s.device, &length, &bytes, &binary_status, &status);
         if (status == CL_SUCCESS) status = binary_status;
         break;
       }
-      case CodeFormat::spirv:
-        program = clCreateProgramWithIL(s.context, image.code.data(), length, &status);
-        break;
+      case CodeFormat::spirv: program = clCreateProgramWithIL(s.context, image.code.data(), length, &status); break;
       case CodeFormat::opencl_c: {
         const char* text = image.code.c_str();
         program = clCreateProgramWithSource(s.context, 1, &text, &length, &status);
@@ -328,9 +315,8 @@ std::shared_ptr<Program> Executor::build(const ProgramImage& image, BuildTimes* 
       }
       if (status != CL_SUCCESS) {
         if (program) clReleaseProgram(program);
-        throw OpenCLError(std::string("OpenCL: ") + s.info.label() + " rejected the " +
-                          format_title(image.format) + " of '" + image.name + "': " +
-                          error_name(status));
+        throw OpenCLError(std::string("OpenCL: ") + s.info.label() + " rejected the " + format_title(image.format) +
+                          " of '" + image.name + "': " + error_name(status));
       }
       t.create = now_s() - t0;
       t0 = now_s();
@@ -338,9 +324,9 @@ std::shared_ptr<Program> Executor::build(const ProgramImage& image, BuildTimes* 
       if (status != CL_SUCCESS) {
         std::string log = build_log(program, s.device);
         clReleaseProgram(program);
-        throw OpenCLError(std::string("OpenCL: building the ") + format_title(image.format) +
-                          " program '" + image.name + "' for " + s.info.label() + " failed (" +
-                          error_name(status) + "); build log:\n" + log);
+        throw OpenCLError(std::string("OpenCL: building the ") + format_title(image.format) + " program '" +
+                          image.name + "' for " + s.info.label() + " failed (" + error_name(status) +
+                          "); build log:\n" + log);
       }
       t.build = now_s() - t0;
       clRetainProgram(program);
@@ -355,8 +341,8 @@ std::shared_ptr<Program> Executor::build(const ProgramImage& image, BuildTimes* 
   std::vector<std::vector<const PathImage*>> slots(image.kernels.size());
   for (const PathImage& p : image.paths) {
     if (p.kernel >= image.kernels.size())
-      throw OpenCLError("OpenCL: path '" + p.name + "' names kernel " + std::to_string(p.kernel) +
-                        " of " + std::to_string(image.kernels.size()));
+      throw OpenCLError("OpenCL: path '" + p.name + "' names kernel " + std::to_string(p.kernel) + " of " +
+                        std::to_string(image.kernels.size()));
     auto& list = slots[p.kernel];
     if (list.size() <= p.slot) list.resize(p.slot + 1, nullptr);
     list[p.slot] = &p;
@@ -367,13 +353,11 @@ std::shared_ptr<Program> Executor::build(const ProgramImage& image, BuildTimes* 
     cl_int status = CL_SUCCESS;
     kn.kernel = clCreateKernel(ps->program, ki.name.c_str(), &status);
     if (status != CL_SUCCESS)
-      throw OpenCLError("OpenCL: kernel '" + ki.name + "' of " + ps->where() + ": " +
-                        error_name(status));
+      throw OpenCLError("OpenCL: kernel '" + ki.name + "' of " + ps->where() + ": " + error_name(status));
     std::size_t max_group = 1, multiple = 1;
-    clGetKernelWorkGroupInfo(kn.kernel, s.device, CL_KERNEL_WORK_GROUP_SIZE, sizeof max_group,
-                             &max_group, nullptr);
-    clGetKernelWorkGroupInfo(kn.kernel, s.device, CL_KERNEL_PREFERRED_WORK_GROUP_SIZE_MULTIPLE,
-                             sizeof multiple, &multiple, nullptr);
+    clGetKernelWorkGroupInfo(kn.kernel, s.device, CL_KERNEL_WORK_GROUP_SIZE, sizeof max_group, &max_group, nullptr);
+    clGetKernelWorkGroupInfo(kn.kernel, s.device, CL_KERNEL_PREFERRED_WORK_GROUP_SIZE_MULTIPLE, sizeof multiple,
+                             &multiple, nullptr);
     // Large enough groups for PoCL to pack work-items into SIMD lanes (and for GPUs to fill a
     // warp), small enough that short batches are not mostly padding.
     std::size_t want = s.options.work_group ? s.options.work_group
@@ -387,9 +371,8 @@ std::shared_ptr<Program> Executor::build(const ProgramImage& image, BuildTimes* 
       const PathImage* p = slots[k][slot];
       if (!p) continue;
       if (p->table.size() != ki.table_length)
-        throw OpenCLError("OpenCL: path '" + p->name + "' has a table of " +
-                          std::to_string(p->table.size()) + " entries; kernel '" + ki.name +
-                          "' reads " + std::to_string(ki.table_length));
+        throw OpenCLError("OpenCL: path '" + p->name + "' has a table of " + std::to_string(p->table.size()) +
+                          " entries; kernel '" + ki.name + "' reads " + std::to_string(ki.table_length));
       unsigned char* row = data.data() + slot * kn.table_stride * elem;
       for (std::size_t i = 0; i < p->table.size(); ++i) {
         if (elem == 8) {
@@ -400,8 +383,7 @@ std::shared_ptr<Program> Executor::build(const ProgramImage& image, BuildTimes* 
         }
       }
     }
-    kn.tables = clCreateBuffer(s.context, CL_MEM_READ_ONLY | CL_MEM_COPY_HOST_PTR, data.size(),
-                               data.data(), &status);
+    kn.tables = clCreateBuffer(s.context, CL_MEM_READ_ONLY | CL_MEM_COPY_HOST_PTR, data.size(), data.data(), &status);
     check(status, "clCreateBuffer (coefficient tables)");
   }
   t.kernels = now_s() - t0;

@@ -15,9 +15,9 @@
 namespace polyc::runtime::opencl {
 
 struct ExecutorOptions {
-  std::string device;          // select_device() spec; "" the first device
-  std::size_t work_group = 0;  // work-items per group along the rays; 0: chosen per kernel
-  bool warm_up = true;         // run every kernel once at build (PoCL compiles at first launch)
+  std::string device;         // select_device() spec; "" the first device
+  std::size_t work_group = 0; // work-items per group along the rays; 0: chosen per kernel
+  bool warm_up = true;        // run every kernel once at build (PoCL compiles at first launch)
 };
 
 // Seconds of each step from image to a program that has run: create (clCreateProgramWith*),
@@ -66,10 +66,8 @@ public:
   // inputs[v][r]: input v of ray r in physical units; outputs are the paths' outputs one after
   // another: outputs[row(k) + o][r] receives output o of paths[k], row(k) the sum of the output
   // counts of paths[0..k). Arrays hold the image's scalar type (float or double).
-  void eval(std::span<const std::uint32_t> paths, const void* const* inputs,
-            void* const* outputs, std::size_t count);
-  void eval(std::uint32_t path, const void* const* inputs, void* const* outputs,
-            std::size_t count);
+  void eval(std::span<const std::uint32_t> paths, const void* const* inputs, void* const* outputs, std::size_t count);
+  void eval(std::uint32_t path, const void* const* inputs, void* const* outputs, std::size_t count);
 
   // The same in steps, for rays that stay on the device: upload, run any number of times,
   // download the outputs of the last run.

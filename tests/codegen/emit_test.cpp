@@ -35,7 +35,8 @@ TEST_CASE("emit asm has vector FMAs, emit obj is an ELF object", "[codegen][emit
   CHECK_THAT(s, Catch::Contains("ymm"));
   std::string obj = emit(ghosts, o, EmitKind::object);
   REQUIRE(obj.size() > 64);
-  CHECK(obj.substr(0, 4) == "\x7f" "ELF");
+  CHECK(obj.substr(0, 4) == "\x7f"
+                            "ELF");
 }
 
 TEST_CASE("the C header names paths, inputs and outputs", "[codegen][emit]") {

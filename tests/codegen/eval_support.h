@@ -3,8 +3,8 @@
 #include "polyc/module.h"
 #include "synthetic_systems.h"
 
-#include <cmath>
 #include <algorithm>
+#include <cmath>
 #include <limits>
 #include <vector>
 

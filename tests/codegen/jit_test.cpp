@@ -14,8 +14,7 @@ namespace {
 // Worst agreement over all paths of a module on `n` random rays; for float the ulps are
 // divided by each path's tolerance, so a result below 1 passes.
 template <class T>
-testing::Agreement check_module(const std::vector<poly::PolySystem>& systems, const Options& o,
-                                std::size_t n = 203) {
+testing::Agreement check_module(const std::vector<poly::PolySystem>& systems, const Options& o, std::size_t n = 203) {
   runtime::Module m = compile_jit(systems, o);
   REQUIRE(m.paths().size() == systems.size());
   testing::Agreement worst;
@@ -41,8 +40,7 @@ Options options(Precision p, CodeShape shape = CodeShape::shared_tables) {
 
 } // namespace
 
-TEST_CASE("JIT agrees with the reference: double within 1e-12, float within a few ulp",
-          "[codegen][jit]") {
+TEST_CASE("JIT agrees with the reference: double within 1e-12, float within a few ulp", "[codegen][jit]") {
   auto ghosts = testing::ghost_family(12, {5, 3, 9}, 21, 0.5);
   auto image = testing::optics_system({6, 5, 9}, 3, "image");
   ghosts.push_back(image);
@@ -77,8 +75,8 @@ TEST_CASE("ray counts around the vector width exercise the staged tail", "[codeg
   Options o = options(Precision::f64);
   runtime::Module m = compile_jit(systems, o);
   const unsigned w = m.info().vector_width;
-  for (std::size_t n : {std::size_t{0}, std::size_t{1}, std::size_t{w - 1}, std::size_t{w},
-                        std::size_t{w + 1}, std::size_t{3 * w + 5}, std::size_t{1000}}) {
+  for (std::size_t n : {std::size_t{0}, std::size_t{1}, std::size_t{w - 1}, std::size_t{w}, std::size_t{w + 1},
+                        std::size_t{3 * w + 5}, std::size_t{1000}}) {
     INFO("count " << n);
     auto rays = testing::random_rays(systems[0], n, n + 1);
     auto got = testing::run_path<double>(m, m.paths()[0], rays); // throws on writes past n
@@ -199,8 +197,7 @@ TEST_CASE("a host can refit: its own table for a kernel's pattern", "[codegen][j
     for (std::uint32_t t = k.output_begin[o]; t < k.output_begin[o + 1]; ++t) {
       double c = 0;
       for (const poly::Term& term : s.outputs[o].terms)
-        if (std::equal(term.exponents.begin(), term.exponents.begin() + k.num_inputs,
-                       k.exponents + t * k.num_inputs))
+        if (std::equal(term.exponents.begin(), term.exponents.begin() + k.num_inputs, k.exponents + t * k.num_inputs))
           c = term.coefficient;
       table.push_back(c);
     }
@@ -215,8 +212,7 @@ TEST_CASE("a host can refit: its own table for a kernel's pattern", "[codegen][j
   CHECK(testing::compare<double>(s, rays, out).worst < 1e-12);
 }
 
-TEST_CASE("many paths on the same rays: eval_paths equals path-by-path evaluation",
-          "[codegen][jit][paths]") {
+TEST_CASE("many paths on the same rays: eval_paths equals path-by-path evaluation", "[codegen][jit][paths]") {
   auto ghosts = testing::ghost_family(37, {5, 3, 9}, 12, 0.3);
   ghosts.push_back(testing::optics_system({4, 3, 4}, 3, "image")); // another kernel
   for (Precision prec : {Precision::f64, Precision::f32}) {

@@ -47,8 +47,7 @@ TEST_CASE("folded constants give one kernel per path", "[codegen][plan]") {
   for (const KernelSpec& k : plan.kernels) CHECK(k.folded);
 }
 
-TEST_CASE("monomial tree: one multiply per monomial, each node its parent times one input",
-          "[codegen][plan]") {
+TEST_CASE("monomial tree: one multiply per monomial, each node its parent times one input", "[codegen][plan]") {
   for (int degree : {1, 3, 5, 7}) {
     SyntheticShape shape{5, degree, 9};
     auto s = testing::optics_system(shape, 11, "image");
@@ -75,8 +74,7 @@ TEST_CASE("monomial tree: one multiply per monomial, each node its parent times 
   }
 }
 
-TEST_CASE("graded order matches compiler/poly: degree, then first variable most significant",
-          "[codegen][plan]") {
+TEST_CASE("graded order matches compiler/poly: degree, then first variable most significant", "[codegen][plan]") {
   poly::Exponents x2{2}, xy{1, 1}, y2{0, 2}, x{1};
   CHECK(graded_less(x, x2, 2));
   CHECK(graded_less(x2, xy, 2));
@@ -192,8 +190,8 @@ TEST_CASE("a merged plan prints the paths that read zeros for missing terms", "[
   REQUIRE(paths.size() == 200);
   int pruned_lines = 0, pruned_plans = 0;
   for (std::size_t p = 0; p < paths.size(); ++p) {
-    CHECK_THAT(paths[p], Catch::EndsWith("-> k0: " + std::to_string(plan.paths[p].nonzero_terms) + " of " + total +
-                                         " terms"));
+    CHECK_THAT(paths[p],
+               Catch::EndsWith("-> k0: " + std::to_string(plan.paths[p].nonzero_terms) + " of " + total + " terms"));
     pruned_lines += !Catch::EndsWith(" " + total + " of " + total + " terms").match(paths[p]);
     pruned_plans += std::to_string(plan.paths[p].nonzero_terms) != total;
   }

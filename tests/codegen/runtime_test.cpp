@@ -10,7 +10,7 @@
 using namespace polyc;
 
 static_assert(sizeof(polyc_input) == 24);
-static_assert(sizeof(polyc_path) == 96); // version 2: + method, max_error, rms_error, error_rays
+static_assert(sizeof(polyc_path) == 96);                  // version 2: + method, max_error, rms_error, error_rays
 static_assert(offsetof(polyc_path, flops_per_ray) == 60); // the version-1 fields keep their offsets
 static_assert(offsetof(polyc_path, method) == 64);
 static_assert(offsetof(polyc_path, max_error) == 72);

@@ -12,9 +12,7 @@ using namespace polyc;
 using namespace polyc::codegen;
 
 namespace {
-std::string temp_path(const std::string& name) {
-  return (std::filesystem::path(POLYC_TEST_TMPDIR) / name).string();
-}
+std::string temp_path(const std::string& name) { return (std::filesystem::path(POLYC_TEST_TMPDIR) / name).string(); }
 } // namespace
 
 TEST_CASE("the shared object computes bit for bit what the JIT computes", "[codegen][so]") {
@@ -68,8 +66,7 @@ TEST_CASE("folded-constant shared objects agree with the table-driven JIT", "[co
 }
 
 TEST_CASE("opening something that is not a polyc module explains itself", "[codegen][so]") {
-  CHECK_THROWS_WITH(runtime::Module::open(temp_path("does_not_exist.so")),
-                    Catch::Contains("cannot load polyc module"));
+  CHECK_THROWS_WITH(runtime::Module::open(temp_path("does_not_exist.so")), Catch::Contains("cannot load polyc module"));
   // A shared object without the descriptor symbol.
   std::string libm = "libm.so.6";
   CHECK_THROWS_WITH(runtime::Module::open(libm), Catch::Contains("not a polyc module"));
@@ -78,8 +75,7 @@ TEST_CASE("opening something that is not a polyc module explains itself", "[code
 TEST_CASE("a failing link reports the linker", "[codegen][so]") {
   auto ghosts = testing::ghost_family(1, {4, 2, 4}, 5);
   Options o;
-  CHECK_THROWS_WITH(compile_shared_object(ghosts, o, temp_path("x.so"), nullptr,
-                                          "polyc-no-such-linker"),
+  CHECK_THROWS_WITH(compile_shared_object(ghosts, o, temp_path("x.so"), nullptr, "polyc-no-such-linker"),
                     Catch::Contains("polyc-no-such-linker"));
   CHECK_THROWS_WITH(compile_shared_object(ghosts, o, "/nonexistent-dir/x.so"),
                     Catch::Contains("linking /nonexistent-dir/x.so"));

@@ -9,23 +9,20 @@ namespace polyc::testing {
 namespace {
 
 const char* const kInputNames[] = {"x", "y", "dx", "dy", "lambda", "zoom", "v6", "v7"};
-const char* const kOutputNames[] = {"x", "y", "dx", "dy", "stop1_x", "stop1_y", "stop2_x",
-                                    "stop2_y", "T"};
+const char* const kOutputNames[] = {"x", "y", "dx", "dy", "stop1_x", "stop1_y", "stop2_x", "stop2_y", "T"};
 
 poly::Variable input(int v) {
   switch (v) {
   case 0:
-  case 1: return {kInputNames[v], 0.0, 12.5};  // mm on the entrance pupil
+  case 1: return {kInputNames[v], 0.0, 12.5}; // mm on the entrance pupil
   case 2:
-  case 3: return {kInputNames[v], 0.0, 0.35};  // direction components
+  case 3: return {kInputNames[v], 0.0, 0.35};    // direction components
   case 4: return {kInputNames[v], 550.0, 170.0}; // nm
   default: return {kInputNames[v], 0.5, 0.5};
   }
 }
 
-std::string output_name(int o) {
-  return o < 9 ? kOutputNames[o] : "o" + std::to_string(o);
-}
+std::string output_name(int o) { return o < 9 ? kOutputNames[o] : "o" + std::to_string(o); }
 
 // 0: x-like (odd x, even y), 1: y-like, 2: even/even (transmittance).
 int output_kind(int o) {
@@ -66,8 +63,7 @@ std::vector<std::vector<poly::Exponents>> optics_pattern(const SyntheticShape& s
       if (shape.inputs >= 4) {
         int px = (e[0] + e[2]) % 2, py = (e[1] + e[3]) % 2;
         int kind = output_kind(o);
-        bool ok = kind == 0 ? (px == 1 && py == 0) : kind == 1 ? (px == 0 && py == 1)
-                                                               : (px == 0 && py == 0);
+        bool ok = kind == 0 ? (px == 1 && py == 0) : kind == 1 ? (px == 0 && py == 1) : (px == 0 && py == 0);
         if (!ok) continue;
       }
       pattern[o].push_back(e);
@@ -75,8 +71,7 @@ std::vector<std::vector<poly::Exponents>> optics_pattern(const SyntheticShape& s
   return pattern;
 }
 
-poly::PolySystem optics_system(const SyntheticShape& shape, std::uint64_t seed,
-                               const std::string& name, double keep) {
+poly::PolySystem optics_system(const SyntheticShape& shape, std::uint64_t seed, const std::string& name, double keep) {
   std::mt19937_64 rng(seed);
   std::normal_distribution<double> normal;
   std::uniform_real_distribution<double> uniform;
@@ -100,8 +95,7 @@ poly::PolySystem optics_system(const SyntheticShape& shape, std::uint64_t seed,
   return s;
 }
 
-std::vector<poly::PolySystem> ghost_family(int count, const SyntheticShape& shape,
-                                           std::uint64_t seed, double pruned) {
+std::vector<poly::PolySystem> ghost_family(int count, const SyntheticShape& shape, std::uint64_t seed, double pruned) {
   std::vector<poly::PolySystem> family;
   std::mt19937_64 rng(seed);
   std::uniform_real_distribution<double> uniform;
@@ -109,15 +103,14 @@ std::vector<poly::PolySystem> ghost_family(int count, const SyntheticShape& shap
   int i = 1, j = 2;
   for (int g = 0; g < count; ++g) {
     double keep = uniform(rng) < pruned ? 0.93 : 1.0;
-    family.push_back(optics_system(shape, seed * 7919 + g, "ghost_" + std::to_string(i) + "_" +
-                                                               std::to_string(j), keep));
+    family.push_back(
+        optics_system(shape, seed * 7919 + g, "ghost_" + std::to_string(i) + "_" + std::to_string(j), keep));
     if (++i == j) i = 1, ++j;
   }
   return family;
 }
 
-std::vector<std::vector<double>> random_rays(const poly::PolySystem& s, std::size_t n,
-                                             std::uint64_t seed) {
+std::vector<std::vector<double>> random_rays(const poly::PolySystem& s, std::size_t n, std::uint64_t seed) {
   std::mt19937_64 rng(seed);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   std::vector<std::vector<double>> rays(s.inputs.size(), std::vector<double>(n));

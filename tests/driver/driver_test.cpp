@@ -58,8 +58,8 @@ TEST_CASE("every stage runs in order, is timed, and prints a dump of its own", "
 
 TEST_CASE("unknown stages are refused with the list of stages", "[driver]") {
   std::ostringstream out;
-  CHECK_THROWS_WITH(driver::Instrumentation({"lowering"}, &out), Catch::Contains("unknown stage 'lowering'") &&
-                                                                      Catch::Contains("setup") && Catch::Contains("asm"));
+  CHECK_THROWS_WITH(driver::Instrumentation({"lowering"}, &out),
+                    Catch::Contains("unknown stage 'lowering'") && Catch::Contains("setup") && Catch::Contains("asm"));
   CHECK_NOTHROW(driver::Instrumentation({"binding"}, &out, {"binding"}));
 }
 

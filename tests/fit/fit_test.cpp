@@ -98,8 +98,7 @@ TEST_CASE("a polynomial inside the basis is recovered to rounding, in either bas
       REQUIRE(r.system.outputs[k].terms.size() == taylor.outputs[k].terms.size());
       for (std::size_t t = 0; t < taylor.outputs[k].terms.size(); ++t) {
         CHECK(r.system.outputs[k].terms[t].exponents == taylor.outputs[k].terms[t].exponents);
-        CHECK(r.system.outputs[k].terms[t].coefficient ==
-              Approx(taylor.outputs[k].terms[t].coefficient).margin(1e-10));
+        CHECK(r.system.outputs[k].terms[t].coefficient == Approx(taylor.outputs[k].terms[t].coefficient).margin(1e-10));
       }
       CHECK(r.outputs[k].train_max < 1e-12);
     }
@@ -251,8 +250,8 @@ TEST_CASE("the exchange with a pool brings the maximum over unseen rays down to 
   const FitResult exchanged = fit_exchange(taylor, training, pool, o, xo, &report);
   const double plain_test = measure(plain.system, test).position_max;
   const double exchanged_test = measure(exchanged.system, test).position_max;
-  INFO("test max: plain " << plain_test << ", exchange " << exchanged_test << " after " << report.rounds
-                          << " rounds, " << report.added << " rays added");
+  INFO("test max: plain " << plain_test << ", exchange " << exchanged_test << " after " << report.rounds << " rounds, "
+                          << report.added << " rays added");
   CHECK(report.rounds >= 1);
   CHECK(report.added > 0);
   REQUIRE(report.pool_max.size() >= 2);
@@ -281,7 +280,8 @@ TEST_CASE("piecewise rings beat one polynomial of the same degree and keep its m
   CHECK(pw.system.breaks[0] < pw.system.breaks[1]);
   const double piecewise = measure(pw.system, test).position_max;
   INFO("single " << single << ", 3 rings " << piecewise);
-  CHECK(piecewise < 0.95 * single); // measured: 0.166 vs 0.188 (the corners of the box, where the error peaks, span all rings)
+  CHECK(piecewise <
+        0.95 * single); // measured: 0.166 vs 0.188 (the corners of the box, where the error peaks, span all rings)
   for (const auto& piece : pw.system.pieces)
     for (std::size_t k = 0; k < 2; ++k) CHECK(piece.outputs[k].terms.size() <= taylor.outputs[k].terms.size());
   CHECK(piecewise_flops(pw.system) <= cost_of(taylor).flops + 5);

@@ -17,8 +17,8 @@ std::vector<double> random_matrix(int m, int n, std::uint64_t seed) {
   return a; // row-major
 }
 
-std::vector<double> solve_in_blocks(const std::vector<double>& A, int m, int n, const std::vector<double>& b,
-                                    int block, double* rss = nullptr) {
+std::vector<double> solve_in_blocks(const std::vector<double>& A, int m, int n, const std::vector<double>& b, int block,
+                                    double* rss = nullptr) {
   StreamingQR qr(n);
   for (int start = 0; start < m; start += block) {
     const int k = std::min(block, m - start);

@@ -2,10 +2,10 @@
 // whole plausible domain. The fitted polynomial must beat the Taylor polynomial of the same degree
 // and basis, sampling and fitting must be deterministic for a seed, and degenerate domains must
 // be reported.
+#include "compiler/driver/driver.h"
 #include "compiler/fit/cost.h"
 #include "compiler/fit/path_fit.h"
 #include "compiler/fit/path_lens.h"
-#include "compiler/driver/driver.h"
 #include "compiler/fit/rng.h"
 #include "frontend/load.h"
 
@@ -81,7 +81,8 @@ TEST_CASE("on the tessar, fitted polynomials beat Taylor of the same degree over
     CHECK(mm.fitted.position_max < 0.2 * mm.taylor.position_max);
     CHECK(mm.fitted.position_max < lsq.fitted.position_max);
     CHECK(lsq.fitted.position_rms < lsq.taylor.position_rms);
-    for (const char* out : {"x", "y", "stop1_x", "stop1_y"}) CHECK(mm.fitted.find(out)->max_abs < mm.taylor.find(out)->max_abs);
+    for (const char* out : {"x", "y", "stop1_x", "stop1_y"})
+      CHECK(mm.fitted.find(out)->max_abs < mm.taylor.find(out)->max_abs);
     // The same monomials: no more FLOPs per ray than Taylor.
     CHECK(cost_of(mm.fit.system).flops <= cost_of(t.taylor).flops);
     for (std::size_t k = 0; k < t.taylor.outputs.size(); ++k)

@@ -10,9 +10,7 @@
 using namespace polyc::flare;
 
 namespace {
-std::string temp_path(const char* name) {
-  return (std::filesystem::temp_directory_path() / name).string();
-}
+std::string temp_path(const char* name) { return (std::filesystem::temp_directory_path() / name).string(); }
 Image gradient(int w, int h) {
   Image im(w, h);
   for (int j = 0; j < h; ++j)
@@ -34,8 +32,7 @@ TEST_CASE("EXR float round trip keeps values and string attributes", "[exr]") {
   REQUIRE(back.height() == 7);
   CHECK(meta["lens"] == "tessar.lens");
   CHECK(meta["samples"] == "1024");
-  for (std::size_t k = 0; k < im.data().size(); ++k)
-    REQUIRE(back.data()[k] == Approx(im.data()[k]).epsilon(1e-7));
+  for (std::size_t k = 0; k < im.data().size(); ++k) REQUIRE(back.data()[k] == Approx(im.data()[k]).epsilon(1e-7));
   std::remove(path.c_str());
 }
 
@@ -50,8 +47,7 @@ TEST_CASE("EXR half round trip is within half precision", "[exr]") {
 }
 
 TEST_CASE("Unwritable paths are errors that name the file", "[exr]") {
-  CHECK_THROWS_WITH(write_exr("/nonexistent-dir/x.exr", gradient(2, 2), {}),
-                    Catch::Contains("/nonexistent-dir/x.exr"));
+  CHECK_THROWS_WITH(write_exr("/nonexistent-dir/x.exr", gradient(2, 2), {}), Catch::Contains("/nonexistent-dir/x.exr"));
   CHECK_THROWS_WITH(read_exr("/nonexistent-dir/x.exr"), Catch::Contains("cannot read"));
   CHECK_THROWS_WITH(write_png_preview("/nonexistent-dir/x.png", gradient(2, 2)),
                     Catch::Contains("/nonexistent-dir/x.png"));

@@ -1,9 +1,9 @@
 // The interpreted-PolySystem back end: name mapping, normalization, errors, and that it renders
 // the same image as the same map written by hand.
-#include "tools/polyflare/poly_system_evaluator.h"
-#include "runtime/flare/renderer.h"
 #include "polyc/polyc.h"
+#include "runtime/flare/renderer.h"
 #include "synthetic_lens.h"
+#include "tools/polyflare/poly_system_evaluator.h"
 
 #include <catch2/catch.hpp>
 
@@ -16,8 +16,7 @@ namespace {
 poly::Term term(double c, int ex, int ey, int edx, int edy, int el = 0) {
   poly::Term t;
   t.coefficient = c;
-  t.exponents = {std::uint8_t(ex), std::uint8_t(ey), std::uint8_t(edx), std::uint8_t(edy),
-                 std::uint8_t(el)};
+  t.exponents = {std::uint8_t(ex), std::uint8_t(ey), std::uint8_t(edx), std::uint8_t(edy), std::uint8_t(el)};
   return t;
 }
 
@@ -66,8 +65,7 @@ TEST_CASE("PolySystem interface errors name the path and the variable", "[poly-e
   test::LinearPath p = test::simple_ghost("ghost_1_2");
   poly::PolySystem zoomed = linear_ghost_system(p, false);
   zoomed.inputs.push_back({"zoom", 0.5, 0.5});
-  CHECK_THROWS_WITH(PolySystemEvaluator({zoomed}), Catch::Contains("ghost_1_2") &&
-                                                       Catch::Contains("'zoom'"));
+  CHECK_THROWS_WITH(PolySystemEvaluator({zoomed}), Catch::Contains("ghost_1_2") && Catch::Contains("'zoom'"));
   CHECK_NOTHROW(PolySystemEvaluator({zoomed}, {{"zoom", 0.25}}));
   poly::PolySystem no_y = linear_ghost_system(p, false);
   no_y.outputs.erase(no_y.outputs.begin() + 1);

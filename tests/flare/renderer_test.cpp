@@ -138,8 +138,7 @@ TEST_CASE("A polygonal iris passes its area's share of the light", "[renderer]")
   const RenderResult circle = FlareRenderer(lens, s).render({0}, white_light());
   s.iris = Iris(10.0, 6, 15.0);
   const RenderResult hex = FlareRenderer(lens, s).render({0}, white_light());
-  CHECK(hex.total_flux() / circle.total_flux() ==
-        Approx(s.iris.area() / Iris(10.0).area()).epsilon(0.005));
+  CHECK(hex.total_flux() / circle.total_flux() == Approx(s.iris.area() / Iris(10.0).area()).epsilon(0.005));
 }
 
 TEST_CASE("Every stop pass is tested", "[renderer]") {
@@ -187,8 +186,7 @@ TEST_CASE("A near light: diverging rays and inverse-square irradiance", "[render
 }
 
 TEST_CASE("Top-K keeps the brightest paths by the pilot's estimate", "[renderer]") {
-  LinearPath a = simple_ghost("ghost_1_2"), b = simple_ghost("ghost_1_3"),
-             c = simple_ghost("ghost_2_3");
+  LinearPath a = simple_ghost("ghost_1_2"), b = simple_ghost("ghost_1_3"), c = simple_ghost("ghost_2_3");
   a.t0 = 0.01, b.t0 = 0.001, c.t0 = 0.1;
   SyntheticLens lens({a, b, c});
   FlareRenderer renderer(lens, small_settings());

@@ -74,8 +74,7 @@ TEST_CASE("Polygonal iris: vertices on the circle, edges at the apothem, rotatio
     int inside = 0;
     const int n = 800;
     for (int j = 0; j < n; ++j)
-      for (int i = 0; i < n; ++i)
-        inside += p.contains(-10 + 20.0 * (i + 0.5) / n, -10 + 20.0 * (j + 0.5) / n);
+      for (int i = 0; i < n; ++i) inside += p.contains(-10 + 20.0 * (i + 0.5) / n, -10 + 20.0 * (j + 0.5) / n);
     CHECK(inside * 400.0 / (double(n) * n) == Approx(p.area()).epsilon(0.005));
   }
   CHECK(Iris(10.0, 6).area() == Approx(1.5 * std::sqrt(3.0) * 100.0));

@@ -3,8 +3,8 @@
 #include "frontend/glass_catalog.h"
 #include "frontend/media.h"
 
-#include <catch2/catch.hpp>
 #include <algorithm>
+#include <catch2/catch.hpp>
 #include <cmath>
 #include <vector>
 
@@ -17,7 +17,7 @@ TEST_CASE("Abbe model reproduces nd at the d line and Vd from F and C exactly", 
     const double n_d = m.index(kLambdaD_nm), n_F = m.index(kLambdaF_nm), n_C = m.index(kLambdaC_nm);
     CHECK(n_d == Approx(nd).epsilon(1e-14));
     CHECK((n_d - 1) / (n_F - n_C) == Approx(vd).epsilon(1e-12));
-    CHECK(n_F > n_d);  // normal dispersion: blue is refracted more
+    CHECK(n_F > n_d); // normal dispersion: blue is refracted more
     CHECK(n_d > n_C);
   }
 }
@@ -60,9 +60,9 @@ TEST_CASE("the Abbe model follows real glasses in the visible band", "[dispersio
   }
   std::sort(worst_visible.begin(), worst_visible.end());
   std::sort(worst_wide.begin(), worst_wide.end());
-  CHECK(worst_visible[worst_visible.size() / 2] < 3.5e-4);  // median glass, 440–660 nm
-  CHECK(worst_visible.back() < 5.5e-3);                      // worst glass (P-SF68)
-  CHECK(worst_wide[worst_wide.size() / 2] < 1.1e-3);         // median glass, 400–700 nm
+  CHECK(worst_visible[worst_visible.size() / 2] < 3.5e-4); // median glass, 440–660 nm
+  CHECK(worst_visible.back() < 5.5e-3);                    // worst glass (P-SF68)
+  CHECK(worst_wide[worst_wide.size() / 2] < 1.1e-3);       // median glass, 400–700 nm
 }
 
 TEST_CASE("constant media do not disperse", "[dispersion]") {
@@ -78,7 +78,9 @@ TEST_CASE("constant media do not disperse", "[dispersion]") {
 // A minimal stand-in for a series type: refractive_index must only need + - * / with double
 // and an ADL sqrt, so the compiler's Tps can use it with wavelength as a variable.
 namespace dual_test {
-struct Dual { double v, d; };
+struct Dual {
+  double v, d;
+};
 inline Dual operator+(Dual a, Dual b) { return {a.v + b.v, a.d + b.d}; }
 inline Dual operator-(Dual a, Dual b) { return {a.v - b.v, a.d - b.d}; }
 inline Dual operator*(Dual a, Dual b) { return {a.v * b.v, a.v * b.d + a.d * b.v}; }
@@ -89,8 +91,11 @@ inline Dual operator-(Dual a, double b) { return {a.v - b, a.d}; }
 inline Dual operator*(double a, Dual b) { return {a * b.v, a * b.d}; }
 inline Dual operator*(Dual a, double b) { return {a.v * b, a.d * b}; }
 inline Dual operator/(double a, Dual b) { return {a / b.v, -a * b.d / (b.v * b.v)}; }
-inline Dual sqrt(Dual a) { double s = std::sqrt(a.v); return {s, a.d / (2 * s)}; }
-}  // namespace dual_test
+inline Dual sqrt(Dual a) {
+  double s = std::sqrt(a.v);
+  return {s, a.d / (2 * s)};
+}
+} // namespace dual_test
 
 TEST_CASE("refractive_index works on a differentiable scalar type", "[dispersion]") {
   using dual_test::Dual;
@@ -102,7 +107,7 @@ TEST_CASE("refractive_index works on a differentiable scalar type", "[dispersion
     const double fd = (index_at(*d, l + h) - index_at(*d, l - h)) / (2 * h);
     CHECK(n.v == Approx(index_at(*d, l)).epsilon(1e-15));
     CHECK(n.d == Approx(fd).epsilon(1e-6));
-    CHECK(n.d < 0);  // dn/dλ < 0 in the visible
+    CHECK(n.d < 0); // dn/dλ < 0 in the visible
   }
   Dual c = refractive_index<Dual>(make_constant(1.5).dispersion, Dual{500, 1.0});
   CHECK(c.v == 1.5);

@@ -23,7 +23,7 @@ lens "doublet" {
 }
 )";
 
-}  // namespace
+} // namespace
 
 TEST_CASE("a lens parses into surfaces with z positions and media", "[dsl]") {
   LensFile f = parse_lens_string(kDoublet, "doublet.lens");
@@ -37,7 +37,7 @@ TEST_CASE("a lens parses into surfaces with z positions and media", "[dsl]") {
   CHECK(l.surfaces[0].shape == SurfaceShape::Flat);
   CHECK(l.surfaces[0].iris.blades == 6);
   CHECK(l.surfaces[0].iris.rotation_deg == 15);
-  CHECK(l.surfaces[0].medium.is_air());  // a stop keeps the medium in front of it
+  CHECK(l.surfaces[0].medium.is_air()); // a stop keeps the medium in front of it
   CHECK(l.surfaces[1].radius == 65.22);
   CHECK(l.surfaces[1].medium.name == "N-SSK8");
   CHECK(l.surfaces[1].medium.catalog);
@@ -48,7 +48,7 @@ TEST_CASE("a lens parses into surfaces with z positions and media", "[dsl]") {
   CHECK(l.sensor_z() == Approx(129.8).epsilon(1e-15));
   CHECK(l.surfaces[1].loc.line == 6);
   CHECK(l.surfaces[1].loc.column == 3);
-  CHECK(f.scene == Scene{});  // a bare lens gets the default scene
+  CHECK(f.scene == Scene{}); // a bare lens gets the default scene
 }
 
 TEST_CASE("units, shapes, media and zoom positions", "[dsl]") {
@@ -71,11 +71,12 @@ scene {
   outputs [sensor, jacobian]
   tolerance 1e-6
   inputs vertex
-})", "kinds.lens");
+})",
+                                 "kinds.lens");
   const LensSystem& l = f.lens;
   REQUIRE(l.surfaces.size() == 5);
   CHECK(l.zoom_positions == std::vector<std::string>{"wide", "tele"});
-  CHECK(l.surfaces[0].radius == 50);                       // cm → mm
+  CHECK(l.surfaces[0].radius == 50); // cm → mm
   CHECK(l.surfaces[0].thickness == std::vector<double>{10, 20});
   CHECK(l.surfaces[0].medium.name == "LAK9");
   CHECK(l.surfaces[0].medium.dispersion.model == Dispersion::Model::Abbe);
@@ -83,12 +84,12 @@ scene {
   CHECK(l.surfaces[1].medium.nd() == 1.5);
   CHECK(l.surfaces[2].thickness == std::vector<double>{30, 40});
   CHECK(l.surfaces[3].shape == SurfaceShape::Asphere);
-  CHECK(l.surfaces[3].radius == 20);                       // explicit unit wins
+  CHECK(l.surfaces[3].radius == 20); // explicit unit wins
   CHECK(l.surfaces[3].asphere.conic == -1);
-  CHECK(l.surfaces[3].asphere.a[0] == Approx(1e-6).epsilon(1e-12));  // cm^-3 → mm^-3
+  CHECK(l.surfaces[3].asphere.a[0] == Approx(1e-6).epsilon(1e-12)); // cm^-3 → mm^-3
   CHECK(l.surfaces[3].medium.nd() == Approx(1.5168).margin(2e-5));
   CHECK(l.surfaces[4].semi_aperture == 10);
-  CHECK(l.vertex_z(3, 1) == Approx(65));  // 20 + 5 + 40
+  CHECK(l.vertex_z(3, 1) == Approx(65)); // 20 + 5 + 40
   const Scene& s = f.scene;
   CHECK(s.degree == 5);
   CHECK(s.lambda_min_nm == 400);
@@ -192,7 +193,8 @@ TEST_CASE("geometry errors: semi-aperture, overlap, stop missing or doubled", "[
 
 TEST_CASE("lexical errors and odd input do not crash", "[dsl][errors]") {
   CHECK_THAT(errors_of(""), Catch::Contains("no lens in this file"));
-  CHECK_THAT(errors_of("lens \"x\" {"), Catch::Contains("expected '}' to close the lens block, found the end of the file"));
+  CHECK_THAT(errors_of("lens \"x\" {"),
+             Catch::Contains("expected '}' to close the lens block, found the end of the file"));
   CHECK_THAT(errors_of("lens \"x"), Catch::Contains("unterminated string"));
   CHECK_THAT(errors_of("lens \"x\" { surface { radius 1e999 } }"), Catch::Contains("malformed number '1e999'"));
   CHECK_THAT(errors_of("lens \"x\" { sensor 36 x 24; }"), Catch::Contains("statements need no ';'"));
@@ -212,7 +214,8 @@ TEST_CASE("warnings do not stop the load", "[dsl]") {
   LensFile f = parse_lens_string(R"(lens "virtual" {
   stop { radius 10 thickness 4 medium N-BK7 semi_aperture 5 }
   surface { radius -10 thickness -3 medium air semi_aperture 5 }
-})", "v.lens");
+})",
+                                 "v.lens");
   REQUIRE(f.warnings.size() == 1);
   CHECK_THAT(f.warnings[0], Catch::Contains("v.lens:3:34: warning: the sensor lies 3 mm in front of the last surface"));
 }

@@ -13,9 +13,9 @@ TEST_CASE("glass lookup ignores case and punctuation", "[catalog]") {
     CHECK(g->name == "N-SF57");
     CHECK(g->dispersion.nd == 1.84666);
   }
-  CHECK(find_glass("SF57")->name == "SF57");  // lead-containing SF57 is a different glass
+  CHECK(find_glass("SF57")->name == "SF57"); // lead-containing SF57 is a different glass
   CHECK(find_glass("lithosil-q")->name == "LITHOSIL-Q");
-  CHECK_FALSE(find_glass("LAK9"));  // a legacy glass, not in the 2017 catalog
+  CHECK_FALSE(find_glass("LAK9")); // a legacy glass, not in the 2017 catalog
   CHECK_FALSE(find_glass(""));
   CHECK_FALSE(find_glass("--"));
 }

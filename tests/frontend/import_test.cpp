@@ -25,7 +25,7 @@ std::vector<fs::path> files_in(const std::string& dir, const std::string& ext) {
 
 std::string fx(const std::string& stem) { return std::string(POLYC_TEST_DATA) + "/fx/" + stem + ".fx"; }
 
-}  // namespace
+} // namespace
 
 TEST_CASE(".fx: the Brendel tessar", "[import][fx]") {
   LensFile f = load_lens(fx("brendel-tessar"));
@@ -34,8 +34,8 @@ TEST_CASE(".fx: the Brendel tessar", "[import][fx]") {
   CHECK(f.warnings.empty());
   CHECK(l.name == "brendel-tessar");
   CHECK(l.source == "Brendel Tessar; USP 2854889; F/2.8; EFL=100mm");
-  CHECK(l.stop_index == 3);  // the 4th line is the iris ...
-  CHECK(l.surfaces[3].semi_aperture == 15);  // ... with semi-aperture 15
+  CHECK(l.stop_index == 3);                 // the 4th line is the iris ...
+  CHECK(l.surfaces[3].semi_aperture == 15); // ... with semi-aperture 15
   CHECK(l.surfaces[3].shape == SurfaceShape::Flat);
   CHECK(l.surfaces[3].medium.is_air());
   CHECK(l.surfaces[0].medium.name == "LAK9");
@@ -47,7 +47,7 @@ TEST_CASE(".fx: the Brendel tessar", "[import][fx]") {
   CHECK(p.efl == Approx(100).margin(0.01));
   CHECK(p.bfl == Approx(79.81).margin(0.01));
   CHECK(p.f_number == Approx(2.73).margin(0.01));
-  CHECK(two_bounce_ghost_count(l) == 21);  // 7 reflecting surfaces, the iris does not reflect
+  CHECK(two_bounce_ghost_count(l) == 21); // 7 reflecting surfaces, the iris does not reflect
 }
 
 TEST_CASE(".fx: zoom, cylinders, aspheres, scale and BFL", "[import][fx]") {
@@ -91,9 +91,9 @@ TEST_CASE(".fx: zoom, cylinders, aspheres, scale and BFL", "[import][fx]") {
     LensFile f = load_lens(fx("canon-anamorphic-42"));
     REQUIRE(f.lens.surfaces.size() == 42);
     CHECK(f.lens.surfaces[41].thickness.size() == 3);
-    CHECK(f.lens.surfaces[41].thickness[0] == Approx(-196.41).margin(0.01));  // y focus
+    CHECK(f.lens.surfaces[41].thickness[0] == Approx(-196.41).margin(0.01)); // y focus
     CHECK(paraxial_data(f.lens, 0, Meridian::X).bfl == Approx(-92.26).margin(0.01));
-    CHECK(two_bounce_ghost_count(f.lens) == 820);  // 41 reflecting surfaces (the paper counts 42: 861)
+    CHECK(two_bounce_ghost_count(f.lens) == 820); // 41 reflecting surfaces (the paper counts 42: 861)
   }
 }
 
@@ -107,7 +107,8 @@ TEST_CASE(".fx: malformed tables give file:line:col errors", "[import][fx][error
   CHECK_THAT(err("# only comments\n"), Catch::Contains("no surface lines"));
   CHECK_THAT(err("10 2 abbe 1.5 50 5\n-10 20 air 5\n"), Catch::Contains("the lens has no aperture stop"));
   CHECK_THAT(err("10 1/2/3/4 air 5\n"), Catch::Contains("short/mid[/long]"));
-  CHECK_THAT(err("10 2 abbe 1.5 50 5 #!aspheric=1,2\n"), Catch::Contains("bad.fx:1:31: error: `#!aspheric=` needs five"));
+  CHECK_THAT(err("10 2 abbe 1.5 50 5 #!aspheric=1,2\n"),
+             Catch::Contains("bad.fx:1:31: error: `#!aspheric=` needs five"));
 }
 
 TEST_CASE("pbrt .dat and Zemax .zmx: the tessar three ways", "[import][dat][zmx]") {
@@ -134,7 +135,7 @@ TEST_CASE("pbrt .dat and Zemax .zmx: the tessar three ways", "[import][dat][zmx]
   CHECK(dat.lens.surfaces[0].medium.dispersion.model == Dispersion::Model::Constant);
   CHECK(zmx.lens.surfaces[0].medium.name == "LAK9");
   CHECK(zmx.lens.surfaces[0].medium.dispersion.model == Dispersion::Model::Abbe);
-  CHECK(zmx.lens.surfaces[4].medium.name == "");  // ___BLANK: a model glass
+  CHECK(zmx.lens.surfaces[4].medium.name == ""); // ___BLANK: a model glass
   CHECK(zmx.lens.source == "Brendel tessar (polyc test fixture)");
   CHECK(z16.lens.surfaces == zmx.lens.surfaces);
 }
@@ -165,7 +166,8 @@ TEST_CASE("Zemax and pbrt: malformed files give file:line:col errors", "[import]
              Catch::Contains("unknown glass 'NOSUCHGLASS'"));
   CHECK_THAT(errors_of("SURF 0\nSURF 2\n", "bad.zmx"), Catch::Contains("expected SURF 1, found SURF 2"));
   CHECK_THAT(errors_of("10 2 1.5\n", "bad.dat"), Catch::Contains("bad.dat:1:9: error: missing column 4"));
-  CHECK_THAT(errors_of("10 2 1.5 x\n", "bad.dat"), Catch::Contains("bad.dat:1:10: error: expected the aperture diameter"));
+  CHECK_THAT(errors_of("10 2 1.5 x\n", "bad.dat"),
+             Catch::Contains("bad.dat:1:10: error: expected the aperture diameter"));
   CHECK_THAT(errors_of("10 2 1.5 4\n-10 20 1 -4\n0 1 0 2\n", "bad.dat"),
              Catch::Contains("bad.dat:2:10: error: surface 2: the semi-aperture must be positive"));
 }
@@ -180,7 +182,7 @@ TEST_CASE("every .fx prescription: import → print → parse is the identity", 
     LensFile b = parse_lens_string(text, path.stem().string() + ".lens");
     CHECK(a.lens == b.lens);
     CHECK(a.scene == b.scene);
-    CHECK(print_lens(b) == text);  // printing is stable
+    CHECK(print_lens(b) == text); // printing is stable
   }
 }
 
@@ -211,8 +213,8 @@ TEST_CASE("the default lens and the Edmund achromats", "[library]") {
   CHECK(paraxial_data(tessar.lens).efl == Approx(100).margin(0.01));
   LensFile nt32 = load_lens(std::string(POLYC_LENS_DIR) + "/edmund-nt32-921.lens");
   ParaxialData p = paraxial_data(nt32.lens);
-  CHECK(p.efl == Approx(120).margin(0.05));  // catalogue EFL 120 mm, from the Schott Sellmeier data
-  CHECK(p.bfl == Approx(nt32.lens.surfaces.back().thickness[0]).margin(1e-3));  // sensor at the focus
+  CHECK(p.efl == Approx(120).margin(0.05)); // catalogue EFL 120 mm, from the Schott Sellmeier data
+  CHECK(p.bfl == Approx(nt32.lens.surfaces.back().thickness[0]).margin(1e-3)); // sensor at the focus
   CHECK(nt32.lens.surfaces[0].semi_aperture * 2 == 39);
   LensFile nt49 = load_lens(std::string(POLYC_LENS_DIR) + "/edmund-nt49-291.lens");
   ParaxialData q = paraxial_data(nt49.lens);

@@ -21,7 +21,7 @@ TEST_CASE("a thick biconvex lens matches the lensmaker's equation", "[paraxial]"
   ParaxialData p = paraxial_data(f.lens);
   CHECK(p.efl == Approx(efl).epsilon(1e-12));
   CHECK(p.bfl == Approx(bfl).epsilon(1e-12));
-  CHECK(p.entrance_pupil_radius == Approx(10).epsilon(1e-12));  // stop on the first surface
+  CHECK(p.entrance_pupil_radius == Approx(10).epsilon(1e-12)); // stop on the first surface
   CHECK(p.f_number == Approx(efl / 20).epsilon(1e-12));
   CHECK_FALSE(p.afocal);
 }
@@ -34,11 +34,11 @@ TEST_CASE("entrance pupil of a stop behind a lens", "[paraxial]") {
     stop    { flat thickness 60 semi_aperture 5 }
   })");
   ParaxialData p = paraxial_data(f.lens);
-  CHECK(p.efl == Approx(200).epsilon(1e-12));  // plano-convex: f = R/(n-1)
+  CHECK(p.efl == Approx(200).epsilon(1e-12)); // plano-convex: f = R/(n-1)
   // Plano-convex, flat back: f = R/(n-1) whatever the thickness. A ray at height h has slope
   // -h/300 in the glass (2 mm) and -h/200 behind it: at the stop it is at h (1 - 2/300 - 50/200).
   CHECK(p.entrance_pupil_radius == Approx(5 / (0.75 - 2.0 / 300)).epsilon(1e-12));
-  CHECK(p.bfl == Approx(200 - 2 / 1.5 - 50).epsilon(1e-12));  // from the last vertex (the stop)
+  CHECK(p.bfl == Approx(200 - 2 / 1.5 - 50).epsilon(1e-12)); // from the last vertex (the stop)
 }
 
 TEST_CASE("a cylinder focuses in its curved meridian only", "[paraxial]") {
@@ -46,7 +46,7 @@ TEST_CASE("a cylinder focuses in its curved meridian only", "[paraxial]") {
     stop    { radius 50 cylinder x thickness 2 medium index 1.5 semi_aperture 10 }
     surface { flat thickness 90 medium air semi_aperture 10 }
   })");
-  ParaxialData y = paraxial_data(f.lens, 0, Meridian::Y);  // CylinderX is curved in y
+  ParaxialData y = paraxial_data(f.lens, 0, Meridian::Y); // CylinderX is curved in y
   ParaxialData x = paraxial_data(f.lens, 0, Meridian::X);
   CHECK(y.efl == Approx(100).epsilon(1e-12));
   CHECK(x.afocal);

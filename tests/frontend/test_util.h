@@ -29,4 +29,4 @@ inline std::string errors_of(const std::string& text, const std::string& name = 
   return "";
 }
 
-}  // namespace polyc::test
+} // namespace polyc::test

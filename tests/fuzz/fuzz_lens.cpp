@@ -23,7 +23,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   try {
     again = polyc::frontend::parse_lens_string(printed, "printed.lens", "lens");
   } catch (const polyc::DiagnosticError&) {
-    std::abort();  // printed output that does not parse: a printer or validator bug
+    std::abort(); // printed output that does not parse: a printer or validator bug
   }
   if (!(again.lens == file.lens) || !(again.scene == file.scene)) std::abort();
   (void)polyc::frontend::print_lens_normalized(file);

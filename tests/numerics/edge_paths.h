@@ -19,9 +19,8 @@ struct OneSurface {
   optics::Path path;
 };
 
-inline OneSurface one_surface(optics::Shape shape, double radius, double n1, double n2,
-                              double semi_aperture = 0, double distance = 10,
-                              optics::EventKind kind = optics::EventKind::Refract) {
+inline OneSurface one_surface(optics::Shape shape, double radius, double n1, double n2, double semi_aperture = 0,
+                              double distance = 10, optics::EventKind kind = optics::EventKind::Refract) {
   OneSurface s;
   s.before = std::make_unique<Dispersion>(constant_index(n1));
   s.after = std::make_unique<Dispersion>(constant_index(n2));

@@ -100,19 +100,22 @@ TEST_CASE("one surface, stop first, stop last: every path expands and matches th
   check_all_paths(lens_from(R"(lens "one" {
     surface { radius 50 thickness 5 medium N-BK7 semi_aperture 10 }
     stop { flat thickness 60 semi_aperture 8 }
-  })"), 1);
+  })"),
+                  1);
   // Stop in front of everything: 3 reflecting surfaces -> 3 ghosts.
   check_all_paths(lens_from(R"(lens "stop-first" {
     stop { flat thickness 5 semi_aperture 6 }
     surface { radius 50 thickness 5 medium N-BK7 semi_aperture 10 }
     surface { radius -50 thickness 2 medium air semi_aperture 10 }
     surface { radius 80 thickness 60 medium N-SF5 semi_aperture 10 }
-  })"), 1 + 3);
+  })"),
+                  1 + 3);
   check_all_paths(lens_from(R"(lens "stop-last" {
     surface { radius 50 thickness 5 medium N-BK7 semi_aperture 10 }
     surface { radius -50 thickness 2 medium air semi_aperture 10 }
     stop { flat thickness 80 semi_aperture 6 }
-  })"), 1 + 1);
+  })"),
+                  1 + 1);
 }
 
 TEST_CASE("42 surfaces: the anamorphic's paths all expand to finite systems") {
@@ -132,7 +135,8 @@ TEST_CASE("wavelength at the catalog edge works, beyond it is a clear error") {
       surface { radius 50 thickness 5 medium N-BK7 semi_aperture 10 }
       stop { flat thickness 60 semi_aperture 8 }
     }
-    scene { vary [wavelength] band )" + band + R"( })";
+    scene { vary [wavelength] band )" +
+           band + R"( })";
   };
   // N-BK7's Sellmeier fit is valid over 300..2500 nm in the catalog.
   LensFile edge = frontend::parse_lens_string(lens_at("300 nm to 2500 nm"), "edge.lens");

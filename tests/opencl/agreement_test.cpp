@@ -63,8 +63,8 @@ TEST_CASE("OpenCL kernels equal the CPU JIT's float results", "[opencl][agreemen
         const runtime::Module& reference = reference_jit(shape, cpu.precision);
         auto options = codegen::opencl::DeviceOptions::from(cpu, format);
         options.vector_width = width;
-        DYNAMIC_SECTION(format_label(format) << (shape == codegen::CodeShape::shared_tables ? " tables" : " folded")
-                                             << " W=" << width) {
+        DYNAMIC_SECTION(format_label(format)
+                        << (shape == codegen::CodeShape::shared_tables ? " tables" : " folded") << " W=" << width) {
           auto image = codegen::opencl::compile_device_code(systems, options);
           REQUIRE(image.paths.size() == systems.size());
           auto program = executor->build(image);
@@ -116,8 +116,8 @@ TEST_CASE("Several paths in one run equal one run per path", "[opencl][batch]") 
   if (!executor) return;
   const auto systems = lens_like_systems();
   codegen::Options cpu;
-  auto image = codegen::opencl::compile_device_code(
-      systems, codegen::opencl::DeviceOptions::from(cpu, CodeFormat::spir));
+  auto image = codegen::opencl::compile_device_code(systems,
+                                                    codegen::opencl::DeviceOptions::from(cpu, CodeFormat::spir));
   REQUIRE(image.kernels.size() >= 2);
   auto program = executor->build(image);
   // The ghosts of the first family share inputs; order them so that some runs are contiguous

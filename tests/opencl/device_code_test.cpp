@@ -62,7 +62,9 @@ std::string replace_all(std::string text, const std::string& from, const std::st
 std::vector<std::string> trimmed_lines(const std::string& text) {
   std::vector<std::string> lines;
   std::istringstream is(text);
-  for (std::string line; std::getline(is, line);) lines.push_back(line.substr(line.find_first_not_of(' ') == std::string::npos ? line.size() : line.find_first_not_of(' ')));
+  for (std::string line; std::getline(is, line);)
+    lines.push_back(
+        line.substr(line.find_first_not_of(' ') == std::string::npos ? line.size() : line.find_first_not_of(' ')));
   return lines;
 }
 
@@ -85,8 +87,8 @@ TEST_CASE("SPIR modules have the OpenCL kernel form and validate", "[opencl][spi
   CHECK(text.find("target triple = \"spir64-unknown-unknown\"") != std::string::npos);
   CHECK(count(text, "define spir_kernel void @polyc_k") == 2);
   CHECK(count(text, "ptr addrspace(1) noalias %in") == 2);
-  for (const char* md : {"kernel_arg_addr_space", "kernel_arg_access_qual", "kernel_arg_type",
-                         "kernel_arg_base_type", "kernel_arg_type_qual"})
+  for (const char* md : {"kernel_arg_addr_space", "kernel_arg_access_qual", "kernel_arg_type", "kernel_arg_base_type",
+                         "kernel_arg_type_qual"})
     CHECK(count(text, std::string("!") + md + " !") == 2);
   CHECK(text.find("!{i32 1, i32 1, i32 1, i32 0, i32 0, i32 0, i32 0}") != std::string::npos);
   CHECK(text.find("!{!\"float*\", !\"float*\", !\"float*\", !\"uint\", !\"uint\", !\"uint\", !\"uint\"}") !=
@@ -97,8 +99,8 @@ TEST_CASE("SPIR modules have the OpenCL kernel form and validate", "[opencl][spi
   CHECK(codegen::opencl::validate_spir(text).empty());
 
   SECTION("the validator names each missing metadata node") {
-    for (const char* md : {"kernel_arg_addr_space", "kernel_arg_access_qual", "kernel_arg_type",
-                           "kernel_arg_base_type", "kernel_arg_type_qual"}) {
+    for (const char* md : {"kernel_arg_addr_space", "kernel_arg_access_qual", "kernel_arg_type", "kernel_arg_base_type",
+                           "kernel_arg_type_qual"}) {
       std::string problems = codegen::opencl::validate_spir(without(text, md));
       INFO(problems);
       CHECK(problems.find(std::string("has no !") + md) != std::string::npos);
@@ -150,8 +152,8 @@ TEST_CASE("SPIR-V from LLVMSPIRVLib passes spirv-val", "[opencl][spirv]") {
         CHECK(static_cast<unsigned char>(image.code[0]) == 0x03);
         CHECK(static_cast<unsigned char>(image.code[3]) == 0x07);
         const std::string file = std::string(POLYC_TEST_TMPDIR) + "/kernels_w" + std::to_string(width) +
-                                 (p == codegen::Precision::f64 ? "_f64" : "_f32") + "_c" +
-                                 std::to_string(chunk_ops) + ".spv";
+                                 (p == codegen::Precision::f64 ? "_f64" : "_f32") + "_c" + std::to_string(chunk_ops) +
+                                 ".spv";
         std::ofstream(file, std::ios::binary) << image.code;
         const std::string command = spirv_val + " " + file + " > " + file + ".log 2>&1";
         INFO(command);
@@ -167,8 +169,7 @@ TEST_CASE("OpenCL C source follows the same plan", "[opencl][opencl-c]") {
   CHECK(count(c, "kernel void polyc_k") == 2);
   CHECK(c.find("#pragma OPENCL FP_CONTRACT ON") != std::string::npos);
   CHECK(c.find("global const float* restrict in, global float* restrict out, global const float* "
-               "restrict tables, uint stride, uint count, uint table_stride, uint out_row") !=
-        std::string::npos);
+               "restrict tables, uint stride, uint count, uint table_stride, uint out_row") != std::string::npos);
   CHECK(c.find("paths image") != std::string::npos);
   // Every pattern term is one multiply-add line or (the constant term) an accumulator's start.
   std::size_t terms = 0;
@@ -176,8 +177,8 @@ TEST_CASE("OpenCL C source follows the same plan", "[opencl][opencl-c]") {
   std::size_t fmas = 0, constants = 0;
   for (const std::string& line : trimmed_lines(c)) {
     // "a3 = c[41] * m7 + a3;" and "float a0 = c[12];"
-    if (starts_with(line, "a") && line.find(" = c[") != std::string::npos &&
-        line.find("] * ") != std::string::npos && line.find(" + a") != std::string::npos)
+    if (starts_with(line, "a") && line.find(" = c[") != std::string::npos && line.find("] * ") != std::string::npos &&
+        line.find(" + a") != std::string::npos)
       ++fmas;
     if (starts_with(line, "float a") && line.find(" = c[") != std::string::npos && line.back() == ';' &&
         line.find(" * ") == std::string::npos)
@@ -211,8 +212,6 @@ TEST_CASE("Device code options are checked", "[opencl]") {
   const auto systems = two_kernels();
   DeviceOptions o = options_for(CodeFormat::spir);
   o.vector_width = 3;
-  CHECK_THROWS_WITH(codegen::opencl::compile_device_code(systems, o),
-                    Catch::Contains("vector width 3"));
-  CHECK_THROWS_AS(codegen::opencl::compile_device_code({}, options_for(CodeFormat::spir)),
-                  codegen::CodegenError);
+  CHECK_THROWS_WITH(codegen::opencl::compile_device_code(systems, o), Catch::Contains("vector width 3"));
+  CHECK_THROWS_AS(codegen::opencl::compile_device_code({}, options_for(CodeFormat::spir)), codegen::CodegenError);
 }

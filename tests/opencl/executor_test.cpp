@@ -73,9 +73,8 @@ TEST_CASE("Build failures report the build log", "[opencl][errors]") {
   bad.name = "broken";
   bad.format = CodeFormat::opencl_c;
   bad.code = "kernel void polyc_k0(global float* out) { out[0] = undeclared_thing; }\n";
-  CHECK_THROWS_WITH(executor->build(bad),
-                    Catch::Contains("building the OpenCL C program 'broken'") &&
-                        Catch::Contains("build log") && Catch::Contains("undeclared_thing"));
+  CHECK_THROWS_WITH(executor->build(bad), Catch::Contains("building the OpenCL C program 'broken'") &&
+                                              Catch::Contains("build log") && Catch::Contains("undeclared_thing"));
   // A kernel the image names but the code lacks.
   auto image = codegen::opencl::compile_device_code(small_systems(), {});
   image.kernels[0].name = "polyc_missing";
@@ -97,8 +96,7 @@ TEST_CASE("Formats a device does not take are refused with advice", "[opencl][er
     auto in = random_rays(systems[0], 50, 9);
     CHECK(difference(jit_outputs<float>(jit, 0, in), device_outputs<float>(*program, 0, in)).worst_ulps <= 2);
   } else {
-    CHECK_THROWS_WITH(executor->build(image), Catch::Contains("does not take SPIR-V") &&
-                                                  Catch::Contains("--target="));
+    CHECK_THROWS_WITH(executor->build(image), Catch::Contains("does not take SPIR-V") && Catch::Contains("--target="));
   }
 }
 

@@ -19,8 +19,7 @@ std::vector<std::vector<double>> rays_for(const poly::PolySystem& s, std::size_t
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   std::vector<std::vector<double>> rays(s.inputs.size(), std::vector<double>(n));
   for (std::size_t r = 0; r < n; ++r)
-    for (std::size_t v = 0; v < s.inputs.size(); ++v)
-      rays[v][r] = s.inputs[v].offset + s.inputs[v].scale * u(rng);
+    for (std::size_t v = 0; v < s.inputs.size(); ++v) rays[v][r] = s.inputs[v].offset + s.inputs[v].scale * u(rng);
   return rays;
 }
 
@@ -60,9 +59,9 @@ void check_lens(const std::string& name) {
       compared += d.compared;
     }
     WARN(name << ": " << systems.size() << " paths in " << image.kernels.size() << " kernels, "
-              << runtime::opencl::format_name(format) << " build " << times.create + times.build
-              << " s + first run " << times.first_run << " s; " << compared
-              << " values, largest difference from the JIT " << worst << " ulp");
+              << runtime::opencl::format_name(format) << " build " << times.create + times.build << " s + first run "
+              << times.first_run << " s; " << compared << " values, largest difference from the JIT " << worst
+              << " ulp");
   }
 }
 

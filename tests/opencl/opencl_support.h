@@ -60,8 +60,7 @@ std::vector<std::vector<T>> jit_outputs(const runtime::Module& m, std::size_t pa
   const polyc_path& p = m.paths()[path];
   Batch<T> b(rays, p.num_outputs);
   const std::size_t n = rays.empty() ? 0 : rays[0].size();
-  m.eval(p, reinterpret_cast<const T* const*>(b.in_ptr.data()),
-         reinterpret_cast<T* const*>(b.out_ptr.data()), n);
+  m.eval(p, reinterpret_cast<const T* const*>(b.in_ptr.data()), reinterpret_cast<T* const*>(b.out_ptr.data()), n);
   return b.out;
 }
 
@@ -92,8 +91,7 @@ struct Difference {
   std::size_t compared = 0;
 };
 
-template <class T>
-Difference difference(const std::vector<std::vector<T>>& a, const std::vector<std::vector<T>>& b) {
+template <class T> Difference difference(const std::vector<std::vector<T>>& a, const std::vector<std::vector<T>>& b) {
   Difference d;
   for (std::size_t o = 0; o < a.size(); ++o)
     for (std::size_t r = 0; r < a[o].size(); ++r) {

@@ -4,8 +4,8 @@
 // accuracy tests and the docs/accuracy.md report generator.
 #pragma once
 #include "compiler/optics/expansion.h"
-#include "tests/optics/expansion_paraxial.h"
 #include "compiler/optics/trace.h"
+#include "tests/optics/expansion_paraxial.h"
 #include "tests/optics/tessar.h"
 
 #include <cmath>
@@ -14,12 +14,12 @@
 namespace polyc::optics::testing {
 
 struct AccuracySetup {
-  TessarPath tessar;            // the lens, ending at the conjugate image plane
-  double entrance_pupil = 0;    // z of the entrance pupil relative to the first vertex
-  double pupil_radius = 0;      // its paraxial radius
-  double object_z = 0;          // z of the object plane
-  double image_distance = 0;    // last vertex → image plane
-  double field_radius = 300.0;  // half the 600 mm field diagonal
+  TessarPath tessar;           // the lens, ending at the conjugate image plane
+  double entrance_pupil = 0;   // z of the entrance pupil relative to the first vertex
+  double pupil_radius = 0;     // its paraxial radius
+  double object_z = 0;         // z of the object plane
+  double image_distance = 0;   // last vertex → image plane
+  double field_radius = 300.0; // half the 600 mm field diagonal
   double object_distance = 1500.0;
 };
 
@@ -71,8 +71,7 @@ inline ErrorStats compare(const AccuracySetup& s, const poly::TpsSystem& poly, c
   double sum_p = 0, sum_d = 0;
   for (const Ray<double>& r : rays) {
     const TraceResult exact = trace(s.tessar.path, r, kLambdaD_nm);
-    if (exact.status.status != RayStatus::Ok &&
-        (only_unvignetted || exact.status.status != RayStatus::Vignetted))
+    if (exact.status.status != RayStatus::Ok && (only_unvignetted || exact.status.status != RayStatus::Vignetted))
       continue;
     const double u[4] = {r.x, r.y, r.dx, r.dy};
     const double ep = std::hypot(poly[0].evaluate(u) - exact.ray.x, poly[1].evaluate(u) - exact.ray.y);

@@ -24,9 +24,10 @@ int main() {
               {"meridional cut, vignetted rays included", &cut, false},
               {"plausible domain (field disk x pupil disk, unvignetted)", &domain, true}};
   for (const Set& set : sets) {
-    std::printf("%s\n\n| degree | rays | max position error (um) | RMS position error (um) | max direction error | RMS direction error |\n"
-                "|---:|---:|---:|---:|---:|---:|\n",
-                set.name);
+    std::printf(
+        "%s\n\n| degree | rays | max position error (um) | RMS position error (um) | max direction error | RMS direction error |\n"
+        "|---:|---:|---:|---:|---:|---:|\n",
+        set.name);
     for (int degree : {1, 3, 5, 7, 9}) {
       const ErrorStats e = compare(s, tessar_polynomial(s, degree), *set.rays, set.only_ok);
       std::printf("| %d | %d | %.4g | %.4g | %.3g | %.3g |\n", degree, e.rays, 1e3 * e.max_position,

@@ -31,8 +31,8 @@ Dispersion glass_1_6() {
 }
 double sag(double radius, double k, std::array<double, 4> a, double s) {
   const double c = 1 / radius;
-  return c * s / (1 + std::sqrt(1 - (1 + k) * c * c * s)) + a[0] * s * s + a[1] * s * s * s +
-         a[2] * s * s * s * s + a[3] * s * s * s * s * s;
+  return c * s / (1 + std::sqrt(1 - (1 + k) * c * c * s)) + a[0] * s * s + a[1] * s * s * s + a[2] * s * s * s * s +
+         a[3] * s * s * s * s * s;
 }
 const std::array<double, 4> kTerms{2e-5, -3e-8, 4e-11, -1e-14};
 } // namespace
@@ -74,7 +74,8 @@ TEST_CASE("asphere: Newton in Tps arithmetic converges to the Taylor expansion",
     Tps again = t;
     newton_asphere(g, r, dz, again, 1);
     double change = 0;
-    for (std::size_t i = 0; i < t.size(); ++i) change = std::max(change, std::abs(again.coefficient(i) - t.coefficient(i)));
+    for (std::size_t i = 0; i < t.size(); ++i)
+      change = std::max(change, std::abs(again.coefficient(i) - t.coefficient(i)));
     CHECK(change <= 1e-15 * magnitude(t));
     // And the expansion is the true one: the sag equation holds identically in the series.
     const Tps hx = r.x + t * r.dx, hy = r.y + t * r.dy;

@@ -30,10 +30,15 @@ void check_same(const frontend::MeridianData& kit, const frontend::MeridianData&
   CHECK(close(kit.matrix.c, ynu.matrix.c, 1e-9));
   CHECK(close(kit.matrix.d, ynu.matrix.d, 1e-9));
   CHECK(kit.afocal == ynu.afocal);
-  for (auto [a, b] : {std::pair{kit.efl, ynu.efl}, {kit.bfd, ynu.bfd}, {kit.ffd, ynu.ffd},
-                      {kit.front_principal, ynu.front_principal}, {kit.rear_principal, ynu.rear_principal},
-                      {kit.entrance_pupil, ynu.entrance_pupil}, {kit.entrance_pupil_radius, ynu.entrance_pupil_radius},
-                      {kit.exit_pupil, ynu.exit_pupil}, {kit.exit_pupil_radius, ynu.exit_pupil_radius},
+  for (auto [a, b] : {std::pair{kit.efl, ynu.efl},
+                      {kit.bfd, ynu.bfd},
+                      {kit.ffd, ynu.ffd},
+                      {kit.front_principal, ynu.front_principal},
+                      {kit.rear_principal, ynu.rear_principal},
+                      {kit.entrance_pupil, ynu.entrance_pupil},
+                      {kit.entrance_pupil_radius, ynu.entrance_pupil_radius},
+                      {kit.exit_pupil, ynu.exit_pupil},
+                      {kit.exit_pupil_radius, ynu.exit_pupil_radius},
                       {kit.f_number, ynu.f_number}})
     CHECK(close(a, b, 1e-8));
 }

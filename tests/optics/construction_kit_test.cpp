@@ -3,8 +3,8 @@
 // normalized inputs, cylinders, an asphere and a two-bounce (ghost-like) path too. Degree 1 is
 // the product of the elements' ABCD matrices.
 #include "compiler/optics/expansion.h"
-#include "tests/optics/expansion_paraxial.h"
 #include "compiler/optics/trace.h"
+#include "tests/optics/expansion_paraxial.h"
 #include "tests/optics/tessar.h"
 
 #include <catch2/catch.hpp>
@@ -112,8 +112,8 @@ TEST_CASE("degree 1 is the product of the element ABCD matrices", "[kit][paraxia
     Path one;
     one.events = {e};
     const frontend::Abcd m = testing::expansion_abcd_x(one);
-    product = {m.a * product.a + m.b * product.c, m.a * product.b + m.b * product.d,
-               m.c * product.a + m.d * product.c, m.c * product.b + m.d * product.d};
+    product = {m.a * product.a + m.b * product.c, m.a * product.b + m.b * product.d, m.c * product.a + m.d * product.c,
+               m.c * product.b + m.d * product.d};
   }
   const frontend::Abcd whole = testing::expansion_abcd_x(tessar.path);
   CHECK(product.a == Approx(whole.a).epsilon(1e-13));

@@ -15,7 +15,7 @@ namespace polyc::optics::testing {
 
 // The 2×2 blocks (x, dx) and (y, dy) of the path's degree-1 expansion about the axis.
 inline std::array<frontend::Abcd, 2> expansion_matrices(const Path& path, double lambda_nm = kLambdaD_nm,
-                                                         double zoom = 0.0) {
+                                                        double zoom = 0.0) {
   ExpansionSpace space;
   space.degree = 1;
   space.lambda_nm = lambda_nm;
@@ -82,8 +82,8 @@ inline frontend::FirstOrderData expansion_paraxial_data(const Path& path, double
   }
   for (int k = 0; k < 2; ++k)
     (k == 0 ? p.x : p.y) = frontend::meridian_data(whole[size_t(k)], p.has_stop ? &front[size_t(k)] : nullptr,
-                                                   p.has_stop ? &rear[size_t(k)] : nullptr, p.stop_radius,
-                                                   p.n_object, p.n_image);
+                                                   p.has_stop ? &rear[size_t(k)] : nullptr, p.stop_radius, p.n_object,
+                                                   p.n_image);
   auto differ = [](double a, double b) { return std::abs(a - b) > 1e-9 * (1.0 + std::abs(a) + std::abs(b)); };
   p.anamorphic = differ(p.x.matrix.a, p.y.matrix.a) || differ(p.x.matrix.b, p.y.matrix.b) ||
                  differ(p.x.matrix.c, p.y.matrix.c) || differ(p.x.matrix.d, p.y.matrix.d);

@@ -65,7 +65,8 @@ TEST_CASE("radius -> infinity approaches the flat surface continuously (error ~ 
   almost.events = {refract(Shape::Spherical, 1e12, nullptr, &glass), gap(10.0)};
   const auto a = expand_path(almost, space).ray, b = expand_path(flat, space).ray;
   for (int k = 0; k < 4; ++k)
-    for (std::size_t i = 0; i < a[k].size(); ++i) CHECK(a[k].coefficient(i) == Approx(b[k].coefficient(i)).margin(1e-11));
+    for (std::size_t i = 0; i < a[k].size(); ++i)
+      CHECK(a[k].coefficient(i) == Approx(b[k].coefficient(i)).margin(1e-11));
 }
 
 TEST_CASE("status at the limits: critical angle, grazing incidence, rim of the sphere", "[stability][status]") {

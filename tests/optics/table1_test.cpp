@@ -11,8 +11,7 @@ using namespace polyc::optics;
 namespace {
 // Counts at degrees 1, 3, 5, 7, 9 for outputs x, y, dx, dy.
 using Row = std::array<int, 5>;
-void check_counts(ElementKind kind, const ElementParameters& p, double tolerance,
-                  const std::array<Row, 4>& expected) {
+void check_counts(ElementKind kind, const ElementParameters& p, double tolerance, const std::array<Row, 4>& expected) {
   INFO("radius " << p.radius << ", n " << p.n1 << " -> " << p.n2 << ", tolerance " << tolerance);
   const auto counts = term_counts(expand_element(kind, p, 9), tolerance);
   REQUIRE(counts.size() == 4);
@@ -57,8 +56,7 @@ TEST_CASE("Table 1 (d): reflection at a cylinder with its axis along x", "[table
 }
 
 TEST_CASE("Table 1 (e): propagation", "[table1]") {
-  check_table(ElementKind::Propagate,
-              {Row{2, 2, 3, 4, 5}, Row{2, 2, 3, 4, 5}, Row{1, 0, 0, 0, 0}, Row{1, 0, 0, 0, 0}});
+  check_table(ElementKind::Propagate, {Row{2, 2, 3, 4, 5}, Row{2, 2, 3, 4, 5}, Row{1, 0, 0, 0, 0}, Row{1, 0, 0, 0, 0}});
 }
 
 TEST_CASE("a cylinder with its axis along y is the x-axis cylinder with x and y swapped", "[table1]") {

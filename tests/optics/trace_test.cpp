@@ -287,9 +287,9 @@ TEST_CASE("exact tracer matches the reference on cylinders and a two-mirror fold
   // z: cylinder-x at 0 (axis along x: curved in y), cylinder-y at 6, concave mirror at 10 sending
   // the light back, a second mirror (cylinder-x) at 2 sending it forward again, out to z = 30.
   Path path;
-  path.events = {ev(EventKind::Refract, Shape::CylinderX, 40.0, nullptr, &glass), gap(6.0),
-                 ev(EventKind::Refract, Shape::CylinderY, -30.0, &glass, nullptr), gap(4.0),
-                 ev(EventKind::Reflect, Shape::Spherical, 80.0, nullptr, nullptr), gap(-8.0),
+  path.events = {ev(EventKind::Refract, Shape::CylinderX, 40.0, nullptr, &glass),   gap(6.0),
+                 ev(EventKind::Refract, Shape::CylinderY, -30.0, &glass, nullptr),  gap(4.0),
+                 ev(EventKind::Reflect, Shape::Spherical, 80.0, nullptr, nullptr),  gap(-8.0),
                  ev(EventKind::Reflect, Shape::CylinderX, -60.0, nullptr, nullptr), gap(28.0)};
   int compared = 0;
   for (double x0 : {-5.0, 0.0, 4.0})

@@ -27,8 +27,8 @@ TEST_CASE("entrance pupil: y-nu trace equals the construction kit, for every bun
     const EntrancePlane e = entrance_plane(f.lens, scene);
     PathOptions at_zoom;
     at_zoom.zoom = scene.zoom;
-    const frontend::FirstOrderData kit =
-        optics::testing::expansion_paraxial_data(image_path(f.lens, at_zoom).path, scene.lambda_nm);
+    const frontend::FirstOrderData kit = optics::testing::expansion_paraxial_data(image_path(f.lens, at_zoom).path,
+                                                                                  scene.lambda_nm);
     CHECK(e.pupil_z_x == Approx(kit.x.entrance_pupil).epsilon(1e-9).margin(1e-9));
     CHECK(e.pupil_z_y == Approx(kit.y.entrance_pupil).epsilon(1e-9).margin(1e-9));
     if (e.parameterization == "pupil") {

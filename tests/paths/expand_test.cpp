@@ -20,9 +20,7 @@ using namespace polyc::paths;
 
 namespace {
 
-LensSystem load_fx(const char* text, const char* name) {
-  return frontend::parse_lens_string(text, name, "fx").lens;
-}
+LensSystem load_fx(const char* text, const char* name) { return frontend::parse_lens_string(text, name, "fx").lens; }
 
 // Max |poly - exact| over outputs [first, last) and rays that get through the path.
 struct Error {
@@ -84,8 +82,7 @@ TEST_CASE("shared expansion of all ghosts equals the direct walk of each path", 
   }
 }
 
-TEST_CASE("ghost polynomials match the exact trace of the same path; the error falls with degree",
-          "[paths][expand]") {
+TEST_CASE("ghost polynomials match the exact trace of the same path; the error falls with degree", "[paths][expand]") {
   const LensSystem lens = load_fx(test::kTessarFx, "brendel-tessar.fx");
   Scene scene;
   const ExpansionSetup s1 = make_setup(lens, scene, 1);
@@ -117,8 +114,7 @@ TEST_CASE("ghost polynomials match the exact trace of the same path; the error f
   }
 }
 
-TEST_CASE("all ghosts of the tessar at degree 5 stay within the truncation error near the axis",
-          "[paths][expand]") {
+TEST_CASE("all ghosts of the tessar at degree 5 stay within the truncation error near the axis", "[paths][expand]") {
   const LensSystem lens = load_fx(test::kTessarFx, "brendel-tessar.fx");
   Scene scene;
   scene.image_path = false;
@@ -139,8 +135,7 @@ TEST_CASE("all ghosts of the tessar at degree 5 stay within the truncation error
   }
 }
 
-TEST_CASE("wavelength as a variable: the polynomial follows the exact trace across the band",
-          "[paths][expand]") {
+TEST_CASE("wavelength as a variable: the polynomial follows the exact trace across the band", "[paths][expand]") {
   const LensSystem lens = load_fx(test::kTessarFx, "brendel-tessar.fx");
   Scene scene;
   scene.vary_wavelength = true;
@@ -250,9 +245,10 @@ TEST_CASE("the setup prints its degree, inputs, entrance plane, outputs and path
   CHECK_THAT(text, Catch::Contains("  fixed zoom position 0\n"));
   CHECK_THAT(text, !Catch::Contains("fixed lambda"));
   CHECK_THAT(text, Catch::Contains("entrance plane: pupil at z " + format_number(setup.plane.z) + " mm"));
-  CHECK_THAT(text, Catch::Contains("outputs: x, y, stop1_x, stop1_y ... per stop pass, T, jac_x_<input>, jac_y_<input>\n"));
+  CHECK_THAT(text,
+             Catch::Contains("outputs: x, y, stop1_x, stop1_y ... per stop pass, T, jac_x_<input>, jac_y_<input>\n"));
   CHECK_THAT(text, Catch::Contains("path options: entrance z " + format_number(setup.path_options.entrance_z) +
-                                       " mm, zoom position 0\n"));
+                                   " mm, zoom position 0\n"));
   // The tessar's pupil lies 13.84 mm behind its first vertex, 18.33 mm in radius (optics.md).
   CHECK(setup.plane.z == Approx(13.84).margin(0.01));
   CHECK(setup.plane.radius_x == Approx(18.33).margin(0.01));

@@ -14,15 +14,12 @@ using namespace polyc::paths;
 
 namespace {
 
-LensSystem load_fx(const char* text, const char* name) {
-  return frontend::parse_lens_string(text, name, "fx").lens;
-}
+LensSystem load_fx(const char* text, const char* name) { return frontend::parse_lens_string(text, name, "fx").lens; }
 
 bool same_event(const optics::Event& a, const optics::Event& b) {
-  return a.kind == b.kind && a.surface == b.surface && a.distance == b.distance &&
-         a.distance_t1 == b.distance_t1 && a.distance_t2 == b.distance_t2 && a.shape == b.shape &&
-         a.radius == b.radius && a.semi_aperture == b.semi_aperture && a.before == b.before &&
-         a.after == b.after && a.coated == b.coated;
+  return a.kind == b.kind && a.surface == b.surface && a.distance == b.distance && a.distance_t1 == b.distance_t1 &&
+         a.distance_t2 == b.distance_t2 && a.shape == b.shape && a.radius == b.radius &&
+         a.semi_aperture == b.semi_aperture && a.before == b.before && a.after == b.after && a.coated == b.coated;
 }
 
 } // namespace
@@ -114,7 +111,8 @@ TEST_CASE("shared segments reassemble every ghost path", "[paths]") {
     const SharedSegments seg = shared_segments(lens, opt);
     const LightPath image = image_path(lens, opt);
     REQUIRE(seg.image.path.events.size() == image.path.events.size());
-    for (size_t k = 0; k < image.path.events.size(); ++k) CHECK(same_event(seg.image.path.events[k], image.path.events[k]));
+    for (size_t k = 0; k < image.path.events.size(); ++k)
+      CHECK(same_event(seg.image.path.events[k], image.path.events[k]));
     const int n = int(lens.surfaces.size());
     int checked = 0;
     for (int j = 0; j < n; ++j)

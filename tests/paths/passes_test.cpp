@@ -121,12 +121,13 @@ TEST_CASE("ghost culling: energy estimates, threshold, report", "[paths][passes]
   for (size_t g = 0; g < c.estimates.size(); ++g) {
     const LightPath& p = ghosts[g + 1];
     REQUIRE(p.path.name == c.estimates[g].name);
-    auto is_coated = [&](int k) { return std::find(coated_surfaces.begin(), coated_surfaces.end(), k) != coated_surfaces.end(); };
+    auto is_coated = [&](int k) {
+      return std::find(coated_surfaces.begin(), coated_surfaces.end(), k) != coated_surfaces.end();
+    };
     INFO(c.estimates[g].name << ": " << all.estimates[g].transmittance << " -> " << c.estimates[g].transmittance);
     if (is_coated(p.first) || is_coated(p.second))
       CHECK(c.estimates[g].transmittance < 0.5 * all.estimates[g].transmittance);
-    else
-      CHECK(c.estimates[g].transmittance > all.estimates[g].transmittance);
+    else CHECK(c.estimates[g].transmittance > all.estimates[g].transmittance);
   }
 }
 

@@ -23,7 +23,8 @@ inline constexpr const char* kTessarFx = R"FX(// Brendel Tessar; USP 2854889; F/
 -48.91		79.831		air						16.5
 )FX";
 
-inline constexpr const char* kAnamorphic42Fx = R"FX(# sradius thickness material IOR V-no radius) [Canon anamorphic zoom, US Patent number: 3990785]
+inline constexpr const char* kAnamorphic42Fx =
+    R"FX(# sradius thickness material IOR V-no radius) [Canon anamorphic zoom, US Patent number: 3990785]
 100000.0    3.50000 	abbe    	1.80518 	25.4	12
 127.03100	10.80000	air	12
 823.29000	11.25000	abbe    	1.75700 	47.9	12

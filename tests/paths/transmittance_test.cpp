@@ -66,8 +66,8 @@ double independent_product(const LightPath& path, const ExpansionSetup& s, const
   const double lambda = s.scene.lambda_nm;
   double product = 1;
   optics::Ray<double> before = ray;
-  auto observer = [&](const optics::Event& e, size_t k, const optics::Ray<double>& after,
-                      const optics::InterfaceHit<double>*) {
+  auto observer =
+      [&](const optics::Event& e, size_t k, const optics::Ray<double>& after, const optics::InterfaceHit<double>*) {
     if (e.kind == optics::EventKind::Refract || e.kind == optics::EventKind::Reflect) {
       const Vec3 di = direction(before), dt = direction(after);
       const double n1 = optics::index_of(e.before, lambda);
@@ -143,7 +143,8 @@ TEST_CASE("transmittance polynomial vs an independent Fresnel product", "[paths]
   }
 }
 
-TEST_CASE("coating lowers reflectance: quarter wave of index sqrt(n) at its design wavelength is ~0", "[paths][fresnel]") {
+TEST_CASE("coating lowers reflectance: quarter wave of index sqrt(n) at its design wavelength is ~0",
+          "[paths][fresnel]") {
   const double n = 1.9, nc = std::sqrt(n);
   const double bare = reflectance<double>(1.0, 1.0, n, CoatingLayer{}, 550.0);
   const double coated = reflectance<double>(1.0, 1.0, n, CoatingLayer{true, nc, 550.0}, 550.0);

@@ -67,8 +67,8 @@ TEST_CASE("accuracy survives the CSV round trip, and JSON and text show it") {
   std::stringstream csv;
   write_csv(csv, {fitted, ghost, unmeasured});
   // Term rows first (unchanged layout), then one line per measured system.
-  CHECK_THAT(csv.str(), Catch::Contains("\n# accuracy,image,minimax,+8.49901234567") &&
-                            Catch::Contains(",20000\n") && !Catch::Contains("ghost_6_7,taylor"));
+  CHECK_THAT(csv.str(), Catch::Contains("\n# accuracy,image,minimax,+8.49901234567") && Catch::Contains(",20000\n") &&
+                            !Catch::Contains("ghost_6_7,taylor"));
   auto back = read_csv(csv, "acc.csv");
   REQUIRE(back.size() == 3);
   CHECK(back[0].accuracy.method == "minimax");
@@ -83,10 +83,13 @@ TEST_CASE("accuracy survives the CSV round trip, and JSON and text show it") {
 
   std::ostringstream json;
   write_json(json, {fitted, unmeasured});
-  CHECK_THAT(json.str(), Catch::Contains("\"accuracy\": {\"method\": \"minimax\", \"max_error_mm\": +8.499") &&
-                             Catch::Contains("\"rays\": 20000}") &&
-                             Catch::Contains("{\"method\": \"taylor\", \"max_error_mm\": null, \"rms_error_mm\": null, \"rays\": 0}"));
-  CHECK_THAT(to_text(fitted), Catch::StartsWith("system image degree 3, minimax: max 0.8499 um, rms 0.4507 um over 20000 test rays\n"));
+  CHECK_THAT(
+      json.str(),
+      Catch::Contains("\"accuracy\": {\"method\": \"minimax\", \"max_error_mm\": +8.499") &&
+          Catch::Contains("\"rays\": 20000}") &&
+          Catch::Contains("{\"method\": \"taylor\", \"max_error_mm\": null, \"rms_error_mm\": null, \"rays\": 0}"));
+  CHECK_THAT(to_text(fitted),
+             Catch::StartsWith("system image degree 3, minimax: max 0.8499 um, rms 0.4507 um over 20000 test rays\n"));
   CHECK_THAT(to_text(unmeasured), Catch::StartsWith("system ghost_6_7 degree 3\n"));
 }
 
@@ -136,7 +139,8 @@ TEST_CASE("input scaling survives the CSV round trip, so a --from-poly module ta
     return read_csv(s, "bad.csv");
   };
   const std::string rows = "path,output,x,coefficient\nimage,x,1,1\n";
-  CHECK_THROWS_WITH(bad(rows + "# input,image,x,0,0\n"), Catch::Contains("bad.csv:3: error: input `x` of `image` needs"));
+  CHECK_THROWS_WITH(bad(rows + "# input,image,x,0,0\n"),
+                    Catch::Contains("bad.csv:3: error: input `x` of `image` needs"));
   CHECK_THROWS_WITH(bad(rows + "# input,image,q,0,1\n"), Catch::Contains("has no input `q`"));
   CHECK_THROWS_WITH(bad(rows + "# input,ghost_1_2,x,0,1\n"), Catch::Contains("which has no terms"));
   CHECK_THROWS_WITH(bad(rows + "# input,image,x,zero,1\n"), Catch::Contains("offset `zero` is not a number"));

@@ -21,8 +21,7 @@ TpsSystem element(int V, int N, double k) {
 double max_diff(const TpsSystem& a, const TpsSystem& b) {
   double m = 0;
   for (std::size_t k = 0; k < a.size(); ++k)
-    for (std::size_t i = 0; i < a[k].size(); ++i)
-      m = std::max(m, std::abs(a[k].coefficient(i) - b[k].coefficient(i)));
+    for (std::size_t i = 0; i < a[k].size(); ++i) m = std::max(m, std::abs(a[k].coefficient(i) - b[k].coefficient(i)));
   return m;
 }
 } // namespace
@@ -52,7 +51,8 @@ TEST_CASE("composition equals substituting into the closed form") {
   Tps g = Tps::variable(2, N, 0) * Tps::variable(2, N, 0) * Tps::variable(2, N, 1) + 3.0 * Tps::variable(2, N, 1);
   Tps direct = sin(x) * sin(x) * (x + y) + 3.0 * (x + y);
   Tps composed = compose(g, {sin(x), x + y});
-  for (std::size_t i = 0; i < direct.size(); ++i) CHECK(composed.coefficient(i) == Approx(direct.coefficient(i)).margin(1e-15));
+  for (std::size_t i = 0; i < direct.size(); ++i)
+    CHECK(composed.coefficient(i) == Approx(direct.coefficient(i)).margin(1e-15));
   // Inner maps with constant parts substitute exactly as polynomials.
   Tps shifted = compose(g, {1.0 + x, y});
   CHECK(shifted.coefficient(Exponents{0, 1}) == Approx(4.0)); // (1)^2 * 1 + 3

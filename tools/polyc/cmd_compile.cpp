@@ -27,7 +27,8 @@ using namespace polyc;
 
 struct CompileArgs {
   std::string lens, from_poly, output, emit = "so", target = "native", precision = "float", shape = "tables",
-              cpu = "native", features, name, linker = "cc", jacobian_of, jacobian_wrt, max_error;
+                                       cpu = "native", features, name, linker = "cc", jacobian_of, jacobian_wrt,
+                                       max_error;
   int opt = 2, ir_passes = 0, degree = -1, jacobian_order = 0, max_error_rays = 256;
   unsigned width = 0, threads = 2, max_ops = 2500;
   double union_slack = 0.25, max_error_domain = 1.0;
@@ -52,10 +53,13 @@ struct ProgressBar {
 
 void add_compile_options(CLI::App& sub, CompileArgs& a) {
   sub.add_option("lens", a.lens, "lens file (.lens, .fx, .dat, .zmx)");
-  sub.add_option("--from-poly", a.from_poly, "compile polynomial systems from CSV (path,output,<inputs...>,coefficient)")
+  sub.add_option("--from-poly", a.from_poly,
+                 "compile polynomial systems from CSV (path,output,<inputs...>,coefficient)")
       ->check(CLI::ExistingFile);
   sub.add_option("-o,--output", a.output, "output file (default: <name>.so / .o / .ll / .s)");
-  sub.add_option("--emit", a.emit, "so | obj | llvm | asm")->capture_default_str()->check(CLI::IsMember({"so", "obj", "llvm", "asm"}));
+  sub.add_option("--emit", a.emit, "so | obj | llvm | asm")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"so", "obj", "llvm", "asm"}));
   sub.add_flag("--emit-header", a.header, "also write a C header next to the output (.h)");
   sub.add_option("-O", a.opt, "code generator optimization level 0..3")->capture_default_str()->check(CLI::Range(0, 3));
   sub.add_option("--ir-passes", a.ir_passes,
@@ -67,7 +71,9 @@ void add_compile_options(CLI::App& sub, CompileArgs& a) {
                  ".spv or .cl, --emit=llvm the SPIR module; --vector-width is rays per work-item)")
       ->capture_default_str();
   sub.add_option("--degree", a.degree, "truncation degree (default: the scene's)")->check(CLI::Range(1, 15));
-  sub.add_option("--precision", a.precision, "float | double")->capture_default_str()->check(CLI::IsMember({"float", "double"}));
+  sub.add_option("--precision", a.precision, "float | double")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"float", "double"}));
   sub.add_option("--shape", a.shape,
                  "tables: kernels shared by sparsity pattern, coefficient tables as data; "
                  "constants: one function per path with coefficients folded in")
@@ -78,7 +84,8 @@ void add_compile_options(CLI::App& sub, CompileArgs& a) {
   sub.add_option("--features", a.features, "target features, e.g. +avx2,-avx512f");
   sub.add_option("--threads,-j", a.threads, "modules compiled in parallel")->capture_default_str();
   sub.add_option("--max-function-ops", a.max_ops, "split kernels above this size")->capture_default_str();
-  sub.add_option("--union-slack", a.union_slack, "merge sparsity patterns whose union adds at most this fraction of terms")
+  sub.add_option("--union-slack", a.union_slack,
+                 "merge sparsity patterns whose union adds at most this fraction of terms")
       ->capture_default_str();
   sub.add_option("--jacobian", a.jacobian_order, "add derivative outputs of order 1 or 2")->check(CLI::Range(1, 2));
   sub.add_option("--jacobian-of", a.jacobian_of, "outputs to differentiate (default: all)");
@@ -91,10 +98,12 @@ void add_compile_options(CLI::App& sub, CompileArgs& a) {
                  "choose per path the lowest degree (up to --degree, default 9) and the precision whose "
                  "sensor position stays within this bound of the exact trace, e.g. 50um (docs/tradeoff.md)");
   sub.add_option("--max-error-rays", a.max_error_rays, "plausible sample rays per path for --max-error")
-      ->capture_default_str()->check(CLI::Range(16, 100000));
+      ->capture_default_str()
+      ->check(CLI::Range(16, 100000));
   sub.add_option("--max-error-domain", a.max_error_domain,
                  "share of the normalized input domain sampled for --max-error (1: all of it)")
-      ->capture_default_str()->check(CLI::Range(0.01, 1.0));
+      ->capture_default_str()
+      ->check(CLI::Range(0.01, 1.0));
   sub.add_flag("-q,--quiet", a.quiet, "no progress bar");
   cli::add_fit_options(sub, a.fit);
   a.measure_group = cli::add_measure_options(sub, a.measure);
@@ -158,7 +167,7 @@ codegen::Options codegen_options(const CompileArgs& a, const std::string& output
   o.features = a.features;
   o.union_slack = a.union_slack;
   o.max_function_ops = std::max(50u, a.max_ops);
-  o.module_name = !a.name.empty()  ? a.name
+  o.module_name = !a.name.empty() ? a.name
                   : output == "-" ? std::filesystem::path(source).stem().string()
                                   : std::filesystem::path(output).stem().string();
   return o;
@@ -200,8 +209,8 @@ void print_times(const codegen::CompileReport& report, const codegen::Options& o
   std::fprintf(stderr,
                "polyc compile: %zu paths, %zu kernels (%zu pattern terms for %zu path terms), %zu functions in %zu "
                "modules, %zu IR instructions, %u lanes\n",
-               report.paths, report.kernels, report.pattern_terms, report.path_terms, report.functions,
-               report.modules, report.ir_instructions, report.vector_width);
+               report.paths, report.kernels, report.pattern_terms, report.path_terms, report.functions, report.modules,
+               report.ir_instructions, report.vector_width);
   std::fprintf(stderr, "%s  %-14s %9.2f ms\n", hook.format_times().c_str(), "total (wall)", wall_s * 1e3);
   std::fprintf(stderr, "  (IR build, optimization and machine code are summed over %u threads)\n", o.threads);
 }
@@ -244,12 +253,12 @@ int run_compile(CompileArgs& a) {
   const std::string output = default_output(a, device_format);
   codegen::Options o = codegen_options(a, output);
   auto bar = std::make_shared<ProgressBar>();
-  if (!a.quiet && isatty(2) && systems.size() > 50) o.progress = [bar](std::size_t d, std::size_t t) { bar->update(d, t); };
+  if (!a.quiet && isatty(2) && systems.size() > 50)
+    o.progress = [bar](std::size_t d, std::size_t t) { bar->update(d, t); };
   driver::print_back_end(systems, o, hook);
   if (device_format)
-    return cli::compile_device_code_file(systems, o,
-                                         {*device_format, a.emit, output, a.width, a.header, a.hook.time_passes,
-                                          hook.total()});
+    return cli::compile_device_code_file(
+        systems, o, {*device_format, a.emit, output, a.width, a.header, a.hook.time_passes, hook.total()});
   codegen::CompileReport report;
   if (!write_native(systems, o, a, output, report) || (a.header && !write_header(systems, o, output)))
     return cli::kError;

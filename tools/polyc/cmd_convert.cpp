@@ -12,7 +12,9 @@ namespace {
 using namespace polyc;
 
 POLYC_COMMAND("convert", "Convert a lens file (.lens .fx .dat .zmx) to the .lens DSL", [](CLI::App& sub) {
-  struct Options { std::string input, output, format; };
+  struct Options {
+    std::string input, output, format;
+  };
   auto o = std::make_shared<Options>();
   sub.add_option("input", o->input, "lens file: .lens, .fx (Hanika), .dat (pbrt-v4), .zmx (Zemax)")->required();
   sub.add_option("-o,--output", o->output, "where to write the .lens text (default: standard output)");
@@ -42,4 +44,4 @@ POLYC_COMMAND("convert", "Convert a lens file (.lens .fx .dat .zmx) to the .lens
   };
 });
 
-}  // namespace
+} // namespace

@@ -32,8 +32,8 @@ POLYC_COMMAND("info", "Print the paraxial data of a lens (from its ABCD matrix)"
     std::cout << "surfaces: " << lens.surfaces.size() << " (stop: surface " << lens.stop_index + 1 << ")\n";
     for (int z : zooms) {
       if (lens.zoom_count() > 1)
-        std::cout << "\nzoom position " << z << (lens.zoom_positions.empty() ? "" : " (" + lens.zoom_positions[std::size_t(z)] + ")")
-                  << ":\n";
+        std::cout << "\nzoom position " << z
+                  << (lens.zoom_positions.empty() ? "" : " (" + lens.zoom_positions[std::size_t(z)] + ")") << ":\n";
       std::cout << frontend::format_first_order(frontend::first_order_data(lens, z, o->lambda_nm));
     }
     return cli::kOk;

@@ -63,10 +63,13 @@ POLYC_COMMAND("opt", "Run passes of the pipeline (cull, degree, prune, fit) on p
       ->required()
       ->delimiter(',')
       ->check(CLI::IsMember(driver::pass_names()));
-  sub.add_option("--lens", a->lens, "the lens the systems were built from (the degree and fit passes need it; "
-                                   "cull takes its sensor)");
+  sub.add_option("--lens", a->lens,
+                 "the lens the systems were built from (the degree and fit passes need it; "
+                 "cull takes its sensor)");
   sub.add_option("-o,--output", a->output, "output file ('-': standard output)")->capture_default_str();
-  sub.add_option("--output-format", a->format, "csv | text")->capture_default_str()->check(CLI::IsMember({"csv", "text"}));
+  sub.add_option("--output-format", a->format, "csv | text")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"csv", "text"}));
   sub.add_option("--max-error", a->max_error,
                  "degree pass: per path the lowest degree whose sensor position is within this bound on plausible "
                  "rays, e.g. 50um (instead of --auto-degree)");

@@ -20,7 +20,9 @@ POLYC_COMMAND("series", "Print the truncated Taylor expansion of an expression a
   sub.add_option("expression", o->expression, "e.g. '1/sqrt(1-dx^2-dy^2)'")->required();
   sub.add_option("--vars", o->vars, "comma-separated variable names")->capture_default_str();
   sub.add_option("--degree,-d", o->degree, "truncation degree 0..15")->capture_default_str()->check(CLI::Range(0, 15));
-  sub.add_option("--format", o->format, "text | csv | json")->capture_default_str()->check(CLI::IsMember({"text", "csv", "json"}));
+  sub.add_option("--format", o->format, "text | csv | json")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"text", "csv", "json"}));
   sub.add_option("--at", o->at, "also evaluate at a comma-separated point");
   return [o]() -> int {
     const auto names = frontend::split_list(o->vars);

@@ -3,11 +3,11 @@
 //   element mode: polyc stats --element KIND --degree N [--radius --n1 --n2 --distance]
 //   lens mode:    polyc stats LENS ...  (paths stage: lens_stats() below)
 #include "commands.h"
-#include "scene_options.h"
 #include "fit_options.h" // --measure, --fit: measured accuracy over the domain (compiler/fit)
+#include "scene_options.h"
 
-#include "compiler/optics/elements.h"
 #include "compiler/driver/report.h"
+#include "compiler/optics/elements.h"
 
 #include <iostream>
 #include <memory>
@@ -23,9 +23,9 @@ struct StatsOptions {
   double tolerance = optics::kTermCountTolerance;
   cli::SceneOptions scene; // lens mode: what to model (the pipeline)
   cli::StageHookOptions hook;
-  bool summary = false;    // lens mode: totals only
+  bool summary = false; // lens mode: totals only
   bool degree_given = false;
-  cli::FitCliOptions fit;  // lens mode: --fit taylor|lsq|minimax compares Taylor and the fit per path
+  cli::FitCliOptions fit;         // lens mode: --fit taylor|lsq|minimax compares Taylor and the fit per path
   cli::MeasureCliOptions measure; // lens mode: the measured error per path (as compile records it)
 };
 
@@ -74,30 +74,35 @@ POLYC_COMMAND("stats", "Nonzero Taylor term counts per output and degree (paper 
                  "In the cylinder kinds '-x' means the cylinder AXIS lies along x (straight in x, curved in y: "
                  "the paper's 'oriented in x'); '-y': axis along y, curved in x");
   sub.add_option("--degree,-d", o->degree, "truncation degree 1..15 (lens mode: default the scene's)")
-      ->capture_default_str()->check(CLI::Range(1, 15))
+      ->capture_default_str()
+      ->check(CLI::Range(1, 15))
       ->each([o](const std::string&) { o->degree_given = true; });
   sub.add_option("--radius", o->parameters.radius, "element: signed radius of curvature, mm (> 0: centre on +z)")
       ->capture_default_str();
-  sub.add_option("--n1", o->parameters.n1, "element: refractive index before the surface")->capture_default_str()
+  sub.add_option("--n1", o->parameters.n1, "element: refractive index before the surface")
+      ->capture_default_str()
       ->check(CLI::PositiveNumber);
   sub.add_option("--n2", o->parameters.n2, "element: refractive index after the surface (refraction)")
-      ->capture_default_str()->check(CLI::PositiveNumber);
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
   sub.add_option("--distance", o->parameters.distance, "element: propagation distance, mm (signed)")
       ->capture_default_str();
   sub.add_option("--tolerance", o->tolerance,
                  "a coefficient counts when |c| > tolerance * max|c| of its output (0: exact zeros only)")
-      ->capture_default_str()->check(CLI::NonNegativeNumber);
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
   cli::add_scene_options(sub, o->scene, /*with_lens=*/false, /*with_degree=*/false);
   cli::add_stage_hook_options(sub, o->hook, false);
   cli::add_fit_options(sub, o->fit);
   cli::add_measure_options(sub, o->measure);
   sub.add_flag("--summary", o->summary, "lens mode: only the path counts and the totals");
-  sub.footer("Lens mode: `paths:`, `image:`, `ghosts:` counts, then per path and output the terms per total "
-             "degree 0..N and in all (--summary: totals only), then the accuracy table: per path the method, "
-             "max and RMS sensor-position error in um over test rays, the rays ('-': not measured; --measure) "
-             "and FLOPs.\n"
-             "Element mode output: one line per output, 'NAME c1 c2 ... cN' with the number of nonzero terms of total degree "
-             "1..N. Example (paper Table 1 (a)): polyc stats --element refract-sphere --degree 9");
+  sub.footer(
+      "Lens mode: `paths:`, `image:`, `ghosts:` counts, then per path and output the terms per total "
+      "degree 0..N and in all (--summary: totals only), then the accuracy table: per path the method, "
+      "max and RMS sensor-position error in um over test rays, the rays ('-': not measured; --measure) "
+      "and FLOPs.\n"
+      "Element mode output: one line per output, 'NAME c1 c2 ... cN' with the number of nonzero terms of total degree "
+      "1..N. Example (paper Table 1 (a)): polyc stats --element refract-sphere --degree 9");
   return [o]() -> int {
     if (!o->element.empty() && !o->lens.empty()) {
       std::cerr << "polyc stats: error: give either a lens file or --element, not both\n";

@@ -32,8 +32,8 @@ POLYC_COMMAND("trace", "Trace rays exactly through a lens (image path) from a CS
     int status = cli::kOk;
     const auto input = cli::load_ray_input(*o, "trace", status, &instrumentation);
     if (!input) return status;
-    const driver::Compilation c =
-        driver::compile(input->file, cli::ray_pipeline(*o, *input, *path, 1, false), &instrumentation);
+    const driver::Compilation c = driver::compile(input->file, cli::ray_pipeline(*o, *input, *path, 1, false),
+                                                  &instrumentation);
     if (hook->time_passes) std::cerr << instrumentation.format_times();
     const paths::LightPath& selected = c.paths.front();
     cli::OutputStream out(o->output);

@@ -31,5 +31,5 @@ struct CommandRegistrar {
 #define POLYC_CONCAT_(a, b) a##b
 #define POLYC_CONCAT(a, b) POLYC_CONCAT_(a, b)
 // Variadic so that the setup lambda may contain commas.
-#define POLYC_COMMAND(name, help, ...)                                                            \
+#define POLYC_COMMAND(name, help, ...) \
   static ::polyc::cli::CommandRegistrar POLYC_CONCAT(polyc_command_, __LINE__)(name, help, __VA_ARGS__)

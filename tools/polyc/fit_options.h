@@ -12,16 +12,16 @@
 namespace polyc::cli {
 
 struct FitCliOptions {
-  std::string norm;             // "": off; "taylor": measure the Taylor systems only; "lsq", "minimax": fit
-  std::size_t rays = 20000;     // training rays per path; as many test rays; 10× as many pool rays (minimax)
+  std::string norm;         // "": off; "taylor": measure the Taylor systems only; "lsq", "minimax": fit
+  std::size_t rays = 20000; // training rays per path; as many test rays; 10× as many pool rays (minimax)
   std::uint64_t seed = 1;
   std::string basis = "pattern";
-  int degree = -1;              // symmetric basis degree (default: the system's)
+  int degree = -1; // symmetric basis degree (default: the system's)
   std::size_t terms = 0;
   std::string field = "box";
   double margin = 1.25;
   int threads = 2;
-  std::string paths = "image";  // which paths are fitted (the others are measured): image | all
+  std::string paths = "image"; // which paths are fitted (the others are measured): image | all
 };
 
 // `norm_flag`: the name of the option that chooses the norm ("--fit").
@@ -33,24 +33,31 @@ inline void add_fit_options(CLI::App& sub, FitCliOptions& o, const std::string& 
                 "taylor: keep Taylor, only measure its error over the domain")
       ->check(CLI::IsMember({"taylor", "lsq", "minimax"}));
   g->add_option("--fit-rays", o.rays, "training rays per path (as many test rays; minimax: 10x as many pool rays)")
-      ->capture_default_str()->check(CLI::Range(std::size_t(10), std::size_t(10000000)));
+      ->capture_default_str()
+      ->check(CLI::Range(std::size_t(10), std::size_t(10000000)));
   g->add_option("--fit-seed", o.seed, "seed of the ray samples (fits are deterministic for a seed)")
       ->capture_default_str();
   g->add_option("--fit-basis", o.basis,
                 "pattern: the Taylor system's monomials; symmetric: every mirror-symmetric monomial to --fit-degree")
-      ->capture_default_str()->check(CLI::IsMember({"pattern", "symmetric"}));
-  g->add_option("--fit-degree", o.degree, "degree of the symmetric basis (default: the path's)")->check(CLI::Range(1, 15));
+      ->capture_default_str()
+      ->check(CLI::IsMember({"pattern", "symmetric"}));
+  g->add_option("--fit-degree", o.degree, "degree of the symmetric basis (default: the path's)")
+      ->check(CLI::Range(1, 15));
   g->add_option("--fit-terms", o.terms, "keep at most this many terms per output (backward elimination)");
   g->add_option("--fit-field", o.field, "direction domain: box (the sensor frame) | disc (through its corners)")
-      ->capture_default_str()->check(CLI::IsMember({"box", "disc"}));
+      ->capture_default_str()
+      ->check(CLI::IsMember({"box", "disc"}));
   g->add_option("--fit-margin", o.margin,
                 "positions are sampled over this multiple of the entrance radius; the semi-apertures decide")
-      ->capture_default_str()->check(CLI::Range(0.1, 10.0));
+      ->capture_default_str()
+      ->check(CLI::Range(0.1, 10.0));
   g->add_option("--fit-paths", o.paths,
                 "paths to fit: image, or all (ghosts too: minutes per lens at degree 7); the others are measured "
                 "(compile, stats: as --measure says)")
-      ->capture_default_str()->check(CLI::IsMember({"image", "all"}));
-  g->add_option("--fit-threads", o.threads, "threads for tracing and fitting")->capture_default_str()
+      ->capture_default_str()
+      ->check(CLI::IsMember({"image", "all"}));
+  g->add_option("--fit-threads", o.threads, "threads for tracing and fitting")
+      ->capture_default_str()
       ->check(CLI::Range(1, 64));
 }
 
@@ -77,11 +84,11 @@ inline fit::LensFitOptions lens_fit_options(const FitCliOptions& o) {
 // Measuring the accuracy every compiled path carries (PolySystem::accuracy → the module's
 // polyc_path). Paths that are fitted are measured by their fit; these options cover the others.
 struct MeasureCliOptions {
-  std::string paths = "auto";    // auto | all | image | none
+  std::string paths = "auto"; // auto | all | image | none
   // auto: every path of a lens with at most this many (the tessar's 22 cost ~0.4 s), else the
   // image path (the anamorphic's 820 ghosts would take minutes).
   static constexpr std::size_t kAutoAllPaths = 64;
-  std::size_t rays = 2000;       // test rays per path
+  std::size_t rays = 2000; // test rays per path
 };
 
 // Returns the group, whose count_all() says whether any of its options was given.
@@ -91,9 +98,11 @@ inline CLI::Option_group* add_measure_options(CLI::App& sub, MeasureCliOptions& 
                 "measure the compiled polynomials against the exact tracer on test rays over each path's "
                 "plausible domain: image (the image path; cheap), all (ghosts too: ~0.4 s for the tessar, minutes "
                 "for lenses with hundreds of ghosts), auto (all for at most 64 paths, else image), none")
-      ->capture_default_str()->check(CLI::IsMember({"auto", "all", "image", "none"}));
+      ->capture_default_str()
+      ->check(CLI::IsMember({"auto", "all", "image", "none"}));
   g->add_option("--measure-rays", o.rays, "test rays per measured path")
-      ->capture_default_str()->check(CLI::Range(std::size_t(10), std::size_t(10000000)));
+      ->capture_default_str()
+      ->check(CLI::Range(std::size_t(10), std::size_t(10000000)));
   return g;
 }
 

@@ -19,8 +19,7 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   app.set_version_flag("--version", "polyc 0.1.0");
   auto& commands = command_registry();
-  std::sort(commands.begin(), commands.end(),
-            [](const Command& a, const Command& b) { return a.name < b.name; });
+  std::sort(commands.begin(), commands.end(), [](const Command& a, const Command& b) { return a.name < b.name; });
   std::function<int()> action;
   for (auto& command : commands) {
     CLI::App* sub = app.add_subcommand(command.name, command.help);

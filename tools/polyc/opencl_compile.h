@@ -19,16 +19,17 @@ struct DeviceCompileRequest {
   std::string emit, output;
   unsigned rays_per_work_item = 0; // --vector-width; 0: 1
   bool header = false, time_passes = false;
-  double front_end_seconds = 0;    // parse + paths + expansion + passes, for --time-passes
+  double front_end_seconds = 0; // parse + paths + expansion + passes, for --time-passes
 };
 
-inline int compile_device_code_file(const std::vector<poly::PolySystem>& systems,
-                                    const codegen::Options& cpu, const DeviceCompileRequest& r) {
+inline int compile_device_code_file(const std::vector<poly::PolySystem>& systems, const codegen::Options& cpu,
+                                    const DeviceCompileRequest& r) {
   using clock = std::chrono::steady_clock;
   const auto start = clock::now();
   if (r.emit != "so" && r.emit != "llvm") {
-    std::cerr << "polyc compile: error: --emit=" << r.emit << " is for the native target; with --target="
-              << runtime::opencl::format_name(r.format) << " use --emit=so (the device code) or llvm\n";
+    std::cerr << "polyc compile: error: --emit=" << r.emit
+              << " is for the native target; with --target=" << runtime::opencl::format_name(r.format)
+              << " use --emit=so (the device code) or llvm\n";
     return kUsage;
   }
   if (r.emit == "llvm" && r.format == codegen::opencl::CodeFormat::opencl_c) {
@@ -75,9 +76,8 @@ inline int compile_device_code_file(const std::vector<poly::PolySystem>& systems
   }
   if (r.time_passes) {
     auto line = [](const char* stage, double s) { std::fprintf(stderr, "  %-14s %9.2f ms\n", stage, s * 1e3); };
-    std::fprintf(stderr, "polyc compile: %zu paths, %zu kernels, %zu IR instructions, %zu bytes of %s\n",
-                 report.paths, report.kernels, report.ir_instructions, report.code_bytes,
-                 runtime::opencl::format_name(r.format));
+    std::fprintf(stderr, "polyc compile: %zu paths, %zu kernels, %zu IR instructions, %zu bytes of %s\n", report.paths,
+                 report.kernels, report.ir_instructions, report.code_bytes, runtime::opencl::format_name(r.format));
     line("front end", r.front_end_seconds);
     line("plan", report.plan);
     line("IR build", report.ir_build);

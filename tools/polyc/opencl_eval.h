@@ -44,8 +44,8 @@ inline std::vector<std::vector<double>> eval_on_opencl(const poly::PolySystem& s
   const std::vector<poly::PolySystem> systems{system};
   auto program = executor.build(codegen::opencl::compile_device_code(systems, options));
   if (verbose)
-    std::cerr << "polyc eval: " << runtime::opencl::format_name(options.format) << " on "
-              << device.label() << (device.fp64 ? ", double" : ", float") << "\n";
+    std::cerr << "polyc eval: " << runtime::opencl::format_name(options.format) << " on " << device.label()
+              << (device.fp64 ? ", double" : ", float") << "\n";
   const std::size_t n = inputs.empty() ? 0 : inputs[0].size();
   std::vector<std::vector<double>> out(system.outputs.size(), std::vector<double>(n));
   if (device.fp64) {

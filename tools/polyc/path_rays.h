@@ -20,8 +20,8 @@ namespace polyc::cli {
 // The scene a ray table is traced or evaluated in: the path named (default: the image path)
 // from the rays' input plane, every output a path has, nothing pruned; λ a variable over the
 // table's range when the rows carry different wavelengths, else fixed.
-inline driver::Options ray_pipeline(const RayCommandOptions& o, const RayInput& in, const std::string& path,
-                                    int degree, bool expand) {
+inline driver::Options ray_pipeline(const RayCommandOptions& o, const RayInput& in, const std::string& path, int degree,
+                                    bool expand) {
   driver::Options p;
   driver::SceneOverrides& s = p.scene;
   p.path = path.empty() ? POLYC_PATH_IMAGE : path;
@@ -120,8 +120,7 @@ inline int eval_path_rows(const driver::Compilation& c, const optics::RayTable& 
     physical[2] = row.ray.dx;
     physical[3] = row.ray.dy;
     if (setup.layout.lambda >= 0) physical[size_t(setup.layout.lambda)] = row.lambda_nm;
-    if (device_values.empty())
-      poly::evaluate(system, physical.data(), values.data());
+    if (device_values.empty()) poly::evaluate(system, physical.data(), values.data());
     else
       for (std::size_t k = 0; k < values.size(); ++k) values[k] = device_values[k][r];
     optics::TraceStatus status;

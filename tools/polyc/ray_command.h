@@ -30,12 +30,11 @@ inline void add_ray_command_options(CLI::App& sub, RayCommandOptions& o, bool wi
       ->check(CLI::IsMember({"lens", "fx", "dat", "zmx"}));
   sub.add_option("--zoom", o.zoom, "zoom position: its name or 0-based index (default: the first)");
   sub.add_option("--lambda", o.lambda_nm, "wavelength in nm (rows with a lambda_nm column override it)")
-      ->capture_default_str()->check(CLI::PositiveNumber);
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
   if (!with_rays) return;
-  sub.add_option("--rays", o.rays, "input CSV with a header: x,y,dx,dy[,lambda_nm] ('-': standard input)")
-      ->required();
-  sub.add_option("-o,--output", o.output, "output CSV: x,y,dx,dy,status ('-': standard output)")
-      ->capture_default_str();
+  sub.add_option("--rays", o.rays, "input CSV with a header: x,y,dx,dy[,lambda_nm] ('-': standard input)")->required();
+  sub.add_option("-o,--output", o.output, "output CSV: x,y,dx,dy,status ('-': standard output)")->capture_default_str();
   sub.add_option("--input-plane", o.input_plane,
                  "the rays are given at a plane this many mm in front of the first vertex (default: at it)")
       ->capture_default_str();
@@ -51,10 +50,9 @@ inline int zoom_index_for(const LensSystem& lens, const std::string& zoom, const
     std::size_t used = 0;
     const int i = std::stoi(zoom, &used);
     if (used == zoom.size() && i >= 0 && i < lens.zoom_count()) return i;
-  } catch (const std::exception&) {
-  }
-  std::cerr << "polyc " << command << ": error: no zoom position '" << zoom << "' (the lens has "
-            << lens.zoom_count() << (lens.zoom_count() == 1 ? " position: 0" : " positions: 0.." + std::to_string(lens.zoom_count() - 1))
+  } catch (const std::exception&) {}
+  std::cerr << "polyc " << command << ": error: no zoom position '" << zoom << "' (the lens has " << lens.zoom_count()
+            << (lens.zoom_count() == 1 ? " position: 0" : " positions: 0.." + std::to_string(lens.zoom_count() - 1))
             << ")\n";
   return -1;
 }

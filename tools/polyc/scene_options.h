@@ -20,8 +20,8 @@ struct SceneOptions {
   std::string lens, format, zoom, paths, band, parameterization;
   int degree = -1, threads = 0;
   double lambda_nm = -1, tolerance = -1, ghost_threshold = -1, auto_degree = -1;
-  bool vary_wavelength = false, vary_zoom = false, sensor_direction = false, jacobian = false,
-       no_stop_passes = false, no_transmittance = false;
+  bool vary_wavelength = false, vary_zoom = false, sensor_direction = false, jacobian = false, no_stop_passes = false,
+       no_transmittance = false;
 };
 
 // with_lens: the required LENS positional (commands that have their own leave it out);
@@ -40,11 +40,13 @@ inline void add_scene_options(CLI::App& sub, SceneOptions& o, bool with_lens = t
   g->add_option("--band", o.band, "wavelength band MIN,MAX in nm (implies --vary-wavelength)");
   g->add_option("--zoom", o.zoom, "fixed zoom position: its name or 0-based index");
   g->add_flag("--vary-zoom", o.vary_zoom, "make the zoom position t in [0,1] an input variable");
-  g->add_option("--paths", o.paths, "which paths: all | image | ghosts")->check(CLI::IsMember({"all", "image", "ghosts"}));
+  g->add_option("--paths", o.paths, "which paths: all | image | ghosts")
+      ->check(CLI::IsMember({"all", "image", "ghosts"}));
   g->add_option("--parameterization", o.parameterization, "where inputs live: pupil (entrance pupil) | vertex")
       ->check(CLI::IsMember({"pupil", "vertex"}));
   g->add_flag("--sensor-direction", o.sensor_direction, "also output the direction dx, dy at the sensor");
-  g->add_flag("--jacobian", o.jacobian, "also output the Jacobian of the sensor position (jac_x_<input>, jac_y_<input>)");
+  g->add_flag("--jacobian", o.jacobian,
+              "also output the Jacobian of the sensor position (jac_x_<input>, jac_y_<input>)");
   g->add_flag("--no-stop-passes", o.no_stop_passes, "do not output the positions at the stop passes");
   g->add_flag("--no-transmittance", o.no_transmittance, "do not output the transmittance T");
   g->add_option(with_degree ? "--tolerance" : "--prune", o.tolerance,
@@ -57,7 +59,8 @@ inline void add_scene_options(CLI::App& sub, SceneOptions& o, bool with_lens = t
                 "per path, the lowest degree whose sensor position is within this many mm of the exact trace "
                 "on sample rays (up to --degree)")
       ->check(CLI::PositiveNumber);
-  g->add_option("--threads", o.threads, "threads for the expansion (default: one per core)")->check(CLI::NonNegativeNumber);
+  g->add_option("--threads", o.threads, "threads for the expansion (default: one per core)")
+      ->check(CLI::NonNegativeNumber);
 }
 
 // "MIN,MAX" in nm; throws std::invalid_argument with the option's name.

@@ -6,8 +6,7 @@
 
 namespace polyc::flare::tool {
 
-ExactPathEvaluator::ExactPathEvaluator(const std::vector<paths::LightPath>& paths,
-                                       const paths::ExpansionSetup& setup)
+ExactPathEvaluator::ExactPathEvaluator(const std::vector<paths::LightPath>& paths, const paths::ExpansionSetup& setup)
     : paths_(paths), setup_(setup) {
   for (const paths::LightPath& p : paths) {
     PathInfo info;
@@ -22,8 +21,7 @@ ExactPathEvaluator::ExactPathEvaluator(const std::vector<paths::LightPath>& path
   disc_ = {x.offset, y.offset, std::max(std::abs(x.scale), std::abs(y.scale))};
 }
 
-void ExactPathEvaluator::evaluate(std::size_t index, const RayBatch& rays,
-                                  const PathOutputs& out) const {
+void ExactPathEvaluator::evaluate(std::size_t index, const RayBatch& rays, const PathOutputs& out) const {
   const paths::LightPath& path = paths_[index];
   const paths::VariableLayout& l = setup_.layout;
   const int passes = info_[index].stop_passes;
@@ -47,8 +45,7 @@ void ExactPathEvaluator::evaluate(std::size_t index, const RayBatch& rays,
     }
     out.sensor_x[r] = static_cast<float>(e.values[0]);
     out.sensor_y[r] = static_cast<float>(e.values[1]);
-    out.transmittance[r] =
-        setup_.transmittance ? static_cast<float>(e.values[t_index]) : 1.0f;
+    out.transmittance[r] = setup_.transmittance ? static_cast<float>(e.values[t_index]) : 1.0f;
     for (int s = 0; s < passes; ++s) {
       out.stop_x[s][r] = static_cast<float>(e.values[stop_base + 2 * std::size_t(s)]);
       out.stop_y[s][r] = static_cast<float>(e.values[stop_base + 2 * std::size_t(s) + 1]);

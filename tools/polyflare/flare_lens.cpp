@@ -39,8 +39,7 @@ Backend parse_backend(const std::string& text) {
   if (text == "interpreted") return Backend::interpreted;
   if (text == "reference" || text == "exact") return Backend::reference;
   if (text == "opencl") return Backend::opencl;
-  throw std::invalid_argument("backend '" + text +
-                              "': expected jit, interpreted, reference or opencl");
+  throw std::invalid_argument("backend '" + text + "': expected jit, interpreted, reference or opencl");
 }
 
 bool opencl_available() {
@@ -80,8 +79,7 @@ GhostSelection parse_ghost_selection(const std::string& text) {
     start = end + 1;
   }
   if (v.size() % 2)
-    throw std::invalid_argument("--ghosts '" + text +
-                                "': expected all, top-K or pairs I,J (surfaces, I < J)");
+    throw std::invalid_argument("--ghosts '" + text + "': expected all, top-K or pairs I,J (surfaces, I < J)");
   for (std::size_t k = 0; k < v.size(); k += 2) {
     if (!(v[k] >= 1 && v[k] < v[k + 1]))
       throw std::invalid_argument("--ghosts '" + text + "': ghost " + std::to_string(v[k]) + "," +
@@ -184,7 +182,8 @@ std::unique_ptr<PathEvaluator> make_evaluator(FlareLens& f, const FlareLensOptio
     log("built the OpenCL program in " + std::to_string(f.compile_seconds) + " s on " + e->describe());
     return e;
 #else
-    throw std::invalid_argument("--device opencl: this polyflare was built without the OpenCL back end; use --device cpu");
+    throw std::invalid_argument(
+        "--device opencl: this polyflare was built without the OpenCL back end; use --device cpu");
 #endif
   }
   case Backend::jit: {
@@ -237,8 +236,8 @@ std::unique_ptr<FlareLens> load_flare_lens(const std::string& lens_path, const F
   f->max_degree = c.setup.degree;
   if (p.expand) {
     f->expand_seconds = in.seconds("expand");
-    log("expanded " + std::to_string(c.systems.size()) + " paths at degree " + std::to_string(c.setup.degree) +
-        " in " + std::to_string(f->expand_seconds) + " s");
+    log("expanded " + std::to_string(c.systems.size()) + " paths at degree " + std::to_string(c.setup.degree) + " in " +
+        std::to_string(f->expand_seconds) + " s");
   }
   if (choose) {
     f->degree_report = c.degree_report;

@@ -28,10 +28,10 @@ const char* backend_name(Backend b);
 struct FlareLensOptions {
   int degree = 3;
   Backend backend = Backend::jit;
-  bool ghosts = true;      // every two-bounce ghost (or `ghost_list`)
-  bool image_path = false; // the direct image of the light (its bokeh)
+  bool ghosts = true;                          // every two-bounce ghost (or `ghost_list`)
+  bool image_path = false;                     // the direct image of the light (its bokeh)
   std::vector<std::pair<int, int>> ghost_list; // (I, J), 1-based, I < J; empty: all ghosts
-  bool vary_wavelength = true; // λ an input variable over [lambda_min_nm, lambda_max_nm] ...
+  bool vary_wavelength = true;                 // λ an input variable over [lambda_min_nm, lambda_max_nm] ...
   double lambda_min_nm = 380, lambda_max_nm = 780;
   double lambda_nm = 587.56; // ... or the one wavelength
   int zoom = 0;
@@ -48,7 +48,7 @@ struct FlareLensOptions {
   // the light agrees with exact tracing within degree_tolerance (ghost_degree.h).
   int max_degree = 0;
   double degree_tolerance = 0.02;
-  std::string opencl_device; // executor device spec for Backend::opencl ("" the first device)
+  std::string opencl_device;                   // executor device spec for Backend::opencl ("" the first device)
   std::function<void(const std::string&)> log; // progress notes (may be empty)
 };
 
@@ -59,8 +59,8 @@ struct FlareLens {
   driver::Compilation compilation;
   std::unique_ptr<PathEvaluator> evaluator;
   double expand_seconds = 0, fit_seconds = 0, compile_seconds = 0;
-  std::string fit_report; // per path accuracy, Taylor vs fitted (when fitted)
-  std::string degree_report; // the ghosts that needed more than `degree` (with max_degree)
+  std::string fit_report;             // per path accuracy, Taylor vs fitted (when fitted)
+  std::string degree_report;          // the ghosts that needed more than `degree` (with max_degree)
   int min_degree = 0, max_degree = 0; // of the compiled paths
   codegen::CompileReport compile_report;
 

@@ -25,8 +25,7 @@ double luminance_sum(const Image& im) {
 } // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"flarediff: relative L1 difference of two flare renders (B is the reference)",
-               "flarediff"};
+  CLI::App app{"flarediff: relative L1 difference of two flare renders (B is the reference)", "flarediff"};
   std::string a, b;
   std::vector<int> bins = {1, 4, 16};
   app.add_option("A", a, "test image (OpenEXR)")->required();

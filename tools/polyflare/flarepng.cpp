@@ -14,10 +14,8 @@ int main(int argc, char** argv) {
   ToneMap tone;
   app.add_option("in", in, "OpenEXR render")->required();
   app.add_option("out", out, "PNG to write")->required();
-  app.add_option("--exposure", tone.exposure_ev, "stops over the automatic exposure")
-      ->capture_default_str();
-  app.add_option("--percentile", tone.percentile,
-                 "luminance percentile the automatic exposure maps to 0.5")
+  app.add_option("--exposure", tone.exposure_ev, "stops over the automatic exposure")->capture_default_str();
+  app.add_option("--percentile", tone.percentile, "luminance percentile the automatic exposure maps to 0.5")
       ->capture_default_str();
   try {
     app.parse(argc, argv);

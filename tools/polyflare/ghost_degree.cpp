@@ -3,15 +3,15 @@
 #include "tools/polyflare/ghost_degree.h"
 
 #include "compiler/passes/prune.h"
-#include "tools/polyflare/poly_system_evaluator.h"
 #include "tools/polyflare/exact_evaluator.h"
+#include "tools/polyflare/poly_system_evaluator.h"
 
 #include <algorithm>
 #include <atomic>
-#include <exception>
-#include <mutex>
 #include <cmath>
 #include <cstdio>
+#include <exception>
+#include <mutex>
 #include <thread>
 
 namespace polyc::flare::tool {
@@ -31,8 +31,7 @@ GridRays grid_rays(const EntranceDisc& disc, const paths::ExpansionSetup& setup,
     for (int l = 0; l < o.wavelengths; ++l)
       nm.push_back(setup.scene.lambda_min_nm +
                    (l + 0.5) / o.wavelengths * (setup.scene.lambda_max_nm - setup.scene.lambda_min_nm));
-  else
-    nm.push_back(setup.scene.lambda_nm);
+  else nm.push_back(setup.scene.lambda_nm);
   for (int j = 0; j < o.grid; ++j)
     for (int i = 0; i < o.grid; ++i) {
       const double u = (i + 0.5) / o.grid * 2 - 1, v = (j + 0.5) / o.grid * 2 - 1;

@@ -14,11 +14,11 @@ namespace polyc::flare::tool {
 
 struct FluxDegreeOptions {
   int min_degree = 3, max_degree = 9;
-  double flux_tolerance = 0.02; // relative to the ghost's own film flux
-  int grid = 64;                // entrance rays per side of the entrance disc
-  int wavelengths = 3;          // spread over the band when λ is a variable
-  Light light;                  // direction (and distance) of the scene's light
-  double iris_radius = 0;       // mm; the circle through the iris's corners
+  double flux_tolerance = 0.02;                       // relative to the ghost's own film flux
+  int grid = 64;                                      // entrance rays per side of the entrance disc
+  int wavelengths = 3;                                // spread over the band when λ is a variable
+  Light light;                                        // direction (and distance) of the scene's light
+  double iris_radius = 0;                             // mm; the circle through the iris's corners
   double film_half_width = 18, film_half_height = 12; // mm
   int threads = 2;
 };

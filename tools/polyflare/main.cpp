@@ -29,8 +29,7 @@ std::pair<double, double> parse_pair(const std::string& text, const char* what) 
   double a = 0, b = 0;
   char comma = 0, extra = 0;
   std::istringstream in(text);
-  if (!(in >> a >> comma >> b) || comma != ',' || (in >> extra) || !std::isfinite(a) ||
-      !std::isfinite(b))
+  if (!(in >> a >> comma >> b) || comma != ',' || (in >> extra) || !std::isfinite(a) || !std::isfinite(b))
     throw std::invalid_argument(std::string(what) + " '" + text + "': expected two numbers A,B");
   return {a, b};
 }
@@ -73,7 +72,8 @@ void add_options(CLI::App& app, Args& a) {
   app.add_option("--light-distance", a.light_distance,
                  "distance of the point light from the entrance plane, mm (0 = infinity)")
       ->capture_default_str();
-  app.add_option("--spectrum", a.spectrum, "light spectrum: blackbody:K, KELVINK, mono:NM, table:NM=W,..., lines:NM=W,...")
+  app.add_option("--spectrum", a.spectrum,
+                 "light spectrum: blackbody:K, KELVINK, mono:NM, table:NM=W,..., lines:NM=W,...")
       ->capture_default_str();
   app.add_option("--illuminance", a.illuminance,
                  "illuminance of the light at the lens, lux (the image's luminance is then "
@@ -92,7 +92,8 @@ void add_options(CLI::App& app, Args& a) {
   app.add_option("--height", a.height, "image height, pixels (default: the sensor's aspect)");
   app.add_option("--sensor-width", a.sensor_width, "sensor width, mm (default: the lens file's)");
   app.add_option("--seed", a.seed, "random seed (same seed, same image)")->capture_default_str();
-  app.add_option("--ghosts", a.ghosts, "all | top-K (brightest K) | I,J[,I,J...] (surface pairs)")->capture_default_str();
+  app.add_option("--ghosts", a.ghosts, "all | top-K (brightest K) | I,J[,I,J...] (surface pairs)")
+      ->capture_default_str();
   app.add_flag("--direct", a.direct, "also render the direct image of the light (bokeh)");
   app.add_flag("--no-ghosts", a.no_ghosts, "render no ghosts (with --direct: the bokeh alone)");
   app.add_flag("--reference", a.reference, "exact ray tracing of every sample (slow, for checking)");
@@ -112,7 +113,8 @@ void add_options(CLI::App& app, Args& a) {
   app.add_option("--filter", a.filter, "reconstruction filter box|tent|gaussian[:RADIUS px]")->capture_default_str();
   app.add_flag("--front-aperture", a.front, "sample the front element's whole aperture instead of the entrance pupil");
   app.add_flag("--no-pilot", a.no_fit, "sample the whole entrance disc (no pilot pass fitting the sampling rectangle)");
-  app.add_option("--max-filter-radius", a.max_radius, "largest adaptive splat radius, pixels (0: no adaptive reconstruction)")
+  app.add_option("--max-filter-radius", a.max_radius,
+                 "largest adaptive splat radius, pixels (0: no adaptive reconstruction)")
       ->capture_default_str();
   app.add_flag("--no-importance", a.no_importance, "uniform pupil sampling (no footprint importance sampling)");
   app.add_option("--wavelengths-per-sample", a.lambdas, "wavelengths traced per pupil sample (paths with a λ input)")
@@ -174,7 +176,8 @@ FlareLensOptions lens_options(Args& a, const Light& light, const GhostSelection&
   lo.backend = parse_backend(a.backend);
   lo.image_path = a.direct;
   lo.ghosts = !a.no_ghosts;
-  if (!lo.ghosts && !lo.image_path) throw std::invalid_argument("--no-ghosts without --direct leaves nothing to render");
+  if (!lo.ghosts && !lo.image_path)
+    throw std::invalid_argument("--no-ghosts without --direct leaves nothing to render");
   lo.ghost_list = selection.pairs;
   if (a.lambda_fixed > 0) {
     lo.vary_wavelength = false;

@@ -22,8 +22,7 @@ struct OpenClEvaluator::State {
   std::vector<Bound> paths;
 };
 
-OpenClEvaluator::OpenClEvaluator(const std::vector<poly::PolySystem>& systems,
-                                 const std::string& device)
+OpenClEvaluator::OpenClEvaluator(const std::vector<poly::PolySystem>& systems, const std::string& device)
     : state_(std::make_unique<State>()) {
   ocl::ExecutorOptions eo;
   eo.device = device;
@@ -51,8 +50,7 @@ EntranceDisc OpenClEvaluator::entrance(std::size_t i) const { return state_->pat
 std::string OpenClEvaluator::describe_path(std::size_t i) const { return to_text(state_->paths[i].binding); }
 double OpenClEvaluator::build_seconds() const { return state_->times.total; }
 
-void OpenClEvaluator::evaluate(std::size_t index, const RayBatch& rays,
-                               const PathOutputs& out) const {
+void OpenClEvaluator::evaluate(std::size_t index, const RayBatch& rays, const PathOutputs& out) const {
   const State::Bound& bound = state_->paths[index];
   const PathBinding& b = bound.binding;
   const std::size_t n = rays.count;

@@ -17,8 +17,7 @@ PolySystemEvaluator::PolySystemEvaluator(std::vector<poly::PolySystem> systems,
   }
 }
 
-void PolySystemEvaluator::evaluate(std::size_t index, const RayBatch& rays,
-                                   const PathOutputs& out) const {
+void PolySystemEvaluator::evaluate(std::size_t index, const RayBatch& rays, const PathOutputs& out) const {
   const Compiled& c = paths_[index];
   const PathBinding& b = c.binding;
   const std::size_t n = rays.count;
@@ -27,8 +26,7 @@ void PolySystemEvaluator::evaluate(std::size_t index, const RayBatch& rays,
   const std::vector<float*> o = b.route(out, scratch.data(), n);
   std::vector<double> in(c.system.inputs.size()), res(c.system.outputs.size());
   for (std::size_t r = 0; r < n; ++r) {
-    const float ray[5] = {rays.x[r], rays.y[r], rays.dx[r], rays.dy[r],
-                          rays.lambda_nm ? rays.lambda_nm[r] : 550.0f};
+    const float ray[5] = {rays.x[r], rays.y[r], rays.dx[r], rays.dy[r], rays.lambda_nm ? rays.lambda_nm[r] : 550.0f};
     for (std::size_t k = 0; k < in.size(); ++k)
       in[k] = b.input_source[k] >= 0 ? ray[b.input_source[k]] : b.input_fixed[k];
     poly::evaluate(c.system, in.data(), res.data());

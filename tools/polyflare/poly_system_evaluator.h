@@ -18,8 +18,7 @@ namespace polyc::flare::tool {
 class PolySystemEvaluator : public PathEvaluator {
 public:
   // Throws std::invalid_argument naming the system and the input/output it cannot map.
-  explicit PolySystemEvaluator(std::vector<poly::PolySystem> systems,
-                               std::map<std::string, double> fixed_inputs = {});
+  explicit PolySystemEvaluator(std::vector<poly::PolySystem> systems, std::map<std::string, double> fixed_inputs = {});
 
   std::size_t path_count() const override { return paths_.size(); }
   const PathInfo& path(std::size_t index) const override { return paths_[index].binding.info; }

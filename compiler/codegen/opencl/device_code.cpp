@@ -28,8 +28,7 @@ DeviceOptions DeviceOptions::from(const Options& cpu, CodeFormat format) {
 
 namespace {
 
-void describe(ProgramImage& image, std::span<const poly::PolySystem> systems,
-              const ModulePlan& plan) {
+void describe(ProgramImage& image, std::span<const poly::PolySystem> systems, const ModulePlan& plan) {
   for (const KernelSpec& k : plan.kernels) {
     runtime::opencl::KernelImage ki;
     ki.name = kernel_symbol(k);
@@ -79,22 +78,19 @@ void check(const llvm::Module& m, const char* stage) {
   std::string problems = validate_spir_module(m);
   if (!problems.empty())
     throw CodegenError(std::string("internal error: the SPIR module ") + stage +
-                       " is not valid; it was not handed to any OpenCL runtime:\n" +
-                       problems.substr(0, 4000));
+                       " is not valid; it was not handed to any OpenCL runtime:\n" + problems.substr(0, 4000));
 }
 
 } // namespace
 
-ProgramImage compile_device_code(std::span<const poly::PolySystem> systems,
-                                 const DeviceOptions& options, DeviceReport* report) {
+ProgramImage compile_device_code(std::span<const poly::PolySystem> systems, const DeviceOptions& options,
+                                 DeviceReport* report) {
   DeviceReport local;
   DeviceReport& r = report ? *report : local;
   r = DeviceReport{};
   const std::uint64_t start = now_ns();
-  if (options.vector_width == 0 || options.vector_width > 16 ||
-      (options.vector_width & (options.vector_width - 1)))
-    throw CodegenError("OpenCL vector width " + std::to_string(options.vector_width) +
-                       " is not one of 1, 2, 4, 8, 16");
+  if (options.vector_width == 0 || options.vector_width > 16 || (options.vector_width & (options.vector_width - 1)))
+    throw CodegenError("OpenCL vector width " + std::to_string(options.vector_width) + " is not one of 1, 2, 4, 8, 16");
   ModulePlan plan = plan_device_code(systems, options);
   ProgramImage image;
   image.name = options.module_name;
@@ -148,8 +144,7 @@ ProgramImage compile_device_code(std::span<const poly::PolySystem> systems,
   return image;
 }
 
-std::string spir_module_text(std::span<const poly::PolySystem> systems,
-                             const DeviceOptions& options) {
+std::string spir_module_text(std::span<const poly::PolySystem> systems, const DeviceOptions& options) {
   ModulePlan plan = plan_device_code(systems, options);
   llvm::LLVMContext ctx;
   std::unique_ptr<llvm::Module> m = build_spir_module(ctx, plan, options);

@@ -65,11 +65,10 @@ std::string host_header(const ProgramImage& image) {
      << identifier(image.name) << "_kernel;\n";
   os << "typedef struct { const char* name; unsigned kernel, slot; const " << T << "* table; } "
      << identifier(image.name) << "_path;\n\n";
-  os << "static const " << identifier(image.name) << "_kernel " << identifier(image.name)
-     << "_kernels[" << image.kernels.size() << "] = {\n";
+  os << "static const " << identifier(image.name) << "_kernel " << identifier(image.name) << "_kernels["
+     << image.kernels.size() << "] = {\n";
   for (const auto& k : image.kernels)
-    os << "  {" << quoted(k.name) << ", " << k.num_inputs << ", " << k.num_outputs << ", "
-       << k.table_length << "},\n";
+    os << "  {" << quoted(k.name) << ", " << k.num_inputs << ", " << k.num_outputs << ", " << k.table_length << "},\n";
   os << "};\n\n";
   char buffer[64];
   for (std::size_t p = 0; p < image.paths.size(); ++p) {
@@ -78,10 +77,8 @@ std::string host_header(const ProgramImage& image) {
     os << "static const " << T << " " << identifier(image.name) << "_table_" << p << "[" << path.table.size()
        << "] = { /* " << path.name << " */\n ";
     for (std::size_t i = 0; i < path.table.size(); ++i) {
-      if (f64)
-        std::snprintf(buffer, sizeof buffer, " %a,", path.table[i]);
-      else
-        std::snprintf(buffer, sizeof buffer, " %af,", static_cast<double>(static_cast<float>(path.table[i])));
+      if (f64) std::snprintf(buffer, sizeof buffer, " %a,", path.table[i]);
+      else std::snprintf(buffer, sizeof buffer, " %af,", static_cast<double>(static_cast<float>(path.table[i])));
       os << buffer << ((i % 6 == 5) ? "\n " : "");
     }
     os << "\n};\n";
@@ -91,9 +88,8 @@ std::string host_header(const ProgramImage& image) {
   for (std::size_t p = 0; p < image.paths.size(); ++p) {
     const auto& path = image.paths[p];
     os << "  {" << quoted(path.name) << ", " << path.kernel << ", " << path.slot << ", "
-       << (path.table.empty() ? std::string("0") : identifier(image.name) + "_table_" + std::to_string(p))
-       << "}, /* " << poly::to_text(poly::Accuracy{path.method, path.max_error, path.rms_error, path.error_rays})
-       << " */\n";
+       << (path.table.empty() ? std::string("0") : identifier(image.name) + "_table_" + std::to_string(p)) << "}, /* "
+       << poly::to_text(poly::Accuracy{path.method, path.max_error, path.rms_error, path.error_rays}) << " */\n";
   }
   os << "};\n\n#endif\n";
   return os.str();

@@ -40,8 +40,8 @@ struct DeviceReport {
 // Compile `systems` into an image for the executor (runtime/opencl/executor.h) or a file
 // (`polyc compile --target=spir|spirv|opencl-c`). SPIR modules are validated before they are
 // returned (see validate.h); SPIR-V comes from LLVMSPIRVLib's writer. Throws CodegenError.
-ProgramImage compile_device_code(std::span<const poly::PolySystem> systems,
-                                 const DeviceOptions& options, DeviceReport* report = nullptr);
+ProgramImage compile_device_code(std::span<const poly::PolySystem> systems, const DeviceOptions& options,
+                                 DeviceReport* report = nullptr);
 
 // "spir" | "spirv" | "opencl-c" (polyc --target) → format; nullopt for anything else.
 std::optional<CodeFormat> format_for_target(std::string_view target);
@@ -53,8 +53,7 @@ const char* file_extension(CodeFormat format);
 std::string host_header(const ProgramImage& image);
 
 // The SPIR module as LLVM IR text, for inspection (`--emit=llvm` with an OpenCL target).
-std::string spir_module_text(std::span<const poly::PolySystem> systems,
-                             const DeviceOptions& options);
+std::string spir_module_text(std::span<const poly::PolySystem> systems, const DeviceOptions& options);
 
 // Check a SPIR module (bitcode, or LLVM IR text) the way a strict consumer would: triple,
 // spir_kernel calling convention, the five kernel_arg_* metadata nodes against the arguments,

@@ -37,27 +37,25 @@ public:
       if (a) os_ << ", ";
       if (arg.address_space == 1) {
         type.pop_back(); // "float*" → "float"
-        os_ << "global " << (std::string(arg.qualifiers).find("const") != std::string::npos ? "const " : "")
-            << type << "* restrict " << arg.name;
+        os_ << "global " << (std::string(arg.qualifiers).find("const") != std::string::npos ? "const " : "") << type
+            << "* restrict " << arg.name;
       } else {
         os_ << arg.type << " " << arg.name;
       }
     }
     os_ << ") {\n";
-    os_ << "  const size_t r = get_global_id(0)" << (width_ > 1 ? " * " + std::to_string(width_) : "")
-        << ";\n";
+    os_ << "  const size_t r = get_global_id(0)" << (width_ > 1 ? " * " + std::to_string(width_) : "") << ";\n";
     os_ << "  global const " << scalar_ << "* restrict c = tables + get_global_id(1) * table_stride;\n";
     os_ << "  global " << scalar_ << "* restrict o = out + (out_row + (get_global_id(1) - "
         << "get_global_offset(1)) * " << n_out << ") * (size_t)stride;\n";
     for (int v = 0; v < n_in; ++v)
-      os_ << "  const " << lane_ << " u" << v << " = " << load("in", v) << " * " << coefficient(2 * v)
-          << " + " << coefficient(2 * v + 1) << ";\n";
+      os_ << "  const " << lane_ << " u" << v << " = " << load("in", v) << " * " << coefficient(2 * v) << " + "
+          << coefficient(2 * v + 1) << ";\n";
     // Accumulators, the constant terms first (KernelBody::start).
     std::vector<std::string> init(n_out * acc_, zero());
     for (const MonomialNode::Use& use : k_.tree.nodes()[0].uses)
       init[use.output * acc_] = coefficient(header_ + use.term);
-    for (std::size_t s = 0; s < init.size(); ++s)
-      os_ << "  " << lane_ << " a" << s << " = " << init[s] << ";\n";
+    for (std::size_t s = 0; s < init.size(); ++s) os_ << "  " << lane_ << " a" << s << " = " << init[s] << ";\n";
     walk();
     // Pairwise sums of the partial accumulators (KernelBody::finish).
     for (std::size_t out = 0; out < n_out; ++out) {
@@ -65,8 +63,7 @@ public:
       for (unsigned a = 0; a < acc_; ++a) part.push_back("a" + std::to_string(out * acc_ + a));
       while (part.size() > 1) {
         std::vector<std::string> next;
-        for (std::size_t i = 0; i + 1 < part.size(); i += 2)
-          next.push_back("(" + part[i] + " + " + part[i + 1] + ")");
+        for (std::size_t i = 0; i + 1 < part.size(); i += 2) next.push_back("(" + part[i] + " + " + part[i + 1] + ")");
         if (part.size() % 2) next.push_back(part.back());
         part = std::move(next);
       }
@@ -84,10 +81,8 @@ private:
 
   void store(int row, const std::string& value) {
     std::string index = std::to_string(row) + " * (size_t)stride + r";
-    if (width_ > 1)
-      os_ << "  vstore" << width_ << "(" << value << ", 0, o + " << index << ");\n";
-    else
-      os_ << "  o[" << index << "] = " << value << ";\n";
+    if (width_ > 1) os_ << "  vstore" << width_ << "(" << value << ", 0, o + " << index << ");\n";
+    else os_ << "  o[" << index << "] = " << value << ";\n";
   }
 
   std::string zero() const { return options_.precision == Precision::f64 ? "0.0" : "0.0f"; }
@@ -96,10 +91,8 @@ private:
   std::string coefficient(std::size_t index) const {
     if (!k_.folded) return "c[" + std::to_string(index) + "]";
     char buffer[64];
-    if (options_.precision == Precision::f64)
-      std::snprintf(buffer, sizeof buffer, "%a", folded_[index]);
-    else
-      std::snprintf(buffer, sizeof buffer, "%af", static_cast<double>(static_cast<float>(folded_[index])));
+    if (options_.precision == Precision::f64) std::snprintf(buffer, sizeof buffer, "%a", folded_[index]);
+    else std::snprintf(buffer, sizeof buffer, "%af", static_cast<double>(static_cast<float>(folded_[index])));
     return std::string("(") + buffer + ")";
   }
 
@@ -119,8 +112,7 @@ private:
         indent(open.size());
         os_ << "}\n";
       }
-      if (open.back() != node.parent)
-        throw CodegenError("internal error: monomial tree order is not depth first");
+      if (open.back() != node.parent) throw CodegenError("internal error: monomial tree order is not depth first");
       indent(open.size());
       os_ << "{";
       if (node.degree == 1) {
@@ -128,15 +120,13 @@ private:
         os_ << "\n";
       } else {
         name[id] = "m" + std::to_string(id);
-        os_ << " const " << lane_ << " " << name[id] << " = " << name[node.parent] << " * u"
-            << node.variable << ";\n";
+        os_ << " const " << lane_ << " " << name[id] << " = " << name[node.parent] << " * u" << node.variable << ";\n";
       }
       open.push_back(id);
       for (const MonomialNode::Use& use : node.uses) {
         std::size_t slot = use.output * acc_ + next[use.output]++ % acc_;
         indent(open.size());
-        os_ << "a" << slot << " = " << coefficient(header_ + use.term) << " * " << name[id] << " + a"
-            << slot << ";\n";
+        os_ << "a" << slot << " = " << coefficient(header_ + use.term) << " * " << name[id] << " + a" << slot << ";\n";
       }
     }
     while (open.size() > 1) {
@@ -162,14 +152,14 @@ private:
 std::string write_opencl_c(std::span<const poly::PolySystem> systems, const ModulePlan& plan,
                            const DeviceOptions& options) {
   std::ostringstream os;
-  os << "// " << options.module_name << ": OpenCL C written by polyc 0.1.0, " << systems.size()
-     << " paths in " << plan.kernels.size() << " kernels.\n"
+  os << "// " << options.module_name << ": OpenCL C written by polyc 0.1.0, " << systems.size() << " paths in "
+     << plan.kernels.size() << " kernels.\n"
      << "// Kernel signature and table layout: runtime/opencl/program_image.h.\n";
   if (options.precision == Precision::f64) os << "#pragma OPENCL EXTENSION cl_khr_fp64 : enable\n";
   os << "#pragma OPENCL FP_CONTRACT ON\n";
   for (const KernelSpec& k : plan.kernels) {
-    os << "\n// " << kernel_symbol(k) << ": " << k.pattern.num_terms() << " terms, "
-       << k.tree.monomials() << " monomials, " << flops_per_ray(k) << " flops per ray; paths";
+    os << "\n// " << kernel_symbol(k) << ": " << k.pattern.num_terms() << " terms, " << k.tree.monomials()
+       << " monomials, " << flops_per_ray(k) << " flops per ray; paths";
     std::size_t shown = 0;
     for (int p : k.paths) {
       if (shown++ == 8) {

@@ -3,8 +3,8 @@
 #include "compiler/codegen/opencl/spir_module.h"
 
 #include "compiler/codegen/cpu_kernel.h"
-#include "compiler/codegen/pipeline.h"
 #include "compiler/codegen/opencl/work_item_kernel.h"
+#include "compiler/codegen/pipeline.h"
 
 #include <llvm/IR/Constants.h>
 #include <llvm/IR/Metadata.h>
@@ -15,12 +15,10 @@ namespace polyc::codegen::opencl {
 // step for device results to equal the JIT's bit for bit (the tests check that they do). A
 // shared `assign_accumulators(ModulePlan&, unsigned)` in kernel_plan.h would remove the copy.
 ModulePlan plan_device_code(std::span<const poly::PolySystem> systems, const DeviceOptions& options) {
-  ModulePlan plan = plan_module(systems, options.shape == CodeShape::folded_constants,
-                                options.union_slack);
+  ModulePlan plan = plan_module(systems, options.shape == CodeShape::folded_constants, options.union_slack);
   for (KernelSpec& k : plan.kernels)
-    k.accumulators = options.accumulators
-                         ? options.accumulators
-                         : auto_accumulators(static_cast<int>(k.pattern.outputs.size()));
+    k.accumulators = options.accumulators ? options.accumulators
+                                          : auto_accumulators(static_cast<int>(k.pattern.outputs.size()));
   return plan;
 }
 
@@ -51,8 +49,8 @@ std::unique_ptr<llvm::Module> build_spir_module(llvm::LLVMContext& ctx, const Mo
   const TargetDescription t = spir_target(options.precision, options.vector_width);
   for (const KernelSpec& k : plan.kernels) {
     KernelBody body(t, k, k.accumulators);
-    std::vector<NodeRange> chunks =
-        options.max_function_ops ? body.chunks(options.max_function_ops) : std::vector<NodeRange>{};
+    std::vector<NodeRange> chunks = options.max_function_ops ? body.chunks(options.max_function_ops)
+                                                             : std::vector<NodeRange>{};
     if (chunks.empty()) chunks.push_back({0, k.tree.depth_first().size()});
     std::span<const double> folded;
     if (k.folded) folded = plan.paths[k.paths.front()].table;
@@ -69,11 +67,8 @@ std::unique_ptr<llvm::Module> build_spir_module(llvm::LLVMContext& ctx, const Mo
   add_version(*m, "opencl.ocl.version", 1, 2);
   add_version(*m, "opencl.spir.version", 1, 2);
   m->getOrInsertNamedMetadata("opencl.used.extensions")->addOperand(llvm::MDNode::get(ctx, {}));
-  if (options.precision == Precision::f64)
-    add_strings(*m, "opencl.used.optional.core.features", {"cl_doubles"});
-  else
-    m->getOrInsertNamedMetadata("opencl.used.optional.core.features")
-        ->addOperand(llvm::MDNode::get(ctx, {}));
+  if (options.precision == Precision::f64) add_strings(*m, "opencl.used.optional.core.features", {"cl_doubles"});
+  else m->getOrInsertNamedMetadata("opencl.used.optional.core.features")->addOperand(llvm::MDNode::get(ctx, {}));
   m->getOrInsertNamedMetadata("opencl.compiler.options")->addOperand(llvm::MDNode::get(ctx, {}));
   add_strings(*m, "llvm.ident", {"polyc 0.1.0"});
   return m;

@@ -11,8 +11,8 @@
 #include <llvm/IR/Instructions.h>
 #include <llvm/IR/LLVMContext.h>
 #include <llvm/IR/Verifier.h>
-#include <llvm/Support/SourceMgr.h>
 #include <llvm/Support/MemoryBuffer.h>
+#include <llvm/Support/SourceMgr.h>
 #include <llvm/Support/raw_ostream.h>
 
 #include <set>
@@ -22,13 +22,11 @@ namespace polyc::codegen::opencl {
 
 namespace {
 
-const char* const kArgumentNodes[] = {"kernel_arg_addr_space", "kernel_arg_access_qual",
-                                      "kernel_arg_type", "kernel_arg_base_type",
-                                      "kernel_arg_type_qual"};
+const char* const kArgumentNodes[] = {"kernel_arg_addr_space", "kernel_arg_access_qual", "kernel_arg_type",
+                                      "kernel_arg_base_type", "kernel_arg_type_qual"};
 
 std::string string_operand(const llvm::MDNode* node, unsigned i, bool& ok) {
-  if (auto* s = llvm::dyn_cast_or_null<llvm::MDString>(node->getOperand(i).get()))
-    return s->getString().str();
+  if (auto* s = llvm::dyn_cast_or_null<llvm::MDString>(node->getOperand(i).get())) return s->getString().str();
   ok = false;
   return {};
 }
@@ -67,8 +65,7 @@ void check_kernel(const llvm::Function& f, std::ostream& problems) {
       continue;
     }
     if (node->getNumOperands() != n) {
-      problems << where << "!" << name << " has " << node->getNumOperands() << " entries for " << n
-               << " arguments\n";
+      problems << where << "!" << name << " has " << node->getNumOperands() << " entries for " << n << " arguments\n";
       continue;
     }
     for (unsigned a = 0; a < n; ++a) {
@@ -82,14 +79,14 @@ void check_kernel(const llvm::Function& f, std::ostream& problems) {
         }
         if (auto* p = llvm::dyn_cast<llvm::PointerType>(arg->getType())) {
           if (p->getAddressSpace() == 0)
-            problems << arg_where << "points to private memory (address space 0), which a kernel "
-                                     "argument cannot\n";
+            problems << arg_where
+                     << "points to private memory (address space 0), which a kernel "
+                        "argument cannot\n";
           if (p->getAddressSpace() != space)
             problems << arg_where << "is in address space " << p->getAddressSpace()
                      << " but kernel_arg_addr_space says " << space << "\n";
         } else if (space != 0) {
-          problems << arg_where << "is passed by value but kernel_arg_addr_space says " << space
-                   << "\n";
+          problems << arg_where << "is passed by value but kernel_arg_addr_space says " << space << "\n";
         }
       } else {
         bool ok = true;
@@ -99,13 +96,11 @@ void check_kernel(const llvm::Function& f, std::ostream& problems) {
           continue;
         }
         if (std::string(name) == "kernel_arg_access_qual") {
-          static const std::set<std::string> valid = {"none", "read_only", "write_only",
-                                                      "read_write"};
+          static const std::set<std::string> valid = {"none", "read_only", "write_only", "read_write"};
           if (!valid.count(s)) problems << arg_where << "access qualifier '" << s << "' is invalid\n";
         } else if (std::string(name) != "kernel_arg_type_qual") {
           const bool pointer = arg->getType()->isPointerTy();
-          if (s.empty())
-            problems << arg_where << name << " is empty\n";
+          if (s.empty()) problems << arg_where << name << " is empty\n";
           else if (pointer != (s.back() == '*'))
             problems << arg_where << name << " '" << s << "' does not match the IR type\n";
         }
@@ -126,8 +121,7 @@ void check_calls(const llvm::Function& f, std::ostream& problems) {
       }
       if (callee->isIntrinsic()) continue;
       if (callee->getCallingConv() == llvm::CallingConv::SPIR_KERNEL)
-        problems << "function '" << f.getName().str() << "': calls kernel '"
-                 << callee->getName().str() << "'\n";
+        problems << "function '" << f.getName().str() << "': calls kernel '" << callee->getName().str() << "'\n";
       else if (call->getCallingConv() != callee->getCallingConv())
         // The optimizer replaces such calls with unreachable.
         problems << "function '" << f.getName().str() << "': call of '" << callee->getName().str()
@@ -154,13 +148,11 @@ std::string validate_spir_module(const llvm::Module& m) {
       if (f.isDeclaration()) problems << "kernel '" << f.getName().str() << "': not defined\n";
       check_kernel(f, problems);
     } else if (cc != llvm::CallingConv::SPIR_FUNC) {
-      problems << "function '" << f.getName().str()
-               << "': calling convention is neither spir_kernel nor spir_func\n";
+      problems << "function '" << f.getName().str() << "': calling convention is neither spir_kernel nor spir_func\n";
     } else {
       for (const char* name : kArgumentNodes)
         if (f.getMetadata(name))
-          problems << "function '" << f.getName().str() << "': has !" << name
-                   << " but is not a kernel\n";
+          problems << "function '" << f.getName().str() << "': has !" << name << " but is not a kernel\n";
     }
     if (!f.isDeclaration()) check_calls(f, problems);
   }
@@ -173,8 +165,7 @@ std::string validate_spir_module(const llvm::Module& m) {
 
 std::string validate_spir(const std::string& code) {
   llvm::LLVMContext ctx;
-  auto buffer =
-      llvm::MemoryBuffer::getMemBuffer(llvm::StringRef(code.data(), code.size()), "spir", false);
+  auto buffer = llvm::MemoryBuffer::getMemBuffer(llvm::StringRef(code.data(), code.size()), "spir", false);
   if (code.size() >= 4 && code.compare(0, 4, "BC\xc0\xde") == 0) {
     auto m = llvm::parseBitcodeFile(buffer->getMemBufferRef(), ctx);
     if (!m) return "not valid LLVM bitcode: " + llvm::toString(m.takeError()) + "\n";
@@ -182,9 +173,7 @@ std::string validate_spir(const std::string& code) {
   }
   llvm::SMDiagnostic error;
   std::unique_ptr<llvm::Module> m = llvm::parseAssembly(buffer->getMemBufferRef(), error, ctx);
-  if (!m)
-    return "not LLVM IR: line " + std::to_string(error.getLineNo()) + ": " +
-           error.getMessage().str() + "\n";
+  if (!m) return "not LLVM IR: line " + std::to_string(error.getLineNo()) + ": " + error.getMessage().str() + "\n";
   return validate_spir_module(*m);
 }
 

@@ -12,12 +12,8 @@ namespace polyc::codegen::opencl {
 
 std::vector<KernelArgument> kernel_arguments(Precision p) {
   const char* ptr = p == Precision::f64 ? "double*" : "float*";
-  return {{"in", 1, ptr, "restrict const"},
-          {"out", 1, ptr, "restrict"},
-          {"tables", 1, ptr, "restrict const"},
-          {"stride", 0, "uint", ""},
-          {"count", 0, "uint", ""},
-          {"table_stride", 0, "uint", ""},
+  return {{"in", 1, ptr, "restrict const"}, {"out", 1, ptr, "restrict"}, {"tables", 1, ptr, "restrict const"},
+          {"stride", 0, "uint", ""},        {"count", 0, "uint", ""},    {"table_stride", 0, "uint", ""},
           {"out_row", 0, "uint", ""}};
 }
 
@@ -35,13 +31,11 @@ namespace {
 
 // size_t get_global_id(uint) and friends, as the OpenCL C compiler mangles them; SPIR consumers
 // link their own definitions, the SPIR-V writer turns them into built-in variables.
-llvm::Value* work_item_query(llvm::IRBuilder<>& b, llvm::Module& m, const char* mangled,
-                             unsigned dimension) {
+llvm::Value* work_item_query(llvm::IRBuilder<>& b, llvm::Module& m, const char* mangled, unsigned dimension) {
   llvm::LLVMContext& ctx = m.getContext();
   llvm::Function* f = m.getFunction(mangled);
   if (!f) {
-    auto* type = llvm::FunctionType::get(llvm::Type::getInt64Ty(ctx), {llvm::Type::getInt32Ty(ctx)},
-                                         false);
+    auto* type = llvm::FunctionType::get(llvm::Type::getInt64Ty(ctx), {llvm::Type::getInt32Ty(ctx)}, false);
     f = llvm::Function::Create(type, llvm::Function::ExternalLinkage, mangled, m);
     f->setCallingConv(llvm::CallingConv::SPIR_FUNC);
     f->addFnAttr(llvm::Attribute::NoUnwind);
@@ -74,9 +68,8 @@ void attach_argument_metadata(llvm::Function* f, const std::vector<KernelArgumen
 
 } // namespace
 
-llvm::Function* emit_work_item_kernel(llvm::Module& m, const TargetDescription& t,
-                                      const KernelSpec& k, const KernelBody& body,
-                                      const std::vector<NodeRange>& chunks,
+llvm::Function* emit_work_item_kernel(llvm::Module& m, const TargetDescription& t, const KernelSpec& k,
+                                      const KernelBody& body, const std::vector<NodeRange>& chunks,
                                       std::span<const double> folded_table) {
   llvm::LLVMContext& ctx = m.getContext();
   const unsigned W = std::max(1u, t.vector_width);
@@ -91,10 +84,8 @@ llvm::Function* emit_work_item_kernel(llvm::Module& m, const TargetDescription& 
   const llvm::Align lane_align(scalar_bytes(t.precision) * W);
 
   const std::vector<KernelArgument> args = kernel_arguments(t.precision);
-  auto* type = llvm::FunctionType::get(llvm::Type::getVoidTy(ctx),
-                                       {global, global, global, i32, i32, i32, i32}, false);
-  llvm::Function* f =
-      llvm::Function::Create(type, llvm::Function::ExternalLinkage, kernel_symbol(k), m);
+  auto* type = llvm::FunctionType::get(llvm::Type::getVoidTy(ctx), {global, global, global, i32, i32, i32, i32}, false);
+  llvm::Function* f = llvm::Function::Create(type, llvm::Function::ExternalLinkage, kernel_symbol(k), m);
   f->setCallingConv(llvm::CallingConv::SPIR_KERNEL);
   f->addFnAttr(llvm::Attribute::NoUnwind);
   for (unsigned a = 0; a < args.size(); ++a) f->getArg(a)->setName(args[a].name);
@@ -109,8 +100,7 @@ llvm::Function* emit_work_item_kernel(llvm::Module& m, const TargetDescription& 
   if (chunked) { // private arrays the chunk functions read and update
     // Array types rather than a count operand: SPIR-V has no dynamic alloca without an extension.
     auto* u_alloca = b.CreateAlloca(llvm::ArrayType::get(lane, n_in), nullptr, "u.mem");
-    auto* slot_alloca = b.CreateAlloca(llvm::ArrayType::get(lane, body.num_accumulator_slots()),
-                                       nullptr, "acc.mem");
+    auto* slot_alloca = b.CreateAlloca(llvm::ArrayType::get(lane, body.num_accumulator_slots()), nullptr, "acc.mem");
     u_alloca->setAlignment(lane_align);
     slot_alloca->setAlignment(lane_align);
     u_mem = u_alloca;
@@ -129,19 +119,17 @@ llvm::Function* emit_work_item_kernel(llvm::Module& m, const TargetDescription& 
   llvm::Value* table_stride = b.CreateZExt(f->getArg(5), i64, "table.stride");
   llvm::Value* table = b.CreateInBoundsGEP(T, f->getArg(2), b.CreateMul(slot, table_stride), "table");
   llvm::Value* row = b.CreateAdd(b.CreateZExt(f->getArg(6), i64),
-                                 b.CreateMul(b.CreateSub(slot, slot_base),
-                                             b.getInt64(static_cast<unsigned>(n_out))), "out.row");
+                                 b.CreateMul(b.CreateSub(slot, slot_base), b.getInt64(static_cast<unsigned>(n_out))),
+                                 "out.row");
   llvm::Value* out = b.CreateInBoundsGEP(T, f->getArg(1), b.CreateMul(row, stride), "out.path");
 
   auto element = [&](llvm::Value* base, int row) {
-    llvm::Value* index = b.CreateAdd(b.CreateMul(stride, b.getInt64(static_cast<unsigned>(row))),
-                                     first_ray);
+    llvm::Value* index = b.CreateAdd(b.CreateMul(stride, b.getInt64(static_cast<unsigned>(row))), first_ray);
     return b.CreateInBoundsGEP(T, base, index);
   };
   std::vector<llvm::Value*> physical;
   for (int v = 0; v < n_in; ++v)
-    physical.push_back(b.CreateAlignedLoad(lane, element(f->getArg(0), v), elem_align,
-                                           "in." + std::to_string(v)));
+    physical.push_back(b.CreateAlignedLoad(lane, element(f->getArg(0), v), elem_align, "in." + std::to_string(v)));
 
   TableCoefficients from_table(t, table);
   FoldedCoefficients folded(t, folded_table);

@@ -27,9 +27,8 @@ TargetDescription spir_target(Precision p, unsigned vector_width);
 
 // Defines the spir_kernel `kernel_symbol(k)` in `m` with its kernel_arg_* metadata. With more
 // than one chunk it calls the chunk functions (emitted separately with emit_chunk_function).
-llvm::Function* emit_work_item_kernel(llvm::Module& m, const TargetDescription& t,
-                                      const KernelSpec& k, const KernelBody& body,
-                                      const std::vector<NodeRange>& chunks,
+llvm::Function* emit_work_item_kernel(llvm::Module& m, const TargetDescription& t, const KernelSpec& k,
+                                      const KernelBody& body, const std::vector<NodeRange>& chunks,
                                       std::span<const double> folded_table);
 
 } // namespace polyc::codegen::opencl

@@ -21,7 +21,7 @@ struct ModuleError : std::runtime_error {
 // The measured error a path of a module carries (polyc_path.method, max_error, rms_error,
 // error_rays): sensor position against the exact tracer, mm.
 struct PathAccuracy {
-  std::string_view method; // "taylor", "lsq", "minimax"
+  std::string_view method;                   // "taylor", "lsq", "minimax"
   double max_error = -1.0, rms_error = -1.0; // < 0: not measured
   std::uint64_t rays = 0;                    // 0: not measured
   bool measured() const { return rays > 0 && max_error >= 0.0; }
@@ -56,21 +56,19 @@ public:
 
   // Evaluate `path` on `count` rays (structure of arrays, physical units). T must match scalar().
   // Const and stateless: any number of threads may call it at once.
-  void eval(const polyc_path& path, const float* const* inputs, float* const* outputs,
-            std::size_t count) const;
-  void eval(const polyc_path& path, const double* const* inputs, double* const* outputs,
-            std::size_t count) const;
+  void eval(const polyc_path& path, const float* const* inputs, float* const* outputs, std::size_t count) const;
+  void eval(const polyc_path& path, const double* const* inputs, double* const* outputs, std::size_t count) const;
 
   // Several paths on the same rays: outputs[j * num_outputs + o] receives output o of paths[j]
   // (indices into paths()). Paths of one kernel with the same input scaling run together
   // through polyc_kernel.eval_paths (each monomial computed once per ray for all of them); the
   // others one by one. Pointer arrays as for eval, in the module's scalar type.
-  void eval_paths(std::span<const std::uint32_t> paths, const void* const* inputs,
-                  void* const* outputs, std::size_t count) const;
+  void eval_paths(std::span<const std::uint32_t> paths, const void* const* inputs, void* const* outputs,
+                  std::size_t count) const;
 
   // The same, with the rays split into contiguous blocks over `threads` threads (0: all cores).
-  void eval_parallel(const polyc_path& path, const void* const* inputs, void* const* outputs,
-                     std::size_t count, unsigned threads = 0) const;
+  void eval_parallel(const polyc_path& path, const void* const* inputs, void* const* outputs, std::size_t count,
+                     unsigned threads = 0) const;
 
 private:
   void check_scalar(polyc_scalar wanted) const;

@@ -15,21 +15,21 @@ extern "C" {
 
 /* The names of paths, inputs and outputs: the one place they are spelled (the compiler that
  * makes modules and every host that reads them use these). Inputs are in physical units. */
-#define POLYC_INPUT_X "x"           /* ray position at the entrance plane, mm */
+#define POLYC_INPUT_X "x" /* ray position at the entrance plane, mm */
 #define POLYC_INPUT_Y "y"
-#define POLYC_INPUT_DX "dx"         /* direction cosines of the ray */
+#define POLYC_INPUT_DX "dx" /* direction cosines of the ray */
 #define POLYC_INPUT_DY "dy"
 #define POLYC_INPUT_LAMBDA "lambda" /* wavelength, nm (when the wavelength varies) */
 #define POLYC_INPUT_ZOOM "zoom"     /* zoom parameter t in [0, 1] (when the zoom varies) */
 #define POLYC_OUTPUT_X "x"          /* sensor position, mm */
 #define POLYC_OUTPUT_Y "y"
-#define POLYC_OUTPUT_DX "dx"        /* direction at the sensor (--sensor-direction) */
+#define POLYC_OUTPUT_DX "dx" /* direction at the sensor (--sensor-direction) */
 #define POLYC_OUTPUT_DY "dy"
-#define POLYC_OUTPUT_T "T"          /* Fresnel transmittance of the path, 0..1 */
-#define POLYC_STOP_OUTPUT_FORMAT "stop%d_%c"  /* position at the K-th stop pass (K = 1..), x or y */
+#define POLYC_OUTPUT_T "T"                       /* Fresnel transmittance of the path, 0..1 */
+#define POLYC_STOP_OUTPUT_FORMAT "stop%d_%c"     /* position at the K-th stop pass (K = 1..), x or y */
 #define POLYC_JACOBIAN_OUTPUT_FORMAT "jac_%s_%s" /* d output / d input, per physical unit */
-#define POLYC_PATH_IMAGE "image"              /* the image path */
-#define POLYC_GHOST_PATH_FORMAT "ghost_%d_%d" /* reflects at surface J, then at I < J (1-based) */
+#define POLYC_PATH_IMAGE "image"                 /* the image path */
+#define POLYC_GHOST_PATH_FORMAT "ghost_%d_%d"    /* reflects at surface J, then at I < J (1-based) */
 
 /* snprintf-style: writes "stopK_x" / "stopK_y"; returns the length it needs. */
 static inline int polyc_stop_output_name(char* buf, size_t size, int pass, char axis) {
@@ -76,8 +76,7 @@ enum polyc_scalar { POLYC_FLOAT32 = 1, POLYC_FLOAT64 = 2 };
  * Every pointer in both arrays must be valid for `count` elements of the module's scalar type
  * (no alignment needed). `table` is the path's coefficient table (polyc_path.table).
  * Kernels keep no state: calls from several threads at once are safe. */
-typedef void (*polyc_kernel_fn)(const void* const* inputs, void* const* outputs, uint64_t count,
-                                const void* table);
+typedef void (*polyc_kernel_fn)(const void* const* inputs, void* const* outputs, uint64_t count, const void* table);
 
 /* Many paths of one kernel on the same rays: outputs holds num_paths * num_outputs pointers, path
  * by path (outputs[p * num_outputs + o]), tables one table per path. The monomials are computed
@@ -124,7 +123,7 @@ typedef struct polyc_path {
 typedef struct polyc_kernel {
   const char* name;
   polyc_kernel_fn eval;
-  polyc_paths_fn eval_paths; /* NULL when not compiled (folded constants, very large kernels) */
+  polyc_paths_fn eval_paths;    /* NULL when not compiled (folded constants, very large kernels) */
   const uint8_t* exponents;     /* num_terms * num_inputs */
   const uint32_t* output_begin; /* num_outputs + 1 */
   uint32_t num_inputs;
@@ -168,13 +167,10 @@ static inline int polyc_find_output(const polyc_path* p, const char* name) {
 }
 
 /* Whether the path's accuracy was measured (max_error and rms_error are meaningful). */
-static inline int polyc_path_measured(const polyc_path* p) {
-  return p->error_rays > 0 && p->max_error >= 0.0;
-}
+static inline int polyc_path_measured(const polyc_path* p) { return p->error_rays > 0 && p->max_error >= 0.0; }
 
 /* Evaluate one path on `count` rays. */
-static inline void polyc_eval(const polyc_path* p, const void* const* inputs, void* const* outputs,
-                              uint64_t count) {
+static inline void polyc_eval(const polyc_path* p, const void* const* inputs, void* const* outputs, uint64_t count) {
   p->eval(inputs, outputs, count, p->table);
 }
 

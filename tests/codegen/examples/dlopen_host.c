@@ -18,13 +18,12 @@ static double table_entry(const polyc_module* m, const polyc_path* p, uint32_t i
 }
 
 /* The polynomial of output o at one ray, from the descriptor alone. */
-static double describe_eval(const polyc_module* m, const polyc_path* p, uint32_t o,
-                            const double* phys, double* magnitude) {
+static double describe_eval(const polyc_module* m, const polyc_path* p, uint32_t o, const double* phys,
+                            double* magnitude) {
   const polyc_kernel* k = &m->kernels[p->kernel];
   double u[8], sum = 0;
   *magnitude = 0;
-  for (uint32_t i = 0; i < k->num_inputs; ++i)
-    u[i] = phys[i] * table_entry(m, p, 2 * i) + table_entry(m, p, 2 * i + 1);
+  for (uint32_t i = 0; i < k->num_inputs; ++i) u[i] = phys[i] * table_entry(m, p, 2 * i) + table_entry(m, p, 2 * i + 1);
   for (uint32_t t = k->output_begin[o]; t < k->output_begin[o + 1]; ++t) {
     double v = table_entry(m, p, 2 * k->num_inputs + t);
     for (uint32_t i = 0; i < k->num_inputs; ++i)
@@ -37,8 +36,7 @@ static double describe_eval(const polyc_module* m, const polyc_path* p, uint32_t
 
 /* The accuracy fields are consistent: a known method; measured: finite, 0 <= rms <= max. */
 static int accuracy_ok(const polyc_path* p) {
-  if (!p->method || (strcmp(p->method, "taylor") && strcmp(p->method, "lsq") && strcmp(p->method, "minimax")))
-    return 0;
+  if (!p->method || (strcmp(p->method, "taylor") && strcmp(p->method, "lsq") && strcmp(p->method, "minimax"))) return 0;
   if (!polyc_path_measured(p)) return p->max_error < 0 && p->rms_error < 0 && p->error_rays == 0;
   return isfinite(p->max_error) && p->rms_error >= 0 && p->rms_error <= p->max_error;
 }
@@ -63,9 +61,8 @@ int main(int argc, char** argv) {
     fprintf(stderr, "%s: ABI version %u, expected %u\n", argv[1], m->abi_version, POLYC_ABI_VERSION);
     return 1;
   }
-  printf("%s: module '%s' by %s, %u paths, %u kernels, %s x%u\n", argv[1], m->name, m->producer,
-         m->num_paths, m->num_kernels, m->scalar == POLYC_FLOAT64 ? "double" : "float",
-         m->vector_width);
+  printf("%s: module '%s' by %s, %u paths, %u kernels, %s x%u\n", argv[1], m->name, m->producer, m->num_paths,
+         m->num_kernels, m->scalar == POLYC_FLOAT64 ? "double" : "float", m->vector_width);
   const size_t es = m->scalar == POLYC_FLOAT64 ? 8 : 4;
   double worst = 0;
   int failures = 0, expected_found = 0;
@@ -89,8 +86,7 @@ int main(int argc, char** argv) {
     double path_worst = 0;
     for (int r = 0; r < RAYS && p->table; ++r) {
       double phys[8];
-      for (uint32_t i = 0; i < p->num_inputs; ++i)
-        phys[i] = es == 8 ? ((double*)in[i])[r] : ((float*)in[i])[r];
+      for (uint32_t i = 0; i < p->num_inputs; ++i) phys[i] = es == 8 ? ((double*)in[i])[r] : ((float*)in[i])[r];
       for (uint32_t o = 0; o < p->num_outputs; ++o) {
         double mag, ref = describe_eval(m, p, o, phys, &mag);
         double got = es == 8 ? ((double*)out[o])[r] : ((float*)out[o])[r];
@@ -98,14 +94,12 @@ int main(int argc, char** argv) {
         if (err > path_worst) path_worst = err;
       }
     }
-    printf("  %-12s %u inputs -> %u outputs (%s = %g at ray 0), relative error %.2g\n", p->name,
-           p->num_inputs, p->num_outputs, p->output_names[0],
-           es == 8 ? ((double*)out[0])[0] : ((float*)out[0])[0], path_worst);
+    printf("  %-12s %u inputs -> %u outputs (%s = %g at ray 0), relative error %.2g\n", p->name, p->num_inputs,
+           p->num_outputs, p->output_names[0], es == 8 ? ((double*)out[0])[0] : ((float*)out[0])[0], path_worst);
     if (polyc_path_measured(p))
       printf("  %-12s %s: max %.4g um, rms %.4g um over %llu test rays\n", "", p->method, 1e3 * p->max_error,
              1e3 * p->rms_error, (unsigned long long)p->error_rays);
-    else
-      printf("  %-12s %s, not measured\n", "", p->method ? p->method : "(null)");
+    else printf("  %-12s %s, not measured\n", "", p->method ? p->method : "(null)");
     if (!accuracy_ok(p)) {
       fprintf(stderr, "%s: inconsistent accuracy fields\n", p->name);
       ++failures;
@@ -115,8 +109,8 @@ int main(int argc, char** argv) {
       const double max = atof(argv[4]), rms = atof(argv[5]);
       if (strcmp(p->method, argv[3]) || fabs(p->max_error - max) > 1e-12 * max ||
           fabs(p->rms_error - rms) > 1e-12 * rms || p->error_rays != strtoull(argv[6], NULL, 10)) {
-        fprintf(stderr, "%s: accuracy differs from the expected %s %s %s %s\n", p->name, argv[3], argv[4],
-                argv[5], argv[6]);
+        fprintf(stderr, "%s: accuracy differs from the expected %s %s %s %s\n", p->name, argv[3], argv[4], argv[5],
+                argv[6]);
         ++failures;
       }
       expected_found = 1;
