@@ -14,42 +14,18 @@
 #include <ostream>
 #include <sstream>
 #include <stdexcept>
+#include <string_view>
 
 namespace polyc::driver {
 namespace {
 
 double now_s() { return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count(); }
 
-// Runs one stage and reports it: the hook is the only place a stage is timed or printed.
-template <class Body, class Dump>
-void stage(const char* name, Instrumentation* instrumentation, Body&& body, Dump&& dump) {
-  const double t0 = now_s();
-  body();
-  if (instrumentation) instrumentation->after(name, now_s() - t0, dump);
-}
 
 std::string systems_text(const std::vector<poly::PolySystem>& systems) {
   std::string s;
   for (const poly::PolySystem& system : systems) s += "\n" + poly::to_text(system);
   return s;
-}
-
-// The zoom position by name or 0-based index.
-int zoom_position(const LensSystem& lens, const std::string& zoom) {
-  int z = lens.zoom_index(zoom);
-  if (z < 0) {
-    try {
-      std::size_t used = 0;
-      z = std::stoi(zoom, &used);
-      if (used != zoom.size()) z = -1;
-    } catch (const std::exception&) {
-      z = -1;
-    }
-  }
-  if (z < 0 || z >= lens.zoom_count())
-    throw std::invalid_argument("no zoom position '" + zoom + "' (the lens has " + std::to_string(lens.zoom_count()) +
-                                ")");
-  return z;
 }
 
 // The expansion degree, decided here and nowhere else: the scene's, or the highest a degree
@@ -128,9 +104,16 @@ void cull(Compilation& c, const Options& o) {
   c.systems = std::move(kept_systems);
 }
 
+// The passes that trace rays exactly need the lens (a compilation from a CSV may have none).
+void require_lens(const Compilation& c, const char* pass) {
+  if (!c.file) throw std::invalid_argument(std::string("the ") + pass + " pass needs the lens (the exact tracer)");
+}
+
 // Stage "degree": one chooser, then every system truncated to its choice.
-void choose_degrees(Compilation& c, const DegreeOptions& o) {
+void choose_degrees(Compilation& c, const Options& options) {
   using Chooser = DegreeOptions::Chooser;
+  const DegreeOptions& o = options.degree;
+  if (o.chooser != Chooser::none) require_lens(c, "degree");
   switch (o.chooser) {
   case Chooser::none: return;
   case Chooser::custom:
@@ -156,7 +139,7 @@ void choose_degrees(Compilation& c, const DegreeOptions& o) {
 }
 
 // Stage "prune": terms below the scene's tolerance go; so does T where only culling needed it.
-void prune(Compilation& c) {
+void prune(Compilation& c, const Options&) {
   for (poly::PolySystem& s : c.systems) {
     const passes::PruneStats p = passes::prune_terms(s, c.setup.scene.tolerance);
     c.pruning.terms_before += p.terms_before;
@@ -166,6 +149,19 @@ void prune(Compilation& c) {
   if (!c.setup.scene.out_transmittance)
     for (poly::PolySystem& s : c.systems)
       std::erase_if(s.outputs, [](const poly::Output& out) { return out.name == POLYC_OUTPUT_T; });
+}
+
+// Stage "fit": domain fits and/or the measured accuracy of every path (docs/fitting.md).
+void fit_systems(Compilation& c, const Options& o) {
+  if (!o.fit) return;
+  require_lens(c, "fit");
+  c.accuracy = fit::fit_lens_systems(c.lens(), c.setup.scene, c.systems, *o.fit);
+}
+
+std::string expand_dump(const Compilation& c) { return systems_text(c.systems); }
+
+std::string fit_dump(const Compilation& c) {
+  return fit::format_accuracy(c.systems, c.accuracy) + systems_text(c.systems);
 }
 
 std::string cull_dump(const Compilation& c) {
@@ -196,10 +192,39 @@ std::string prune_dump(const Compilation& c) {
   return o.str() + systems_text(c.systems);
 }
 
+// The script: every stage after "lens", in order, with the dump that shows what it did. The
+// stages from "cull" on are the passes (polyc opt runs them alone).
+struct Stage {
+  const char* name;
+  void (*run)(Compilation&, const Options&);
+  std::string (*dump)(const Compilation&);
+};
+constexpr Stage kStages[] = {
+    {"setup", resolve_setup, format_setup},  // the scene resolved against the lens, the degree decided
+    {"paths", select_paths, format_paths},   // the light paths, event by event
+    {"expand", expand, expand_dump},         // one PolySystem per path
+    {"cull", cull, cull_dump},               // the passes: ghosts below the energy threshold go,
+    {"degree", choose_degrees, degree_dump}, //   each path's degree is chosen,
+    {"prune", prune, prune_dump},            //   small terms go,
+    {"fit", fit_systems, fit_dump},          //   paths are fitted and measured
+};
+constexpr std::size_t kFirstPass = 3;
+
+// Runs one stage and reports it: the hook is the only place a stage is timed or printed.
+void run_stage(const Stage& stage, Compilation& c, const Options& o, Instrumentation* in) {
+  const double t0 = now_s();
+  stage.run(c, o);
+  if (in) in->after(stage.name, now_s() - t0, [&] { return stage.dump(c); });
+}
+
 } // namespace
 
 const std::vector<std::string>& front_end_stages() {
-  static const std::vector<std::string> s = {"lens", "setup", "paths", "expand", "cull", "degree", "prune", "fit"};
+  static const std::vector<std::string> s = [] {
+    std::vector<std::string> names = {"lens"};
+    for (const Stage& stage : kStages) names.push_back(stage.name);
+    return names;
+  }();
   return s;
 }
 
@@ -214,6 +239,24 @@ std::string stage_list(bool with_back_end) {
   if (with_back_end)
     for (const std::string& n : back_end_stages()) s += ", " + n;
   return s;
+}
+
+int zoom_position(const LensSystem& lens, const std::string& zoom) {
+  int z = lens.zoom_index(zoom);
+  if (z < 0) {
+    try {
+      std::size_t used = 0;
+      z = std::stoi(zoom, &used);
+      if (used != zoom.size()) z = -1;
+    } catch (const std::exception&) {
+      z = -1;
+    }
+  }
+  const int n = lens.zoom_count();
+  if (z < 0 || z >= n)
+    throw std::invalid_argument("no zoom position '" + zoom + "' (the lens has " + std::to_string(n) +
+                                (n == 1 ? " position: 0" : " positions: 0.." + std::to_string(n - 1)) + ")");
+  return z;
 }
 
 Scene resolve_scene(const LensFile& file, const SceneOverrides& o) {
@@ -298,56 +341,38 @@ std::string Instrumentation::format_times() const {
   return s;
 }
 
-LensFile load(const std::string& path, const std::string& format, Instrumentation* instrumentation) {
-  LensFile file;
-  stage(
-      "lens", instrumentation, [&] { file = frontend::load_lens(path, format); },
-      [&] { return frontend::print_lens_normalized(file); });
+LensFile load(const std::string& path, const std::string& format, Instrumentation* in) {
+  const double t0 = now_s();
+  LensFile file = frontend::load_lens(path, format);
+  if (in) in->after("lens", now_s() - t0, [&] { return frontend::print_lens_normalized(file); });
   return file;
 }
 
 Compilation compile(LensFile file, const Options& o, Instrumentation* in) {
   Compilation c;
   c.file = std::make_shared<const LensFile>(std::move(file));
-  stage(
-      "setup", in, [&] { resolve_setup(c, o); }, [&] { return format_setup(c); });
-  stage(
-      "paths", in, [&] { select_paths(c, o); }, [&] { return format_paths(c); });
-  if (!o.expand) return c;
-  stage(
-      "expand", in, [&] { expand(c, o); }, [&] { return systems_text(c.systems); });
-  run_passes(c, pass_names(), o, in);
+  for (const Stage& stage : kStages) {
+    if (!o.expand && std::string_view(stage.name) == "expand") break; // the exact tracer needs the paths only
+    run_stage(stage, c, o, in);
+  }
   return c;
 }
 
 const std::vector<std::string>& pass_names() {
-  static const std::vector<std::string> p = {"cull", "degree", "prune", "fit"};
+  static const std::vector<std::string> p(front_end_stages().begin() + 1 + kFirstPass, front_end_stages().end());
   return p;
 }
 
 void run_passes(Compilation& c, const std::vector<std::string>& names, const Options& o, Instrumentation* in) {
   for (const std::string& name : names) {
-    const bool needs_lens = name == "degree" ? o.degree.chooser != DegreeOptions::Chooser::none
-                            : name == "fit"  ? o.fit.has_value()
-                                             : false;
-    if (needs_lens && !c.file) throw std::invalid_argument("the " + name + " pass needs the lens (the exact tracer)");
-    if (name == "cull")
-      stage(
-          "cull", in, [&] { cull(c, o); }, [&] { return cull_dump(c); });
-    else if (name == "degree")
-      stage(
-          "degree", in, [&] { choose_degrees(c, o.degree); }, [&] { return degree_dump(c); });
-    else if (name == "prune")
-      stage(
-          "prune", in, [&] { prune(c); }, [&] { return prune_dump(c); });
-    else if (name == "fit")
-      stage(
-          "fit", in,
-          [&] {
-        if (o.fit) c.accuracy = fit::fit_lens_systems(c.lens(), c.setup.scene, c.systems, *o.fit);
-          },
-          [&] { return fit::format_accuracy(c.systems, c.accuracy) + systems_text(c.systems); });
-    else throw std::invalid_argument("unknown pass '" + name + "' (passes: cull, degree, prune, fit)");
+    const auto* stage = std::find_if(std::begin(kStages) + kFirstPass, std::end(kStages),
+                                     [&](const Stage& s) { return name == s.name; });
+    if (stage == std::end(kStages)) {
+      std::string list;
+      for (const std::string& p : pass_names()) list += (list.empty() ? "" : ", ") + p;
+      throw std::invalid_argument("unknown pass '" + name + "' (passes: " + list + ")");
+    }
+    run_stage(*stage, c, o, in);
   }
 }
 

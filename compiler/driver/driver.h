@@ -54,6 +54,9 @@ struct SceneOverrides {
   std::optional<double> tolerance, ghost_threshold;
 };
 
+// A zoom position by its name or 0-based index; throws std::invalid_argument listing the positions.
+int zoom_position(const LensSystem& lens, const std::string& zoom);
+
 // The file's scene with the overrides; throws std::invalid_argument naming a bad value.
 Scene resolve_scene(const LensFile& file, const SceneOverrides& overrides);
 

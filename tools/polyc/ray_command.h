@@ -41,20 +41,16 @@ inline void add_ray_command_options(CLI::App& sub, RayCommandOptions& o, bool wi
 }
 
 
-// The zoom position index from a name or a number; -1 (with a message) when there is none such.
+// The zoom position index from a name or a number (default: the first); -1 (with a message)
+// when there is none such.
 inline int zoom_index_for(const LensSystem& lens, const std::string& zoom, const char* command) {
   if (zoom.empty()) return 0;
-  const int by_name = lens.zoom_index(zoom);
-  if (by_name >= 0) return by_name;
   try {
-    std::size_t used = 0;
-    const int i = std::stoi(zoom, &used);
-    if (used == zoom.size() && i >= 0 && i < lens.zoom_count()) return i;
-  } catch (const std::exception&) {}
-  std::cerr << "polyc " << command << ": error: no zoom position '" << zoom << "' (the lens has " << lens.zoom_count()
-            << (lens.zoom_count() == 1 ? " position: 0" : " positions: 0.." + std::to_string(lens.zoom_count() - 1))
-            << ")\n";
-  return -1;
+    return driver::zoom_position(lens, zoom);
+  } catch (const std::invalid_argument& e) {
+    std::cerr << "polyc " << command << ": error: " << e.what() << "\n";
+    return -1;
+  }
 }
 
 // What trace and eval start from: the lens, its zoom position and the ray table.
