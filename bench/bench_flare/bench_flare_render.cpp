@@ -1,6 +1,7 @@
 // Flare render throughput: one lens, all ghosts, the same scene and seed on each back end (CPU
 // JIT, OpenCL/PoCL, exact tracing), reporting setup time (expansion, compilation), render wall
 // and CPU time, and ghost samples (rays) per second. Output: a markdown table.
+#include "frontend/text_util.h"
 #include "runtime/flare/renderer.h"
 #include "tools/polyflare/flare_lens.h"
 
@@ -42,16 +43,11 @@ int main(int argc, char** argv) {
   try {
     std::printf("| back end | paths | rays/ghost | setup s | render s | render CPU s | rays | "
                 "rays/s | rays/CPU-s |\n|---|---|---|---|---|---|---|---|---|\n");
-    std::stringstream list(backends);
-    for (std::string name; std::getline(list, name, ',');) {
+    for (const std::string& name : frontend::split_list(backends)) {
       FlareLensOptions o;
       o.degree = degree;
       o.backend = parse_backend(name);
       o.threads = threads;
-      if (o.backend == Backend::opencl && !opencl_available()) {
-        std::printf("| %s | (not built) |||||||\n", name.c_str());
-        continue;
-      }
       const auto t0 = std::chrono::steady_clock::now();
       auto lens = load_flare_lens(lens_path, o);
       const double setup = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

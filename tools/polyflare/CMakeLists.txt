@@ -6,7 +6,6 @@ add_library(polyflare_lens STATIC flare_lens.cpp exact_evaluator.cpp ghost_degre
 target_include_directories(polyflare_lens PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(polyflare_lens PUBLIC polyc_flare polyc_driver polyc_codegen_opencl polyc_opencl
                       PRIVATE polyc_warnings)
-target_compile_definitions(polyflare_lens PUBLIC POLYFLARE_HAVE_OPENCL=1)
 
 add_executable(polyflare main.cpp)
 target_link_libraries(polyflare PRIVATE polyflare_lens CLI11::CLI11 polyc_warnings)

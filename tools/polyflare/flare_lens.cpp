@@ -5,10 +5,8 @@
 #include "runtime/flare/module_evaluator.h"
 #include "tools/polyflare/exact_evaluator.h"
 #include "tools/polyflare/ghost_degree.h"
-#include "tools/polyflare/poly_system_evaluator.h"
-#ifdef POLYFLARE_HAVE_OPENCL
 #include "tools/polyflare/opencl_evaluator.h"
-#endif
+#include "tools/polyflare/poly_system_evaluator.h"
 
 #include <algorithm>
 #include <chrono>
@@ -40,14 +38,6 @@ Backend parse_backend(const std::string& text) {
   if (text == "reference" || text == "exact") return Backend::reference;
   if (text == "opencl") return Backend::opencl;
   throw std::invalid_argument("backend '" + text + "': expected jit, interpreted, reference or opencl");
-}
-
-bool opencl_available() {
-#ifdef POLYFLARE_HAVE_OPENCL
-  return true;
-#else
-  return false;
-#endif
 }
 
 const char* backend_name(Backend b) {
@@ -120,8 +110,7 @@ driver::SceneOverrides flare_scene(const FlareLensOptions& o) {
   driver::SceneOverrides s;
   s.degree = o.degree;
   s.vary_wavelength = o.vary_wavelength;
-  s.band = std::pair{o.lambda_min_nm, o.lambda_max_nm};
-  if (!o.vary_wavelength) s.band.reset();
+  if (o.vary_wavelength) s.band = std::pair{o.lambda_min_nm, o.lambda_max_nm};
   s.lambda_nm = o.lambda_nm;
   s.vary_zoom = false;
   s.zoom = std::to_string(o.zoom);
@@ -175,16 +164,11 @@ std::unique_ptr<PathEvaluator> make_evaluator(FlareLens& f, const FlareLensOptio
   case Backend::reference: return std::make_unique<ExactPathEvaluator>(c.paths, c.setup);
   case Backend::interpreted: return std::make_unique<PolySystemEvaluator>(c.systems, fixed);
   case Backend::opencl: {
-#ifdef POLYFLARE_HAVE_OPENCL
     const auto t1 = std::chrono::steady_clock::now();
     auto e = std::make_unique<OpenClEvaluator>(c.systems, o.opencl_device);
     f.compile_seconds = seconds_since(t1);
     log("built the OpenCL program in " + std::to_string(f.compile_seconds) + " s on " + e->describe());
     return e;
-#else
-    throw std::invalid_argument(
-        "--device opencl: this polyflare was built without the OpenCL back end; use --device cpu");
-#endif
   }
   case Backend::jit: {
     codegen::Options co;

@@ -22,7 +22,6 @@ namespace polyc::flare::tool {
 enum class Backend { jit, interpreted, reference, opencl };
 // "jit" | "interpreted" | "reference" | "opencl"
 Backend parse_backend(const std::string& text);
-bool opencl_available(); // built with the OpenCL back end and executor
 const char* backend_name(Backend b);
 
 struct FlareLensOptions {
