@@ -43,7 +43,7 @@ int main(int argc, char** argv) {
   try {
     std::printf("| back end | paths | rays/ghost | setup s | render s | render CPU s | rays | "
                 "rays/s | rays/CPU-s |\n|---|---|---|---|---|---|---|---|---|\n");
-    for (const std::string& name : frontend::split_list(backends)) {
+    for (const std::string& name : polyc::frontend::split_list(backends)) {
       FlareLensOptions o;
       o.degree = degree;
       o.backend = parse_backend(name);
