@@ -263,7 +263,8 @@ Scene resolve_scene(const LensFile& file, const SceneOverrides& o) {
   Scene s = file.scene;
   if (o.degree) s.degree = *o.degree;
   if (o.lambda_nm) s.lambda_nm = *o.lambda_nm;
-  if (o.band) {
+  if (o.vary_wavelength) s.vary_wavelength = *o.vary_wavelength;
+  if (o.band) { // a band makes the wavelength vary over it
     const auto [lo, hi] = *o.band;
     if (!(lo > 0) || !(hi > lo))
       throw std::invalid_argument("the wavelength band " + std::to_string(lo) + ".." + std::to_string(hi) +
@@ -272,7 +273,6 @@ Scene resolve_scene(const LensFile& file, const SceneOverrides& o) {
     s.lambda_max_nm = hi;
     s.vary_wavelength = true;
   }
-  if (o.vary_wavelength) s.vary_wavelength = *o.vary_wavelength;
   if (o.zoom) {
     s.zoom = zoom_position(file.lens, *o.zoom);
     s.vary_zoom = false;
