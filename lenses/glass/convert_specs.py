@@ -78,7 +78,7 @@ def main():
             g = parse(os.path.join(folder, f))
             sources.add(g["source"])
             coeffs = " ".join(f"{v:.10g}" for v in g["c"])
-            rows.append(f"{name},{g['formula']},{g["nd"]!r},{g["vd"]!r},{g['code']:06d},"
+            rows.append(f"{name},{g['formula']},{g['nd']!r},{g['vd']!r},{g['code']:06d},"
                         f"{g['lo']:g},{g['hi']:g},{coeffs}")
         with open(os.path.join(out, maker + ".csv"), "w", encoding="utf-8") as fh:
             fh.write(f"# {maker.upper()} optical glass catalog ({', '.join(sorted(s for s in sources if s))}),\n")
