@@ -5,6 +5,7 @@
 
 #include <array>
 #include <cmath>
+#include <cstddef>
 
 namespace polyc {
 
@@ -18,10 +19,16 @@ struct Dispersion {
     Constant,  // n(λ) = n_const: air (1), or a fixed non-dispersive index
     Sellmeier, // n² = 1 + Σ Bᵢ λ² / (λ² − Cᵢ), λ in µm, Cᵢ in µm² (Schott catalog form)
     Abbe,      // fitted to nd, Vd (two-term Cauchy, see abbe_cauchy_coefficients)
+    // n² = c₀ + Σ cᵢ λ^(2 kᵢ), λ in µm, kᵢ integers (refractiveindex.info formula 3, the
+    // Schott/Zemax "polynomial" and extended forms of the HOYA, HIKARI, SUMITA, OHARA catalogs)
+    Polynomial,
   };
   Model model = Model::Constant;
   double n_const = 1.0;                             // Constant only
   std::array<double, 3> B{}, C{};                   // Sellmeier only
+  double poly_c0 = 0;                               // Polynomial only: the constant c₀,
+  std::array<double, 8> poly_c{};                   // the coefficients cᵢ (0 = no term)
+  std::array<int, 8> poly_k{};                      // and the powers kᵢ of λ² (−8..8)
   double nd = 1.0, vd = 0.0;                        // Abbe: the defining numbers; other models: derived values
   double lambda_min_nm = 300, lambda_max_nm = 2500; // range in which the model is valid
 
@@ -49,6 +56,25 @@ template <class S> S refractive_index(const Dispersion& d, const S& lambda_nm) {
   case Dispersion::Model::Sellmeier: {
     const S l2 = (lambda_nm * 1e-3) * (lambda_nm * 1e-3);
     S n2 = 1.0 + d.B[0] * l2 / (l2 - d.C[0]) + d.B[1] * l2 / (l2 - d.C[1]) + d.B[2] * l2 / (l2 - d.C[2]);
+    return sqrt(n2);
+  }
+  case Dispersion::Model::Polynomial: {
+    // Integer powers of λ² by repeated products, so a series λ stays a series (no pow).
+    const S l2 = (lambda_nm * 1e-3) * (lambda_nm * 1e-3);
+    const S inv_l2 = 1.0 / l2;
+    S n2 = lambda_nm * 0.0 + d.poly_c0;
+    for (std::size_t i = 0; i < d.poly_c.size(); ++i) {
+      const int k = d.poly_k[i];
+      if (d.poly_c[i] == 0) continue;
+      if (k == 0) {
+        n2 = n2 + d.poly_c[i];
+        continue;
+      }
+      const S& base = k > 0 ? l2 : inv_l2;
+      S power = base;
+      for (int j = 1; j < (k > 0 ? k : -k); ++j) power = power * base;
+      n2 = n2 + d.poly_c[i] * power;
+    }
     return sqrt(n2);
   }
   case Dispersion::Model::Abbe: {

@@ -10,7 +10,8 @@ namespace polyc::frontend {
 namespace {
 
 bool ident_start(char c) { return std::isalpha(static_cast<unsigned char>(c)) || c == '_'; }
-bool ident_char(char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-'; }
+// ':' joins a maker to a glass name (OHARA:S-BAH11).
+bool ident_char(char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-' || c == ':'; }
 bool digit(char c) { return std::isdigit(static_cast<unsigned char>(c)); }
 
 } // namespace

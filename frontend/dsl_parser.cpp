@@ -340,19 +340,13 @@ private:
       const Token& t = advance();
       label = t.kind == Kind::String ? t.value : std::string(t.text);
       has_label = true;
-      // A bare name is a catalog glass.
+      // A bare name is a catalog glass, of any maker, or qualified: OHARA:S-BAH11.
       if (!at(Kind::Number) && !is_word("index") && !is_word("sellmeier")) {
         Medium m;
         if (make_catalog(label, m)) return m;
-        std::string msg = "unknown glass " + quote(label);
-        auto near = suggest_glasses(label);
-        if (!near.empty()) {
-          msg += " (did you mean";
-          for (size_t i = 0; i < near.size(); ++i) msg += (i ? ", " : " ") + near[i];
-          msg += "?)";
-        }
-        msg += "; for a glass that is not in the Schott catalog give its numbers: " +
-               (is_ident(label) ? label : "\"" + label + "\"") + " 1.691/54.8 (nd/Vd)";
+        std::string msg = unknown_glass_message(label) +
+                          "; for a glass that is in no bundled catalog give its numbers: " +
+                          (is_ident(label) ? label : "\"" + label + "\"") + " 1.691/54.8 (nd/Vd)";
         error(t, msg);
         return std::nullopt;
       }
@@ -402,8 +396,9 @@ private:
   }
   static bool is_ident(std::string_view s) {
     if (s.empty() || !(std::isalpha(static_cast<unsigned char>(s[0])) || s[0] == '_')) return false;
-    return std::all_of(s.begin(), s.end(),
-                       [](char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-'; });
+    return std::all_of(s.begin(), s.end(), [](char c) {
+      return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-' || c == ':';
+    });
   }
 
   // thickness: LENGTH | [LENGTH, ...] | [NAME LENGTH, ...]

@@ -1,6 +1,7 @@
-// The bundled Schott glass catalog (lenses/glass/schott-2017.csv, embedded at build time):
-// lookup that ignores case and punctuation (NSF57 = N-SF57 = n-sf57) and suggests the
-// closest names for unknown ones.
+// The bundled glass catalogs (lenses/glass/*.csv, embedded at build time): SCHOTT 2017, OHARA,
+// HOYA, HIKARI, SUMITA, CDGM. Lookup across makers, maker optional ("S-BAH11", "OHARA:S-BAH11"),
+// ignoring case and punctuation (NSF57 = N-SF57 = n-sf57); the six-digit glass code for old names;
+// the closest names for unknown ones.
 #pragma once
 
 #include "frontend/dispersion.h"
@@ -15,14 +16,39 @@ namespace polyc::frontend {
 
 struct Glass {
   std::string name;      // canonical spelling, e.g. "N-SF57"
-  Dispersion dispersion; // Sellmeier, with nd, vd and the valid wavelength range
+  std::string maker;     // "SCHOTT", "OHARA", "HOYA", "HIKARI", "SUMITA", "CDGM"
+  int code = 0;          // six-digit glass code: 1000 round(1000 (nd − 1)) + round(10 Vd)
+  Dispersion dispersion; // Sellmeier or polynomial, with nd, vd and the valid wavelength range
 };
 
+// The makers in the order a bare name is looked up (the first catalog that has it wins).
+std::span<const std::string> glass_makers();
+// The Schott 2017 catalog (158 glasses), the one polyc shipped alone before the others.
 std::span<const Glass> glass_catalog();
+// One maker's catalog (empty for an unknown maker); every catalog, in preference order.
+std::span<const Glass> glass_catalog(std::string_view maker);
+std::span<const Glass> all_glasses();
+
+// "N-BK7", "n bk 7", "OHARA:S-BAH11", "ohara:sbah11": the maker is optional; without it the
+// first maker in glass_makers() that lists the name wins.
 std::optional<Glass> find_glass(std::string_view name);
-// Up to `max` catalog names nearest to `name` (edit distance on the normalized spelling).
+// The spelling that finds exactly this glass: its bare name when that is the preferred
+// glass of the name, else "MAKER:NAME".
+std::string glass_reference(const Glass& g);
+// Up to `max` names nearest to `name` (edit distance on the normalized spelling), spelled as
+// glass_reference does; with a maker prefix only that maker's glasses.
 std::vector<std::string> suggest_glasses(std::string_view name, int max = 3);
+// "unknown glass 'X' (did you mean A, B?)", or "unknown glass maker 'M' in 'M:X' (the makers
+// are SCHOTT, OHARA, ...)": the start of every unknown-glass message.
+std::string unknown_glass_message(std::string_view name);
 // "NSF57" for "N-SF57": upper case, letters and digits only.
 std::string normalize_glass_name(std::string_view name);
+
+// The six-digit code of nd/Vd (1.5168/64.17 → 517642), or 0 when they are not a glass's.
+int glass_code(double nd, double vd);
+// The catalog glass nearest to nd/Vd by glass code, for an old name no catalog lists: within
+// ±1 in the nd digits (±0.001) and ±5 in the Vd digits (±0.5); ties go to the closest name
+// (BK7 → N-BK7), then to the maker order. nullopt when no glass is that close.
+std::optional<Glass> match_glass_code(double nd, double vd, std::string_view old_name);
 
 } // namespace polyc::frontend

@@ -1,14 +1,17 @@
 // Importer for Zemax OpticStudio sequential .zmx files (ASCII or UTF-16 with/without BOM).
 // Reads SURF blocks with TYPE (STANDARD, EVENASPH), CURV, DISZ, GLAS, DIAM (semi-diameter),
-// STOP, CONI and PARM (even asphere: PARM 1 = r², 2 = r⁴ ... 5 = r¹⁰), plus NAME and UNIT.
+// STOP, CONI and PARM (even asphere: PARM 1 = r², 2 = r⁴ ... 5 = r¹⁰), plus NAME, UNIT and GCAT.
 // Surface 0 is the object, the last surface the image; everything else is ignored.
 #include "frontend/glass_catalog.h"
 #include "frontend/load.h"
 #include "frontend/media.h"
+#include "frontend/print.h"
 #include "frontend/text_util.h"
 #include "frontend/validate.h"
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <map>
 #include <optional>
 
@@ -215,8 +218,19 @@ void convert_shape(const ZmxSurface& z, double unit, const std::string& filename
   }
 }
 
-// The medium after the surface: air, a Schott glass, or a glass given by its nd (and Vd).
-void convert_medium(const ZmxSurface& z, Surface& s, DiagnosticEngine& diag) {
+// "549454 (nd 1.5486, Vd 45.4)", with the catalog's long numbers cut to six digits.
+std::string glass_numbers(double nd, double vd) {
+  char buf[96];
+  std::snprintf(buf, sizeof buf, "%06d (nd %.6g, Vd %.4g)", glass_code(nd, vd), nd, vd);
+  return buf;
+}
+
+// The medium after the surface. A named glass is looked up by name only, in the file's GCAT
+// catalogs first, then in every bundled one: Zemax ignores the nd/Vd fields of a catalog glass
+// (they are often its defaults 1.5/40), so they never define one. A name no catalog lists is
+// matched by its glass code to the nearest catalog glass, with a warning; else it is an error.
+// ___BLANK is Zemax's model glass: its nd/Vd are the glass.
+void convert_medium(const ZmxSurface& z, const std::vector<std::string>& gcat, Surface& s, DiagnosticEngine& diag) {
   const std::string which = surface_label(z);
   if (z.glas.empty()) {
     s.medium = make_air();
@@ -224,31 +238,64 @@ void convert_medium(const ZmxSurface& z, Surface& s, DiagnosticEngine& diag) {
   }
   std::string_view name = z.glas[0].text;
   auto num = [&](size_t k) { return k < z.glas.size() ? parse_number(z.glas[k].text) : std::nullopt; };
+  const auto nd = num(3), vd = num(4);
+  const SourceLoc& at = z.locs.medium.line > 0 ? z.locs.medium : z.loc;
+  const int length = int(std::min<size_t>(name.size(), 64));
   if (name == "MIRROR") {
     surface_error(z, z.locs.medium, which + ": mirrors are not supported (GLAS MIRROR)", diag);
-  } else if (Medium m; name != "___BLANK" && make_catalog(name, m)) {
-    s.medium = m;
-  } else if (auto nd = num(3), vd = num(4); nd && vd && *nd >= 1 && *vd > 0) {
-    // A model glass (___BLANK) or one from another catalog: its nd and Vd.
-    s.medium = make_abbe(*nd, *vd, name == "___BLANK" ? "" : clean_text(name, 64));
-  } else if (nd && *nd >= 1) {
-    s.medium = make_constant(*nd, name == "___BLANK" ? "" : clean_text(name, 64));
-  } else {
-    std::string msg = which + ": unknown glass " + quote(name);
-    auto near = suggest_glasses(name);
-    if (!near.empty()) {
-      msg += " (did you mean";
-      for (size_t k = 0; k < near.size(); ++k) msg += (k ? ", " : " ") + near[k];
-      msg += "?)";
-    }
-    surface_error(z, z.locs.medium, msg + "; it is not in the Schott catalog and the GLAS line gives no nd/Vd", diag);
+    return;
   }
+  if (name == "___BLANK") {
+    if (nd && vd && *nd >= 1 && *vd > 0) s.medium = make_abbe(*nd, *vd, "");
+    else if (nd && *nd >= 1) s.medium = make_constant(*nd, "");
+    else surface_error(z, z.locs.medium, which + ": the model glass (GLAS ___BLANK) gives no nd", diag);
+    return;
+  }
+  std::optional<Glass> g;
+  for (const std::string& maker : gcat)
+    if (!g) g = find_glass(maker + ":" + std::string(name));
+  if (!g) {
+    g = find_glass(name);
+    if (g && !gcat.empty()) {
+      std::string cats;
+      for (const std::string& c : gcat) cats += " " + c;
+      diag.warning(at.line, at.column,
+                   which + ": glass " + quote(clean_text(name, 64)) + " is in none of the file's catalogs (GCAT" +
+                       cats + "); using " + g->maker + " " + g->name + " " +
+                       glass_numbers(g->dispersion.nd, g->dispersion.vd),
+                   length);
+    }
+  }
+  if (g) {
+    s.medium = make_catalog(*g);
+    return;
+  }
+  const std::string shown = quote(clean_text(name, 64));
+  if (nd && vd) {
+    if (auto match = match_glass_code(*nd, *vd, name)) {
+      s.medium = make_catalog(*match);
+      diag.warning(at.line, at.column,
+                   which + ": glass " + shown + " is in no bundled catalog; using " + match->maker + " " + match->name +
+                       " " + glass_numbers(match->dispersion.nd, match->dispersion.vd) +
+                       ", the catalog glass nearest by glass code to the GLAS line's " + glass_numbers(*nd, *vd),
+                   length);
+      return;
+    }
+  }
+  std::string msg = which + ": " + unknown_glass_message(clean_text(name, 64)) + "; it is in no bundled catalog (";
+  for (size_t k = 0; k < glass_makers().size(); ++k) msg += (k ? " " : "") + glass_makers()[k];
+  msg += ")";
+  if (nd && vd && glass_code(*nd, *vd) != 0)
+    msg += " and no catalog glass is within 0.001 in nd and 0.5 in Vd of the GLAS line's " + glass_numbers(*nd, *vd);
+  else msg += " and the GLAS line gives no nd/Vd to match it by its glass code";
+  diag.error(at.line, at.column, msg + ": write a catalog name (OHARA:S-BAH11) or a model glass (GLAS ___BLANK)",
+             length);
 }
 
 // One lens surface (not the object or the image) in millimetres; nullopt for a surface type
 // polyc does not model. Missing data is reported, the surface is still returned.
 std::optional<Surface> convert_surface(const ZmxSurface& z, double unit, const std::string& filename,
-                                       DiagnosticEngine& diag) {
+                                       const std::vector<std::string>& gcat, DiagnosticEngine& diag) {
   const std::string which = surface_label(z);
   if (z.type != "STANDARD" && z.type != "EVENASPH") {
     surface_error(z, z.type_loc,
@@ -262,7 +309,7 @@ std::optional<Surface> convert_surface(const ZmxSurface& z, double unit, const s
     surface_error(z, z.locs.thickness, which + ": an infinite thickness (DISZ INFINITY) inside the lens", diag);
   else if (!z.disz) surface_error(z, z.loc, which + ": no DISZ (thickness)", diag);
   else s.thickness = {*z.disz * unit};
-  convert_medium(z, s, diag);
+  convert_medium(z, gcat, s, diag);
   if (!z.diam) surface_error(z, z.loc, which + ": no DIAM (semi-diameter)", diag);
   else s.semi_aperture = *z.diam * unit;
   s.is_stop = z.stop;
@@ -282,6 +329,7 @@ LensFile import_zmx(std::string_view bytes, const std::string& filename) {
   // Read the keyword lines: system data before the first SURF, then one block per surface.
   double unit = 1.0; // mm per file unit
   std::vector<ZmxSurface> surfs;
+  std::vector<std::string> gcat; // the file's glass catalogs, searched first in this order
   bool sequential = true;
   for (const TextLine& tl : split_lines(text)) {
     const std::vector<Word> w = split_words(tl.text);
@@ -297,6 +345,8 @@ LensFile import_zmx(std::string_view bytes, const std::string& filename) {
       sequential = false;
     } else if (key == "UNIT" && surfs.empty()) {
       read_unit(line, unit);
+    } else if (key == "GCAT" && surfs.empty()) {
+      for (size_t k = 1; k < w.size() && gcat.size() < 16; ++k) gcat.push_back(std::string(w[k].text.substr(0, 32)));
     } else if (!surfs.empty()) {
       read_surface_field(line, surfs.back());
     } // else: system-level data we do not need
@@ -311,7 +361,7 @@ LensFile import_zmx(std::string_view bytes, const std::string& filename) {
   // The lens surfaces between the object (SURF 0) and the image (the last SURF).
   SourceMap map;
   for (size_t i = 1; i + 1 < surfs.size(); ++i) {
-    if (std::optional<Surface> s = convert_surface(surfs[i], unit, filename, diag)) {
+    if (std::optional<Surface> s = convert_surface(surfs[i], unit, filename, gcat, diag)) {
       lens.surfaces.push_back(*s);
       map.surfaces.push_back(surfs[i].locs);
     }

@@ -23,7 +23,8 @@ struct Medium {
   // "air"; a catalog glass ("N-SF57", canonical spelling, catalog == true); the label a
   // prescription gave a model glass ("LAK9" with its own nd/Vd); or "" for an unnamed one.
   std::string name = "air";
-  bool catalog = false;  // dispersion comes from the bundled Schott catalog
+  bool catalog = false;  // dispersion comes from a bundled catalog (frontend/glass_catalog.h) ...
+  std::string maker;     // ... this maker's ("SCHOTT", "OHARA", ...); empty for other media
   Dispersion dispersion; // default: Constant 1.0 = air
   double nd() const { return index_at(dispersion, kLambdaD_nm); }
   double index(double lambda_nm) const { return index_at(dispersion, lambda_nm); }

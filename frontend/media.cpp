@@ -47,11 +47,17 @@ Medium make_sellmeier(std::array<double, 3> B, std::array<double, 3> C, std::str
 bool make_catalog(std::string_view name, Medium& out) {
   auto g = find_glass(name);
   if (!g) return false;
-  out = Medium{};
-  out.name = g->name;
-  out.catalog = true;
-  out.dispersion = g->dispersion;
+  out = make_catalog(*g);
   return true;
+}
+
+Medium make_catalog(const Glass& g) {
+  Medium m;
+  m.name = g.name;
+  m.catalog = true;
+  m.maker = g.maker;
+  m.dispersion = g.dispersion;
+  return m;
 }
 
 } // namespace polyc::frontend

@@ -3,6 +3,7 @@
 // (vertex z, index at d) as comments, so a golden test shows any change of meaning.
 #include "frontend/print.h"
 
+#include "frontend/glass_catalog.h"
 #include "frontend/paraxial.h"
 
 #include <algorithm>
@@ -17,7 +18,7 @@ namespace {
 bool is_identifier(std::string_view s) {
   if (s.empty() || !(std::isalpha(static_cast<unsigned char>(s[0])) || s[0] == '_')) return false;
   for (char c : s)
-    if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-')) return false;
+    if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-' || c == ':')) return false;
   return true;
 }
 
@@ -44,7 +45,9 @@ std::string label(std::string_view s) {
 std::string medium_text(const Medium& m) {
   const Dispersion& d = m.dispersion;
   if (m.is_air() && m.name == "air") return "air";
-  if (m.catalog) return label(m.name);
+  // A catalog glass by the spelling that finds it again: bare, or MAKER:NAME where the bare name
+  // is another maker's glass.
+  if (m.catalog) return label(m.maker.empty() ? m.name : glass_reference(Glass{m.name, m.maker, 0, {}}));
   std::string prefix = m.name.empty() ? "" : label(m.name) + " ";
   switch (d.model) {
   case Dispersion::Model::Abbe: return prefix + format_number(d.nd) + "/" + format_number(d.vd);
@@ -52,6 +55,7 @@ std::string medium_text(const Medium& m) {
     return prefix + "sellmeier B " + format_number(d.B[0]) + " " + format_number(d.B[1]) + " " + format_number(d.B[2]) +
            " C " + format_number(d.C[0]) + " " + format_number(d.C[1]) + " " + format_number(d.C[2]);
   case Dispersion::Model::Constant: return prefix + "index " + format_number(d.n_const);
+  case Dispersion::Model::Polynomial: return label(m.name); // only catalog glasses have it
   }
   return "air";
 }

@@ -173,7 +173,7 @@ void check_medium(const Surface& s, const Scene& scene, const SurfaceFieldLocs& 
       report.error(f.medium, which + ": index " + fmt(d.n_const) + " is not a refractive index (1 <= n < 10)");
   }
   const auto [lo, hi] = scene_wavelengths(scene);
-  if (d.model == Dispersion::Model::Sellmeier ||
+  if (d.model == Dispersion::Model::Sellmeier || d.model == Dispersion::Model::Polynomial ||
       (d.model == Dispersion::Model::Abbe && valid_index(d.nd) && d.vd > 0 && std::isfinite(d.vd))) {
     // The index must stay physical over the wavelengths the scene uses.
     bool ok = true;

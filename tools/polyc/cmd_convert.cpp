@@ -1,7 +1,10 @@
 // `polyc convert IN [-o OUT.lens]`: import a lens (.lens, Hanika .fx, pbrt .dat, Zemax .zmx)
-// and write it as the .lens DSL. Reading the output back gives the same lens.
+// and write it as the .lens DSL. Reading the output back gives the same lens. A header comment
+// names the maker and catalog name of every catalog glass (the DSL spells it bare when the bare
+// name finds it).
 #include "commands.h"
 
+#include "frontend/glass_catalog.h"
 #include "frontend/load.h"
 #include "frontend/print.h"
 
@@ -10,6 +13,18 @@
 
 namespace {
 using namespace polyc;
+
+// "# glass behind surface 2: OHARA S-BAH11 (glass code 667483)", one line per catalog glass.
+std::string glass_comments(const LensSystem& lens) {
+  std::string out;
+  for (std::size_t i = 0; i < lens.surfaces.size(); ++i) {
+    const Medium& m = lens.surfaces[i].medium;
+    if (!m.catalog || (lens.surfaces[i].is_stop && m == lens.medium_before(int(i)))) continue;
+    out += "# glass behind surface " + std::to_string(i + 1) + ": " + (m.maker.empty() ? "" : m.maker + " ") + m.name +
+           " (glass code " + std::to_string(frontend::glass_code(m.dispersion.nd, m.dispersion.vd)) + ")\n";
+  }
+  return out;
+}
 
 POLYC_COMMAND("convert", "Convert a lens file (.lens .fx .dat .zmx) to the .lens DSL", [](CLI::App& sub) {
   struct Options {
@@ -30,7 +45,8 @@ POLYC_COMMAND("convert", "Convert a lens file (.lens .fx .dat .zmx) to the .lens
     }
     for (const auto& w : file.warnings) std::cerr << w;
     std::string name = o->input.substr(o->input.find_last_of('/') + 1);
-    std::string text = "# converted from " + name + " by polyc convert\n" + frontend::print_lens(file);
+    std::string text = "# converted from " + name + " by polyc convert\n" + glass_comments(file.lens) +
+                       frontend::print_lens(file);
     if (o->output.empty()) {
       std::cout << text;
       return cli::kOk;

@@ -1,15 +1,47 @@
 // `polyc info LENS`: first-order data of the lens from its ABCD matrices (the y–nu engine,
 // frontend/paraxial.h; tests check it against the image path's degree-1 Taylor expansion): focal
-// length, back focus, principal planes, pupils, f-number, per zoom position.
+// length, back focus, principal planes, pupils, f-number, per zoom position; and the glass
+// behind each surface (maker and name for a catalog glass).
 #include "commands.h"
 #include "ray_command.h"
 
+#include "frontend/glass_catalog.h"
 #include "frontend/paraxial.h"
+#include "frontend/print.h"
 
+#include <cstdio>
 #include <iostream>
 
 namespace {
 using namespace polyc;
+
+// "OHARA S-BAH11 (catalog, code 667483)", "LAK9 1.691/54.8 (Abbe model)", "index 1.5".
+std::string describe_medium(const Medium& m) {
+  const Dispersion& d = m.dispersion;
+  std::string label = m.name.empty() ? "" : m.name + " ";
+  if (m.catalog)
+    return (m.maker.empty() ? "" : m.maker + " ") + m.name + " (catalog, code " +
+           std::to_string(frontend::glass_code(d.nd, d.vd)) + ")";
+  switch (d.model) {
+  case Dispersion::Model::Abbe:
+    return label + frontend::format_number(d.nd) + "/" + frontend::format_number(d.vd) + " (Abbe model from nd/Vd)";
+  case Dispersion::Model::Sellmeier: return label + "(Sellmeier coefficients)";
+  case Dispersion::Model::Polynomial: return label + "(polynomial dispersion)";
+  case Dispersion::Model::Constant: break;
+  }
+  return label + "index " + frontend::format_number(d.n_const) + " (no dispersion)";
+}
+
+void print_media(const LensSystem& lens, double lambda_nm) {
+  std::cout << "media (behind each surface, index at " << frontend::format_number(lambda_nm) << " nm):\n";
+  for (std::size_t i = 0; i < lens.surfaces.size(); ++i) {
+    const Medium& m = lens.surfaces[i].medium;
+    if (m.is_air() && m.name == "air") continue;
+    char n[32];
+    std::snprintf(n, sizeof n, "%.6f", m.index(lambda_nm));
+    std::cout << "  surface " << i + 1 << ": " << describe_medium(m) << ", n " << n << "\n";
+  }
+}
 
 POLYC_COMMAND("info", "Print the paraxial data of a lens (from its ABCD matrix)", [](CLI::App& sub) {
   auto o = std::make_shared<cli::RayCommandOptions>();
@@ -30,6 +62,7 @@ POLYC_COMMAND("info", "Print the paraxial data of a lens (from its ABCD matrix)"
     std::cout << "lens: " << (lens.name.empty() ? o->lens : lens.name) << "\n";
     if (!lens.source.empty()) std::cout << "source: " << lens.source << "\n";
     std::cout << "surfaces: " << lens.surfaces.size() << " (stop: surface " << lens.stop_index + 1 << ")\n";
+    print_media(lens, o->lambda_nm);
     for (int z : zooms) {
       if (lens.zoom_count() > 1)
         std::cout << "\nzoom position " << z
