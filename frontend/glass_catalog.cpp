@@ -270,7 +270,9 @@ std::optional<Glass> match_glass_code(double nd, double vd, std::string_view old
   int best_code = 0, best_name = 0;
   double best_gap = 0;
   for (const Glass& g : catalogs().glasses) {
-    const int dn = std::abs(g.code / 1000 - code / 1000), dv = std::abs(g.code % 1000 - code % 1000);
+    // The glass's own nd/Vd, not its maker's code label (a variant may carry its base glass's).
+    const int own = glass_code(g.dispersion.nd, g.dispersion.vd);
+    const int dn = std::abs(own / 1000 - code / 1000), dv = std::abs(own % 1000 - code % 1000);
     if (dn > 1 || dv > 5) continue;
     const int by_code = 10 * dn + dv;
     const int by_name = name_distance(key, normalize_glass_name(g.name));

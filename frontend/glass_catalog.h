@@ -17,7 +17,7 @@ namespace polyc::frontend {
 struct Glass {
   std::string name;      // canonical spelling, e.g. "N-SF57"
   std::string maker;     // "SCHOTT", "OHARA", "HOYA", "HIKARI", "SUMITA", "CDGM"
-  int code = 0;          // six-digit glass code: 1000 round(1000 (nd − 1)) + round(10 Vd)
+  int code = 0;          // the maker's six-digit glass code (nd 1.517, Vd 64.2 → 517642)
   Dispersion dispersion; // Sellmeier or polynomial, with nd, vd and the valid wavelength range
 };
 
@@ -46,7 +46,8 @@ std::string normalize_glass_name(std::string_view name);
 
 // The six-digit code of nd/Vd (1.5168/64.17 → 517642), or 0 when they are not a glass's.
 int glass_code(double nd, double vd);
-// The catalog glass nearest to nd/Vd by glass code, for an old name no catalog lists: within
+// The catalog glass nearest to nd/Vd by glass code (of the glasses' own nd/Vd, not the makers'
+// labels), for an old name no catalog lists: within
 // ±1 in the nd digits (±0.001) and ±5 in the Vd digits (±0.5); ties go to the closest name
 // (BK7 → N-BK7), then to the maker order. nullopt when no glass is that close.
 std::optional<Glass> match_glass_code(double nd, double vd, std::string_view old_name);

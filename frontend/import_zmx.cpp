@@ -282,13 +282,14 @@ void convert_medium(const ZmxSurface& z, const std::vector<std::string>& gcat, S
       return;
     }
   }
-  std::string msg = which + ": " + unknown_glass_message(clean_text(name, 64)) + "; it is in no bundled catalog (";
+  std::string msg = which + ": " + unknown_glass_message(clean_text(name, 64)) + ": no bundled catalog (";
   for (size_t k = 0; k < glass_makers().size(); ++k) msg += (k ? " " : "") + glass_makers()[k];
-  msg += ")";
+  msg += ") lists it";
   if (nd && vd && glass_code(*nd, *vd) != 0)
-    msg += " and no catalog glass is within 0.001 in nd and 0.5 in Vd of the GLAS line's " + glass_numbers(*nd, *vd);
-  else msg += " and the GLAS line gives no nd/Vd to match it by its glass code";
-  diag.error(at.line, at.column, msg + ": write a catalog name (OHARA:S-BAH11) or a model glass (GLAS ___BLANK)",
+    msg += ", and no catalog glass is within 0.001 in nd and 0.5 in Vd of the GLAS line's " + glass_numbers(*nd, *vd) +
+           " (for a named glass Zemax ignores those fields)";
+  else msg += ", and the GLAS line gives no nd/Vd to match it by its glass code";
+  diag.error(at.line, at.column, msg + "; write a catalog name (OHARA:S-BAH11) or a model glass (GLAS ___BLANK)",
              length);
 }
 

@@ -132,11 +132,12 @@ TEST_CASE("several errors are reported in one run", "[dsl][errors]") {
 
 TEST_CASE("unknown glass: the closest catalog names and how to give numbers", "[dsl][errors]") {
   const std::string e = errors_of(R"(lens "x" {
-  stop { radius 10 thickness 2 medium LAK9 semi_aperture 5 }
+  stop { radius 10 thickness 2 medium LAK99 semi_aperture 5 }
   surface { radius -10 thickness 20 medium air semi_aperture 5 }
 })");
-  CHECK_THAT(e, Catch::Contains("unknown glass 'LAK9' (did you mean N-LAK9"));
-  CHECK_THAT(e, Catch::Contains("LAK9 1.691/54.8 (nd/Vd)"));
+  // LAK9 itself is in HIKARI's catalog now; LAK99 is in none.
+  CHECK_THAT(e, Catch::Contains("unknown glass 'LAK99' (did you mean LAK09, LAK9, N-LAK9?)"));
+  CHECK_THAT(e, Catch::Contains("LAK99 1.691/54.8 (nd/Vd)"));
 }
 
 TEST_CASE("geometry errors: semi-aperture, overlap, stop missing or doubled", "[dsl][errors]") {

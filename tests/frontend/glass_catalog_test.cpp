@@ -15,7 +15,8 @@ TEST_CASE("glass lookup ignores case and punctuation", "[catalog]") {
   }
   CHECK(find_glass("SF57")->name == "SF57"); // lead-containing SF57 is a different glass
   CHECK(find_glass("lithosil-q")->name == "LITHOSIL-Q");
-  CHECK_FALSE(find_glass("LAK9")); // a legacy glass, not in the 2017 catalog
+  CHECK_FALSE(find_glass("SCHOTT:LAK9"));       // a legacy glass, not in the 2017 catalog ...
+  CHECK(find_glass("LAK9")->maker == "HIKARI"); // ... but in HIKARI's
   CHECK_FALSE(find_glass(""));
   CHECK_FALSE(find_glass("--"));
 }

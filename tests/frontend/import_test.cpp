@@ -128,14 +128,28 @@ TEST_CASE("pbrt .dat and Zemax .zmx: the tessar three ways", "[import][dat][zmx]
       CHECK(b.radius == Approx(a.radius).epsilon(1e-12));
       CHECK(b.thickness == a.thickness);
       CHECK(b.semi_aperture == a.semi_aperture);
-      CHECK(b.medium.nd() == Approx(a.medium.nd()).epsilon(1e-12));
+      // The .zmx names its glasses: catalog glasses close to the patent's nd (below).
+      CHECK(b.medium.nd() == Approx(a.medium.nd()).margin(f == &dat ? 1e-12 : 2e-4));
     }
-    CHECK(paraxial_data(f->lens).efl == Approx(paraxial_data(ref.lens).efl).epsilon(1e-9));
   }
+  CHECK(paraxial_data(dat.lens).efl == Approx(paraxial_data(ref.lens).efl).epsilon(1e-9));
+  CHECK(paraxial_data(zmx.lens).efl == Approx(paraxial_data(ref.lens).efl).epsilon(2e-3));
   CHECK(dat.lens.surfaces[0].medium.dispersion.model == Dispersion::Model::Constant);
+  // LAK9 is not in the file's GCAT SCHOTT but in HIKARI's catalog: used, with a warning.
   CHECK(zmx.lens.surfaces[0].medium.name == "LAK9");
-  CHECK(zmx.lens.surfaces[0].medium.dispersion.model == Dispersion::Model::Abbe);
-  CHECK(zmx.lens.surfaces[4].medium.name == ""); // ___BLANK: a model glass
+  CHECK(zmx.lens.surfaces[0].medium.maker == "HIKARI");
+  // LLF7 is in no catalog: matched by its glass code 549454 to OHARA PBL7 (549456).
+  CHECK(zmx.lens.surfaces[1].medium.name == "PBL7");
+  CHECK(zmx.lens.surfaces[1].medium.maker == "OHARA");
+  CHECK(zmx.lens.surfaces[4].medium.name == ""); // ___BLANK: a model glass, its nd/Vd
+  CHECK(zmx.lens.surfaces[4].medium.dispersion.model == Dispersion::Model::Abbe);
+  REQUIRE(zmx.warnings.size() == 3);
+  CHECK_THAT(zmx.warnings[0], Catch::Contains("tessar.zmx:24:8: warning: SURF 1: glass 'LAK9' is in none of the "
+                                              "file's catalogs (GCAT SCHOTT); using HIKARI LAK9 691548"));
+  CHECK_THAT(zmx.warnings[1], Catch::Contains("tessar.zmx:34:8: warning: SURF 2: glass 'LLF7' is in no bundled "
+                                              "catalog; using OHARA PBL7 549456 (nd 1.54869, Vd 45.56), the catalog "
+                                              "glass nearest by glass code to the GLAS line's 549454 (nd 1.5486, "
+                                              "Vd 45.4)"));
   CHECK(zmx.lens.source == "Brendel tessar (polyc test fixture)");
   CHECK(z16.lens.surfaces == zmx.lens.surfaces);
 }
