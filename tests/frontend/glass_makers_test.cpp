@@ -113,7 +113,7 @@ TEST_CASE("every glass of every catalog gives its own nd and Vd", "[catalog][mak
     INFO(g.maker << " " << g.name);
     const Dispersion& d = g.dispersion;
     const double nd = index_at(d, 587.5618), nf = index_at(d, 486.1327), nc = index_at(d, 656.2725);
-    CHECK(nd == Approx(d.nd).margin(5e-5)); // SUMITA's rounded nd are off by up to 4e-5
+    CHECK(nd == Approx(d.nd).margin(5e-5));                   // SUMITA's rounded nd are off by up to 4e-5
     CHECK((nd - 1) / (nf - nc) == Approx(d.vd).margin(0.25)); // SUMITA rounds Vd to 0.1 .. 0.2
     CHECK(g.code >= 100000);
   }
