@@ -28,7 +28,7 @@ struct Dispersion {
   std::array<double, 3> B{}, C{};                   // Sellmeier only
   double poly_c0 = 0;                               // Polynomial only: the constant c₀,
   std::array<double, 8> poly_c{};                   // the coefficients cᵢ (0 = no term)
-  std::array<int, 8> poly_k{};                      // and the powers kᵢ of λ² (−8..8)
+  std::array<int, 8> poly_k{};                      // and the powers kᵢ of λ² (−6..2 in the catalogs)
   double nd = 1.0, vd = 0.0;                        // Abbe: the defining numbers; other models: derived values
   double lambda_min_nm = 300, lambda_max_nm = 2500; // range in which the model is valid
 
