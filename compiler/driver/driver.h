@@ -44,7 +44,8 @@ std::string stage_list(bool with_back_end);
 struct SceneOverrides {
   std::optional<int> degree;
   std::optional<double> lambda_nm;
-  std::optional<std::pair<double, double>> band; // MIN, MAX nm; the wavelength then varies (whatever vary_wavelength says)
+  std::optional<std::pair<double, double>>
+      band; // MIN, MAX nm; the wavelength then varies (whatever vary_wavelength says)
   std::optional<bool> vary_wavelength;
   std::optional<std::string> zoom; // a zoom position by name or 0-based index; fixes the zoom
   std::optional<bool> vary_zoom;
