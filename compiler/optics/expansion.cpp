@@ -62,6 +62,7 @@ Ray<Tps> ray_variables(const ExpansionSpace& space) {
   r.dx = var(2, space.centre.dx);
   r.dy = var(3, space.centre.dy);
   r.direction = space.centre.direction;
+  r.t_origin = space.centre.t_origin;
   return r;
 }
 

@@ -8,7 +8,10 @@
 
 namespace polyc::optics {
 
-enum class InterfaceStatus { Ok, Missed, TotalInternalReflection };
+// Backwards: the new direction runs against the one the path expects after this event (the
+// incoming sign of dz for a refraction, the opposite sign for a reflection), or parallel to the
+// vertex plane.
+enum class InterfaceStatus { Ok, Missed, TotalInternalReflection, Backwards };
 
 // What happened at the surface, for callers that need more than the outgoing ray: the hit point
 // (semi-aperture tests) and the cosines of the angles of incidence and exit (Fresnel factors).
@@ -62,27 +65,34 @@ InterfaceStatus apply_interface(const SurfaceGeometry& g, bool reflect, const S&
   const S eta = reflect ? S(1.0) : S(n1 / n2);
   if (!redirect(reflect, eta, h.surface.nx, h.surface.ny, h.surface.nz, dx, dy, dz2, &h.cos_incidence, &h.cos_exit))
     return InterfaceStatus::TotalInternalReflection;
-  if (!(value(dz2) != 0.0)) return InterfaceStatus::Missed; // grazing exit: parallel to the plane
+  // The path knows the direction: a refraction keeps the sign of dz, a reflection flips it. A
+  // steep normal can turn a refracted ray back (or fail to turn a reflected one): stop here.
+  const int expected = reflect ? -ray.direction : ray.direction;
+  if (!(double(expected) * value(dz2) > 0.0)) return InterfaceStatus::Backwards;
   if (g.flat()) {
     ray.x = h.surface.x; // the hit lies in the vertex plane
     ray.y = h.surface.y;
+    ray.t_origin = 0.0;
   } else {
     const S back = h.surface.z / dz2;
     ray.x = h.surface.x - back * dx;
     ray.y = h.surface.y - back * dy;
+    ray.t_origin = value(back); // the light is at the hit, `back` along the ray from the plane point
   }
   ray.dx = dx;
   ray.dy = dy;
-  ray.direction = value(dz2) < 0.0 ? -1 : +1;
+  ray.direction = expected;
   return InterfaceStatus::Ok;
 }
 
 // Free flight over the signed axial distance z_to − z_from (negative when the light travels
 // towards −z): x += dx · distance / dz.
+// The light itself does not move: its position along the line is now `step` further back.
 template <class S> void propagate(Ray<S>& ray, const S& distance) {
   const S step = distance / direction_z(ray);
   ray.x += ray.dx * step;
   ray.y += ray.dy * step;
+  ray.t_origin -= value(step);
 }
 
 } // namespace polyc::optics

@@ -4,6 +4,7 @@
 #include "compiler/optics/scalar.h"
 
 #include <cmath>
+#include <limits>
 
 namespace polyc::optics {
 
@@ -11,6 +12,11 @@ template <class S> struct Ray {
   S x = 0.0, y = 0.0;   // position in the plane, mm
   S dx = 0.0, dy = 0.0; // x and y components of the unit direction
   int direction = +1;   // sign of dz: +1 towards +z (the sensor), −1 after an odd number of reflections
+  // Where the light physically is on this line: the signed path length from the point (x, y) in
+  // the plane to it, at the expansion point (a branch decision, so a double). After an interface
+  // it is the hit point; −∞ (an input ray) means anywhere before the plane. The next surface
+  // must be met at t ≥ t_origin (docs/optics.md, "first forward intersection").
+  double t_origin = -std::numeric_limits<double>::infinity();
 };
 
 // dz = ±sqrt(1 − dx² − dy²) (paper eq. 2 with the path's sign).

@@ -8,9 +8,10 @@ namespace polyc::optics {
 enum class RayStatus {
   Ok,
   Vignetted,               // passed outside a semi-aperture (still traced to the end)
-  Missed,                  // no intersection with a surface (or only with its far side / grazing)
+  Missed,                  // no first forward intersection with a surface within its domain
   TotalInternalReflection, // no refracted ray
   BadInput,                // dx² + dy² ≥ 1 or a non-finite input
+  Backwards,               // after a surface the ray runs against the direction the path expects there
 };
 
 struct TraceStatus {
@@ -20,7 +21,7 @@ struct TraceStatus {
   bool ok() const { return status == RayStatus::Ok; }
 };
 
-// "ok", "vignetted:K", "missed:K", "tir:K", "bad-input"; the CSV status column. K is the surface
+// "ok", "vignetted:K", "missed:K", "tir:K", "backward:K", "bad-input"; the CSV status column. K is the surface
 // number as users see it: 1-based, front to back, the stop included (Event::surface + 1).
 std::string to_string(const TraceStatus& s);
 // Human-readable, for error messages: "misses surface 3" (1-based as well).

@@ -15,6 +15,7 @@ std::string to_string(const TraceStatus& s) {
   case RayStatus::Missed: return "missed:" + k;
   case RayStatus::TotalInternalReflection: return "tir:" + k;
   case RayStatus::BadInput: return "bad-input";
+  case RayStatus::Backwards: return "backward:" + k;
   }
   return "unknown";
 }
@@ -27,6 +28,7 @@ std::string describe(const TraceStatus& s) {
   case RayStatus::Missed: return "misses surface " + k;
   case RayStatus::TotalInternalReflection: return "total internal reflection at surface " + k;
   case RayStatus::BadInput: return "bad input ray (needs finite values and dx² + dy² < 1)";
+  case RayStatus::Backwards: return "turns against the path's direction at surface " + k;
   }
   return "unknown";
 }
@@ -37,7 +39,8 @@ TraceResult trace(const Path& path, const Ray<double>& in, double lambda_nm, dou
   TraceStatus vignetted;
   auto observer = [&](const Event& e, std::size_t i, const Ray<double>& ray, const InterfaceHit<double>* hit) {
     if (e.kind == EventKind::Record) result.records.push_back({e.label, e.surface, ray});
-    if (vignetted.ok() && outside_semi_aperture(e, ray, hit)) vignetted = {RayStatus::Vignetted, e.surface, int(i)};
+    if (vignetted.ok() && outside_semi_aperture(path, i, ray, hit))
+      vignetted = {RayStatus::Vignetted, e.surface, int(i)};
   };
   const TraceStatus fatal = transfer(path, result.ray, lambda_nm, zoom, observer);
   if (!fatal.ok()) {

@@ -41,19 +41,33 @@ RayStatus apply_event(const Event& e, Ray<S>& ray, const S& lambda_nm, const S& 
     case InterfaceStatus::Ok: return RayStatus::Ok;
     case InterfaceStatus::Missed: return RayStatus::Missed;
     case InterfaceStatus::TotalInternalReflection: return RayStatus::TotalInternalReflection;
+    case InterfaceStatus::Backwards: return RayStatus::Backwards;
     }
   }
   }
   return RayStatus::Ok;
 }
 
-// The vignetting rule of the exact tracer, for observers with S = double: after event `e` the ray
-// lies outside the event's clear semi-aperture (0 = unlimited) — at the true hit point of an
-// interface, or at the recorded ray of a Record (a stop pass).
-inline bool outside_semi_aperture(const Event& e, const Ray<double>& ray_after, const InterfaceHit<double>* hit) {
+// The vignetting rule of the exact tracer, for observers with S = double: after event i of the
+// path the ray lies outside the event's clear semi-aperture (0 = unlimited), tested where the ray
+// meets the surface — at the true hit point of an interface; at the recorded ray of a Record (a stop
+// pass) whose stop is a pure aperture (a plane in one medium, so the recorded ray is the hit). A
+// stop that is itself a surface (curved, or between two media) is recorded at its vertex plane and
+// followed by its own interface event, which tests the same semi-aperture at the true hit instead.
+inline bool outside_semi_aperture(const Path& path, std::size_t i, const Ray<double>& ray_after,
+                                  const InterfaceHit<double>* hit) {
+  const Event& e = path.events[i];
   const double r = e.semi_aperture;
   auto outside = [r](double x, double y) { return r > 0.0 && x * x + y * y > r * r; };
-  if (e.kind == EventKind::Record) return outside(ray_after.x, ray_after.y);
+  if (e.kind == EventKind::Record) {
+    if (i + 1 < path.events.size()) {
+      const Event& next = path.events[i + 1];
+      const bool surface_follows = (next.kind == EventKind::Refract || next.kind == EventKind::Reflect) &&
+                                   next.surface == e.surface && next.semi_aperture == e.semi_aperture;
+      if (surface_follows) return false;
+    }
+    return outside(ray_after.x, ray_after.y);
+  }
   return hit && outside(hit->surface.x, hit->surface.y);
 }
 

@@ -91,7 +91,7 @@ public:
   void operator()(const optics::Event& e, std::size_t i, const optics::Ray<S>& ray,
                   const optics::InterfaceHit<S>* hit) {
     if constexpr (std::is_same_v<S, double>) {
-      if (vignetted_.ok() && optics::outside_semi_aperture(e, ray, hit))
+      if (vignetted_.ok() && optics::outside_semi_aperture(segment_.path, i, ray, hit))
         vignetted_ = {optics::RayStatus::Vignetted, e.surface, int(i)};
     }
     if (options_.stops && optics::is_stop_pass(e)) state_.stops.push_back({ray.x, ray.y});

@@ -4,7 +4,7 @@
 polyc_add_test(optics_test
   SOURCES trace_test.cpp table1_test.cpp paraxial_test.cpp accuracy_test.cpp asphere_test.cpp
           construction_kit_test.cpp bundled_lenses_test.cpp
-          stability_test.cpp
+          stability_test.cpp intersection_test.cpp
   LIBS polyc_optics polyc_paths polyc_frontend)
 target_compile_definitions(optics_test PRIVATE POLYC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 

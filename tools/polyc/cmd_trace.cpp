@@ -24,9 +24,12 @@ POLYC_COMMAND("trace", "Trace rays exactly through a lens (image path) from a CS
                  "follow one light path: image | ghost:I,J (reflect at J, then at I < J; surfaces 1..N as in the "
                  "lens file, the stop included); adds the columns T (Fresnel transmittance) and stopK_x, stopK_y "
                  "(the ray at each pass of the stop)");
-  sub.footer("Status column: ok | vignetted:K (outside the semi-aperture of surface K, still traced) | missed:K | "
-             "tir:K (total internal reflection) | bad-input (dx^2+dy^2 >= 1); K counts surfaces 1..N as in the "
-             "lens file, the stop included. Rays that cannot continue have nan components.");
+  sub.footer("Status column: ok | vignetted:K (outside the semi-aperture of surface K at the hit point, the stop "
+             "included; still traced) | missed:K (no first forward intersection with surface K within its "
+             "domain) | tir:K (total internal reflection) | backward:K (the direction after surface K runs "
+             "against the one the path expects: a refraction turning back, a reflection not turning) | bad-input "
+             "(dx^2+dy^2 >= 1); K counts surfaces 1..N as in the lens file, the stop included. Rays that cannot "
+             "continue have nan components.");
   return [o, path, hook]() -> int {
     driver::Instrumentation instrumentation = hook->instrumentation();
     int status = cli::kOk;
