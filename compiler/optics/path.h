@@ -50,7 +50,8 @@ struct Event {
   double radius = 0.0; // signed, mm; > 0: centre of curvature on the +z side; 0 for Flat
   AsphereCoefficients asphere;
   // mm; 0 = unlimited. The exact tracer reports "vignetted" when the true hit point of a
-  // Refract/Reflect, or the ray at a Record (a stop pass), lies outside it.
+  // Refract/Reflect, or the ray at a Record (a stop pass) not followed by the stop's own
+  // interface event, lies outside it (optics::outside_semi_aperture).
   double semi_aperture = 0.0;
   const Dispersion* before = nullptr;
   const Dispersion* after = nullptr;

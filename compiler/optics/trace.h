@@ -1,5 +1,5 @@
 // The exact sequential ray tracer (the transfer templates with S = double): one ray through one
-// path, with a status per ray — ok, vignetted at k, missed k, TIR at k, bad input — and never a
+// path, with a status per ray — ok, vignetted at k, missed k, TIR at k, backward at k, bad input — and never a
 // silent NaN.
 #pragma once
 #include "compiler/optics/path.h"
@@ -26,9 +26,10 @@ struct TraceResult {
 };
 
 // Trace `in` (given at the path's first plane) at wavelength lambda_nm and zoom parameter t ∈ [0,1].
-// Vignetting: an interface hit with x² + y² > semi_aperture², or a Record event (a stop pass)
-// whose ray lies outside the event's semi_aperture; 0 means unlimited. The first such surface
-// is reported.
+// Vignetting: an interface hit with x² + y² > semi_aperture², or a Record event of a stop that is
+// a pure aperture (a plane in one medium) whose ray lies outside the event's semi_aperture (a stop
+// that is itself a surface is tested at its interface's hit); 0 means unlimited. The first such
+// surface is reported.
 TraceResult trace(const Path& path, const Ray<double>& in, double lambda_nm, double zoom = 0.0);
 
 } // namespace polyc::optics

@@ -10,8 +10,10 @@
 
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdlib>
 #include <optional>
 #include <random>
 #include <vector>
@@ -181,8 +183,9 @@ Event propagate(int surface, double distance) {
 } // namespace
 
 // 6 surfaces x 5 ray families x 4000 rays (120 000 Newton solves plus the independent bisection:
-// well under a second in release, a few seconds under ASan). Before the fix the Newton stopping
-// test (|step| ≤ 4e-16 |t|) failed on rounding noise for 0.06–0.46 % of such rays.
+// about 0.3 s in release, a few seconds under ASan). Before the fix the Newton stopping test
+// (|step| ≤ 4e-16 |t|) failed on rounding noise for 0.3–1.3 % of such rays (measured over 10^7 rays
+// per surface: sphere R 40 + a4 1e-9, |d| ≤ 0.3: 0.34 %; the same with |d| ≤ 0.9: 1.30 %).
 TEST_CASE("asphere: no false misses inside the clear aperture", "[asphere][intersection]") {
   struct Case {
     const char* name;
@@ -199,7 +202,9 @@ TEST_CASE("asphere: no false misses inside the clear aperture", "[asphere][inter
        9.0},
       {"R 17.746 (fisheye surface 11)", {17.746, 0.0, {0.00038524, -1.3527e-05, 2.3317e-07, -1.7242e-09}}, 6.0},
   };
-  const int n = 4000;
+  // POLYC_INTERSECTION_RAYS=N raises the count per family for a one-off measurement.
+  const char* env = std::getenv("POLYC_INTERSECTION_RAYS");
+  const int n = env ? std::max(1, std::atoi(env)) : 4000;
   std::uint32_t seed = 1;
   for (const Case& c : cases) {
     INFO(c.name);

@@ -96,7 +96,7 @@ TEST_CASE("random rays through the tessar: NaN only with a failing status", "[st
   const auto tessar = testing::tessar_path();
   std::mt19937_64 rng(12345);
   std::uniform_real_distribution<double> pos(-60.0, 60.0), dir(-1.1, 1.1);
-  int counts[5] = {};
+  int counts[int(RayStatus::Backwards) + 1] = {};
   for (int i = 0; i < 20000; ++i) {
     const Ray<double> r{pos(rng), pos(rng), dir(rng), dir(rng), +1};
     const TraceResult t = trace(tessar.path, r, kLambdaD_nm);
