@@ -14,7 +14,7 @@ namespace {
 std::string fmt(double v) {
   // Messages show a few digits; the source has the exact text.
   char buf[32];
-  std::snprintf(buf, sizeof buf, "%.6g", v);
+  std::snprintf(buf, sizeof buf, "%.6g", v == 0 ? 0.0 : v); // never "-0"
   return buf;
 }
 
@@ -234,7 +234,8 @@ void check_sensor(const LensSystem& lens, const SourceMap& map, const Report& re
     const double t = lens.surfaces.back().thickness_at(z);
     if (!(t > 0)) {
       report.warning(field_locs(lens, map, lens.surfaces.size() - 1).thickness,
-                     "the sensor lies " + fmt(-t) + " mm in front of the last surface" + at_zoom(lens, zooms, z) +
+                     "the sensor lies " + (t == 0 ? std::string("on") : fmt(-t) + " mm in front of") +
+                         " the last surface" + at_zoom(lens, zooms, z) +
                          " (a virtual image: this lens does not form a real image on the sensor)");
       break;
     }

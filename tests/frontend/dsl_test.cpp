@@ -219,6 +219,14 @@ TEST_CASE("warnings do not stop the load", "[dsl]") {
                                  "v.lens");
   REQUIRE(f.warnings.size() == 1);
   CHECK_THAT(f.warnings[0], Catch::Contains("v.lens:3:34: warning: the sensor lies 3 mm in front of the last surface"));
+  // A sensor on the last vertex lies on it, not "-0 mm in front" of it.
+  LensFile on = parse_lens_string(R"(lens "on" {
+  stop { radius 10 thickness 4 medium N-BK7 semi_aperture 5 }
+  surface { radius -10 thickness 0 medium air semi_aperture 5 }
+})",
+                                  "on.lens");
+  REQUIRE(on.warnings.size() == 1);
+  CHECK_THAT(on.warnings[0], Catch::Contains("the sensor lies on the last surface") && !Catch::Contains("-0"));
 }
 
 TEST_CASE("print then parse is the identity", "[dsl][print]") {
