@@ -15,6 +15,19 @@ option(POLYC_WERROR "Treat warnings in project code as errors" ON)
 option(POLYC_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(POLYC_FUZZ "Build libFuzzer targets (needs clang)" OFF)
 option(POLYC_BENCH "Build the benchmarks in bench/" ON)
+option(POLYC_TESTS "Build the tests in tests/ (Catch2, lit)" ON)
+option(POLYC_PYTHON "Build the Python module polyc (nanobind; python/)" OFF)
+# pip install . (scikit-build-core, pyproject.toml) builds the Python module and nothing else.
+if(SKBUILD)
+  set(POLYC_PYTHON ON)
+endif()
+
+include(GNUInstallDirs)
+# Include root of the C++ libraries: the repository in the build tree; in an install prefix
+# include/polyc-cxx/, which keeps the source layout (compiler/, frontend/, runtime/flare/ ...)
+# because the headers include each other by those paths.
+set(POLYC_INSTALL_CXX_INCLUDEDIR ${CMAKE_INSTALL_INCLUDEDIR}/polyc-cxx)
+set(POLYC_SOURCE_INCLUDES $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}> $<INSTALL_INTERFACE:${POLYC_INSTALL_CXX_INCLUDEDIR}>)
 
 # Warnings for project code only; third-party headers are SYSTEM includes.
 add_library(polyc_warnings INTERFACE)
@@ -35,7 +48,9 @@ find_package(OpenCL REQUIRED)                    # ICD loader for the PoCL execu
 find_package(OpenEXR 3 REQUIRED CONFIG)          # HDR output of the flare renderer
 find_package(PNG REQUIRED)                       # tone-mapped previews
 find_package(CLI11 REQUIRED CONFIG)              # command-line parsing in tools/
-find_package(Catch2 2 REQUIRED CONFIG)           # unit tests
+if(POLYC_TESTS)
+  find_package(Catch2 2 REQUIRED CONFIG)         # unit tests
+endif()
 find_package(Threads REQUIRED)
 find_package(Python3 REQUIRED COMPONENTS Interpreter)  # runs lit
 
@@ -50,7 +65,14 @@ add_subdirectory(frontend)
 add_subdirectory(runtime)
 add_subdirectory(lenses)
 add_subdirectory(tools)
-add_subdirectory(tests)
-if(POLYC_BENCH)
+if(POLYC_TESTS)
+  add_subdirectory(tests)
+endif()
+if(POLYC_BENCH AND POLYC_TESTS) # the codegen benchmarks share the tests' synthetic systems
   add_subdirectory(bench)
 endif()
+if(POLYC_PYTHON)
+  add_subdirectory(python)
+endif()
+# cmake --install: tools, libraries, headers, the CMake package and pkg-config file (docs/install.md).
+include(cmake/install.cmake)

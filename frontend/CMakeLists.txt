@@ -24,5 +24,5 @@ add_custom_command(
 
 file(GLOB POLYC_FRONTEND_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_library(polyc_frontend STATIC ${POLYC_FRONTEND_SOURCES} ${POLYC_GLASS_CPP})
-target_include_directories(polyc_frontend PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(polyc_frontend PRIVATE polyc_warnings)
+target_include_directories(polyc_frontend PUBLIC ${POLYC_SOURCE_INCLUDES})
+target_link_libraries(polyc_frontend PRIVATE $<BUILD_INTERFACE:polyc_warnings>)

@@ -18,6 +18,8 @@ foreach(area poly frontend optics paths codegen flare opencl numerics fit driver
   add_subdirectory(${area})
 endforeach()
 
+add_subdirectory(install)
+
 if(POLYC_FUZZ)
   add_subdirectory(fuzz)
 endif()

@@ -13,7 +13,7 @@ add_library(polyc_codegen STATIC
   monomial_tree.cpp
   pipeline.cpp
   shared_object.cpp)
-target_include_directories(polyc_codegen PUBLIC ${PROJECT_SOURCE_DIR})
+target_include_directories(polyc_codegen PUBLIC ${POLYC_SOURCE_INCLUDES})
 target_include_directories(polyc_codegen SYSTEM PRIVATE ${LLVM_INCLUDE_DIRS})
 separate_arguments(POLYC_LLVM_DEFINITIONS NATIVE_COMMAND "${LLVM_DEFINITIONS}")
 target_compile_definitions(polyc_codegen PRIVATE ${POLYC_LLVM_DEFINITIONS})
@@ -25,6 +25,6 @@ else()
   llvm_map_components_to_libnames(POLYC_LLVM_LIBS core orcjit native passes support target
                                   analysis irreader bitwriter)
 endif()
-target_link_libraries(polyc_codegen PUBLIC polyc_runtime polyc_poly PRIVATE ${POLYC_LLVM_LIBS} polyc_warnings)
+target_link_libraries(polyc_codegen PUBLIC polyc_runtime polyc_poly PRIVATE ${POLYC_LLVM_LIBS} $<BUILD_INTERFACE:polyc_warnings>)
 # The OpenCL back end (SPIR, SPIR-V, OpenCL C) builds on this library's kernel-body IR builder.
 add_subdirectory(opencl)

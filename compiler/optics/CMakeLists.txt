@@ -3,5 +3,5 @@
 # from frontend/dispersion.h (header-only data + template).
 file(GLOB POLYC_OPTICS_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_library(polyc_optics STATIC ${POLYC_OPTICS_SOURCES})
-target_include_directories(polyc_optics PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(polyc_optics PUBLIC polyc_poly polyc_abi PRIVATE polyc_warnings)
+target_include_directories(polyc_optics PUBLIC ${POLYC_SOURCE_INCLUDES})
+target_link_libraries(polyc_optics PUBLIC polyc_poly polyc_abi PRIVATE $<BUILD_INTERFACE:polyc_warnings>)

@@ -14,7 +14,7 @@ add_library(polyc_flare STATIC
   spectral_weights.cpp
   spectrum.cpp
   worker_pool.cpp)
-target_include_directories(polyc_flare PUBLIC ${PROJECT_SOURCE_DIR})
+target_include_directories(polyc_flare PUBLIC ${POLYC_SOURCE_INCLUDES})
 target_link_libraries(polyc_flare
   PUBLIC polyc_runtime Threads::Threads
-  PRIVATE OpenEXR::OpenEXR PNG::PNG polyc_warnings)
+  PRIVATE OpenEXR::OpenEXR PNG::PNG $<BUILD_INTERFACE:polyc_warnings>)

@@ -193,6 +193,11 @@ std::unique_ptr<PathEvaluator> make_evaluator(FlareLens& f, const FlareLensOptio
 
 std::unique_ptr<FlareLens> load_flare_lens(const std::string& lens_path, const FlareLensOptions& o,
                                            driver::Instrumentation* hook) {
+  return load_flare_lens(driver::load(lens_path, "", hook), lens_path, o, hook);
+}
+
+std::unique_ptr<FlareLens> load_flare_lens(LensFile file, const std::string& lens_path, const FlareLensOptions& o,
+                                           driver::Instrumentation* hook) {
   auto log = [&](const std::string& s) {
     if (o.log) o.log(s);
   };
@@ -201,7 +206,6 @@ std::unique_ptr<FlareLens> load_flare_lens(const std::string& lens_path, const F
                                 std::to_string(o.degree));
   auto f = std::make_unique<FlareLens>();
   f->lens_path = lens_path;
-  LensFile file = driver::load(lens_path, "", hook);
 
   driver::Options p;
   p.scene = flare_scene(o);

@@ -80,6 +80,10 @@ struct FlareLens {
 // the JIT's plan/llvm/asm, and "binding": how each path's inputs and outputs meet the renderer).
 std::unique_ptr<FlareLens> load_flare_lens(const std::string& lens_path, const FlareLensOptions& options,
                                            driver::Instrumentation* hook = nullptr);
+// The same for a lens already loaded (the Python module's parsed text); `lens_path` names it in
+// messages.
+std::unique_ptr<FlareLens> load_flare_lens(LensFile file, const std::string& lens_path, const FlareLensOptions& options,
+                                           driver::Instrumentation* hook = nullptr);
 
 // "all", "top-K", or "I,J[,I,J...]"; top-K returns K in `top` and no pairs.
 struct GhostSelection {

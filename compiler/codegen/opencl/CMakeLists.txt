@@ -7,7 +7,7 @@ add_library(polyc_codegen_opencl STATIC
   spir_module.cpp
   validate.cpp
   work_item_kernel.cpp)
-target_include_directories(polyc_codegen_opencl PUBLIC ${PROJECT_SOURCE_DIR})
+target_include_directories(polyc_codegen_opencl PUBLIC ${POLYC_SOURCE_INCLUDES})
 target_include_directories(polyc_codegen_opencl SYSTEM PRIVATE ${LLVM_INCLUDE_DIRS})
 separate_arguments(POLYC_OPENCL_LLVM_DEFINITIONS NATIVE_COMMAND "${LLVM_DEFINITIONS}")
 target_compile_definitions(polyc_codegen_opencl PRIVATE ${POLYC_OPENCL_LLVM_DEFINITIONS})
@@ -19,4 +19,4 @@ else()
 endif()
 target_link_libraries(polyc_codegen_opencl
   PUBLIC polyc_codegen
-  PRIVATE PkgConfig::LLVMSPIRV ${POLYC_OPENCL_LLVM_LIBS} polyc_warnings)
+  PRIVATE PkgConfig::LLVMSPIRV ${POLYC_OPENCL_LLVM_LIBS} $<BUILD_INTERFACE:polyc_warnings>)
