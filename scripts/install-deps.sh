@@ -7,6 +7,7 @@ packages=(
   pocl-opencl-icd ocl-icd-opencl-dev opencl-headers clinfo
   libopenexr-dev openexr libpng-dev catch2 libcli11-dev zlib1g-dev libzstd-dev
   clang-14 libclang-rt-14-dev clang-format
+  ccache pkg-config python3-venv python3-dev python3-pip
 )
 missing=()
 for p in "${packages[@]}"; do

@@ -58,7 +58,7 @@ int main(int argc, char** argv) {
   /* float rounding of positions up to ~50 mm; the polynomial vs exact as jit_host measured */
   const double rounding = 1e-4, tolerance = 0.05;
   printf("dlopen_host: %zu rays through %s's image path (degree %u, %s), largest |so - JIT| %.3g mm (tolerance "
-         "%g), |so - exact| %.3g mm (tolerance %g)\n", n, m->name, p->degree, p->method, worst_jit, rounding, worst,
-         tolerance);
+         "%g), |so - exact| %.3g mm (tolerance %g)\n",
+         n, m->name, p->degree, p->method, worst_jit, rounding, worst, tolerance);
   return n > 0 && worst <= tolerance && worst_jit <= rounding ? 0 : 1;
 }

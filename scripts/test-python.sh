@@ -1,0 +1,18 @@
+#!/usr/bin/env bash
+# The Python module's tests: a venv in build/venv (scikit-build-core, nanobind, NumPy and pytest
+# from PyPI through pip's cache), the module built from this tree by pip without build isolation
+# (build/python, ccache: the objects the release build made are reused), then pytest, which
+# compares the module with the release tree's polyc (scripts/test.sh builds it first).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+venv=build/venv
+[ -x $venv/bin/python ] || python3 -m venv $venv
+$venv/bin/python -m pip install -q --disable-pip-version-check "scikit-build-core>=0.10" "nanobind>=2.0" numpy pytest
+launcher=()
+if command -v ccache >/dev/null; then
+  launcher=(-C cmake.define.CMAKE_CXX_COMPILER_LAUNCHER=ccache -C cmake.define.CMAKE_C_COMPILER_LAUNCHER=ccache)
+fi
+CMAKE_BUILD_PARALLEL_LEVEL=${CMAKE_BUILD_PARALLEL_LEVEL:-2} \
+  $venv/bin/python -m pip install -q --disable-pip-version-check --no-build-isolation "${launcher[@]}" .
+# Run from tests/python, so that `import polyc` is the installed module, not python/polyc.
+cd tests/python && ../../$venv/bin/python -m pytest -q "$@"

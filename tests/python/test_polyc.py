@@ -1,0 +1,178 @@
+"""The Python module against the command line on the same inputs (polyc trace, polyc eval,
+polyc info), its own consistency (system() evaluated in NumPy equals eval()), and its errors."""
+
+import csv
+import io
+
+import numpy as np
+import pytest
+
+import polyc
+from conftest import LENSES
+
+
+def rays(n=64, seed=3, radius=9.0, field=0.08):
+    """Rays at the first vertex plane: positions inside `radius` mm, directions within `field`."""
+    rng = np.random.default_rng(seed)
+    r = radius * np.sqrt(rng.random(n))
+    phi = 2 * np.pi * rng.random(n)
+    return r * np.cos(phi), r * np.sin(phi), rng.uniform(-field, field, n), rng.uniform(-field, field, n)
+
+
+def write_csv(path, x, y, dx, dy):
+    with open(path, "w") as f:
+        f.write("x,y,dx,dy\n")
+        for row in zip(x, y, dx, dy):
+            f.write(",".join(repr(float(v)) for v in row) + "\n")
+
+
+def read_csv(text):
+    rows = list(csv.DictReader(io.StringIO(text)))
+    return {k: [r[k] for r in rows] for k in rows[0]}
+
+
+def numbers(column):
+    return np.array([float(v) for v in column])
+
+
+def test_info_matches_polyc_info(tessar, run_cli):
+    info = tessar.info()
+    text = run_cli("info", LENSES / "brendel-tessar.lens")
+    assert info["surfaces"] and len(info["surfaces"]) == 8 and info["stop"] == 4
+    # `polyc info` prints the same first-order data; its focal length line carries efl.
+    line = next(l for l in text.splitlines() if "focal length" in l)
+    assert f"{info['efl']:.3f}"[:5] in line.replace(" ", "")
+    assert info["efl"] == pytest.approx(100.0, rel=0.02)
+    assert info["f_number"] == pytest.approx(2.8, rel=0.05)
+    assert info["entrance_pupil"]["radius"] == pytest.approx(info["efl"] / (2 * info["f_number"]), rel=1e-9)
+
+
+@pytest.mark.parametrize("path, cli_path", [("image", "image"), ("ghost_2_5", "ghost:2,5")])
+def test_trace_equals_polyc_trace(tessar, run_cli, tmp_path, path, cli_path):
+    x, y, dx, dy = rays()
+    write_csv(tmp_path / "rays.csv", x, y, dx, dy)
+    cli = read_csv(run_cli("trace", LENSES / "brendel-tessar.lens", "--rays", tmp_path / "rays.csv",
+                           "--path", cli_path))
+    out = polyc.trace(tessar, x, y, dx, dy, lambda_nm=587.56, path=path)
+    for column in cli:
+        if column == "status":
+            continue
+        np.testing.assert_array_equal(out[column], numbers(cli[column]), err_msg=column)  # %.17g round-trips
+    text = [polyc.status_text(s, k) for s, k in zip(out["status"], out["status_surface"])]
+    assert text == cli["status"]
+    assert "ok" in text
+
+
+def test_trace_per_ray_wavelength(tessar):
+    x, y, dx, dy = rays(8)
+    lam = np.linspace(450, 650, 8)
+    per_ray = polyc.trace(tessar, x, y, dx, dy, lambda_nm=lam)
+    for k in (0, 7):
+        one = polyc.trace(tessar, x[k], y[k], dx[k], dy[k], lambda_nm=float(lam[k]))
+        assert one["x"].shape == () and per_ray["x"][k] == one["x"]
+
+
+def test_eval_equals_polyc_eval(tessar, run_cli, tmp_path):
+    x, y, dx, dy = rays()
+    write_csv(tmp_path / "rays.csv", x, y, dx, dy)
+    cli = read_csv(run_cli("eval", LENSES / "brendel-tessar.lens", "--degree", 3, "--rays", tmp_path / "rays.csv"))
+    # polyc eval's scene: the image path from the first vertex, every output, double precision.
+    m = polyc.compile(tessar, degree=3, paths="image", precision="double", parameterization="vertex",
+                      sensor_direction=True, measure="none")
+    assert m.paths == ["image"]
+    out = m.eval("image", x=x, y=y, dx=dx, dy=dy)
+    for column in ("x", "y", "dx", "dy"):
+        np.testing.assert_allclose(out[column], numbers(cli[column]), rtol=1e-12, atol=1e-12, err_msg=column)
+
+
+def test_compile_all_paths_and_accuracy(tessar):
+    m = polyc.compile(tessar, degree=3, paths="all", precision="float")
+    assert m.paths[0] == "image" and len(m.paths) == 1 + tessar.info()["ghosts"]
+    assert "ghost_1_2" in m.paths
+    a = m.accuracy("image")
+    assert a["method"] == "taylor" and a["measured"] and a["rays"] > 0
+    assert 0 < a["rms_error"] <= a["max_error"] < 1.0  # mm, degree 3 over the whole domain
+    x, y, dx, dy = rays(256, radius=5.0, field=0.05)
+    # Inside the domain the float module follows the exact tracer within its measured error.
+    m_vertex = polyc.compile(tessar, degree=5, paths="image", parameterization="vertex", measure="image")
+    out = m_vertex.eval("image", x=x.astype(np.float32), y=y, dx=dx, dy=dy)
+    assert out["x"].dtype == np.float32
+    exact = polyc.trace(tessar, x, y, dx, dy)
+    error = np.hypot(out["x"] - exact["x"], out["y"] - exact["y"])
+    assert error.max() <= m_vertex.accuracy("image")["max_error"]
+
+
+def test_system_evaluated_in_numpy_equals_eval(tessar):
+    m = polyc.compile(tessar, degree=4, paths=["image", "ghost_2_5"], precision="double", measure="none")
+    assert m.paths == ["image", "ghost_2_5"]
+    x, y, dx, dy = rays(32, radius=5.0, field=0.05)
+    for path in m.paths:
+        s = m.system(path)
+        assert s["inputs"] == m.inputs(path) and s["outputs"] == m.outputs(path)
+        physical = np.stack([x, y, dx, dy])
+        u = (physical - s["offset"][:, None]) / s["scale"][:, None]
+        monomials = np.prod(u[None, :, :] ** s["exponents"][:, :, None], axis=1)  # terms x rays
+        values = np.zeros((len(s["outputs"]), len(x)))
+        np.add.at(values, s["output"], s["coefficients"][:, None] * monomials)
+        out = m.eval(path, x=x, y=y, dx=dx, dy=dy)
+        for o, name in enumerate(s["outputs"]):
+            np.testing.assert_allclose(out[name], values[o], rtol=1e-10, atol=1e-10, err_msg=f"{path} {name}")
+
+
+def test_eval_shapes_broadcast_and_keep_the_shape(tessar):
+    m = polyc.compile(tessar, degree=3, paths="image", measure="none")
+    x = np.linspace(-5, 5, 12, dtype=np.float32).reshape(3, 4)
+    out = m.eval("image", x=x, y=0.0, dx=0.0, dy=0.0)
+    assert out["x"].shape == (3, 4) and out["x"].dtype == np.float32
+    flat = m.eval("image", x=x.ravel(), y=np.zeros(12), dx=np.zeros(12), dy=np.zeros(12))
+    np.testing.assert_array_equal(out["x"].ravel(), flat["x"])
+
+
+def test_numpy_errors_are_clear(tessar):
+    m = polyc.compile(tessar, degree=3, paths="image", measure="none")
+    z = np.zeros(4)
+    with pytest.raises(ValueError, match=r"input shapes do not match: x \(4,\), y \(5,\)"):
+        m.eval("image", x=z, y=np.zeros(5), dx=z, dy=z)
+    with pytest.raises(TypeError, match="dx: expected real numbers.*complex"):
+        m.eval("image", x=z, y=z, dx=z.astype(complex), dy=z)
+    with pytest.raises(TypeError, match="x: expected real numbers.*<U"):
+        m.eval("image", x=np.array(["a", "b", "c", "d"]), y=z, dx=z, dy=z)
+    with pytest.raises(TypeError, match="takes inputs x, y, dx, dy; missing: dy; unknown: dz"):
+        m.eval("image", x=z, y=z, dx=z, dz=z)
+    with pytest.raises(ValueError, match="ghost_9_9"):
+        m.eval("ghost_9_9", x=z, y=z, dx=z, dy=z)
+    with pytest.raises(ValueError, match="precision 'half'"):
+        polyc.compile(tessar, precision="half")
+    with pytest.raises(ValueError, match="unknown light path 'ghost_x'"):
+        polyc.trace(tessar, z, z, z, z, path="ghost_x")
+
+
+def test_broken_lens_raises_with_its_line(tmp_path):
+    lines = (LENSES / "brendel-tessar.lens").read_text().splitlines()
+    # Line 13: the fifth surface gets a semi-aperture that is not a number.
+    assert "semi_aperture 17.3" in lines[12]
+    lines[12] = lines[12].replace("semi_aperture 17.3", "semi_aperture wide")
+    broken = tmp_path / "broken.lens"
+    broken.write_text("\n".join(lines) + "\n")
+    with pytest.raises(polyc.LensError, match=r"broken\.lens:13:\d+: error") as e:
+        polyc.load_lens(broken)
+    assert isinstance(e.value, ValueError)
+    with pytest.raises(polyc.LensError, match=r"<mine>:1:\d+: error"):
+        polyc.parse_lens("this is not a lens", name="<mine>")
+    with pytest.raises(polyc.LensError, match="nonexistent.lens"):
+        polyc.load_lens(tmp_path / "nonexistent.lens")
+
+
+def test_parse_lens_equals_load_lens(tessar):
+    text = (LENSES / "brendel-tessar.lens").read_text()
+    parsed = polyc.parse_lens(text, name="tessar.lens")
+    assert parsed.info()["efl"] == tessar.info()["efl"]
+    assert parsed.text() == tessar.text()
+
+
+def test_flare_image(tessar):
+    img = polyc.flare(tessar, light_dir=(0.05, 0.03), width=48, height=32, samples=4000, ghosts="2,5,1,3")
+    assert img.shape == (32, 48, 3) and img.dtype == np.float64
+    assert np.isfinite(img).all() and (img >= 0).all() and img.sum() > 0
+    again = polyc.flare(tessar, light_dir=(0.05, 0.03), width=48, height=32, samples=4000, ghosts="2,5,1,3")
+    np.testing.assert_array_equal(img, again)  # deterministic for a seed
