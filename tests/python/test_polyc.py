@@ -176,3 +176,37 @@ def test_flare_image(tessar):
     assert np.isfinite(img).all() and (img >= 0).all() and img.sum() > 0
     again = polyc.flare(tessar, light_dir=(0.05, 0.03), width=48, height=32, samples=4000, ghosts="2,5,1,3")
     np.testing.assert_array_equal(img, again)  # deterministic for a seed
+
+
+def test_inputs_are_read_in_place():
+    from polyc._arrays import as_inputs
+
+    x = np.arange(8, dtype=np.float32)
+    (same,), _ = as_inputs([("x", x)], np.float32)
+    assert np.shares_memory(same, x)  # contiguous and of the module's dtype: no copy
+    (converted,), _ = as_inputs([("x", x)], np.float64)
+    assert converted.dtype == np.float64 and not np.shares_memory(converted, x)
+
+
+def test_eval_from_many_threads_at_once(tessar):
+    from concurrent.futures import ThreadPoolExecutor
+
+    m = polyc.compile(tessar, degree=3, paths=["image", "ghost_1_2"], measure="none")
+    x, y, dx, dy = rays(50000, radius=5.0, field=0.05)
+    expected = {p: m.eval(p, x=x, y=y, dx=dx, dy=dy) for p in m.paths}
+    # eval releases the GIL; the module is stateless, so concurrent calls give the same results.
+    with ThreadPoolExecutor(4) as pool:
+        jobs = [(p, pool.submit(m.eval, p, x=x, y=y, dx=dx, dy=dy, threads=1)) for p in m.paths * 4]
+        for p, job in jobs:
+            out = job.result()
+            for name in expected[p]:
+                np.testing.assert_array_equal(out[name], expected[p][name])
+
+
+@pytest.mark.parametrize("name", ["tessar.zmx", "tessar.dat", "fx/brendel-tessar.fx"])
+def test_imported_formats_load(tessar, name):
+    imported = polyc.load_lens(LENSES.parent / "tests/frontend/data" / name)
+    # The same Brendel tessar in Zemax and pbrt-v4 form: the same first-order data to the
+    # precision those files give the prescription in.
+    assert imported.info()["efl"] == pytest.approx(tessar.info()["efl"], rel=2e-3)
+    assert len(imported.info()["surfaces"]) == len(tessar.info()["surfaces"])
