@@ -34,8 +34,7 @@ foreach(component runtime compiler opencl flare)
     add_library(polyc::${name} ALIAS ${target}) # the same names in a build tree (add_subdirectory)
   endforeach()
   install(TARGETS ${POLYC_COMPONENT_${component}} EXPORT polyc-${component}-targets
-          ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} COMPONENT devel
-          INCLUDES DESTINATION ${POLYC_INSTALL_CXX_INCLUDEDIR})
+          ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} COMPONENT devel)
   install(EXPORT polyc-${component}-targets NAMESPACE polyc:: DESTINATION ${POLYC_INSTALL_CMAKEDIR}
           COMPONENT devel)
 endforeach()

@@ -14,9 +14,9 @@ const char* dtype_name(const nb::dlpack::dtype& d) {
 
 template <class T> const T* data_as(const AnyArray& a, const std::string& name) {
   if (a.dtype() != nb::dtype<T>())
-    throw nb::type_error((name + ": expected a " + (sizeof(T) == 4 ? "float32" : "float64") + " array, got " +
-                          dtype_name(a.dtype()))
-                             .c_str());
+    throw nb::type_error(
+        (name + ": expected a " + (sizeof(T) == 4 ? "float32" : "float64") + " array, got " + dtype_name(a.dtype()))
+            .c_str());
   return static_cast<const T*>(a.data());
 }
 template const float* data_as<float>(const AnyArray&, const std::string&);

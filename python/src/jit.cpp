@@ -76,7 +76,8 @@ JitModule* compile(const Lens& lens, int degree, const PathsArg& paths, const st
                    std::size_t measure_rays, std::size_t fit_rays, const std::string& fit_paths, unsigned threads) {
   if (precision != "float" && precision != "double")
     throw nb::value_error(("precision '" + precision + "': expected 'float' or 'double'").c_str());
-  if (degree < 1 || degree > 15) throw nb::value_error(("degree " + std::to_string(degree) + ": expected 1..15").c_str());
+  if (degree < 1 || degree > 15)
+    throw nb::value_error(("degree " + std::to_string(degree) + ": expected 1..15").c_str());
   driver::Options o;
   o.scene.degree = degree;
   o.scene.lambda_nm = lambda_nm;
@@ -200,30 +201,37 @@ nb::dict system(const JitModule& jm, const std::string& name) {
 
 void bind_jit(nb::module_& m) {
   nb::class_<JitModule>(m, "Module", "Light paths of a lens compiled to machine code in memory (polyc.compile).")
-      .def_prop_ro("paths",
-                   [](const JitModule& jm) {
-                     std::vector<std::string> names;
-                     for (const polyc_path& p : jm.module.paths()) names.push_back(p.name);
-                     return names;
-                   })
+      .def_prop_ro(
+          "paths",
+          [](const JitModule& jm) {
+    std::vector<std::string> names;
+    for (const polyc_path& p : jm.module.paths()) names.push_back(p.name);
+    return names;
+          })
       .def_prop_ro("precision",
                    [](const JitModule& jm) { return jm.precision == codegen::Precision::f64 ? "double" : "float"; })
-      .def_prop_ro("dtype", [](const JitModule& jm) { return jm.precision == codegen::Precision::f64 ? "float64" : "float32"; })
-      .def("inputs",
-           [](const JitModule& jm, const std::string& name) {
-             std::vector<std::string> names;
-             const polyc_path& p = jm.module.path(name);
-             for (std::uint32_t i = 0; i < p.num_inputs; ++i) names.push_back(p.inputs[i].name);
-             return names;
-           }, "path"_a, "The input names of a path, in order (x, y, dx, dy[, lambda, zoom]).")
-      .def("outputs",
-           [](const JitModule& jm, const std::string& name) {
-             std::vector<std::string> names;
-             const polyc_path& p = jm.module.path(name);
-             for (std::uint32_t o = 0; o < p.num_outputs; ++o) names.push_back(p.output_names[o]);
-             return names;
-           }, "path"_a, "The output names of a path, in order.")
-      .def("degree", [](const JitModule& jm, const std::string& name) { return jm.module.path(name).degree; }, "path"_a)
+      .def_prop_ro("dtype",
+                   [](const JitModule& jm) { return jm.precision == codegen::Precision::f64 ? "float64" : "float32"; })
+      .def(
+          "inputs",
+          [](const JitModule& jm, const std::string& name) {
+    std::vector<std::string> names;
+    const polyc_path& p = jm.module.path(name);
+    for (std::uint32_t i = 0; i < p.num_inputs; ++i) names.push_back(p.inputs[i].name);
+    return names;
+          },
+          "path"_a, "The input names of a path, in order (x, y, dx, dy[, lambda, zoom]).")
+      .def(
+          "outputs",
+          [](const JitModule& jm, const std::string& name) {
+    std::vector<std::string> names;
+    const polyc_path& p = jm.module.path(name);
+    for (std::uint32_t o = 0; o < p.num_outputs; ++o) names.push_back(p.output_names[o]);
+    return names;
+          },
+          "path"_a, "The output names of a path, in order.")
+      .def(
+          "degree", [](const JitModule& jm, const std::string& name) { return jm.module.path(name).degree; }, "path"_a)
       .def("_eval", &eval, "path"_a, "inputs"_a, "threads"_a)
       .def("accuracy", &accuracy, "path"_a,
            "The error measured against the exact tracer when compiled: method, max_error, rms_error (mm), rays.")

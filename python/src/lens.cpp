@@ -54,9 +54,9 @@ nb::dict meridian_dict(const frontend::MeridianData& m) {
 nb::dict info(const Lens& l, int zoom, double lambda_nm) {
   const LensSystem& lens = l.lens();
   if (zoom < 0 || zoom >= lens.zoom_count())
-    throw nb::value_error(("zoom position " + std::to_string(zoom) + " out of range: the lens has " +
-                           std::to_string(lens.zoom_count()))
-                              .c_str());
+    throw nb::value_error(
+        ("zoom position " + std::to_string(zoom) + " out of range: the lens has " + std::to_string(lens.zoom_count()))
+            .c_str());
   const frontend::FirstOrderData f = frontend::first_order_data(lens, zoom, lambda_nm);
   nb::dict d = meridian_dict(f.y);
   d["name"] = lens.name;
@@ -94,13 +94,16 @@ nb::dict info(const Lens& l, int zoom, double lambda_nm) {
 void bind_lens(nb::module_& m) {
   nb::class_<Lens>(m, "Lens", "A lens prescription as polyc's frontend understood it (immutable).")
       .def_prop_ro("name", [](const Lens& l) { return l.lens().name; })
-      .def_prop_ro("path", [](const Lens& l) { return l.origin; }, "the file it was loaded from (or parse_lens's name)")
-      .def_prop_ro("warnings", [](const Lens& l) { return l.file->warnings; }, "FILE:LINE:COL warnings of the load")
+      .def_prop_ro(
+          "path", [](const Lens& l) { return l.origin; }, "the file it was loaded from (or parse_lens's name)")
+      .def_prop_ro(
+          "warnings", [](const Lens& l) { return l.file->warnings; }, "FILE:LINE:COL warnings of the load")
       .def_prop_ro("surface_count", [](const Lens& l) { return l.lens().surfaces.size(); })
       .def("info", &info, "zoom"_a = 0, "lambda_nm"_a = polyc::kLambdaD_nm,
            "First-order data (dict): efl, bfd, f_number, entrance_pupil {z, radius}, surfaces, stop, ...")
-      .def("text", [](const Lens& l) { return frontend::print_lens_normalized(*l.file); },
-           "The lens in the DSL with every default spelled out (the pipeline's 'lens' dump).")
+      .def(
+          "text", [](const Lens& l) { return frontend::print_lens_normalized(*l.file); },
+          "The lens in the DSL with every default spelled out (the pipeline's 'lens' dump).")
       .def("__repr__", [](const Lens& l) {
         return "<polyc.Lens '" + (l.lens().name.empty() ? l.origin : l.lens().name) + "', " +
                std::to_string(l.lens().surfaces.size()) + " surfaces>";
@@ -109,13 +112,13 @@ void bind_lens(nb::module_& m) {
   m.def(
       "_load_lens",
       [](const std::string& path, const std::string& format) {
-        return Lens{std::make_shared<const LensFile>(driver::load(path, format)), path};
+    return Lens{std::make_shared<const LensFile>(driver::load(path, format)), path};
       },
       "path"_a, "format"_a = "");
   m.def(
       "_parse_lens",
       [](const std::string& text, const std::string& name, const std::string& format) {
-        return Lens{std::make_shared<const LensFile>(frontend::parse_lens_string(text, name, format)), name};
+    return Lens{std::make_shared<const LensFile>(frontend::parse_lens_string(text, name, format)), name};
       },
       "text"_a, "name"_a, "format"_a = "");
 }

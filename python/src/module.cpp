@@ -1,9 +1,9 @@
 // The extension module polyc._polyc: the classes and functions of lens.cpp, trace.cpp, jit.cpp
 // and flare.cpp, and polyc's errors as Python exceptions (python/polyc/__init__.py wraps them).
-#include "frontend/diagnostics.h"
+#include "polyc/module.h"
 #include "compiler/codegen/codegen.h"
 #include "compiler/optics/expansion.h"
-#include "polyc/module.h"
+#include "frontend/diagnostics.h"
 
 #include <nanobind/nanobind.h>
 

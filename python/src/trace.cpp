@@ -142,14 +142,14 @@ nb::dict trace(const Lens& lens, const AnyArray& x, const AnyArray& y, const Any
 } // namespace
 
 void bind_trace(nb::module_& m) {
-  m.def("_trace", &trace, "lens"_a, "x"_a, "y"_a, "dx"_a, "dy"_a, "lambda"_a.none(), "lambda_nm"_a, "path"_a,
-        "zoom"_a, "input_plane"_a, "threads"_a);
+  m.def("_trace", &trace, "lens"_a, "x"_a, "y"_a, "dx"_a, "dy"_a, "lambda"_a.none(), "lambda_nm"_a, "path"_a, "zoom"_a,
+        "input_plane"_a, "threads"_a);
   m.def(
       "status_text",
       [](int status, int surface) {
-        if (status < 0 || status > int(optics::RayStatus::Backwards))
-          throw nb::value_error(("unknown ray status code " + std::to_string(status)).c_str());
-        return optics::to_string({optics::RayStatus(status), surface - 1, -1});
+    if (status < 0 || status > int(optics::RayStatus::Backwards))
+      throw nb::value_error(("unknown ray status code " + std::to_string(status)).c_str());
+    return optics::to_string({optics::RayStatus(status), surface - 1, -1});
       },
       "status"_a, "surface"_a,
       "The command line's status text of a code and its 1-based surface: ok, vignetted:K, missed:K, tir:K, "
