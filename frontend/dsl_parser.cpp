@@ -18,7 +18,7 @@ namespace {
 
 using Kind = Token::Kind;
 
-const std::vector<std::string_view> kLensItems = {"source", "units", "sensor", "zoom", "surface", "stop"};
+const std::vector<std::string_view> kLensItems = {"source", "units", "sensor", "focus", "zoom", "surface", "stop"};
 const std::vector<std::string_view> kSurfaceItems = {
     "radius", "flat",      "cylinder", "conic",         "a4",      "a6",  "a8",
     "a10",    "thickness", "medium",   "semi_aperture", "coating", "iris"};
@@ -246,7 +246,8 @@ private:
       skip_to_top_level();
       return;
     }
-    bool seen_surface = false, seen_source = false, seen_units = false, seen_sensor = false, seen_zoom = false;
+    bool seen_surface = false, seen_source = false, seen_units = false, seen_sensor = false, seen_zoom = false,
+         seen_focus = false;
     while (!at(Kind::RBrace) && !at(Kind::End) && !too_many_errors()) {
       const Token& kw = cur();
       if (!at(Kind::Identifier)) {
@@ -287,6 +288,21 @@ private:
           if (h) out.lens.sensor = {*w, *h};
         } else if (w) {
           error(cur(), "expected `x` between sensor width and height, e.g. sensor 36 x 24");
+        }
+      } else if (kw.text == "focus") {
+        // focus infinity | focus DISTANCE: the sensor goes to the paraxial image of an object
+        // that far in front of the first vertex (replacing the last thickness).
+        once(seen_focus);
+        advance();
+        focus_loc_ = loc(cur());
+        if (is_word("infinity")) {
+          advance();
+          focus_ = INFINITY;
+        } else if (auto d = length("the object distance (or `infinity`)")) {
+          if (!(*d > 0)) error(toks_[pos_ - 1], "the focus distance must be positive (in front of the first vertex)");
+          else focus_ = *d;
+        } else {
+          skip_to(kLensItems);
         }
       } else if (kw.text == "zoom") {
         once(seen_zoom);
@@ -769,7 +785,14 @@ private:
     out.scene.zoom = z;
   }
 
+public:
+  std::optional<double> focus() const { return focus_; }
+  const SourceLoc& focus_loc() const { return focus_loc_; }
+
+private:
   std::vector<Token> toks_;
+  std::optional<double> focus_;
+  SourceLoc focus_loc_;
   size_t pos_ = 0;
   DiagnosticEngine& diag_;
   std::string file_;
@@ -779,15 +802,14 @@ private:
 
 } // namespace
 
-LensFile parse_dsl(std::string_view text, const std::string& filename) {
+LensFile parse_dsl(std::string_view text, const std::string& filename, const LoadOptions& options) {
   check_file_size(filename, text.size());
   DiagnosticEngine diag(filename, text);
   Parser parser(lex_dsl(text, diag), diag, filename);
   SourceMap map;
   LensFile file = parser.parse(map);
-  if (!diag.has_errors()) validate(file, map, diag);
   diag.throw_if_errors();
-  file.warnings = diag.rendered_warnings();
+  finish_lens(file, map, diag, options, parser.focus(), parser.focus_loc());
   return file;
 }
 

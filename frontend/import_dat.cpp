@@ -1,15 +1,17 @@
 // Importer for pbrt-v4 RealisticCamera lens tables (.dat): one interface per line,
 //   curvature-radius thickness eta aperture-diameter   (mm; '#' comments)
 // radius 0 is the aperture stop; eta is the index after the interface (0 or 1 = air);
-// the last thickness is the distance to the film as written.
+// the last thickness is the distance to the film as written (a warning says so; --focus
+// places the sensor instead).
 #include "frontend/load.h"
 #include "frontend/media.h"
+#include "frontend/print.h"
 #include "frontend/text_util.h"
 #include "frontend/validate.h"
 
 namespace polyc::frontend {
 
-LensFile import_dat(std::string_view text, const std::string& filename) {
+LensFile import_dat(std::string_view text, const std::string& filename, const LoadOptions& options) {
   check_file_size(filename, text.size());
   DiagnosticEngine diag(filename, text);
   LensFile file;
@@ -87,9 +89,15 @@ LensFile import_dat(std::string_view text, const std::string& filename) {
     diag.error(1, 1, "no lens lines: a pbrt .dat file has lines `radius thickness eta aperture-diameter`");
   diag.throw_if_errors();
   map.lens = lens.surfaces.front().loc;
-  validate(file, map, diag);
-  diag.throw_if_errors();
-  file.warnings = diag.rendered_warnings();
+  // pbrt focuses the film itself; the file's last thickness is only where its table ends.
+  if (!options.focus_mm) {
+    const SourceLoc& at = map.surfaces.back().thickness;
+    diag.warning(at.line, at.column,
+                 "the sensor is placed " + format_number(lens.surfaces.back().thickness_at(0)) +
+                     " mm behind the last surface, the file's last thickness (pbrt focuses the film itself): "
+                     "pass --focus infinity or --focus DISTANCE to put it at the paraxial image");
+  }
+  finish_lens(file, map, diag, options);
   return file;
 }
 

@@ -6,6 +6,7 @@
 #include "frontend/load.h"
 #include "frontend/media.h"
 #include "frontend/paraxial.h"
+#include "frontend/repair.h"
 #include "frontend/text_util.h"
 #include "frontend/validate.h"
 
@@ -341,35 +342,9 @@ void resolve_bfl(const std::vector<FxRow>& rows, LensSystem& lens, DiagnosticEng
   }
 }
 
-// Housing radii in .fx tables are rough: where two neighbours would cross at their rims,
-// shrink the semi-apertures to the height where they meet (a warning says by how much).
-void shrink_crossing_apertures(LensSystem& lens, const SourceMap& map, DiagnosticEngine& diag) {
-  for (size_t i = 0; i + 1 < lens.surfaces.size(); ++i) {
-    Surface& a = lens.surfaces[i];
-    Surface& b = lens.surfaces[i + 1];
-    if (!(a.semi_aperture > 0 && b.semi_aperture > 0)) continue;
-    bool crosses = false;
-    for (int z = 0; z < lens.zoom_count(); ++z)
-      if (a.thickness_at(z) >= 0 && minimum_gap(lens, int(i), z) < 0) crosses = true;
-    if (!crosses) continue;
-    const double h = overlap_free_height(lens, int(i));
-    if (!(h > 0)) continue; // validate() reports it
-    const double old_a = a.semi_aperture, old_b = b.semi_aperture;
-    a.semi_aperture = std::min(a.semi_aperture, h);
-    b.semi_aperture = std::min(b.semi_aperture, h);
-    const SourceLoc& l = map.surfaces[i].thickness;
-    char buf[200];
-    std::snprintf(buf, sizeof buf,
-                  "surfaces %zu and %zu cross at their housing radii (%g and %g mm); semi-apertures reduced to "
-                  "%g mm, where they meet",
-                  i + 1, i + 2, old_a, old_b, h);
-    diag.warning(l.line, l.column, buf);
-  }
-}
-
 } // namespace
 
-LensFile import_fx(std::string_view text, const std::string& filename) {
+LensFile import_fx(std::string_view text, const std::string& filename, const LoadOptions& options) {
   check_file_size(filename, text.size());
   DiagnosticEngine diag(filename, text);
   LensFile file;
@@ -429,13 +404,13 @@ LensFile import_fx(std::string_view text, const std::string& filename) {
   }
   map.lens = {filename, rows.front().line, 1};
 
-  // Derived geometry: the back focus, then rims that would cross.
+  // Derived geometry: the back focus, then rims that would cross (housing radii in .fx
+  // tables are rough: they are always shrunk to where neighbours meet, with a warning).
   resolve_bfl(rows, lens, diag);
-  if (!diag.has_errors()) shrink_crossing_apertures(lens, map, diag);
-
-  if (!diag.has_errors()) validate(file, map, diag);
   diag.throw_if_errors();
-  file.warnings = diag.rendered_warnings();
+  if (options.repair) repair_apertures(lens, map, diag, "housing radii");
+  else repair_crossings(lens, map, diag, "housing radii");
+  finish_lens(file, map, diag, options);
   return file;
 }
 

@@ -1,10 +1,13 @@
-// Importer for Zemax OpticStudio sequential .zmx files (ASCII or UTF-16 with/without BOM).
+// Importer for Zemax OpticStudio sequential .zmx files (ASCII, UTF-8 or UTF-16 with/without BOM).
 // Reads SURF blocks with TYPE (STANDARD, EVENASPH), CURV, DISZ, GLAS, DIAM (semi-diameter),
-// STOP, CONI and PARM (even asphere: PARM 1 = r², 2 = r⁴ ... 5 = r¹⁰), plus NAME, UNIT and GCAT.
-// Surface 0 is the object, the last surface the image; everything else is ignored.
+// STOP, CONI and PARM (even asphere: PARM 1 = r², 2 = r⁴ ... 5 = r¹⁰), plus NAME, UNIT, GCAT,
+// the system aperture (ENPD, FNUM, OBNA, FLOA: the stop's size as Zemax sets it) and the
+// wavelengths (WAVM / WAVL, PWAV: the scene's wavelength and band). Surface 0 is the object,
+// the last surface the image; everything else is ignored.
 #include "frontend/glass_catalog.h"
 #include "frontend/load.h"
 #include "frontend/media.h"
+#include "frontend/paraxial.h"
 #include "frontend/print.h"
 #include "frontend/text_util.h"
 #include "frontend/validate.h"
@@ -18,8 +21,43 @@
 namespace polyc::frontend {
 namespace {
 
-// UTF-16 (LE or BE, detected by BOM or by the zero bytes of ASCII text) → ASCII; characters
-// outside ASCII become '?'. Other input is returned as is (a UTF-8 BOM is dropped).
+// One code point as UTF-8.
+void append_utf8(std::string& out, unsigned cp) {
+  if (cp < 0x80) {
+    out += char(cp);
+  } else if (cp < 0x800) {
+    out += char(0xC0 | (cp >> 6));
+    out += char(0x80 | (cp & 0x3F));
+  } else if (cp < 0x10000) {
+    out += char(0xE0 | (cp >> 12));
+    out += char(0x80 | ((cp >> 6) & 0x3F));
+    out += char(0x80 | (cp & 0x3F));
+  } else {
+    out += char(0xF0 | (cp >> 18));
+    out += char(0x80 | ((cp >> 12) & 0x3F));
+    out += char(0x80 | ((cp >> 6) & 0x3F));
+    out += char(0x80 | (cp & 0x3F));
+  }
+}
+
+// Whether 8-bit text is well-formed UTF-8 (else it is read as Latin-1, as older Windows
+// files are written).
+bool valid_utf8(std::string_view b) {
+  for (size_t i = 0; i < b.size();) {
+    const auto c = static_cast<unsigned char>(b[i]);
+    const size_t n = c < 0x80 ? 1 : (c >> 5) == 6 ? 2 : (c >> 4) == 14 ? 3 : (c >> 3) == 30 ? 4 : 0;
+    if (n == 0 || i + n > b.size()) return false;
+    for (size_t k = 1; k < n; ++k)
+      if ((static_cast<unsigned char>(b[i + k]) >> 6) != 2) return false;
+    i += n;
+  }
+  return true;
+}
+
+// The file's text as UTF-8. UTF-16 (LE or BE, detected by BOM or by the zero bytes of ASCII
+// text) is decoded with its surrogate pairs ('Ø' stays 'Ø'; an unpaired surrogate becomes
+// U+FFFD); a UTF-8 BOM is dropped; 8-bit text that is not UTF-8 is read as Latin-1. Line
+// ends (LF or CRLF) are left to split_lines.
 std::string decode_zmx_bytes(std::string_view b) {
   auto byte = [&](size_t i) { return static_cast<unsigned char>(b[i]); };
   int order = 0; // 1 = little endian, 2 = big endian
@@ -34,17 +72,44 @@ std::string decode_zmx_bytes(std::string_view b) {
   else if (b.size() >= 4 && byte(0) == 0 && byte(1) != 0 && byte(2) == 0 && byte(3) != 0) order = 2;
   if (order == 0) {
     if (b.size() >= 3 && byte(0) == 0xEF && byte(1) == 0xBB && byte(2) == 0xBF) b.remove_prefix(3);
-    return std::string(b);
+    if (valid_utf8(b)) return std::string(b);
+    std::string out;
+    out.reserve(b.size() + b.size() / 8);
+    for (char c : b) append_utf8(out, static_cast<unsigned char>(c));
+    return out;
   }
+  auto unit_at = [&](size_t i) -> unsigned {
+    return order == 1 ? (byte(i) | (byte(i + 1) << 8)) : ((byte(i) << 8) | byte(i + 1));
+  };
   std::string out;
   out.reserve(b.size() / 2);
   for (size_t i = start; i + 1 < b.size(); i += 2) {
-    unsigned unit = order == 1 ? (byte(i) | (byte(i + 1) << 8)) : ((byte(i) << 8) | byte(i + 1));
-    if (unit >= 0xDC00 && unit < 0xE000) continue; // low surrogate: its pair became one '?'
-    out += unit < 0x80 ? char(unit) : '?';
+    const unsigned unit = unit_at(i);
+    if (unit >= 0xD800 && unit < 0xDC00 && i + 3 < b.size()) {
+      const unsigned low = unit_at(i + 2);
+      if (low >= 0xDC00 && low < 0xE000) {
+        append_utf8(out, 0x10000 + ((unit - 0xD800) << 10) + (low - 0xDC00));
+        i += 2;
+        continue;
+      }
+    }
+    append_utf8(out, unit >= 0xD800 && unit < 0xE000 ? 0xFFFD : unit);
   }
   return out;
 }
+
+// The system aperture and the wavelengths: the lines before the first SURF that polyc honours.
+struct ZmxSystem {
+  enum class Aperture { None, EntrancePupil, FNumber, ObjectNA, FloatByStop };
+  Aperture aperture = Aperture::None;
+  double aperture_value = 0;
+  std::string aperture_key; // as written: ENPD, FNUM, OBNA, FLOA
+  SourceLoc aperture_loc;
+  std::map<int, double> wavelengths_um; // slot (1-based) → wavelength in µm
+  SourceLoc wavelength_loc;
+  int primary = 1; // PWAV: the primary slot
+  SourceLoc primary_loc;
+};
 
 struct ZmxSurface {
   int number = 0;
@@ -138,6 +203,78 @@ void read_unit(const ZmxLine& line, double& unit) {
   else if (u == "METER" || u == "M") unit = 1000;
   else
     line.diag.error(n, w[1].column, "unknown lens unit " + quote(u) + ": expected MM, CM, IN or METER", int(u.size()));
+}
+
+// ENPD d | FNUM f | OBNA na | FLOA: the system aperture (the last one given counts; a second
+// one is reported).
+void read_aperture(const ZmxLine& line, ZmxSystem& sys) {
+  const std::string_view key = line.key();
+  ZmxSystem::Aperture kind = key == "ENPD"   ? ZmxSystem::Aperture::EntrancePupil
+                             : key == "FNUM" ? ZmxSystem::Aperture::FNumber
+                             : key == "OBNA" ? ZmxSystem::Aperture::ObjectNA
+                                             : ZmxSystem::Aperture::FloatByStop;
+  double value = 0;
+  if (kind != ZmxSystem::Aperture::FloatByStop) {
+    auto v = line.number_at(1, key == "ENPD"   ? "the entrance pupil diameter"
+                               : key == "FNUM" ? "the image-space F/#"
+                                               : "the object-space numerical aperture");
+    if (!v) return;
+    if (!(*v > 0)) {
+      line.diag.error(line.text.number, line.words[1].column,
+                      std::string(key) + " must be positive, got " + std::string(line.words[1].text),
+                      int(line.words[1].text.size()));
+      return;
+    }
+    value = *v;
+  }
+  if (sys.aperture != ZmxSystem::Aperture::None && sys.aperture_key != key)
+    line.diag.warning(line.text.number, line.words[0].column,
+                      "a second system aperture (" + std::string(key) + " after " + sys.aperture_key + " on line " +
+                          std::to_string(sys.aperture_loc.line) + "): " + std::string(key) + " is used",
+                      int(key.size()));
+  sys.aperture = kind;
+  sys.aperture_value = value;
+  sys.aperture_key = std::string(key);
+  sys.aperture_loc = line.here(line.words[0]);
+}
+
+// WAVM slot λ[µm] [weight] (OpticStudio), WAVL λ1 λ2 ... [µm] (older files), PWAV slot.
+void read_wavelengths(const ZmxLine& line, ZmxSystem& sys) {
+  const std::string_view key = line.key();
+  if (key == "PWAV") {
+    auto n = line.words.size() > 1 ? parse_integer(line.words[1].text) : std::nullopt;
+    if (!n || *n < 1 || *n > 24) {
+      line.diag.error(line.text.number, line.words[0].column, "PWAV needs the primary wavelength's number, 1 to 24", 4);
+      return;
+    }
+    sys.primary = int(*n);
+    sys.primary_loc = line.here(line.words[0]);
+    return;
+  }
+  auto set = [&](int slot, size_t word) {
+    auto v = line.number_at(word, "the wavelength in micrometres");
+    if (!v) return;
+    if (!(*v >= 0.2 && *v <= 3.0)) {
+      line.diag.error(line.text.number, line.words[word].column,
+                      "wavelength " + std::string(line.words[word].text) +
+                          " µm is outside 0.2–3 µm (Zemax writes wavelengths in micrometres)",
+                      int(line.words[word].text.size()));
+      return;
+    }
+    sys.wavelengths_um[slot] = *v;
+    if (sys.wavelength_loc.line == 0) sys.wavelength_loc = line.here(line.words[0]);
+  };
+  if (key == "WAVM") {
+    auto n = line.words.size() > 1 ? parse_integer(line.words[1].text) : std::nullopt;
+    if (!n || *n < 1 || *n > 24) {
+      line.diag.error(line.text.number, line.words[0].column,
+                      "WAVM needs the wavelength's number (1 to 24) and its value in µm, e.g. WAVM 1 0.5876 1", 4);
+      return;
+    }
+    set(int(*n), 2);
+  } else { // WAVL: every value in order
+    for (size_t k = 1; k < line.words.size() && k <= 24; ++k) set(int(k), k);
+  }
 }
 
 // A keyword inside a SURF block. Every other keyword (COMM, COAT, FLAP, HIDE, ...) does not
@@ -311,15 +448,141 @@ std::optional<Surface> convert_surface(const ZmxSurface& z, double unit, const s
   else if (!z.disz) surface_error(z, z.loc, which + ": no DISZ (thickness)", diag);
   else s.thickness = {*z.disz * unit};
   convert_medium(z, gcat, s, diag);
-  if (!z.diam) surface_error(z, z.loc, which + ": no DIAM (semi-diameter)", diag);
-  else s.semi_aperture = *z.diam * unit;
+  if (z.diam) s.semi_aperture = *z.diam * unit;
+  else if (!z.stop) surface_error(z, z.loc, which + ": no DIAM (semi-diameter)", diag); // the stop: the system aperture
   s.is_stop = z.stop;
   return s;
 }
 
+// Six significant digits, for messages.
+std::string short_number(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.6g", v == 0 ? 0.0 : v);
+  return buf;
+}
+
+// The stop's semi-aperture that the system aperture sets: Zemax traces the paraxial marginal
+// ray from the entrance pupil (ENPD; FNUM gives EPD = EFL / F#, the infinite-conjugate image
+// F/#) or from the axial object point (OBNA, u = tan asin(NA / n)) to the stop. nullopt (with
+// an error) when it cannot.
+std::optional<double> stop_from_system_aperture(const LensSystem& lens, int stop, const ZmxSystem& sys,
+                                                std::optional<double> object_distance, double lambda_nm,
+                                                DiagnosticEngine& diag) {
+  const SourceLoc& at = sys.aperture_loc;
+  const int key_len = int(sys.aperture_key.size());
+  // The paraxial height at the stop plane of a ray entering as (y, nu) at the first vertex.
+  auto height_at_stop = [&](ParaxialRay ray) {
+    ParaxialRay r = trace_paraxial(lens, ray, 0, stop, 0, Meridian::Y, lambda_nm);
+    double y = r.y;
+    if (stop > 0)
+      y += lens.surfaces[size_t(stop) - 1].thickness_at(0) * r.nu / lens.medium_before(stop).index(lambda_nm);
+    return y;
+  };
+  if (sys.aperture == ZmxSystem::Aperture::ObjectNA) {
+    const double n = lens.object_medium.index(lambda_nm);
+    if (!object_distance) {
+      diag.error(at.line, at.column,
+                 "OBNA (object-space numerical aperture) needs an object at a finite distance; the object is at "
+                 "infinity (SURF 0 DISZ INFINITY): use ENPD or FNUM",
+                 key_len);
+      return std::nullopt;
+    }
+    if (!(sys.aperture_value < n)) {
+      diag.error(at.line, at.column,
+                 "OBNA " + format_number(sys.aperture_value) + " is not below the object index " + format_number(n),
+                 key_len);
+      return std::nullopt;
+    }
+    const double u = std::tan(std::asin(sys.aperture_value / n));
+    return std::abs(height_at_stop({*object_distance * u, n * u}));
+  }
+  double epd = sys.aperture_value;
+  if (sys.aperture == ZmxSystem::Aperture::FNumber) {
+    const ParaxialData d = paraxial_data(lens, 0, Meridian::Y, lambda_nm);
+    if (d.afocal) {
+      diag.error(at.line, at.column, "FNUM: the lens is afocal (no focal length); use ENPD", key_len);
+      return std::nullopt;
+    }
+    epd = std::abs(d.efl) / sys.aperture_value;
+  }
+  // A ray parallel to the axis at the pupil's rim height (its height at the first vertex too).
+  return std::abs(height_at_stop({0.5 * epd, 0.0}));
+}
+
+// Honours the system aperture: the stop's size follows it (a DIAM on the stop that disagrees
+// is reported, and the system aperture wins, as in Zemax). FLOA or none: the stop's DIAM.
+void apply_system_aperture(LensSystem& lens, const std::vector<const ZmxSurface*>& zsurf, const ZmxSystem& sys,
+                           std::optional<double> object_distance, double lambda_nm, DiagnosticEngine& diag) {
+  int stop = -1;
+  for (size_t i = 0; i < lens.surfaces.size(); ++i)
+    if (lens.surfaces[i].is_stop && stop < 0) stop = int(i);
+  if (stop < 0) return; // validate() reports it
+  const ZmxSurface& z = *zsurf[size_t(stop)];
+  Surface& s = lens.surfaces[size_t(stop)];
+  if (sys.aperture == ZmxSystem::Aperture::None || sys.aperture == ZmxSystem::Aperture::FloatByStop) {
+    if (!z.diam)
+      surface_error(z, z.loc,
+                    surface_label(z) + ": the stop has no DIAM (semi-diameter) and the file no system aperture "
+                                       "(ENPD, FNUM or OBNA): its size is unknown",
+                    diag);
+    return;
+  }
+  std::optional<double> h = stop_from_system_aperture(lens, stop, sys, object_distance, lambda_nm, diag);
+  if (!h) return;
+  if (!(*h > 0) || !std::isfinite(*h)) {
+    diag.error(sys.aperture_loc.line, sys.aperture_loc.column,
+               sys.aperture_key + ": the paraxial marginal ray does not reach the stop (height " + format_number(*h) +
+                   " mm there)",
+               int(sys.aperture_key.size()));
+    return;
+  }
+  if (z.diam && std::abs(s.semi_aperture - *h) > 1e-6 * std::max(1.0, *h)) {
+    const SourceLoc& l = z.locs.semi_aperture.line > 0 ? z.locs.semi_aperture : z.loc;
+    diag.warning(l.line, l.column,
+                 surface_label(z) + ": the stop's DIAM " + short_number(s.semi_aperture) + " mm is replaced by " +
+                     short_number(*h) + " mm, the semi-aperture the system aperture " + sys.aperture_key + " " +
+                     format_number(sys.aperture_value) + " (line " + std::to_string(sys.aperture_loc.line) +
+                     ") sets, as in Zemax (write FLOA for a stop sized by its DIAM)",
+                 4);
+  }
+  s.semi_aperture = *h;
+}
+
+// PWAV and WAVM/WAVL: the primary wavelength becomes the scene's fixed wavelength, and the span
+// of the file's wavelengths (two or more) its band.
+void apply_wavelengths(const ZmxSystem& sys, Scene& scene, DiagnosticEngine& diag) {
+  if (sys.wavelengths_um.empty()) {
+    if (sys.primary_loc.line > 0 && sys.primary != 1)
+      diag.warning(sys.primary_loc.line, sys.primary_loc.column,
+                   "PWAV " + std::to_string(sys.primary) + " but the file lists no wavelengths; using " +
+                       format_number(scene.lambda_nm) + " nm",
+                   4);
+    return;
+  }
+  auto primary = sys.wavelengths_um.find(sys.primary);
+  if (primary == sys.wavelengths_um.end()) {
+    const SourceLoc& at = sys.primary_loc.line > 0 ? sys.primary_loc : sys.wavelength_loc;
+    diag.error(at.line, at.column,
+               "the primary wavelength PWAV " + std::to_string(sys.primary) + " is not among the file's " +
+                   std::to_string(sys.wavelengths_um.size()) + " wavelengths",
+               4);
+    return;
+  }
+  scene.lambda_nm = primary->second * 1000;
+  double lo = INFINITY, hi = -INFINITY;
+  for (const auto& [slot, um] : sys.wavelengths_um) {
+    lo = std::min(lo, um * 1000);
+    hi = std::max(hi, um * 1000);
+  }
+  if (hi > lo) {
+    scene.lambda_min_nm = lo;
+    scene.lambda_max_nm = hi;
+  }
+}
+
 } // namespace
 
-LensFile import_zmx(std::string_view bytes, const std::string& filename) {
+LensFile import_zmx(std::string_view bytes, const std::string& filename, const LoadOptions& options) {
   check_file_size(filename, bytes.size(), 2 * kMaxFileBytes); // UTF-16 doubles the bytes
   const std::string text = decode_zmx_bytes(bytes);
   DiagnosticEngine diag(filename, text);
@@ -332,6 +595,7 @@ LensFile import_zmx(std::string_view bytes, const std::string& filename) {
   std::vector<ZmxSurface> surfs;
   std::vector<std::string> gcat; // the file's glass catalogs, searched first in this order
   bool sequential = true;
+  ZmxSystem sys;
   for (const TextLine& tl : split_lines(text)) {
     const std::vector<Word> w = split_words(tl.text);
     if (w.empty()) continue;
@@ -346,6 +610,10 @@ LensFile import_zmx(std::string_view bytes, const std::string& filename) {
       sequential = false;
     } else if (key == "UNIT" && surfs.empty()) {
       read_unit(line, unit);
+    } else if ((key == "ENPD" || key == "FNUM" || key == "OBNA" || key == "FLOA") && surfs.empty()) {
+      read_aperture(line, sys);
+    } else if ((key == "WAVM" || key == "WAVL" || key == "PWAV") && surfs.empty()) {
+      read_wavelengths(line, sys);
     } else if (key == "GCAT" && surfs.empty()) {
       for (size_t k = 1; k < w.size() && gcat.size() < 16; ++k) gcat.push_back(std::string(w[k].text.substr(0, 32)));
     } else if (!surfs.empty()) {
@@ -361,22 +629,27 @@ LensFile import_zmx(std::string_view bytes, const std::string& filename) {
 
   // The lens surfaces between the object (SURF 0) and the image (the last SURF).
   SourceMap map;
+  std::vector<const ZmxSurface*> lens_surfs; // the .zmx block of each lens surface
   for (size_t i = 1; i + 1 < surfs.size(); ++i) {
     if (std::optional<Surface> s = convert_surface(surfs[i], unit, filename, gcat, diag)) {
       lens.surfaces.push_back(*s);
       map.surfaces.push_back(surfs[i].locs);
+      lens_surfs.push_back(&surfs[i]);
     }
   }
   for (size_t i : {size_t(0), surfs.size() - 1})
     if (surfs[i].stop)
       diag.error(surfs[i].loc.line, surfs[i].loc.column,
                  std::string("the ") + (i == 0 ? "object" : "image") + " surface cannot be the stop", 4);
+  apply_wavelengths(sys, file.scene, diag);
+  diag.throw_if_errors();
+  // The system aperture, traced at the primary wavelength from the object (SURF 0's DISZ).
+  std::optional<double> object_distance;
+  if (surfs.front().disz && !surfs.front().disz_infinite) object_distance = *surfs.front().disz * unit;
+  apply_system_aperture(lens, lens_surfs, sys, object_distance, file.scene.lambda_nm, diag);
   diag.throw_if_errors();
   map.lens = surfs.front().loc;
-
-  validate(file, map, diag);
-  diag.throw_if_errors();
-  file.warnings = diag.rendered_warnings();
+  finish_lens(file, map, diag, options);
   return file;
 }
 

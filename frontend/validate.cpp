@@ -132,14 +132,16 @@ void check_shape(Surface& s, const SurfaceFieldLocs& f, const std::string& which
 }
 
 // The semi-aperture is positive and within the height the profile exists.
-void check_semi_aperture(const Surface& s, const SurfaceFieldLocs& f, const std::string& which, const Report& report) {
+void check_semi_aperture(const Surface& s, const SurfaceFieldLocs& f, const std::string& which, const Report& report,
+                         bool hint_repair) {
   if (!(s.semi_aperture > 0)) {
     report.error(f.semi_aperture, which + ": the semi-aperture must be positive (it is the clear radius in mm), got " +
                                       fmt(s.semi_aperture));
   } else if (s.semi_aperture > max_height(s) * (1 + 1e-12)) {
     report.error(f.semi_aperture, which + ": semi-aperture " + fmt(s.semi_aperture) +
                                       " mm is larger than the surface can be (|radius| " + fmt(max_height(s)) +
-                                      " mm): reduce it below the radius");
+                                      " mm): reduce it below the radius" +
+                                      (hint_repair ? std::string(", or load with --repair to clamp it") : ""));
   }
 }
 
@@ -205,9 +207,11 @@ void check_coating_and_iris(const Surface& s, const std::string& which, const Re
 
 // Neighbouring surfaces that cross inside their common clear aperture (one error per pair, at
 // the first zoom position where they do).
-void check_crossings(const LensSystem& lens, const SourceMap& map, const Report& report) {
+void check_crossings(const LensSystem& lens, const SourceMap& map, const Report& report,
+                     const std::vector<bool>& geometry_ok, bool hint_repair) {
   const int zooms = lens.zoom_count();
   for (size_t i = 0; i + 1 < lens.surfaces.size(); ++i) {
+    if (!geometry_ok[i] || !geometry_ok[i + 1]) continue;
     for (int z = 0; z < zooms; ++z) {
       double h = 0;
       const double gap = minimum_gap(lens, int(i), z, &h);
@@ -221,7 +225,8 @@ void check_crossings(const LensSystem& lens, const SourceMap& map, const Report&
         report.error(at, "surfaces " + std::to_string(i + 1) + " and " + std::to_string(i + 2) + " overlap" + where +
                              ": the edge thickness at height " + fmt(h) + " mm is " + fmt(gap) + " mm (axial " +
                              fmt(lens.surfaces[i].thickness_at(z)) +
-                             " mm); increase the thickness or reduce the semi-apertures");
+                             " mm); increase the thickness or reduce the semi-apertures" +
+                             (hint_repair ? std::string(" (--repair reduces them to where the surfaces meet)") : ""));
       break;
     }
   }
@@ -328,7 +333,7 @@ double overlap_free_height(const LensSystem& lens, int i) {
   return lo;
 }
 
-void validate(LensFile& file, const SourceMap& map, DiagnosticEngine& diag) {
+void validate(LensFile& file, const SourceMap& map, DiagnosticEngine& diag, bool hint_repair) {
   LensSystem& lens = file.lens;
   const Report report{diag};
   const SourceLoc& lens_loc = map.lens;
@@ -348,27 +353,31 @@ void validate(LensFile& file, const SourceMap& map, DiagnosticEngine& diag) {
   const int zooms = lens.zoom_count();
   find_stop(lens, lens_loc, report);
 
-  // Each surface on its own.
-  const int errors_before_surfaces = diag.error_count();
+  // Each surface on its own. Every check runs; the geometry of the whole lens below skips only
+  // the surfaces whose own shape or thickness is broken (the rest are still checked).
+  std::vector<bool> geometry_ok(lens.surfaces.size(), true);
   for (size_t i = 0; i < lens.surfaces.size(); ++i) {
     Surface& s = lens.surfaces[i];
     const SurfaceFieldLocs f = field_locs(lens, map, i);
     const std::string which = "surface " + std::to_string(i + 1);
     if (!numbers_in_range(s)) {
       report.error(s.loc, which + ": a number is out of range (|x| <= 1e12 in mm)");
+      geometry_ok[i] = false;
       continue;
     }
+    const int before = diag.error_count();
     check_shape(s, f, which, report);
-    check_semi_aperture(s, f, which, report);
     check_thickness(s, zooms, f, which, report);
+    if (diag.error_count() > before) geometry_ok[i] = false;
+    check_semi_aperture(s, f, which, report, hint_repair);
+    if (!(s.semi_aperture > 0)) geometry_ok[i] = false;
     check_medium(s, file.scene, f, which, report);
     check_coating_and_iris(s, which, report);
   }
-  if (diag.error_count() > errors_before_surfaces) return; // geometry below needs sane numbers
 
   // Geometry of the whole lens, then the scene.
-  check_crossings(lens, map, report);
-  check_sensor(lens, map, report);
+  check_crossings(lens, map, report, geometry_ok, hint_repair);
+  if (geometry_ok.back()) check_sensor(lens, map, report);
   check_scene(file.scene, zooms, map, report);
 }
 

@@ -20,8 +20,9 @@ struct SourceMap {
   SourceLoc scene_zoom, scene_band, scene_degree;
 };
 
-// Checks `file` and sets lens.stop_index. Errors and warnings go to `diag`.
-void validate(LensFile& file, const SourceMap& map, DiagnosticEngine& diag);
+// Checks `file` and sets lens.stop_index. Errors and warnings go to `diag`; every check runs,
+// so one run lists every error. `hint_repair`: the messages that --repair would fix say so.
+void validate(LensFile& file, const SourceMap& map, DiagnosticEngine& diag, bool hint_repair = true);
 
 // For code that builds a LensSystem itself: validate using Surface::loc only; throws
 // DiagnosticError on errors. Returns the warnings.

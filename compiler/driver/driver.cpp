@@ -341,9 +341,10 @@ std::string Instrumentation::format_times() const {
   return s;
 }
 
-LensFile load(const std::string& path, const std::string& format, Instrumentation* in) {
+LensFile load(const std::string& path, const std::string& format, Instrumentation* in,
+              const frontend::LoadOptions& options) {
   const double t0 = now_s();
-  LensFile file = frontend::load_lens(path, format);
+  LensFile file = frontend::load_lens(path, format, options);
   if (in) in->after("lens", now_s() - t0, [&] { return frontend::print_lens_normalized(file); });
   return file;
 }

@@ -12,6 +12,7 @@
 #include "compiler/passes/prune.h"
 #include "compiler/paths/expand.h"
 #include "frontend/lens_system.h"
+#include "frontend/load.h"
 
 #include <functional>
 #include <iosfwd>
@@ -144,7 +145,8 @@ struct Compilation {
 
 // Stage "lens": load a lens file (.lens, .fx, .dat, .zmx; `format` when the extension does not
 // tell). Throws DiagnosticError with file:line:col.
-LensFile load(const std::string& path, const std::string& format = "", Instrumentation* instrumentation = nullptr);
+LensFile load(const std::string& path, const std::string& format = "", Instrumentation* instrumentation = nullptr,
+              const frontend::LoadOptions& options = {});
 
 // Every later front-end stage. Throws std::invalid_argument (a scene or option that cannot be
 // modelled, naming what to change) or optics::ExpansionError.

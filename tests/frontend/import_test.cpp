@@ -152,6 +152,8 @@ TEST_CASE("pbrt .dat and Zemax .zmx: the tessar three ways", "[import][dat][zmx]
                                               "Vd 45.4)"));
   CHECK(zmx.lens.source == "Brendel tessar (polyc test fixture)");
   CHECK(z16.lens.surfaces == zmx.lens.surfaces);
+  // UTF-16 with CRLF: the name keeps its non-ASCII character, decoded to UTF-8.
+  CHECK(z16.lens.source == "Brendel tessar \u00d8 36 mm (polyc test fixture)");
 }
 
 TEST_CASE("Zemax: even asphere in centimetres, catalog glass", "[import][zmx]") {

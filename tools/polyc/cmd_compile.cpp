@@ -37,6 +37,7 @@ struct CompileArgs {
   cli::MeasureCliOptions measure;
   CLI::Option_group* measure_group = nullptr;
   cli::StageHookOptions hook;
+  cli::LoadFlags load; // --repair, --focus
 };
 
 // A one-line progress bar on stderr for long compiles (only on a terminal).
@@ -71,6 +72,7 @@ void add_compile_options(CLI::App& sub, CompileArgs& a) {
                  ".spv or .cl, --emit=llvm the SPIR module; --vector-width is rays per work-item)")
       ->capture_default_str();
   sub.add_option("--degree", a.degree, "truncation degree (default: the scene's)")->check(CLI::Range(1, 15));
+  cli::add_load_options(sub, a.load);
   sub.add_option("--precision", a.precision, "float | double")
       ->capture_default_str()
       ->check(CLI::IsMember({"float", "double"}));
@@ -121,7 +123,7 @@ std::optional<std::vector<poly::PolySystem>> front_end(CompileArgs& a, driver::I
     hook.record("read csv", std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
     return systems;
   }
-  const auto file = cli::load_lens_file(a.lens, "", &hook);
+  const auto file = cli::load_lens_file(a.lens, "", &hook, a.load);
   if (!file) return std::nullopt;
   driver::Options options;
   if (a.degree > 0) options.scene.degree = a.degree;

@@ -3,6 +3,7 @@
 // names the maker and catalog name of every catalog glass (the DSL spells it bare when the bare
 // name finds it).
 #include "commands.h"
+#include "lens_input.h"
 
 #include "frontend/glass_catalog.h"
 #include "frontend/load.h"
@@ -29,16 +30,18 @@ std::string glass_comments(const LensSystem& lens) {
 POLYC_COMMAND("convert", "Convert a lens file (.lens .fx .dat .zmx) to the .lens DSL", [](CLI::App& sub) {
   struct Options {
     std::string input, output, format;
+    cli::LoadFlags load;
   };
   auto o = std::make_shared<Options>();
   sub.add_option("input", o->input, "lens file: .lens, .fx (Hanika), .dat (pbrt-v4), .zmx (Zemax)")->required();
   sub.add_option("-o,--output", o->output, "where to write the .lens text (default: standard output)");
   sub.add_option("--format", o->format, "input format when the extension does not tell: lens | fx | dat | zmx")
       ->check(CLI::IsMember({"lens", "fx", "dat", "zmx"}));
+  cli::add_load_options(sub, o->load);
   return [o]() -> int {
     LensFile file;
     try {
-      file = frontend::load_lens(o->input, o->format);
+      file = frontend::load_lens(o->input, o->format, o->load.options());
     } catch (const DiagnosticError& e) {
       std::cerr << e.what();
       return cli::kError;

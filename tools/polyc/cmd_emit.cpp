@@ -23,7 +23,7 @@ struct EmitOptions {
 
 int run_emit(const EmitOptions& o) {
   driver::Instrumentation hook = o.hook.instrumentation();
-  const auto file = cli::load_lens_file(o.scene.lens, o.scene.format, &hook);
+  const auto file = cli::load_lens_file(o.scene.lens, o.scene.format, &hook, o.scene.load);
   if (!file) return cli::kError;
   std::ostream& out = std::cout;
   if (o.emit == "lens") {

@@ -34,7 +34,7 @@ POLYC_COMMAND("fit", "Fit each path's polynomial to exact traces over its whole 
              "Errors are the sensor position |(dx, dy)| in um over test rays that pass every semi-aperture.");
   return [a]() -> int {
     driver::Instrumentation hook = a->hook.instrumentation();
-    const auto file = cli::load_lens_file(a->scene.lens, a->scene.format, &hook);
+    const auto file = cli::load_lens_file(a->scene.lens, a->scene.format, &hook, a->scene.load);
     if (!file) return cli::kError;
     try {
       driver::Options options = cli::pipeline_options(a->scene);

@@ -33,7 +33,7 @@ int run_opt(const OptArgs& a) {
   }
   driver::Instrumentation hook = a.hook.instrumentation();
   std::optional<LensFile> file;
-  if (!a.lens.empty() && !(file = cli::load_lens_file(a.lens, a.scene.format, &hook))) return cli::kError;
+  if (!a.lens.empty() && !(file = cli::load_lens_file(a.lens, a.scene.format, &hook, a.scene.load))) return cli::kError;
   driver::Options options = cli::pipeline_options(a.scene);
   if (!a.max_error.empty()) {
     options.degree.chooser = driver::DegreeOptions::Chooser::error_bound;

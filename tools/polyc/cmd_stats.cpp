@@ -50,7 +50,7 @@ int lens_stats(const StatsOptions& o) {
   scene.lens = o.lens;
   if (o.degree_given) scene.degree = o.degree;
   driver::Instrumentation hook = o.hook.instrumentation();
-  const auto file = cli::load_lens_file(scene.lens, scene.format, &hook);
+  const auto file = cli::load_lens_file(scene.lens, scene.format, &hook, scene.load);
   if (!file) return cli::kError;
   driver::Options options = cli::pipeline_options(scene);
   // The accuracy each compiled path would carry (the "fit" stage measures, or fits, every path).

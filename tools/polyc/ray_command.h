@@ -18,6 +18,7 @@
 namespace polyc::cli {
 
 struct RayCommandOptions {
+  LoadFlags load; // --repair, --focus
   std::string lens, format, rays, output = "-", zoom;
   double input_plane = 0.0; // mm in front of the first vertex
   double lambda_nm = 587.56;
@@ -29,6 +30,7 @@ inline void add_ray_command_options(CLI::App& sub, RayCommandOptions& o, bool wi
   sub.add_option("--format", o.format, "input format when the extension does not tell: lens | fx | dat | zmx")
       ->check(CLI::IsMember({"lens", "fx", "dat", "zmx"}));
   sub.add_option("--zoom", o.zoom, "zoom position: its name or 0-based index (default: the first)");
+  add_load_options(sub, o.load);
   sub.add_option("--lambda", o.lambda_nm, "wavelength in nm (rows with a lambda_nm column override it)")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
@@ -63,7 +65,7 @@ struct RayInput {
 // Loads all three; on failure prints the diagnostic and returns the exit code in `status`.
 inline std::optional<RayInput> load_ray_input(const RayCommandOptions& o, const char* command, int& status,
                                               driver::Instrumentation* hook = nullptr) {
-  auto file = load_lens_file(o.lens, o.format, hook);
+  auto file = load_lens_file(o.lens, o.format, hook, o.load);
   status = kError;
   if (!file) return std::nullopt;
   RayInput in{std::move(*file), 0, {}};

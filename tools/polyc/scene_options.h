@@ -17,6 +17,7 @@
 namespace polyc::cli {
 
 struct SceneOptions {
+  LoadFlags load; // --repair, --focus
   std::string lens, format, zoom, paths, band, parameterization;
   int degree = -1, threads = 0;
   double lambda_nm = -1, tolerance = -1, ghost_threshold = -1, auto_degree = -1;
@@ -31,6 +32,7 @@ inline void add_scene_options(CLI::App& sub, SceneOptions& o, bool with_lens = t
   if (!sub.get_option_no_throw("--format"))
     sub.add_option("--format", o.format, "input format when the extension does not tell: lens | fx | dat | zmx")
         ->check(CLI::IsMember({"lens", "fx", "dat", "zmx"}));
+  if (!sub.get_option_no_throw("--repair")) add_load_options(sub, o.load);
   auto* g = sub.add_option_group("scene", "override the lens file's scene");
   if (with_degree)
     g->add_option("--degree,-d", o.degree, "total degree of the expansion 1..15 (default: the scene's, 3)")
@@ -71,26 +73,6 @@ inline std::pair<double, double> parse_band(const std::string& text) {
   if (!(in >> lo >> comma >> hi) || comma != ',' || (in >> extra) || !(lo > 0) || !(hi > lo))
     throw std::invalid_argument("--band '" + text + "': expected MIN,MAX in nm with 0 < MIN < MAX");
   return {lo, hi};
-}
-
-// "1um", "0.5 mm", "200nm" → mm; throws std::invalid_argument naming the accepted units.
-inline double parse_length_mm(const std::string& text) {
-  std::size_t used = 0;
-  double value = 0;
-  try {
-    value = std::stod(text, &used);
-  } catch (const std::exception&) {
-    throw std::invalid_argument("'" + text + "' is not a length: write e.g. 1um, 0.01mm or 500nm");
-  }
-  std::string unit = text.substr(used);
-  while (!unit.empty() && unit.front() == ' ') unit.erase(unit.begin());
-  double scale = 0;
-  if (unit == "mm" || unit.empty()) scale = 1;
-  else if (unit == "um" || unit == "µm") scale = 1e-3;
-  else if (unit == "nm") scale = 1e-6;
-  else throw std::invalid_argument("unknown length unit '" + unit + "' in '" + text + "': use mm, um or nm");
-  if (!(value > 0)) throw std::invalid_argument("the error bound must be positive, got '" + text + "'");
-  return value * scale;
 }
 
 // The pipeline options the scene flags ask for; throws std::invalid_argument for bad values.
