@@ -7,13 +7,39 @@
 #include "frontend/print.h"
 
 #include <cmath>
+#include <cstdio>
 #include <limits>
+#include <stdexcept>
 
 namespace polyc::frontend {
 
 std::string format_distance(double mm) {
   if (std::isinf(mm)) return mm > 0 ? "infinity" : "-infinity";
   return format_number(mm == 0 ? 0.0 : mm) + " mm";
+}
+
+double parse_focus_distance(const std::string& text) {
+  if (text == "infinity" || text == "inf") return INFINITY;
+  const std::string usage = "write infinity or a distance such as 2m, 150cm, 1500mm (a bare number is mm)";
+  std::size_t used = 0;
+  double value = 0;
+  try {
+    value = std::stod(text, &used);
+  } catch (const std::exception&) {
+    throw std::invalid_argument("'" + text + "' is not a focus distance: " + usage);
+  }
+  std::string unit = text.substr(used);
+  while (!unit.empty() && unit.front() == ' ') unit.erase(unit.begin());
+  double scale = 0;
+  if (unit == "mm" || unit.empty()) scale = 1;
+  else if (unit == "cm") scale = 10;
+  else if (unit == "m") scale = 1000;
+  else if (unit == "in") scale = 25.4;
+  else throw std::invalid_argument("unknown length unit '" + unit + "' in '" + text + "': use mm, cm, m or in");
+  if (!(value > 0) || !std::isfinite(value))
+    throw std::invalid_argument("the focus distance must be positive (in front of the first vertex), got '" + text +
+                                "'");
+  return value * scale;
 }
 
 FocusResult sensor_for_object(const LensSystem& lens, double d) {
@@ -37,8 +63,8 @@ FocusResult sensor_for_object(const LensSystem& lens, double d) {
       y = m.a * d + m.b;
       u = m.c * d + m.d;
     }
-    const std::string where =
-        lens.zoom_count() > 1 ? " at zoom position '" + lens.zoom_positions[size_t(z)] + "'" : std::string();
+    const std::string where = lens.zoom_count() > 1 ? " at zoom position '" + lens.zoom_positions[size_t(z)] + "'"
+                                                    : std::string();
     if (!std::isfinite(y) || !std::isfinite(u) || std::abs(u) < 1e-12 * std::max(1.0, std::abs(y))) {
       r.problem = "the image lies at infinity" + where +
                   (std::isinf(d) ? " (the lens is afocal)" : " (the object is in the front focal plane)") +
@@ -47,7 +73,9 @@ FocusResult sensor_for_object(const LensSystem& lens, double d) {
     }
     const double t = -y / u;
     if (!(t > 0)) {
-      r.problem = "the image is virtual" + where + ", " + format_number(t == 0 ? 0.0 : -t) +
+      char mm[32];
+      std::snprintf(mm, sizeof mm, "%.6g", t == 0 ? 0.0 : -t);
+      r.problem = "the image is virtual" + where + ", " + mm +
                   " mm in front of the last surface: no sensor behind the lens focuses it";
       return r;
     }

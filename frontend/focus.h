@@ -31,6 +31,11 @@ FocusResult focus_sensor(LensSystem& lens, double object_distance_mm);
 // the first vertex (a virtual object: converging light); NaN for a lens without surfaces.
 double in_focus_distance(const LensSystem& lens, int zoom = 0);
 
+// A focus distance as the user writes it: "infinity" (or "inf"), or a positive length with an
+// optional unit mm, cm, m or in ("2m", "1500", "1500 mm"; a bare number is mm). Throws
+// std::invalid_argument saying what is accepted.
+double parse_focus_distance(const std::string& text);
+
 // "infinity", "1500 mm": distances in messages.
 std::string format_distance(double mm);
 

@@ -568,11 +568,13 @@ void apply_wavelengths(const ZmxSystem& sys, Scene& scene, DiagnosticEngine& dia
                4);
     return;
   }
-  scene.lambda_nm = primary->second * 1000;
+  // µm → nm without the rounding of the product (0.5875618 µm is 587.5618 nm, not ...0001).
+  auto nm = [](double um) { return std::round(um * 1e12) / 1e9; };
+  scene.lambda_nm = nm(primary->second);
   double lo = INFINITY, hi = -INFINITY;
   for (const auto& [slot, um] : sys.wavelengths_um) {
-    lo = std::min(lo, um * 1000);
-    hi = std::max(hi, um * 1000);
+    lo = std::min(lo, nm(um));
+    hi = std::max(hi, nm(um));
   }
   if (hi > lo) {
     scene.lambda_min_nm = lo;

@@ -72,7 +72,7 @@ void finish_lens(LensFile& file, const SourceMap& map, DiagnosticEngine& diag, c
   if (focus) {
     const FocusResult r = focus_sensor(file.lens, *focus);
     if (!r.ok) {
-      const SourceLoc& at = options.focus_mm ? map.lens : focus_loc;
+      const SourceLoc at = options.focus_mm ? SourceLoc{} : focus_loc; // a flag has no place in the file
       diag.error(at.line, at.column,
                  std::string(options.focus_mm ? "--focus " : "focus ") + format_distance(*focus) + ": " + r.problem);
     }

@@ -44,8 +44,9 @@ void repair_crossings(LensSystem& lens, const SourceMap& map, DiagnosticEngine& 
     b.semi_aperture = std::min(b.semi_aperture, h);
     const SourceLoc l = thickness_loc(lens, map, i);
     char buf[256];
-    std::snprintf(buf, sizeof buf, "surfaces %zu and %zu cross at their %s (%g and %g mm); %s reduced to %g mm, where they meet",
-                  i + 1, i + 2, what, old_a, old_b, what, h);
+    std::snprintf(buf, sizeof buf,
+                  "surfaces %zu and %zu cross at their %s (%g and %g mm); %s reduced to %g mm, where they meet", i + 1,
+                  i + 2, what, old_a, old_b, what, h);
     diag.warning(l.line, l.column, buf);
   }
 }
@@ -61,7 +62,8 @@ void repair_apertures(LensSystem& lens, const SourceMap& map, DiagnosticEngine& 
     if (!(h > 0)) h = 0.5 * limit;
     const SourceLoc l = aperture_loc(lens, map, i);
     char buf[256];
-    std::snprintf(buf, sizeof buf, "surface %zu: semi-aperture %g mm is larger than the surface can be (|radius| %g mm); "
+    std::snprintf(buf, sizeof buf,
+                  "surface %zu: semi-aperture %g mm is larger than the surface can be (|radius| %g mm); "
                   "reduced to %g mm (--repair)",
                   i + 1, s.semi_aperture, limit, h);
     s.semi_aperture = h;

@@ -79,7 +79,7 @@ constexpr double kTAF1 = 1.7725, kH_ZF52 = 1.84666, kH_K9L = 1.5168;
 // the EFL and BFD of the fixtures to 1e-4 relative.
 constexpr double kSheetTolerance = 1e-4;
 
-const std::vector<Row> kTripletDat = {{21.48, 2.0, 1.6229}, {-124.1, 5.26, 1},   {-19.1, 1.25, 1.62}, {22.0, 2.0, 1},
+const std::vector<Row> kTripletDat = {{21.48, 2.0, 1.6229}, {-124.1, 5.26, 1},     {-19.1, 1.25, 1.62}, {22.0, 2.0, 1},
                                       {0, 2.69, 1},         {328.9, 2.25, 1.6229}, {-16.7, 0, 1}};
 
 } // namespace
@@ -132,7 +132,7 @@ TEST_CASE("corpus: Zemax OHARA doublet, a dummy surface, a stop sized by ENPD, P
 
 TEST_CASE("corpus: Zemax HOYA/CDGM triplet at FNUM 4 with an even asphere and WAVL", "[import][corpus]") {
   const LensFile f = load_lens(corpus("triplet-fnum.zmx"));
-  const std::vector<Row> rows = {{21.48, 2.0, kTAF1}, {-124.1, 5.26, 1}, {-19.1, 1.25, kH_ZF52}, {22.0, 2.0, 1},
+  const std::vector<Row> rows = {{21.48, 2.0, kTAF1}, {-124.1, 5.26, 1},    {-19.1, 1.25, kH_ZF52}, {22.0, 2.0, 1},
                                  {0, 2.69, 1},        {328.9, 2.25, kTAF1}, {-16.7, 40, 1}};
   const Reference ref = reference_trace(rows, 4);
   REQUIRE(f.lens.surfaces.size() == 7);
@@ -155,7 +155,8 @@ TEST_CASE("corpus: Zemax HOYA/CDGM triplet at FNUM 4 with an even asphere and WA
   CHECK(f.scene.lambda_max_nm == Approx(656.2725).epsilon(1e-12));
 }
 
-TEST_CASE("corpus: Zemax UTF-16BE with BOM and CRLF keeps its characters; CDGM singlet at ENPD 10", "[import][corpus]") {
+TEST_CASE("corpus: Zemax UTF-16BE with BOM and CRLF keeps its characters; CDGM singlet at ENPD 10",
+          "[import][corpus]") {
   const LensFile f = load_lens(corpus("utf16be.zmx"));
   CHECK(f.lens.source == "Objektiv \u00d8 25 mm \u2013 T\u00ebst (polyc corpus fixture)");
   const std::vector<Row> rows = {{0, 3, 1}, {51.5, 4, kH_K9L}, {-51.5, 48, 1}};
@@ -264,8 +265,7 @@ TEST_CASE("corpus: the DSL focus item, every zoom position on its own", "[dsl][c
     INFO("zoom " << z);
     const std::vector<Row> rows = [&] {
       std::vector<Row> r;
-      for (const Surface& s : f.lens.surfaces)
-        r.push_back({s.radius, s.thickness_at(z), s.medium.index(kLambdaD_nm)});
+      for (const Surface& s : f.lens.surfaces) r.push_back({s.radius, s.thickness_at(z), s.medium.index(kLambdaD_nm)});
       return r;
     }();
     CHECK(f.lens.surfaces.back().thickness_at(z) == Approx(reference_image_distance(rows, 2000)).epsilon(1e-12));

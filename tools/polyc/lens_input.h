@@ -3,6 +3,7 @@
 #pragma once
 #include "compiler/driver/driver.h"
 #include "frontend/diagnostics.h"
+#include "frontend/focus.h"
 #include "frontend/load.h"
 
 #include <CLI/CLI.hpp>
@@ -41,10 +42,7 @@ inline double parse_length_mm(const std::string& text, const std::string& what =
 }
 
 // --focus infinity | DISTANCE: the object distance in mm (+infinity for "infinity" / "inf").
-inline double parse_focus_mm(const std::string& text) {
-  if (text == "infinity" || text == "inf") return INFINITY;
-  return parse_length_mm(text, "the --focus distance");
-}
+inline double parse_focus_mm(const std::string& text) { return frontend::parse_focus_distance(text); }
 
 // --repair and --focus, for every command that loads a lens.
 struct LoadFlags {

@@ -201,7 +201,7 @@ std::unique_ptr<FlareLens> load_flare_lens(const std::string& lens_path, const F
                                 std::to_string(o.degree));
   auto f = std::make_unique<FlareLens>();
   f->lens_path = lens_path;
-  LensFile file = driver::load(lens_path, "", hook);
+  LensFile file = driver::load(lens_path, "", hook, o.load);
 
   driver::Options p;
   p.scene = flare_scene(o);

@@ -25,6 +25,7 @@ Backend parse_backend(const std::string& text);
 const char* backend_name(Backend b);
 
 struct FlareLensOptions {
+  frontend::LoadOptions load; // --repair, --focus
   int degree = 3;
   Backend backend = Backend::jit;
   bool ghosts = true;                          // every two-bounce ghost (or `ghost_list`)

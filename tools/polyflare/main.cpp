@@ -7,6 +7,7 @@
 #include "tools/polyflare/flare_lens.h"
 
 #include "compiler/driver/driver.h"
+#include "frontend/focus.h"
 
 #include <CLI/CLI.hpp>
 
@@ -58,7 +59,8 @@ struct Args {
   std::size_t fit_rays = 20000;
   bool reference = false, direct = false, no_ghosts = false, no_png = false, half = false, quiet = false;
   bool progress = false, no_fit = false, front = false, fit_report = false, no_importance = false;
-  bool time_passes = false;
+  bool time_passes = false, repair = false;
+  std::string focus;
   std::vector<std::string> print_after;
 };
 
@@ -105,6 +107,20 @@ void add_options(CLI::App& app, Args& a) {
   app.add_option("--backend", a.backend, "jit | interpreted | reference | opencl")->capture_default_str();
   app.add_option("--device", a.device, "cpu | opencl[:SPEC] (SPEC: device index or name)")->capture_default_str();
   app.add_option("--zoom", a.zoom, "zoom position (index)")->capture_default_str();
+  app.add_flag("--repair", a.repair,
+               "clamp semi-apertures the geometry cannot have (beyond |R|, surfaces crossing at their rims), with a "
+               "warning per surface, instead of refusing the lens");
+  app.add_option("--focus", a.focus,
+                 "place the sensor at the paraxial image of an object this far in front of the first vertex: "
+                 "infinity or a length (2m, 1500mm)")
+      ->check([](const std::string& s) {
+        try {
+          polyc::frontend::parse_focus_distance(s);
+          return std::string();
+        } catch (const std::invalid_argument& e) {
+          return std::string(e.what());
+        }
+      });
   app.add_option("--band", a.band, "wavelength band MIN,MAX nm of the λ variable")->capture_default_str();
   app.add_option("--wavelength", a.lambda_fixed, "build the paths at this one wavelength (nm) instead of varying λ");
   app.add_option("--iris-radius", a.iris_radius, "iris radius, mm (default: the stop's semi-aperture)");
@@ -189,6 +205,8 @@ FlareLensOptions lens_options(Args& a, const Light& light, const GhostSelection&
     std::tie(lo.lambda_min_nm, lo.lambda_max_nm) = parse_pair(a.band, "--band");
   }
   lo.zoom = a.zoom;
+  lo.load.repair = a.repair;
+  if (!a.focus.empty()) lo.load.focus_mm = polyc::frontend::parse_focus_distance(a.focus);
   lo.threads = a.threads;
   lo.fit = a.fit;
   lo.opencl_device = opencl_device;
