@@ -193,7 +193,7 @@ std::unique_ptr<PathEvaluator> make_evaluator(FlareLens& f, const FlareLensOptio
 
 std::unique_ptr<FlareLens> load_flare_lens(const std::string& lens_path, const FlareLensOptions& o,
                                            driver::Instrumentation* hook) {
-  return load_flare_lens(driver::load(lens_path, "", hook), lens_path, o, hook);
+  return load_flare_lens(driver::load(lens_path, "", hook, o.load), lens_path, o, hook);
 }
 
 std::unique_ptr<FlareLens> load_flare_lens(LensFile file, const std::string& lens_path, const FlareLensOptions& o,
