@@ -2,6 +2,7 @@
 # sampling, EXR/PNG output, the renderer core over the PathEvaluator interface, ModuleEvaluator
 # for polyc modules). Links the runtime only: no compiler library or header.
 add_library(polyc_flare STATIC
+  coverage_film.cpp
   film.cpp
   image_io.cpp
   iris.cpp
@@ -10,6 +11,7 @@ add_library(polyc_flare STATIC
   path_binding.cpp
   progress.cpp
   pupil_density.cpp
+  raster.cpp
   renderer.cpp
   spectral_weights.cpp
   spectrum.cpp

@@ -97,9 +97,20 @@ Image read_exr(const std::string& path, std::map<std::string, std::string>* meta
   }
 }
 
+double filmic_curve(double x) {
+  if (!(x > 0)) return 0.0;
+  if (!std::isfinite(x)) return 1.0;
+  // Narkowicz's fit of the ACES RRT + ODT tone scale (a, b, c, d, e), scaled so that its
+  // asymptote is 1 rather than 1.033.
+  constexpr double a = 2.51, b = 0.03, c = 2.43, d = 0.59, e = 0.14;
+  return std::min(x * (a * x + b) / (x * (c * x + d) + e) * (c / a), 1.0);
+}
+
 double tone_map_scale(const Image& image, const ToneMap& tone) {
   double scale = 1.0;
-  if (tone.automatic) {
+  if (tone.light_lux > 0 && tone.key > 0) {
+    scale = 0.18 / (tone.key * tone.light_lux);
+  } else if (tone.automatic) {
     std::vector<double> lum;
     lum.reserve(std::size_t(image.width()) * image.height());
     for (std::size_t p = 0; p < image.data().size(); p += 3) {
@@ -125,7 +136,7 @@ void write_png_preview(const std::string& path, const Image& image, const ToneMa
     for (int c = 0; c < 3; ++c) {
       double v = image.data()[3 * p + c] * scale;
       v = std::isfinite(v) ? std::max(v, 0.0) : 0.0;
-      v = v / (1.0 + v); // per-channel Reinhard: bright cores desaturate towards white
+      v = filmic_curve(v); // per channel: bright cores desaturate towards white
       pixels[3 * p + c] = static_cast<unsigned char>(std::lround(255.0 * srgb_encode(v)));
     }
 

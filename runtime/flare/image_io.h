@@ -19,17 +19,27 @@ void write_exr(const std::string& path, const Image& image, const std::map<std::
 Image read_exr(const std::string& path, std::map<std::string, std::string>* metadata = nullptr);
 
 struct ToneMap {
-  // Exposure in stops over the automatic one; the automatic exposure maps the 99.9th
-  // percentile of the non-zero luminances to 1 (so a few hot pixels do not darken the rest).
+  // Exposure in stops over the automatic one. With light_lux > 0 the exposure is relative to
+  // the light, as a photographer's would be: `key` × the light's illuminance maps to 0.18
+  // (mid-grey before the curve), so a ghost of 1e-3 of the light is clearly visible, the
+  // light's own image burns out to white and where no light falls stays black. Without it the
+  // automatic exposure maps the `percentile` of the non-zero luminances to 1.
   double exposure_ev = 0.0;
   bool automatic = true;
   double percentile = 0.999;
+  double light_lux = 0.0;
+  double key = 1e-3;
 };
+
+// The filmic highlight roll-off, scene-linear (0.18 = mid-grey) to display-linear [0, 1):
+// a rational fit of the ACES reference rendering's tone scale (toe, linear-ish middle,
+// shoulder); applied per channel, so very bright colours desaturate towards white as film does.
+double filmic_curve(double x);
 
 // The scale factor the tone map applies before the curve (for reporting).
 double tone_map_scale(const Image& image, const ToneMap& tone);
 
-// Tone-maps (scale, then x/(1+x) on the luminance keeping hue, sRGB transfer curve, 8 bit).
+// Tone-maps (scale, the filmic curve per channel, the sRGB transfer curve, 8 bit).
 void write_png_preview(const std::string& path, const Image& image, const ToneMap& tone = {});
 
 } // namespace polyc::flare

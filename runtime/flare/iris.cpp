@@ -1,6 +1,7 @@
 // Iris geometry: the circumscribed-circle early-out and the polygon's edge normals.
 #include "runtime/flare/iris.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <numbers>
@@ -29,6 +30,23 @@ Iris::Iris(double radius_mm, int blades, double rotation_deg)
 double Iris::area() const {
   if (blades_ == 0) return std::numbers::pi * radius2_;
   return 0.5 * blades_ * radius2_ * std::sin(2.0 * std::numbers::pi / blades_);
+}
+
+std::vector<Iris::HalfPlane> Iris::half_planes(int circle_sides) const {
+  std::vector<HalfPlane> out;
+  if (blades_ > 0) {
+    for (const Edge& e : edges_) out.push_back({e.nx, e.ny, apothem_});
+    return out;
+  }
+  const int n = std::max(circle_sides, 8);
+  const double pi = std::numbers::pi;
+  // Circumradius R with n/2 R² sin(2π/n) = π r²; the apothem is R cos(π/n).
+  const double big = radius_ * std::sqrt(pi / (0.5 * n * std::sin(2 * pi / n)));
+  for (int k = 0; k < n; ++k) {
+    const double a = (2.0 * k + 1.0) * pi / n;
+    out.push_back({std::cos(a), std::sin(a), big * std::cos(pi / n)});
+  }
+  return out;
 }
 
 std::string Iris::describe() const {

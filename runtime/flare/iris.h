@@ -29,6 +29,14 @@ public:
   double area() const;
   std::string describe() const;
 
+  // The opening as the intersection of half-planes nx·x + ny·y <= offset: the blades, or for a
+  // circle a regular polygon of `circle_sides` sides with the circle's area (edges within
+  // 1e-4 r of the circle at 256 sides). Cells of the rasterizer are clipped against these.
+  struct HalfPlane {
+    double nx, ny, offset;
+  };
+  std::vector<HalfPlane> half_planes(int circle_sides = 256) const;
+
 private:
   struct Edge {
     double nx, ny; // outward unit normal

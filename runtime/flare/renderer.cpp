@@ -5,6 +5,7 @@
 #include "runtime/flare/renderer.h"
 
 #include "runtime/flare/pupil_density.h"
+#include "runtime/flare/raster.h"
 #include "runtime/flare/rng.h"
 #include "runtime/flare/spectral_weights.h"
 #include "runtime/flare/worker_pool.h"
@@ -212,6 +213,11 @@ std::vector<PathStats> FlareRenderer::survey(const std::vector<std::size_t>& pat
 
 RenderResult FlareRenderer::render(const std::vector<std::size_t>& paths, const Light& light) {
   const auto start = std::chrono::steady_clock::now();
+  if (settings_.method == RenderSettings::Method::Raster) {
+    RenderResult r = render_raster(lens_, settings_, *pool_, survey(paths, light), light);
+    r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    return r;
+  }
   RenderResult result;
   result.paths = survey(paths, light);
   const FilmGeometry& film = settings_.film;

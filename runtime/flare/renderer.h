@@ -21,6 +21,15 @@ class WorkerPool;
 class PupilDensity;
 
 struct RenderSettings {
+  // Random: stratified Monte Carlo samples splatted with a filter (the paper's method).
+  // Raster: a regular grid of rays per path and wavelength whose cells are drawn as polygons
+  // with exact area coverage, clipped exactly by the iris (raster.h): noise-free, seed-free.
+  enum class Method { Random, Raster };
+  Method method = Method::Random;
+  int raster_grid = 128;        // cells per side of the sampling rectangle
+  int raster_wavelengths = 8;   // equal-energy wavelengths per path with a λ input
+  double raster_refine_px = 16; // cells larger than this on the film (pixels²) are subdivided
+  int raster_max_refine = 8;    // ... into at most this many sub-cells a side
   FilmGeometry film;
   Filter filter;
   Iris iris{10.0};

@@ -4,7 +4,9 @@
 
 #include <CLI/CLI.hpp>
 
+#include <cstdlib>
 #include <iostream>
+#include <map>
 
 using namespace polyc::flare;
 
@@ -15,15 +17,25 @@ int main(int argc, char** argv) {
   app.add_option("in", in, "OpenEXR render")->required();
   app.add_option("out", out, "PNG to write")->required();
   app.add_option("--exposure", tone.exposure_ev, "stops over the automatic exposure")->capture_default_str();
-  app.add_option("--percentile", tone.percentile, "luminance percentile the automatic exposure maps to 0.5")
+  app.add_option("--percentile", tone.percentile, "luminance percentile the automatic exposure maps to 1")
       ->capture_default_str();
+  app.add_option("--key", tone.key, "fraction of the light's illuminance that maps to mid-grey")
+      ->capture_default_str();
+  bool automatic = false;
+  app.add_flag("--auto-exposure", automatic,
+               "expose for the percentile instead of relative to the light (the EXR's illuminance attribute)");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     return app.exit(e) == 0 ? 0 : 2;
   }
   try {
-    write_png_preview(out, read_exr(in), tone);
+    std::map<std::string, std::string> meta;
+    const Image image = read_exr(in, &meta);
+    // Renders record the light's illuminance: expose relative to it, as polyflare does.
+    const auto lux = meta.find("illuminance");
+    if (!automatic && lux != meta.end()) tone.light_lux = std::atof(lux->second.c_str());
+    write_png_preview(out, image, tone);
     return 0;
   } catch (const std::exception& e) {
     std::cerr << "flarepng: error: " << e.what() << "\n";

@@ -49,6 +49,9 @@ std::string fmt(const char* f, double v) {
 // Every option, as the user gave it.
 struct Args {
   std::string lens_path, out = "flare.exr", png, light_dir = "0.05,0.03", spectrum = "blackbody:6500";
+  std::string method = "raster";
+  double refine_px = 16;
+  int grid = 128, raster_lambdas = 8, max_refine = 8;
   std::string ghosts = "all", filter = "tent:1", device = "cpu", backend = "jit", stats_csv, band = "380,780", fit;
   double light_distance = 0, illuminance = 1.0, exposure = 0, iris_radius = 0, iris_rotation = NAN;
   double sensor_width = 0, lambda_fixed = 0, degree_tolerance = 0.02, max_radius = 16.0;
@@ -58,7 +61,8 @@ struct Args {
   std::size_t fit_rays = 20000;
   bool reference = false, direct = false, no_ghosts = false, no_png = false, half = false, quiet = false;
   bool progress = false, no_fit = false, front = false, fit_report = false, no_importance = false;
-  bool time_passes = false;
+  bool time_passes = false, auto_exposure = false;
+  double key = 1e-3;
   std::vector<std::string> print_after;
 };
 
@@ -79,6 +83,24 @@ void add_options(CLI::App& app, Args& a) {
                  "illuminance of the light at the lens, lux (the image's luminance is then "
                  "sensor illuminance in lux)")
       ->capture_default_str();
+  app.add_option("--method", a.method,
+                 "raster: a grid of rays per path drawn as exactly clipped polygons (noise-free); "
+                 "random: stratified samples splatted with a filter")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"raster", "random"}));
+  app.add_option("--grid", a.grid, "raster: grid cells per side of each path's sampling rectangle")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 4096));
+  app.add_option("--raster-wavelengths", a.raster_lambdas, "raster: wavelengths per path with a λ input")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 256));
+  app.add_option("--refine", a.refine_px,
+                 "raster: subdivide cells larger than this on the film, pixels² (or folded cells)")
+      ->capture_default_str()
+      ->check(CLI::Range(0.01, 1e9));
+  app.add_option("--max-refine", a.max_refine, "raster: at most this many sub-cells a side (1: no refinement)")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 64));
   app.add_option("--samples,-n", a.samples, "rays per light path (pupil samples × wavelengths per sample)")
       ->capture_default_str();
   app.add_option("--degree,-d", a.degree, "polynomial degree")->capture_default_str();
@@ -123,6 +145,12 @@ void add_options(CLI::App& app, Args& a) {
   app.add_option("--png", a.png, "PNG preview file (default: OUT with .png)");
   app.add_flag("--no-png", a.no_png, "write no PNG preview");
   app.add_option("--exposure", a.exposure, "preview exposure in stops over the automatic one")->capture_default_str();
+  app.add_option("--key", a.key,
+                 "preview: this fraction of the light's illuminance maps to mid-grey (exposure relative to the light)")
+      ->capture_default_str()
+      ->check(CLI::Range(1e-12, 1e6));
+  app.add_flag("--auto-exposure", a.auto_exposure,
+               "preview: expose for the 99.9th percentile of the image instead of relative to the light");
   app.add_flag("--half", a.half, "write half floats (default: 32-bit float)");
   app.add_option("--stats", a.stats_csv, "write per-path statistics as CSV");
   app.add_option("--threads,-j", a.threads, "threads (0: all cores)")->capture_default_str();
@@ -215,6 +243,11 @@ RenderSettings render_settings(const Args& a, const FlareLens& lens, Backend bac
   Iris iris = a.iris_radius > 0 ? Iris(a.iris_radius) : lens.iris();
   rs.iris = Iris(iris.radius(), a.blades >= 0 ? a.blades : iris.blades(),
                  std::isfinite(a.iris_rotation) ? a.iris_rotation : iris.rotation_deg());
+  rs.method = a.method == "raster" ? RenderSettings::Method::Raster : RenderSettings::Method::Random;
+  rs.raster_grid = a.grid;
+  rs.raster_wavelengths = a.raster_lambdas;
+  rs.raster_refine_px = a.refine_px;
+  rs.raster_max_refine = a.max_refine;
   rs.samples = a.samples;
   rs.seed = a.seed;
   rs.threads = a.threads;
@@ -253,7 +286,10 @@ std::map<std::string, std::string> exr_metadata(const Args& a, const FlareLens& 
   const std::string& name = lens.lens().name;
   meta["lens"] = a.lens_path + (name.empty() ? "" : " (" + name + ")");
   meta["light"] = light.describe();
-  meta["samples"] = std::to_string(a.samples) + " per path";
+  meta["samples"] = rs.method == RenderSettings::Method::Raster
+                        ? "raster grid " + std::to_string(a.grid) + "^2, " + std::to_string(a.raster_lambdas) +
+                              " wavelengths, refine > " + fmt("%g", a.refine_px) + " px2"
+                        : std::to_string(a.samples) + " per path";
   meta["paths"] = std::to_string(paths) + (a.direct ? " (with the image path)" : " ghosts");
   meta["evaluator"] = lens.evaluator->describe();
   meta["degree"] = (lens.max_degree > lens.min_degree
@@ -268,6 +304,7 @@ std::map<std::string, std::string> exr_metadata(const Args& a, const FlareLens& 
   meta["sensor"] = fmt("%g", rs.film.sensor_width_mm) + " x " + fmt("%g", rs.film.sensor_height_mm()) + " mm";
   meta["units"] = "linear Rec.709; luminance = sensor illuminance in lux";
   meta["flux"] = fmt("%.6g", result.total_flux()) + " lux mm2 on the sensor";
+  meta["illuminance"] = fmt("%.9g", light.illuminance_lux); // the preview's exposure is relative to it
   meta["software"] = "polyflare (polyc 0.1.0)";
   return meta;
 }
@@ -309,6 +346,8 @@ int run(Args& a) {
     png_file = a.png.empty() ? png_path_for(a.out) : a.png;
     ToneMap tone;
     tone.exposure_ev = a.exposure;
+    tone.light_lux = a.auto_exposure ? 0.0 : light.illuminance_lux;
+    tone.key = a.key;
     write_png_preview(png_file, result.image, tone);
   }
   if (!a.stats_csv.empty()) write_stats_csv(a.stats_csv, result);

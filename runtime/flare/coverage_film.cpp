@@ -1,0 +1,145 @@
+// Edge accumulation: along one row, a directed edge contributes to pixel i the signed area
+// between the edge and the pixel's right side, c(i) = d · mean_t clamp(i + 1 - x(t), 0, 1),
+// d the row height it spans (negative going up). Storing c(i) - c(i - 1) makes a running sum
+// along the row give the coverage; closed polygons sum to their area in every pixel.
+#include "runtime/flare/coverage_film.h"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace polyc::flare {
+namespace {
+
+// Antiderivative of clamp(u, 0, 1).
+double ramp_integral(double u) {
+  if (u <= 0) return 0.0;
+  if (u >= 1) return u - 0.5;
+  return 0.5 * u * u;
+}
+
+// Mean over the segment x from xa to xb of clamp(edge - x, 0, 1), edge = i + 1.
+double mean_cover(double edge, double xa, double xb) {
+  const double w = xb - xa;
+  if (std::abs(w) < 1e-7) return std::clamp(edge - 0.5 * (xa + xb), 0.0, 1.0);
+  return (ramp_integral(edge - xa) - ramp_integral(edge - xb)) / w;
+}
+
+} // namespace
+
+CoverageFilm::CoverageFilm(int width, int height)
+    : width_(width), height_(height), stride_(std::size_t(width) + 1),
+      acc_(3 * (std::size_t(width) + 1) * std::size_t(std::max(height, 0)), 0.0) {
+  if (width <= 0 || height <= 0) throw std::invalid_argument("CoverageFilm: size must be positive");
+}
+
+void CoverageFilm::add_edge(double x0, double y0, double x1, double y1, const std::array<double, 3>& w,
+                            int row_begin, int row_end) {
+  if (y0 == y1) return;
+  double sign = 1.0;
+  if (y0 > y1) std::swap(x0, x1), std::swap(y0, y1), sign = -1.0;
+  const int ra = std::max({static_cast<int>(std::floor(y0)), row_begin, 0});
+  const int rb = std::min({static_cast<int>(std::ceil(y1)), row_end, height_});
+  const double slope = (x1 - x0) / (y1 - y0);
+  for (int r = ra; r < rb; ++r) {
+    const double ya = std::max(y0, double(r)), yb = std::min(y1, double(r + 1));
+    if (!(yb > ya)) continue;
+    const double d = sign * (yb - ya);
+    const double xa = x0 + (ya - y0) * slope, xb = x0 + (yb - y0) * slope;
+    const double lo = std::min(xa, xb), hi = std::max(xa, xb);
+    // Pixels left of `first` are not reached (c = 0); from `last` on, c = d.
+    const int first = std::max(static_cast<int>(std::floor(lo)), 0);
+    const int last = std::clamp(static_cast<int>(std::floor(hi)) + 1, first, width_);
+    if (first >= width_) continue; // entirely right of the frame
+    double* row = &acc_[3 * std::size_t(r) * stride_];
+    double prev = 0.0;
+    for (int i = first; i < last; ++i) {
+      const double c = d * mean_cover(i + 1.0, xa, xb);
+      const double dc = c - prev;
+      prev = c;
+      row[3 * i] += dc * w[0], row[3 * i + 1] += dc * w[1], row[3 * i + 2] += dc * w[2];
+    }
+    const double dc = d - prev;
+    row[3 * last] += dc * w[0], row[3 * last + 1] += dc * w[1], row[3 * last + 2] += dc * w[2];
+  }
+}
+
+void CoverageFilm::add_polygon(const float* xy, int n, const std::array<double, 3>& value, int row_begin,
+                               int row_end) {
+  if (n < 3) return;
+  float ylo = xy[1], yhi = xy[1], xlo = xy[0], xhi = xy[0];
+  for (int k = 1; k < n; ++k) {
+    ylo = std::min(ylo, xy[2 * k + 1]), yhi = std::max(yhi, xy[2 * k + 1]);
+    xlo = std::min(xlo, xy[2 * k]), xhi = std::max(xhi, xy[2 * k]);
+  }
+  if (yhi < std::max(row_begin, 0) || ylo >= std::min(row_end, height_) || xhi < 0 || xlo >= width_) return;
+  const double area = polygon_area(xy, n);
+  // Within one pixel, or degenerate: the whole value lands in that pixel, exactly as coverage would.
+  if (std::floor(xlo) == std::floor(xhi) && std::floor(ylo) == std::floor(yhi)) {
+    add_point(0.5 * (xlo + xhi), 0.5 * (ylo + yhi), value, row_begin, row_end);
+    return;
+  }
+  if (!(std::abs(area) > 1e-9)) {
+    add_point(xy[0], xy[1], value, row_begin, row_end);
+    return;
+  }
+  // Positive orientation (shoelace area > 0) accumulates -area: flip so every polygon adds.
+  const double s = -1.0 / area;
+  const std::array<double, 3> w = {value[0] * s, value[1] * s, value[2] * s};
+  for (int k = 0; k < n; ++k) {
+    const int m = k + 1 == n ? 0 : k + 1;
+    add_edge(xy[2 * k], xy[2 * k + 1], xy[2 * m], xy[2 * m + 1], w, row_begin, row_end);
+  }
+}
+
+void CoverageFilm::add_point(double px, double py, const std::array<double, 3>& value, int row_begin,
+                             int row_end) {
+  if (!(px >= 0 && px < width_ && py >= 0 && py < height_)) return;
+  const int i = static_cast<int>(px), j = static_cast<int>(py);
+  if (j < row_begin || j >= row_end) return;
+  double* a = cell(i, j);
+  double* b = cell(i + 1, j);
+  for (int c = 0; c < 3; ++c) a[c] += value[c], b[c] -= value[c];
+}
+
+Image CoverageFilm::resolve() const {
+  Image out(width_, height_);
+  for (int j = 0; j < height_; ++j) {
+    const double* row = &acc_[3 * std::size_t(j) * stride_];
+    double run[3] = {0, 0, 0};
+    for (int i = 0; i < width_; ++i) {
+      double* p = out.pixel(i, j);
+      for (int c = 0; c < 3; ++c) p[c] = run[c] += row[3 * i + c];
+    }
+  }
+  return out;
+}
+
+double polygon_area(const float* xy, int n) {
+  double a = 0;
+  for (int k = 0; k < n; ++k) {
+    const int m = k + 1 == n ? 0 : k + 1;
+    a += double(xy[2 * k]) * xy[2 * m + 1] - double(xy[2 * m]) * xy[2 * k + 1];
+  }
+  return 0.5 * a;
+}
+
+void clip_half_plane(std::vector<double>& xy, double a, double b, double c) {
+  const std::size_t n = xy.size() / 2;
+  if (n == 0) return;
+  std::vector<double> out;
+  out.reserve(xy.size() + 4);
+  for (std::size_t k = 0; k < n; ++k) {
+    const std::size_t m = k + 1 == n ? 0 : k + 1;
+    const double px = xy[2 * k], py = xy[2 * k + 1], qx = xy[2 * m], qy = xy[2 * m + 1];
+    const double fp = a * px + b * py + c, fq = a * qx + b * qy + c;
+    if (fp <= 0) out.push_back(px), out.push_back(py);
+    if ((fp <= 0) != (fq <= 0)) {
+      const double t = fp / (fp - fq);
+      out.push_back(px + t * (qx - px)), out.push_back(py + t * (qy - py));
+    }
+  }
+  xy.swap(out);
+}
+
+} // namespace polyc::flare

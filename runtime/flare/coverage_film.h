@@ -1,0 +1,46 @@
+// Exact area-coverage rasterization of polygons into the film. Each polygon carries a constant
+// density (value per pixel area); every pixel receives density × (area of polygon ∩ pixel),
+// exactly, whatever the polygon's size. Edges are accumulated as the x-derivative of their
+// coverage per row (O(perimeter), not O(area)); resolve() integrates each row once. Polygons
+// of either orientation add positively, so folded (mirrored) cells need no special case.
+#pragma once
+#include "runtime/flare/film.h"
+
+#include <array>
+#include <vector>
+
+namespace polyc::flare {
+
+class CoverageFilm {
+public:
+  CoverageFilm(int width, int height);
+
+  int width() const { return width_; }
+  int height() const { return height_; }
+  // Polygon xy[0..2n) in continuous pixel coordinates (pixel (i, j) covers [i, i+1) × [j, j+1)),
+  // value = its total (density × its area). Only rows in [row_begin, row_end) are touched, so
+  // threads owning disjoint bands may add the same polygons concurrently. A polygon of
+  // (near-)zero area deposits its value at the pixel of its first vertex.
+  void add_polygon(const float* xy, int n, const std::array<double, 3>& value, int row_begin, int row_end);
+  // The whole value at the pixel containing (px, py), if that pixel is in the band.
+  void add_point(double px, double py, const std::array<double, 3>& value, int row_begin, int row_end);
+
+  Image resolve() const;
+
+private:
+  void add_edge(double x0, double y0, double x1, double y1, const std::array<double, 3>& w, int row_begin,
+                int row_end);
+  double* cell(int col, int row) { return &acc_[3 * (std::size_t(row) * stride_ + std::size_t(col))]; }
+  int width_, height_;
+  std::size_t stride_; // width + 1: column `width` absorbs what lies right of the frame
+  std::vector<double> acc_;
+};
+
+// Signed (shoelace) area of a polygon given as x, y pairs.
+double polygon_area(const float* xy, int n);
+
+// Clips a convex or non-convex polygon in place to the half-plane a·x + b·y + c <= 0
+// (Sutherland–Hodgman step). xy holds x, y pairs.
+void clip_half_plane(std::vector<double>& xy, double a, double b, double c);
+
+} // namespace polyc::flare

@@ -1,0 +1,361 @@
+// The grid rasterizer (raster.h). Work items are (path, wavelength); each evaluates its vertex
+// grid, clips its triangles and emits film polygons; a round of items is then drawn into the
+// CoverageFilm by bands of rows, items in order, so every pixel sums in the same order.
+#include "runtime/flare/raster.h"
+
+#include "runtime/flare/coverage_film.h"
+#include "runtime/flare/spectral_weights.h"
+#include "runtime/flare/worker_pool.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <numbers>
+
+namespace polyc::flare {
+namespace {
+
+constexpr std::size_t kBatch = 4096; // rays per evaluator call
+
+// One constraint region (entrance disc, or the iris at one stop pass) as half-planes in the
+// plane of its positions, with the radius of a circle inside all of them for the quick test.
+struct Region {
+  std::vector<Iris::HalfPlane> planes;
+  double cx = 0, cy = 0, inner2 = 0;
+};
+
+Region make_region(std::vector<Iris::HalfPlane> planes, double cx, double cy) {
+  Region r;
+  r.cx = cx, r.cy = cy;
+  double inner = INFINITY;
+  for (Iris::HalfPlane& h : planes) {
+    h.offset += h.nx * cx + h.ny * cy; // planes about (cx, cy)
+    inner = std::min(inner, h.offset - h.nx * cx - h.ny * cy);
+  }
+  r.inner2 = inner * inner * (1 - 1e-9);
+  r.planes = std::move(planes);
+  return r;
+}
+
+// The path's values at a grid of entrance points, stored per vertex.
+struct VertexGrid {
+  int nx = 0, ny = 0; // vertices a side
+  std::vector<float> ex, ey, fx, fy, w, sx[kMaxStopPasses], sy[kMaxStopPasses];
+  std::vector<std::uint8_t> valid;
+  void resize(std::size_t n) {
+    for (auto* v : {&ex, &ey, &fx, &fy, &w}) v->resize(n);
+    for (int p = 0; p < kMaxStopPasses; ++p) sx[p].resize(n), sy[p].resize(n);
+    valid.resize(n);
+  }
+};
+
+// Evaluator buffers of one worker.
+struct Buffers {
+  Buffers() {
+    for (auto* v : {&x, &y, &dx, &dy, &lambda, &sx, &sy, &t, &s0x, &s0y, &s1x, &s1y, &s2x, &s2y}) v->resize(kBatch);
+    valid.resize(kBatch);
+  }
+  std::vector<float> x, y, dx, dy, lambda, sx, sy, t, s0x, s0y, s1x, s1y, s2x, s2y;
+  std::vector<std::uint8_t> valid;
+  std::vector<double> poly, scratch;
+};
+
+struct Poly {
+  std::uint32_t first; // vertex index into ItemResult::xy / 2
+  std::uint32_t n;
+  float y0, y1; // row span, for the band test
+  std::array<double, 3> value;
+};
+
+struct ItemResult {
+  std::vector<float> xy;
+  std::vector<Poly> polys;
+  std::uint64_t rays = 0, cells = 0, lit = 0, landed = 0;
+  double flux = 0; // lux · mm²
+};
+
+struct Item {
+  std::size_t plan; // index into the survey
+  int lambda;       // wavelength index
+};
+
+class ItemRasterizer {
+public:
+  ItemRasterizer(const PathEvaluator& lens, const RenderSettings& rs, const Light& light, const PathStats& st,
+                 const Region& disc, const Region& iris, int passes, double nm, std::array<double, 3> rgb, double y,
+                 Buffers& buf, ItemResult& out)
+      : lens_(lens), rs_(rs), light_(light), st_(st), disc_(disc), iris_(iris), passes_(passes), nm_(float(nm)),
+        rgb_(rgb), y_(y), buf_(buf), out_(out) {}
+
+  void run() {
+    const int g = std::max(1, rs_.raster_grid);
+    VertexGrid grid;
+    evaluate(grid, st_.rect_x0, st_.rect_y0, st_.rect_x1, st_.rect_y1, g, g);
+    struct Refine {
+      int i, j, s;
+    };
+    std::vector<Refine> refine;
+    const double limit = std::max(rs_.raster_refine_px, 1e-3);
+    for (int j = 0; j < g; ++j)
+      for (int i = 0; i < g; ++i) {
+        const int v00 = j * (g + 1) + i, v10 = v00 + 1, v01 = v00 + g + 1, v11 = v01 + 1;
+        if (!(grid.valid[v00] && grid.valid[v10] && grid.valid[v01] && grid.valid[v11])) continue;
+        ++out_.cells;
+        if (rs_.raster_max_refine > 1 && may_pass(grid, {v00, v10, v11, v01})) {
+          const double a1 = signed_area(grid, v00, v10, v11), a2 = signed_area(grid, v00, v11, v01);
+          const double area = std::abs(a1) + std::abs(a2);
+          const bool fold = (a1 > 0) != (a2 > 0) && std::min(std::abs(a1), std::abs(a2)) > 1e-3;
+          if (area > limit || fold) {
+            const int s = std::clamp(static_cast<int>(std::ceil(std::sqrt(area / limit))), 2, rs_.raster_max_refine);
+            refine.push_back({i, j, s});
+            continue;
+          }
+        }
+        cell(grid, v00, v10, v11, v01);
+      }
+    const double cw = (st_.rect_x1 - st_.rect_x0) / g, ch = (st_.rect_y1 - st_.rect_y0) / g;
+    for (const Refine& r : refine) {
+      VertexGrid sub;
+      const double x0 = st_.rect_x0 + r.i * cw, y0 = st_.rect_y0 + r.j * ch;
+      evaluate(sub, x0, y0, x0 + cw, y0 + ch, r.s, r.s);
+      for (int j = 0; j < r.s; ++j)
+        for (int i = 0; i < r.s; ++i) {
+          const int v00 = j * (r.s + 1) + i, v10 = v00 + 1, v01 = v00 + r.s + 1, v11 = v01 + 1;
+          if (sub.valid[v00] && sub.valid[v10] && sub.valid[v01] && sub.valid[v11]) cell(sub, v00, v10, v11, v01);
+        }
+    }
+  }
+
+private:
+  // Vertices (nx + 1) × (ny + 1) over [x0, x1] × [y0, y1].
+  void evaluate(VertexGrid& grid, double x0, double y0, double x1, double y1, int cx, int cy) {
+    grid.nx = cx + 1, grid.ny = cy + 1;
+    const std::size_t total = std::size_t(grid.nx) * grid.ny;
+    grid.resize(total);
+    const FilmGeometry& film = rs_.film;
+    PathOutputs o;
+    o.sensor_x = buf_.sx.data(), o.sensor_y = buf_.sy.data(), o.transmittance = buf_.t.data();
+    o.stop_x[0] = buf_.s0x.data(), o.stop_y[0] = buf_.s0y.data();
+    o.stop_x[1] = buf_.s1x.data(), o.stop_y[1] = buf_.s1y.data();
+    o.stop_x[2] = buf_.s2x.data(), o.stop_y[2] = buf_.s2y.data();
+    o.valid = buf_.valid.data();
+    for (std::size_t begin = 0; begin < total; begin += kBatch) {
+      const std::size_t n = std::min(kBatch, total - begin);
+      std::vector<float> irr(n);
+      for (std::size_t k = 0; k < n; ++k) {
+        const std::size_t v = begin + k;
+        const double px = x0 + (x1 - x0) * double(v % grid.nx) / cx;
+        const double py = y0 + (y1 - y0) * double(v / grid.nx) / cy;
+        const Light::EntranceRay r = light_.ray_at(px, py);
+        buf_.x[k] = float(px), buf_.y[k] = float(py), buf_.dx[k] = float(r.dx), buf_.dy[k] = float(r.dy);
+        buf_.lambda[k] = nm_;
+        irr[k] = float(r.irradiance_factor);
+      }
+      lens_.evaluate(st_.path, {n, buf_.x.data(), buf_.y.data(), buf_.dx.data(), buf_.dy.data(), buf_.lambda.data()},
+                     o);
+      for (std::size_t k = 0; k < n; ++k) {
+        const std::size_t v = begin + k;
+        grid.ex[v] = buf_.x[k], grid.ey[v] = buf_.y[k];
+        grid.fx[v] = float(film.column(o.sensor_x[k])), grid.fy[v] = float(film.row(o.sensor_y[k]));
+        grid.w[v] = std::max(0.0f, o.transmittance[k]) * irr[k];
+        bool ok = o.valid[k] && std::isfinite(grid.fx[v]) && std::isfinite(grid.fy[v]) && std::isfinite(grid.w[v]);
+        for (int p = 0; p < passes_; ++p) {
+          grid.sx[p][v] = o.stop_x[p][k], grid.sy[p][v] = o.stop_y[p][k];
+          ok = ok && std::isfinite(o.stop_x[p][k]) && std::isfinite(o.stop_y[p][k]);
+        }
+        grid.valid[v] = ok;
+      }
+    }
+    out_.rays += total;
+  }
+
+  static double signed_area(const VertexGrid& g, int a, int b, int c) {
+    return 0.5 * ((double(g.fx[b]) - g.fx[a]) * (double(g.fy[c]) - g.fy[a]) -
+                  (double(g.fx[c]) - g.fx[a]) * (double(g.fy[b]) - g.fy[a]));
+  }
+
+  // False when some region's half-plane has every vertex of the cell outside it.
+  bool may_pass(const VertexGrid& g, std::array<int, 4> v) const {
+    auto check = [&](const Region& r, const std::vector<float>& px, const std::vector<float>& py) {
+      bool inside = true;
+      for (int k : v) {
+        const double dx = px[k] - r.cx, dy = py[k] - r.cy;
+        inside = inside && dx * dx + dy * dy <= r.inner2;
+      }
+      if (inside) return true;
+      for (const Iris::HalfPlane& h : r.planes) {
+        bool out = true;
+        for (int k : v) out = out && h.nx * px[k] + h.ny * py[k] > h.offset;
+        if (out) return false;
+      }
+      return true;
+    };
+    if (!check(disc_, g.ex, g.ey)) return false;
+    for (int p = 0; p < passes_; ++p)
+      if (!check(iris_, g.sx[p], g.sy[p])) return false;
+    return true;
+  }
+
+  void cell(const VertexGrid& g, int v00, int v10, int v11, int v01) {
+    triangle(g, v00, v10, v11);
+    triangle(g, v00, v11, v01);
+  }
+
+  // Clips the parameter triangle (0,0), (1,0), (0,1) by `r` for positions at vertices a, b, c.
+  // False when nothing is left.
+  bool clip(const Region& r, const std::vector<float>& px, const std::vector<float>& py, int a, int b, int c) {
+    bool inside = true;
+    for (int k : {a, b, c}) {
+      const double dx = px[k] - r.cx, dy = py[k] - r.cy;
+      inside = inside && dx * dx + dy * dy <= r.inner2;
+    }
+    if (inside) return true;
+    for (const Iris::HalfPlane& h : r.planes) {
+      const double fa = h.nx * px[a] + h.ny * py[a] - h.offset;
+      const double fb = h.nx * px[b] + h.ny * py[b] - h.offset;
+      const double fc = h.nx * px[c] + h.ny * py[c] - h.offset;
+      if (fa <= 0 && fb <= 0 && fc <= 0) continue;
+      if (fa > 0 && fb > 0 && fc > 0) return false;
+      // Affine in the parameters (s, t): f = fa + s (fb - fa) + t (fc - fa).
+      clip_half_plane(buf_.poly, fb - fa, fc - fa, fa);
+      if (buf_.poly.size() < 6) return false;
+    }
+    return true;
+  }
+
+  void triangle(const VertexGrid& g, int a, int b, int c) {
+    buf_.poly.assign({0.0, 0.0, 1.0, 0.0, 0.0, 1.0});
+    if (!clip(disc_, g.ex, g.ey, a, b, c)) return;
+    for (int p = 0; p < passes_; ++p)
+      if (!clip(iris_, g.sx[p], g.sy[p], a, b, c)) return;
+    const std::vector<double>& q = buf_.poly;
+    const int n = int(q.size() / 2);
+    // Parameter-space area and centroid of what passes.
+    double area = 0, cs = 0, ct = 0;
+    for (int k = 0; k < n; ++k) {
+      const int m = k + 1 == n ? 0 : k + 1;
+      const double cr = q[2 * k] * q[2 * m + 1] - q[2 * m] * q[2 * k + 1];
+      area += cr, cs += (q[2 * k] + q[2 * m]) * cr, ct += (q[2 * k + 1] + q[2 * m + 1]) * cr;
+    }
+    area *= 0.5;
+    if (!(area > 1e-12)) return;
+    cs /= 6 * area, ct /= 6 * area;
+    // ∫ T·irradiance over the entrance area: the affine interpolant at the centroid times the area.
+    const double w = g.w[a] + cs * (g.w[b] - g.w[a]) + ct * (g.w[c] - g.w[a]);
+    const double ent = std::abs((double(g.ex[b]) - g.ex[a]) * (double(g.ey[c]) - g.ey[a]) -
+                                (double(g.ex[c]) - g.ex[a]) * (double(g.ey[b]) - g.ey[a]));
+    const double energy = w * ent * area; // mm² · T · irradiance factor
+    if (!(energy > 0)) return;
+    ++out_.lit;
+    Poly poly;
+    poly.first = std::uint32_t(out_.xy.size() / 2);
+    poly.n = std::uint32_t(n);
+    poly.y0 = INFINITY, poly.y1 = -INFINITY;
+    float xlo = INFINITY, xhi = -INFINITY;
+    const double fx = g.fx[a], fy = g.fy[a], ux = g.fx[b] - fx, uy = g.fy[b] - fy, vx = g.fx[c] - fx,
+                 vy = g.fy[c] - fy;
+    for (int k = 0; k < n; ++k) {
+      const float X = float(fx + q[2 * k] * ux + q[2 * k + 1] * vx), Y = float(fy + q[2 * k] * uy + q[2 * k + 1] * vy);
+      out_.xy.push_back(X), out_.xy.push_back(Y);
+      poly.y0 = std::min(poly.y0, Y), poly.y1 = std::max(poly.y1, Y);
+      xlo = std::min(xlo, X), xhi = std::max(xhi, X);
+    }
+    const double X = fx + cs * ux + ct * vx, Y = fy + cs * uy + ct * vy;
+    if (X >= 0 && X < rs_.film.width && Y >= 0 && Y < rs_.film.height) {
+      ++out_.landed;
+      out_.flux += energy * y_;
+    }
+    if (xhi < 0 || xlo >= rs_.film.width || poly.y1 < 0 || poly.y0 >= rs_.film.height) {
+      out_.xy.resize(2 * poly.first); // off the frame: nothing to draw
+      return;
+    }
+    for (int k = 0; k < 3; ++k) poly.value[k] = energy * rgb_[k];
+    out_.polys.push_back(poly);
+  }
+
+  const PathEvaluator& lens_;
+  const RenderSettings& rs_;
+  const Light& light_;
+  const PathStats& st_;
+  const Region &disc_, &iris_;
+  int passes_;
+  float nm_;
+  std::array<double, 3> rgb_;
+  double y_;
+  Buffers& buf_;
+  ItemResult& out_;
+};
+
+} // namespace
+
+RenderResult render_raster(const PathEvaluator& lens, const RenderSettings& rs, WorkerPool& pool,
+                           std::vector<PathStats> survey, const Light& light) {
+  const auto start = std::chrono::steady_clock::now();
+  RenderResult result;
+  result.paths = std::move(survey);
+  const FilmGeometry& film = rs.film;
+  const SpectralWeights spectral(light.spectrum, light.illuminance_lux);
+  const Region iris = make_region(rs.iris.half_planes(), 0.0, 0.0);
+  const int lambdas = std::clamp(rs.raster_wavelengths, 1, 256);
+
+  std::vector<Item> items;
+  for (std::size_t k = 0; k < result.paths.size(); ++k) {
+    const int n = lens.path(result.paths[k].path).uses_wavelength ? lambdas : 1;
+    for (int l = 0; l < n; ++l) items.push_back({k, l});
+  }
+  std::vector<Buffers> buffers(std::size_t(pool.size()));
+  const std::size_t round = std::max<std::size_t>(16, 8 * std::size_t(pool.size()));
+  std::vector<ItemResult> slots(round);
+  CoverageFilm cover(film.width, film.height);
+  const double pixel_area = film.pixel_area_mm2();
+  const int bands = 4 * pool.size();
+
+  auto run_item = [&](const Item& it, ItemResult& res, Buffers& buf) {
+    res = ItemResult{};
+    const PathStats& st = result.paths[it.plan];
+    const PathInfo& info = lens.path(st.path);
+    const EntranceDisc d = rs.entrance ? *rs.entrance : lens.entrance(st.path);
+    const Region disc = make_region(Iris(d.radius).half_planes(), d.center_x, d.center_y);
+    double nm = spectral.midpoint_nm(), y = spectral.fixed_y(), k = 1;
+    std::array<double, 3> rgb = spectral.fixed_rgb();
+    if (info.uses_wavelength) {
+      // One wavelength per equal-energy part of the spectrum, at its middle, carrying the part's
+      // mean colour (so the colours sum to the spectrum's exactly, whatever the count).
+      constexpr int kSub = 64;
+      nm = spectral.sample((it.lambda + 0.5) / lambdas).nm, y = 0, rgb = {0, 0, 0};
+      for (int q = 0; q < kSub; ++q) {
+        const SpectralWeights::Entry e = spectral.sample((it.lambda + (q + 0.5) / kSub) / lambdas);
+        y += e.y / kSub;
+        for (int c = 0; c < 3; ++c) rgb[c] += e.rgb[c] / kSub;
+      }
+      k = lambdas;
+    }
+    for (double& c : rgb) c /= k * pixel_area;
+    ItemRasterizer(lens, rs, light, st, disc, iris, info.stop_passes, nm, rgb, y / k, buf, res).run();
+  };
+
+  for (std::size_t begin = 0; begin < items.size(); begin += round) {
+    const std::size_t count = std::min(round, items.size() - begin);
+    pool.run(count, [&](std::size_t k, int worker) { run_item(items[begin + k], slots[k], buffers[worker]); });
+    pool.run(std::size_t(bands), [&](std::size_t b, int) {
+      const int row0 = int(std::int64_t(b) * film.height / bands), row1 = int(std::int64_t(b + 1) * film.height / bands);
+      for (std::size_t k = 0; k < count; ++k)
+        for (const Poly& p : slots[k].polys)
+          if (p.y1 >= row0 && p.y0 < row1) cover.add_polygon(&slots[k].xy[2 * p.first], int(p.n), p.value, row0, row1);
+    });
+    for (std::size_t k = 0; k < count; ++k) {
+      PathStats& st = result.paths[items[begin + k].plan];
+      st.samples += slots[k].rays;
+      st.rays += slots[k].rays;
+      st.through += slots[k].lit;
+      st.passed += slots[k].landed;
+      st.flux += slots[k].flux;
+      result.rays += slots[k].rays;
+    }
+  }
+  result.image = cover.resolve();
+  result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return result;
+}
+
+} // namespace polyc::flare

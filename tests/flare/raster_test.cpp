@@ -1,0 +1,220 @@
+// The grid rasterizer (raster.h) and its exact-coverage film: polygon coverage against
+// analytic areas, iris clipping of a cell exactly, energy against closed form and the random
+// renderer, folded cells, determinism, and a real lens against exact tracing.
+#include "runtime/flare/coverage_film.h"
+#include "runtime/flare/renderer.h"
+#include "synthetic_lens.h"
+#include "tools/polyflare/flare_lens.h"
+
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <numbers>
+
+using namespace polyc::flare;
+using namespace polyc::flare::test;
+
+namespace {
+
+RenderSettings raster_settings(int grid = 32) {
+  RenderSettings s;
+  s.film.width = 360, s.film.height = 240, s.film.sensor_width_mm = 36.0; // 0.1 mm pixels
+  s.iris = Iris(10.0);
+  s.method = RenderSettings::Method::Raster;
+  s.raster_grid = grid;
+  s.threads = 2;
+  return s;
+}
+
+Light white_light(double dx = 0.0, double dy = 0.0) {
+  Light l;
+  l.dx = dx, l.dy = dy;
+  l.spectrum = Spectrum::blackbody(6504);
+  return l;
+}
+
+double luminance_flux(const Image& im, const FilmGeometry& film) {
+  const auto s = im.sum();
+  return (0.2126 * s[0] + 0.7152 * s[1] + 0.0722 * s[2]) * film.pixel_area_mm2();
+}
+
+Image binned(const Image& im, int b) {
+  Image out(im.width() / b, im.height() / b);
+  for (int j = 0; j < out.height() * b; ++j)
+    for (int i = 0; i < out.width() * b; ++i)
+      for (int c = 0; c < 3; ++c) out.pixel(i / b, j / b)[c] += im.pixel(i, j)[c];
+  return out;
+}
+
+// sensor_x = k (x - x³ / (3 c²)) folds at |x| = c (the Jacobian changes sign): a caustic line.
+class FoldedLens : public PathEvaluator {
+public:
+  FoldedLens() {
+    info_.name = "ghost_1_2";
+    info_.stop_passes = 1;
+  }
+  std::size_t path_count() const override { return 1; }
+  const PathInfo& path(std::size_t) const override { return info_; }
+  EntranceDisc entrance(std::size_t) const override { return {0, 0, 20}; }
+  std::string describe() const override { return "folded"; }
+  void evaluate(std::size_t, const RayBatch& r, const PathOutputs& o) const override {
+    for (std::size_t k = 0; k < r.count; ++k) {
+      const double x = r.x[k];
+      o.sensor_x[k] = float(-0.8 * (x - x * x * x / (3 * 25.0)));
+      o.sensor_y[k] = float(-0.5 * r.y[k]);
+      o.stop_x[0][k] = r.x[k], o.stop_y[0][k] = r.y[k];
+      o.transmittance[k] = 0.01f;
+      o.valid[k] = 1;
+    }
+  }
+
+private:
+  PathInfo info_;
+};
+
+} // namespace
+
+TEST_CASE("Coverage film: every pixel gets its exact share of a polygon's area", "[raster]") {
+  CoverageFilm film(8, 6);
+  // The square [0.5, 2.5] × [0.25, 1.25], value 2 (density 1 per pixel²).
+  const float square[] = {0.5f, 0.25f, 2.5f, 0.25f, 2.5f, 1.25f, 0.5f, 1.25f};
+  film.add_polygon(square, 4, {2.0, 4.0, 0.0}, 0, 6);
+  // The same triangle clockwise (a folded cell): it adds, it does not cancel.
+  const float tri[] = {4.0f, 1.0f, 4.0f, 5.0f, 7.0f, 1.0f};
+  film.add_polygon(tri, 3, {6.0, 0.0, 0.0}, 0, 6);
+  const Image im = film.resolve();
+  CHECK(im.pixel(0, 0)[0] == Approx(0.5 * 0.75));
+  CHECK(im.pixel(1, 0)[0] == Approx(0.75));
+  CHECK(im.pixel(2, 0)[0] == Approx(0.5 * 0.75));
+  CHECK(im.pixel(1, 1)[0] == Approx(0.25));
+  CHECK(im.pixel(1, 1)[1] == Approx(0.5));
+  CHECK(im.pixel(4, 1)[0] == Approx(1.0));              // inside the triangle (density 1)
+  CHECK(im.pixel(6, 1)[0] == Approx(0.625)); // left of the hypotenuse x = 7 - 0.75 (y - 1)
+  double total = 0, least = 0;
+  for (double v : im.data()) total += v, least = std::min(least, v);
+  CHECK(total == Approx(2.0 + 4.0 + 6.0));
+  CHECK(least > -1e-12);
+
+  // A hexagon partly off the frame keeps exactly its area inside it.
+  CoverageFilm big(20, 20);
+  std::vector<float> hex;
+  for (int k = 0; k < 6; ++k)
+    hex.push_back(float(2 + 7 * std::cos(k * std::numbers::pi / 3))),
+        hex.push_back(float(10 + 7 * std::sin(k * std::numbers::pi / 3)));
+  const double area = polygon_area(hex.data(), 6);
+  big.add_polygon(hex.data(), 6, {area, 0, 0}, 0, 20);
+  double inside = 0;
+  for (int j = 0; j < 20; ++j)
+    for (int i = 0; i < 20; ++i) inside += big.resolve().pixel(i, j)[0];
+  // The part with x >= 0 of the hexagon centred at x = 2 (circumradius 7): area minus the
+  // cap x < 0, a trapezoid between x = -5 and 0 (half-height 7 sin 60° at x = -1.5 ... cut).
+  std::vector<double> cut(hex.begin(), hex.end());
+  clip_half_plane(cut, -1.0, 0.0, 0.0); // keep x >= 0
+  std::vector<float> cf(cut.begin(), cut.end());
+  CHECK(inside == Approx(std::abs(polygon_area(cf.data(), int(cf.size() / 2)))).epsilon(1e-6));
+}
+
+TEST_CASE("Raster: the iris clips a cell exactly (one cell, analytic polygon areas)", "[raster]") {
+  // Stop = entrance position, T = 0.01: the film flux is T × (the iris's area), whatever the grid.
+  LinearPath p = simple_ghost("ghost_1_2");
+  SyntheticLens lens({p});
+  for (int blades : {0, 5, 6}) {
+    for (int grid : {1, 3}) {
+      RenderSettings s = raster_settings(grid);
+      s.iris = Iris(8.0, blades, 10.0);
+      const RenderResult r = FlareRenderer(lens, s).render({0}, white_light());
+      const double expected = 0.01 * s.iris.area();
+      CHECK(r.paths[0].flux == Approx(expected).epsilon(blades == 0 ? 2e-4 : 1e-5));
+      CHECK(luminance_flux(r.image, s.film) == Approx(expected).epsilon(blades == 0 ? 2e-4 : 1e-5));
+    }
+  }
+  // Three stop passes: the second (2.5 ×) limits the entrance radius to 4 mm.
+  LinearPath q = simple_ghost("ghost_1_2", 3);
+  q.s[0] = 1.0, q.s[1] = 2.5, q.s[2] = 1.25;
+  SyntheticLens three({q});
+  const RenderResult r = FlareRenderer(three, raster_settings(4)).render({0}, white_light());
+  CHECK(r.total_flux() == Approx(0.01 * std::numbers::pi * 16.0).epsilon(2e-4));
+}
+
+TEST_CASE("Raster: energy as closed form and as the random renderer", "[raster]") {
+  LinearPath p = simple_ghost("ghost_1_2");
+  p.s[0] = 2.0;
+  p.t1 = 0.004; // T grows to the rim: the flux integrates T over the disc
+  p.info.uses_wavelength = true;
+  p.chroma = 0.02;
+  SyntheticLens lens({p});
+  const Light light = white_light(0.05, -0.02);
+  const double dz = std::sqrt(1 - 0.05 * 0.05 - 0.02 * 0.02);
+  // ∫_{ρ<5} (t0 + t1 ρ²/400) dA = π 25 t0 + t1 2π 5⁴ / (4 · 400).
+  const double expected = dz * (0.01 * std::numbers::pi * 25 + 0.004 * 2 * std::numbers::pi * 625 / 1600);
+  RenderSettings s = raster_settings(24);
+  const RenderResult raster = FlareRenderer(lens, s).render({0}, light);
+  s.method = RenderSettings::Method::Random;
+  s.samples = 1 << 16;
+  const RenderResult random = FlareRenderer(lens, s).render({0}, light);
+  CHECK(raster.total_flux() == Approx(expected).epsilon(1e-3));
+  CHECK(luminance_flux(raster.image, s.film) == Approx(expected).epsilon(1e-3));
+  CHECK(random.total_flux() == Approx(expected).epsilon(5e-3));
+  // Same picture in 8 × 8 pixel bins: what differs is the random render's noise and filter
+  // blur, and the raster's 8 discrete wavelengths (steps of 10 px in the dispersed rim).
+  CHECK(relative_l1(binned(random.image, 8), binned(raster.image, 8)) < 0.05);
+}
+
+TEST_CASE("Raster: two renders with different seeds and thread counts are identical", "[raster]") {
+  LinearPath p = simple_ghost("ghost_1_2");
+  p.s[0] = 2.0;
+  p.info.uses_wavelength = true;
+  p.chroma = 0.01;
+  LinearPath q = simple_ghost("ghost_2_3", 3);
+  q.m = 0.9, q.s[1] = 1.5;
+  SyntheticLens lens({p, q});
+  RenderSettings s = raster_settings(16);
+  s.iris = Iris(10.0, 7, 3.0);
+  s.seed = 1;
+  const RenderResult a = FlareRenderer(lens, s).render({0, 1}, white_light(0.02, 0.01));
+  s.seed = 987654321;
+  s.threads = 1;
+  const RenderResult b = FlareRenderer(lens, s).render({0, 1}, white_light(0.02, 0.01));
+  REQUIRE(a.image.data().size() == b.image.data().size());
+  CHECK(a.image.data() == b.image.data());
+  CHECK(a.total_flux() > 0);
+}
+
+TEST_CASE("Raster: folded cells (a caustic inside the grid) keep the energy", "[raster]") {
+  FoldedLens lens;
+  for (int grid : {7, 64}) {
+    RenderSettings s = raster_settings(grid);
+    s.iris = Iris(10.0, 6, 0.0);
+    const RenderResult r = FlareRenderer(lens, s).render({0}, white_light());
+    CHECK(r.total_flux() == Approx(0.01 * s.iris.area()).epsilon(1e-5));
+    double least = 0;
+    for (double v : r.image.data()) least = std::min(least, v);
+    CHECK(least > -1e-9); // mirrored cells add positively
+    // Exact tracing of the fold: the illuminance in the column at sensor x is
+    // Σ over the preimages |dx/dsensor|; compare the column sums with the random renderer.
+    s.method = RenderSettings::Method::Random;
+    s.samples = 1 << 18;
+    const RenderResult ref = FlareRenderer(lens, s).render({0}, white_light());
+    CHECK(luminance_flux(r.image, s.film) == Approx(luminance_flux(ref.image, s.film)).epsilon(5e-3));
+  }
+}
+
+TEST_CASE("Raster: tessar ghost flux against exact tracing", "[raster][polyflare]") {
+  // ghost 2-5 is within 1 % of exact at degree 5 (polyflare_test): the raster keeps that.
+  using namespace polyc::flare::tool;
+  FlareLensOptions o;
+  o.degree = 5;
+  o.ghost_list = {{2, 5}};
+  auto poly = load_flare_lens(std::string(POLYC_SOURCE_DIR) + "/lenses/brendel-tessar.lens", o);
+  o.backend = Backend::reference;
+  auto exact = load_flare_lens(std::string(POLYC_SOURCE_DIR) + "/lenses/brendel-tessar.lens", o);
+  RenderSettings s = raster_settings(48);
+  s.film.width = 180, s.film.height = 120, s.film.sensor_width_mm = poly->lens().sensor.width;
+  s.iris = poly->iris();
+  Light l;
+  l.dx = 0.05, l.dy = 0.03;
+  const RenderResult a = FlareRenderer(*poly->evaluator, s).render({0}, l);
+  const RenderResult b = FlareRenderer(*exact->evaluator, s).render({0}, l);
+  CHECK(a.total_flux() == Approx(b.total_flux()).epsilon(0.01));
+  CHECK(relative_l1(a.image, b.image) < 0.05);
+}
