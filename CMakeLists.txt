@@ -34,6 +34,8 @@ pkg_check_modules(LLVMSPIRV REQUIRED IMPORTED_TARGET LLVMSPIRVLib)  # SPIR-V wri
 find_package(OpenCL REQUIRED)                    # ICD loader for the PoCL executor
 find_package(OpenEXR 3 REQUIRED CONFIG)          # HDR output of the flare renderer
 find_package(PNG REQUIRED)                       # tone-mapped previews
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(FFTW3 REQUIRED IMPORTED_TARGET fftw3) # the flare's starburst (diffraction by the iris)
 find_package(CLI11 REQUIRED CONFIG)              # command-line parsing in tools/
 find_package(Catch2 2 REQUIRED CONFIG)           # unit tests
 find_package(Threads REQUIRED)

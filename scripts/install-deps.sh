@@ -5,7 +5,7 @@ packages=(
   cmake ninja-build g++ clang-15 lld-15 python3
   llvm-15-dev llvm-15-tools libllvmspirvlib-15-dev spirv-tools
   pocl-opencl-icd ocl-icd-opencl-dev opencl-headers clinfo
-  libopenexr-dev openexr libpng-dev catch2 libcli11-dev zlib1g-dev libzstd-dev
+  libopenexr-dev openexr libpng-dev libfftw3-dev pkg-config catch2 libcli11-dev zlib1g-dev libzstd-dev
   clang-14 libclang-rt-14-dev clang-format
 )
 missing=()

@@ -14,9 +14,10 @@ add_library(polyc_flare STATIC
   raster.cpp
   renderer.cpp
   spectral_weights.cpp
+  starburst.cpp
   spectrum.cpp
   worker_pool.cpp)
 target_include_directories(polyc_flare PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(polyc_flare
   PUBLIC polyc_runtime Threads::Threads
-  PRIVATE OpenEXR::OpenEXR PNG::PNG polyc_warnings)
+  PRIVATE OpenEXR::OpenEXR PNG::PNG PkgConfig::FFTW3 polyc_warnings)

@@ -47,6 +47,20 @@ void CoverageFilm::add_edge(double x0, double y0, double x1, double y1, const st
     const double d = sign * (yb - ya);
     const double xa = x0 + (ya - y0) * slope, xb = x0 + (yb - y0) * slope;
     const double lo = std::min(xa, xb), hi = std::max(xa, xb);
+    const double flo = std::floor(lo);
+    if (flo == std::floor(hi)) { // within one column (the common case): c = d (i + 1 - mean x)
+      if (flo >= width_) continue;
+      double* row = &acc_[3 * std::size_t(r) * stride_];
+      if (flo < 0) {
+        row[0] += d * w[0], row[1] += d * w[1], row[2] += d * w[2];
+        continue;
+      }
+      const int i = static_cast<int>(flo);
+      const double c = d * (flo + 1.0 - 0.5 * (xa + xb)), rest = d - c;
+      row[3 * i] += c * w[0], row[3 * i + 1] += c * w[1], row[3 * i + 2] += c * w[2];
+      row[3 * i + 3] += rest * w[0], row[3 * i + 4] += rest * w[1], row[3 * i + 5] += rest * w[2];
+      continue;
+    }
     // Pixels left of `first` are not reached (c = 0); from `last` on, c = d.
     const int first = std::max(static_cast<int>(std::floor(lo)), 0);
     const int last = std::clamp(static_cast<int>(std::floor(hi)) + 1, first, width_);
@@ -127,8 +141,8 @@ double polygon_area(const float* xy, int n) {
 void clip_half_plane(std::vector<double>& xy, double a, double b, double c) {
   const std::size_t n = xy.size() / 2;
   if (n == 0) return;
-  std::vector<double> out;
-  out.reserve(xy.size() + 4);
+  thread_local std::vector<double> out; // swapped with xy: no allocation once warm
+  out.clear();
   for (std::size_t k = 0; k < n; ++k) {
     const std::size_t m = k + 1 == n ? 0 : k + 1;
     const double px = xy[2 * k], py = xy[2 * k + 1], qx = xy[2 * m], qy = xy[2 * m + 1];

@@ -52,12 +52,13 @@ struct VertexGrid {
 // Evaluator buffers of one worker.
 struct Buffers {
   Buffers() {
-    for (auto* v : {&x, &y, &dx, &dy, &lambda, &sx, &sy, &t, &s0x, &s0y, &s1x, &s1y, &s2x, &s2y}) v->resize(kBatch);
+    for (auto* v : {&x, &y, &dx, &dy, &lambda, &sx, &sy, &t, &s0x, &s0y, &s1x, &s1y, &s2x, &s2y, &irr}) v->resize(kBatch);
     valid.resize(kBatch);
   }
   std::vector<float> x, y, dx, dy, lambda, sx, sy, t, s0x, s0y, s1x, s1y, s2x, s2y;
   std::vector<std::uint8_t> valid;
-  std::vector<double> poly, scratch;
+  std::vector<double> poly;
+  std::vector<float> irr;
 };
 
 struct Poly {
@@ -141,7 +142,7 @@ private:
     o.valid = buf_.valid.data();
     for (std::size_t begin = 0; begin < total; begin += kBatch) {
       const std::size_t n = std::min(kBatch, total - begin);
-      std::vector<float> irr(n);
+      std::vector<float>& irr = buf_.irr;
       for (std::size_t k = 0; k < n; ++k) {
         const std::size_t v = begin + k;
         const double px = x0 + (x1 - x0) * double(v % grid.nx) / cx;
@@ -196,9 +197,62 @@ private:
     return true;
   }
 
+  // True when every vertex lies inside every region's inner circle: nothing to clip.
+  bool inside_all(const VertexGrid& g, std::array<int, 4> v) const {
+    auto in = [&](const Region& r, const std::vector<float>& px, const std::vector<float>& py) {
+      for (int k : v) {
+        const double dx = px[k] - r.cx, dy = py[k] - r.cy;
+        if (dx * dx + dy * dy > r.inner2) return false;
+      }
+      return true;
+    };
+    if (!in(disc_, g.ex, g.ey)) return false;
+    for (int p = 0; p < passes_; ++p)
+      if (!in(iris_, g.sx[p], g.sy[p])) return false;
+    return true;
+  }
+
+  // A cell: one quad carrying both triangles' flux where nothing clips it and it does not
+  // fold; otherwise its two triangles, each clipped exactly.
   void cell(const VertexGrid& g, int v00, int v10, int v11, int v01) {
+    const double a1 = signed_area(g, v00, v10, v11), a2 = signed_area(g, v00, v11, v01);
+    if ((a1 > 0) == (a2 > 0) && inside_all(g, {v00, v10, v11, v01})) {
+      auto ent = [&](int a, int b, int c) {
+        return std::abs((double(g.ex[b]) - g.ex[a]) * (double(g.ey[c]) - g.ey[a]) -
+                        (double(g.ex[c]) - g.ex[a]) * (double(g.ey[b]) - g.ey[a])) /
+               2;
+      };
+      const double energy = ent(v00, v10, v11) * (double(g.w[v00]) + g.w[v10] + g.w[v11]) / 3 +
+                            ent(v00, v11, v01) * (double(g.w[v00]) + g.w[v11] + g.w[v01]) / 3;
+      if (!(energy > 0)) return;
+      const float xy[8] = {g.fx[v00], g.fy[v00], g.fx[v10], g.fy[v10], g.fx[v11], g.fy[v11], g.fx[v01], g.fy[v01]};
+      emit(xy, 4, energy, 0.25 * (double(xy[0]) + xy[2] + xy[4] + xy[6]), 0.25 * (double(xy[1]) + xy[3] + xy[5] + xy[7]));
+      return;
+    }
     triangle(g, v00, v10, v11);
     triangle(g, v00, v11, v01);
+  }
+
+  // A film polygon carrying `energy` (mm² · T · irradiance); (cx, cy) decides whether it lands.
+  void emit(const float* xy, int n, double energy, double cx, double cy) {
+    ++out_.lit;
+    if (cx >= 0 && cx < rs_.film.width && cy >= 0 && cy < rs_.film.height) {
+      ++out_.landed;
+      out_.flux += energy * y_;
+    }
+    Poly poly;
+    poly.first = std::uint32_t(out_.xy.size() / 2);
+    poly.n = std::uint32_t(n);
+    poly.y0 = INFINITY, poly.y1 = -INFINITY;
+    float xlo = INFINITY, xhi = -INFINITY;
+    for (int k = 0; k < n; ++k) {
+      xlo = std::min(xlo, xy[2 * k]), xhi = std::max(xhi, xy[2 * k]);
+      poly.y0 = std::min(poly.y0, xy[2 * k + 1]), poly.y1 = std::max(poly.y1, xy[2 * k + 1]);
+    }
+    if (xhi < 0 || xlo >= rs_.film.width || poly.y1 < 0 || poly.y0 >= rs_.film.height) return; // off the frame
+    out_.xy.insert(out_.xy.end(), xy, xy + 2 * n);
+    for (int k = 0; k < 3; ++k) poly.value[k] = energy * rgb_[k];
+    out_.polys.push_back(poly);
   }
 
   // Clips the parameter triangle (0,0), (1,0), (0,1) by `r` for positions at vertices a, b, c.
@@ -246,31 +300,16 @@ private:
                                 (double(g.ex[c]) - g.ex[a]) * (double(g.ey[b]) - g.ey[a]));
     const double energy = w * ent * area; // mm² · T · irradiance factor
     if (!(energy > 0)) return;
-    ++out_.lit;
-    Poly poly;
-    poly.first = std::uint32_t(out_.xy.size() / 2);
-    poly.n = std::uint32_t(n);
-    poly.y0 = INFINITY, poly.y1 = -INFINITY;
-    float xlo = INFINITY, xhi = -INFINITY;
     const double fx = g.fx[a], fy = g.fy[a], ux = g.fx[b] - fx, uy = g.fy[b] - fy, vx = g.fx[c] - fx,
                  vy = g.fy[c] - fy;
+    float xy[2 * 64];
+    std::vector<float> big;
+    float* out = n <= 64 ? xy : (big.resize(2 * std::size_t(n)), big.data());
     for (int k = 0; k < n; ++k) {
-      const float X = float(fx + q[2 * k] * ux + q[2 * k + 1] * vx), Y = float(fy + q[2 * k] * uy + q[2 * k + 1] * vy);
-      out_.xy.push_back(X), out_.xy.push_back(Y);
-      poly.y0 = std::min(poly.y0, Y), poly.y1 = std::max(poly.y1, Y);
-      xlo = std::min(xlo, X), xhi = std::max(xhi, X);
+      out[2 * k] = float(fx + q[2 * k] * ux + q[2 * k + 1] * vx);
+      out[2 * k + 1] = float(fy + q[2 * k] * uy + q[2 * k + 1] * vy);
     }
-    const double X = fx + cs * ux + ct * vx, Y = fy + cs * uy + ct * vy;
-    if (X >= 0 && X < rs_.film.width && Y >= 0 && Y < rs_.film.height) {
-      ++out_.landed;
-      out_.flux += energy * y_;
-    }
-    if (xhi < 0 || xlo >= rs_.film.width || poly.y1 < 0 || poly.y0 >= rs_.film.height) {
-      out_.xy.resize(2 * poly.first); // off the frame: nothing to draw
-      return;
-    }
-    for (int k = 0; k < 3; ++k) poly.value[k] = energy * rgb_[k];
-    out_.polys.push_back(poly);
+    emit(out, n, energy, fx + cs * ux + ct * vx, fy + cs * uy + ct * vy);
   }
 
   const PathEvaluator& lens_;

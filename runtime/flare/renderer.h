@@ -28,7 +28,7 @@ struct RenderSettings {
   Method method = Method::Random;
   int raster_grid = 128;        // cells per side of the sampling rectangle
   int raster_wavelengths = 8;   // equal-energy wavelengths per path with a λ input
-  double raster_refine_px = 16; // cells larger than this on the film (pixels²) are subdivided
+  double raster_refine_px = 1024; // cells larger than this on the film (pixels²), or folded, are subdivided
   int raster_max_refine = 8;    // ... into at most this many sub-cells a side
   FilmGeometry film;
   Filter filter;

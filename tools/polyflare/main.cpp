@@ -4,6 +4,8 @@
 // paths (flare_lens.h), the renderer (runtime/flare) draws them.
 #include "runtime/flare/image_io.h"
 #include "runtime/flare/renderer.h"
+#include "runtime/flare/spectral_weights.h"
+#include "runtime/flare/starburst.h"
 #include "tools/polyflare/flare_lens.h"
 
 #include "compiler/driver/driver.h"
@@ -50,7 +52,7 @@ std::string fmt(const char* f, double v) {
 struct Args {
   std::string lens_path, out = "flare.exr", png, light_dir = "0.05,0.03", spectrum = "blackbody:6500";
   std::string method = "raster";
-  double refine_px = 16;
+  double refine_px = 1024;
   int grid = 128, raster_lambdas = 8, max_refine = 8;
   std::string ghosts = "all", filter = "tent:1", device = "cpu", backend = "jit", stats_csv, band = "380,780", fit;
   double light_distance = 0, illuminance = 1.0, exposure = 0, iris_radius = 0, iris_rotation = NAN;
@@ -61,7 +63,9 @@ struct Args {
   std::size_t fit_rays = 20000;
   bool reference = false, direct = false, no_ghosts = false, no_png = false, half = false, quiet = false;
   bool progress = false, no_fit = false, front = false, fit_report = false, no_importance = false;
-  bool time_passes = false, auto_exposure = false;
+  bool time_passes = false, auto_exposure = false, no_direct = false, no_starburst = false;
+  double starburst_px = 1.0;
+  int starburst_fft = 512;
   double key = 1e-3;
   std::vector<std::string> print_after;
 };
@@ -116,7 +120,17 @@ void add_options(CLI::App& app, Args& a) {
   app.add_option("--seed", a.seed, "random seed (same seed, same image)")->capture_default_str();
   app.add_option("--ghosts", a.ghosts, "all | top-K (brightest K) | I,J[,I,J...] (surface pairs)")
       ->capture_default_str();
-  app.add_flag("--direct", a.direct, "also render the direct image of the light (bokeh)");
+  app.add_flag("--direct", a.direct, "render the direct image of the light (the default)");
+  app.add_flag("--no-direct", a.no_direct, "no direct image of the light: ghosts only");
+  app.add_flag("--no-starburst", a.no_starburst,
+               "draw the direct image geometrically (its bokeh) instead of the iris's diffraction pattern");
+  app.add_option("--starburst-scale", a.starburst_px,
+                 "pixels per FFT bin of the starburst at 550 nm (its size; 1 bin = λ / (4 D) rad physically)")
+      ->capture_default_str()
+      ->check(CLI::Range(1e-3, 1e3));
+  app.add_option("--starburst-fft", a.starburst_fft, "FFT size of the starburst (the pattern spans this many bins)")
+      ->capture_default_str()
+      ->check(CLI::Range(16, 8192));
   app.add_flag("--no-ghosts", a.no_ghosts, "render no ghosts (with --direct: the bokeh alone)");
   app.add_flag("--reference", a.reference, "exact ray tracing of every sample (slow, for checking)");
   app.add_option("--fit", a.fit,
@@ -202,10 +216,11 @@ FlareLensOptions lens_options(Args& a, const Light& light, const GhostSelection&
   FlareLensOptions lo;
   lo.degree = a.degree;
   lo.backend = parse_backend(a.backend);
-  lo.image_path = a.direct;
+  if (a.direct && a.no_direct) throw std::invalid_argument("--direct and --no-direct contradict each other");
+  lo.image_path = !a.no_direct;
   lo.ghosts = !a.no_ghosts;
   if (!lo.ghosts && !lo.image_path)
-    throw std::invalid_argument("--no-ghosts without --direct leaves nothing to render");
+    throw std::invalid_argument("--no-ghosts with --no-direct leaves nothing to render");
   lo.ghost_list = selection.pairs;
   if (a.lambda_fixed > 0) {
     lo.vary_wavelength = false;
@@ -290,7 +305,7 @@ std::map<std::string, std::string> exr_metadata(const Args& a, const FlareLens& 
                         ? "raster grid " + std::to_string(a.grid) + "^2, " + std::to_string(a.raster_lambdas) +
                               " wavelengths, refine > " + fmt("%g", a.refine_px) + " px2"
                         : std::to_string(a.samples) + " per path";
-  meta["paths"] = std::to_string(paths) + (a.direct ? " (with the image path)" : " ghosts");
+  meta["paths"] = std::to_string(paths) + (a.no_direct ? " ghosts" : " (with the image path)");
   meta["evaluator"] = lens.evaluator->describe();
   meta["degree"] = (lens.max_degree > lens.min_degree
                         ? std::to_string(lens.min_degree) + ".." + std::to_string(lens.max_degree) + " per ghost"
@@ -320,6 +335,53 @@ void write_stats_csv(const std::string& path, const RenderResult& result) {
         << fmt("%.4g", p.rect_y0) << ',' << fmt("%.4g", p.rect_x1) << ',' << fmt("%.4g", p.rect_y1) << '\n';
 }
 
+// The ghosts and the light's direct image. With the starburst, the direct image (a point at
+// focus) is drawn as the iris's diffraction pattern carrying the image path's light, centred
+// on its luminance centroid; each of 8 equal-energy parts of the spectrum at its own scale ∝ λ.
+RenderResult render_scene(const PathEvaluator& evaluator, FlareRenderer& renderer, const std::vector<std::size_t>& chosen,
+                          const Light& light, const Args& a) {
+  std::vector<std::size_t> ghosts, direct;
+  for (std::size_t p : chosen) (evaluator.path(p).ghost_i > 0 ? ghosts : direct).push_back(p);
+  if (direct.empty() || a.no_starburst) return renderer.render(chosen, light);
+  RenderResult result = ghosts.empty() ? RenderResult{} : renderer.render(ghosts, light);
+  const RenderResult image = renderer.render(direct, light);
+  const FilmGeometry& film = renderer.settings().film;
+  if (result.image.width() == 0) result.image = Image(film.width, film.height);
+  double cx = 0, cy = 0, w = 0, r2 = 0;
+  for (int j = 0; j < film.height; ++j)
+    for (int i = 0; i < film.width; ++i) {
+      const double* p = image.image.pixel(i, j);
+      const double y = 0.2126 * p[0] + 0.7152 * p[1] + 0.0722 * p[2];
+      cx += y * (i + 0.5), cy += y * (j + 0.5), w += y, r2 += y * ((i + 0.5) * (i + 0.5) + (j + 0.5) * (j + 0.5));
+    }
+  // A defocused light (a near one) keeps its geometric image, the bokeh: the pattern belongs
+  // to a point image (rms radius below 3 px).
+  const bool point = w > 0 && r2 / w - (cx / w) * (cx / w) - (cy / w) * (cy / w) < 9.0;
+  if (!point) result.image.add(image.image);
+  if (point) {
+    const Starburst burst(renderer.settings().iris, a.starburst_fft);
+    const SpectralWeights spectral(light.spectrum, light.illuminance_lux);
+    constexpr int kParts = 8, kSub = 32;
+    std::array<std::array<double, 3>, kParts> rgb{};
+    std::array<double, 3> sum{0, 0, 0};
+    for (int l = 0; l < kParts; ++l)
+      for (int q = 0; q < kSub; ++q) {
+        const SpectralWeights::Entry e = spectral.sample((l + (q + 0.5) / kSub) / kParts);
+        for (int c = 0; c < 3; ++c) rgb[l][c] += e.rgb[c], sum[c] += e.rgb[c];
+      }
+    const std::array<double, 3> total = image.image.sum();
+    for (int l = 0; l < kParts; ++l) {
+      std::array<double, 3> part{};
+      for (int c = 0; c < 3; ++c) part[c] = sum[c] > 0 ? total[c] * rgb[l][c] / sum[c] : 0.0;
+      burst.draw(result.image, cx / w, cy / w, a.starburst_px, spectral.sample((l + 0.5) / kParts).nm, part);
+    }
+  }
+  for (const PathStats& st : image.paths) result.paths.push_back(st);
+  result.rays += image.rays;
+  result.seconds += image.seconds;
+  return result;
+}
+
 int run(Args& a) {
   // The paths: the pipeline builds and compiles them (or sets up exact tracing).
   const GhostSelection selection = parse_ghost_selection(a.ghosts);
@@ -336,7 +398,7 @@ int run(Args& a) {
   const RenderSettings rs = render_settings(a, *lens, lo.backend, light);
   FlareRenderer renderer(*lens->evaluator, rs);
   const std::vector<std::size_t> chosen = chosen_paths(*lens->evaluator, renderer, selection, light);
-  const RenderResult result = renderer.render(chosen, light);
+  RenderResult result = render_scene(*lens->evaluator, renderer, chosen, light, a);
 
   // The files: linear EXR, the PNG preview, per-path statistics.
   write_exr(a.out, result.image, exr_metadata(a, *lens, rs, light, chosen.size(), result),
