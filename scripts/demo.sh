@@ -15,7 +15,8 @@ echo "== polyc compile $lens -o out/brendel-tessar.so (image path + all two-boun
 echo "   each path's error against exact tracing measured into the module)"
 "$bin/polyc/polyc" compile "$lens" -o out/brendel-tessar.so --emit-header --time-passes --measure all
 echo "== polyflare $lens: all ghosts of a light at (0.12, 0.07), 6-blade iris stopped down to 8 mm,"
-echo "   degree 3, raised per ghost up to 9 where exact tracing says degree 3 is off"
+echo "   degree 3, raised per ghost up to 9 where exact tracing says degree 3 is off; rasterized"
+echo "   ghosts (noise-free), the light's image with the iris's starburst, exposed relative to the light"
 "$bin/polyflare/polyflare" "$lens" --out out/flare.exr --light-dir 0.12,0.07 --blades 6 --iris-radius 8 \
-  --samples 2000000 --max-degree 9
+  --max-degree 9
 echo "wrote out/brendel-tessar.so, out/brendel-tessar.h, out/flare.exr and its preview out/flare.png"

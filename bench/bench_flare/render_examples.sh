@@ -10,23 +10,24 @@ render() { # name, lens, options...
   local name=$1 lens=$2; shift 2
   "$polyflare" "$lens" --out "$out/$name.exr" --png "docs/images/$name.png" "$@"
 }
+# Rasterized ghosts (the default), the light's image with the iris's starburst, the preview
+# exposed relative to the light.
 # Tessar stopped down with a 6-blade iris: its ghosts show the hexagon (bent by distortion).
 # Degree 3, raised per ghost where exact tracing says it is off (--max-degree, docs/flare.md).
 render flare-tessar lenses/brendel-tessar.lens --light-dir 0.12,0.07 --blades 6 \
-  --iris-radius 8 --samples 4000000 --width 768 --max-degree 9
+  --iris-radius 8 --width 768 --max-degree 9
 # Canon 70-200 mm zoom, wide open at the short end: 528 ghosts along the line through the centre.
-render flare-canon-zoom lenses/canon-zoom.lens --light-dir 0.05,0.03 --samples 1000000 --width 768 \
-  --max-degree 7
+render flare-canon-zoom lenses/canon-zoom.lens --light-dir 0.05,0.03 --width 768 --max-degree 7 --blades 7
 # The 42-surface Canon anamorphic, 820 ghosts, square frame (its sensor plane is a virtual
 # image plane as transcribed: a demonstration of the ghost count, not a photograph).
 render flare-canon-anamorphic lenses/canon-anamorphic-42.lens --light-dir 0.05,0.03 \
-  --samples 262144 --width 768 --height 768
+  --width 768 --height 768 --grid 64
 # Degree 3 vs per-ghost degrees vs exact tracing on the tessar scene above (1M samples each;
 # docs/images/flare-tessar-degrees.png, composed with Python's PIL when it is installed).
 for tag in d3:"" auto:"--max-degree 9" ref:"--reference"; do
   # shellcheck disable=SC2086
   "$polyflare" lenses/brendel-tessar.lens --light-dir 0.12,0.07 --blades 6 --iris-radius 8 \
-    --samples 1000000 --width 768 -q --out "$out/tessar-${tag%%:*}.exr" ${tag#*:}
+    --method random --samples 1000000 --width 768 -q --out "$out/tessar-${tag%%:*}.exr" ${tag#*:}
 done
 for tag in d3 auto; do
   "$build/tools/polyflare/flarediff" "$out/tessar-$tag.exr" "$out/tessar-ref.exr" | tail -1
@@ -45,3 +46,27 @@ for i, (t, label) in enumerate(zip(tiles, ["degree 3 (Taylor)", "degree 3..9 per
     draw.text((i * (w + 4) + 4, 5), label, fill=(0, 0, 0))
 sheet.save("docs/images/flare-tessar-degrees.png", optimize=True)
 PY
+# Raster vs random vs exact (the EXRs of bench/bench_flare/raster_compare.sh on the tessar
+# scene, RC_DIR, default out/raster-compare): docs/images/flare-tessar-raster.png.
+rc=${RC_DIR:-out/raster-compare}
+if [ -f "$rc/brendel-tessar-ref.exr" ]; then
+  for tag in raster random-10x ref; do
+    "$build/tools/polyflare/flarepng" "$rc/brendel-tessar-$tag.exr" "$out/sheet-$tag.png"
+  done
+  python3 - "$out" <<'PY' || echo "(no PIL: the three previews are in $out/sheet-*.png)"
+import sys
+from PIL import Image, ImageDraw
+out = sys.argv[1]
+tags = ("raster", "random-10x", "ref")
+labels = ["raster, 128^2 grid, 8 wavelengths", "random, 10x the evaluations", "exact tracing (raster 256^2, 32 wl)"]
+tiles = [Image.open(f"{out}/sheet-{t}.png").convert("RGB") for t in tags]
+tiles = [t.resize((t.width * 3 // 8, t.height * 3 // 8), Image.LANCZOS) for t in tiles]
+w, h = tiles[0].size
+sheet = Image.new("RGB", (3 * w + 8, h + 22), (255, 255, 255))
+draw = ImageDraw.Draw(sheet)
+for i, (t, label) in enumerate(zip(tiles, labels)):
+    sheet.paste(t, (i * (w + 4), 22))
+    draw.text((i * (w + 4) + 4, 5), label, fill=(0, 0, 0))
+sheet.save("docs/images/flare-tessar-raster.png", optimize=True)
+PY
+fi

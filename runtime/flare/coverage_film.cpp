@@ -33,8 +33,8 @@ CoverageFilm::CoverageFilm(int width, int height)
   if (width <= 0 || height <= 0) throw std::invalid_argument("CoverageFilm: size must be positive");
 }
 
-void CoverageFilm::add_edge(double x0, double y0, double x1, double y1, const std::array<double, 3>& w,
-                            int row_begin, int row_end) {
+void CoverageFilm::add_edge(double x0, double y0, double x1, double y1, const std::array<double, 3>& w, int row_begin,
+                            int row_end) {
   if (y0 == y1) return;
   double sign = 1.0;
   if (y0 > y1) std::swap(x0, x1), std::swap(y0, y1), sign = -1.0;
@@ -78,8 +78,7 @@ void CoverageFilm::add_edge(double x0, double y0, double x1, double y1, const st
   }
 }
 
-void CoverageFilm::add_polygon(const float* xy, int n, const std::array<double, 3>& value, int row_begin,
-                               int row_end) {
+void CoverageFilm::add_polygon(const float* xy, int n, const std::array<double, 3>& value, int row_begin, int row_end) {
   if (n < 3) return;
   float ylo = xy[1], yhi = xy[1], xlo = xy[0], xhi = xy[0];
   for (int k = 1; k < n; ++k) {
@@ -106,8 +105,7 @@ void CoverageFilm::add_polygon(const float* xy, int n, const std::array<double, 
   }
 }
 
-void CoverageFilm::add_point(double px, double py, const std::array<double, 3>& value, int row_begin,
-                             int row_end) {
+void CoverageFilm::add_point(double px, double py, const std::array<double, 3>& value, int row_begin, int row_end) {
   if (!(px >= 0 && px < width_ && py >= 0 && py < height_)) return;
   const int i = static_cast<int>(px), j = static_cast<int>(py);
   if (j < row_begin || j >= row_end) return;

@@ -28,8 +28,7 @@ public:
   Image resolve() const;
 
 private:
-  void add_edge(double x0, double y0, double x1, double y1, const std::array<double, 3>& w, int row_begin,
-                int row_end);
+  void add_edge(double x0, double y0, double x1, double y1, const std::array<double, 3>& w, int row_begin, int row_end);
   double* cell(int col, int row) { return &acc_[3 * (std::size_t(row) * stride_ + std::size_t(col))]; }
   int width_, height_;
   std::size_t stride_; // width + 1: column `width` absorbs what lies right of the frame

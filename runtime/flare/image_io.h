@@ -21,14 +21,15 @@ Image read_exr(const std::string& path, std::map<std::string, std::string>* meta
 struct ToneMap {
   // Exposure in stops over the automatic one. With light_lux > 0 the exposure is relative to
   // the light, as a photographer's would be: `key` × the light's illuminance maps to 0.18
-  // (mid-grey before the curve), so a ghost of 1e-3 of the light is clearly visible, the
+  // (mid-grey before the curve), so a ghost of 1e-3 of the light is clearly visible (at the
+  // default key, a dark grey of about 50/255), the
   // light's own image burns out to white and where no light falls stays black. Without it the
   // automatic exposure maps the `percentile` of the non-zero luminances to 1.
   double exposure_ev = 0.0;
   bool automatic = true;
   double percentile = 0.999;
   double light_lux = 0.0;
-  double key = 1e-3;
+  double key = 5e-3;
 };
 
 // The filmic highlight roll-off, scene-linear (0.18 = mid-grey) to display-linear [0, 1):

@@ -52,7 +52,8 @@ struct VertexGrid {
 // Evaluator buffers of one worker.
 struct Buffers {
   Buffers() {
-    for (auto* v : {&x, &y, &dx, &dy, &lambda, &sx, &sy, &t, &s0x, &s0y, &s1x, &s1y, &s2x, &s2y, &irr}) v->resize(kBatch);
+    for (auto* v : {&x, &y, &dx, &dy, &lambda, &sx, &sy, &t, &s0x, &s0y, &s1x, &s1y, &s2x, &s2y, &irr})
+      v->resize(kBatch);
     valid.resize(kBatch);
   }
   std::vector<float> x, y, dx, dy, lambda, sx, sy, t, s0x, s0y, s1x, s1y, s2x, s2y;
@@ -226,7 +227,8 @@ private:
                             ent(v00, v11, v01) * (double(g.w[v00]) + g.w[v11] + g.w[v01]) / 3;
       if (!(energy > 0)) return;
       const float xy[8] = {g.fx[v00], g.fy[v00], g.fx[v10], g.fy[v10], g.fx[v11], g.fy[v11], g.fx[v01], g.fy[v01]};
-      emit(xy, 4, energy, 0.25 * (double(xy[0]) + xy[2] + xy[4] + xy[6]), 0.25 * (double(xy[1]) + xy[3] + xy[5] + xy[7]));
+      emit(xy, 4, energy, 0.25 * (double(xy[0]) + xy[2] + xy[4] + xy[6]),
+           0.25 * (double(xy[1]) + xy[3] + xy[5] + xy[7]));
       return;
     }
     triangle(g, v00, v10, v11);
@@ -300,8 +302,7 @@ private:
                                 (double(g.ex[c]) - g.ex[a]) * (double(g.ey[b]) - g.ey[a]));
     const double energy = w * ent * area; // mm² · T · irradiance factor
     if (!(energy > 0)) return;
-    const double fx = g.fx[a], fy = g.fy[a], ux = g.fx[b] - fx, uy = g.fy[b] - fy, vx = g.fx[c] - fx,
-                 vy = g.fy[c] - fy;
+    const double fx = g.fx[a], fy = g.fy[a], ux = g.fx[b] - fx, uy = g.fy[b] - fy, vx = g.fx[c] - fx, vy = g.fy[c] - fy;
     float xy[2 * 64];
     std::vector<float> big;
     float* out = n <= 64 ? xy : (big.resize(2 * std::size_t(n)), big.data());
@@ -377,7 +378,8 @@ RenderResult render_raster(const PathEvaluator& lens, const RenderSettings& rs, 
     const std::size_t count = std::min(round, items.size() - begin);
     pool.run(count, [&](std::size_t k, int worker) { run_item(items[begin + k], slots[k], buffers[worker]); });
     pool.run(std::size_t(bands), [&](std::size_t b, int) {
-      const int row0 = int(std::int64_t(b) * film.height / bands), row1 = int(std::int64_t(b + 1) * film.height / bands);
+      const int row0 = int(std::int64_t(b) * film.height / bands),
+                row1 = int(std::int64_t(b + 1) * film.height / bands);
       for (std::size_t k = 0; k < count; ++k)
         for (const Poly& p : slots[k].polys)
           if (p.y1 >= row0 && p.y0 < row1) cover.add_polygon(&slots[k].xy[2 * p.first], int(p.n), p.value, row0, row1);

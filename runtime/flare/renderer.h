@@ -26,10 +26,10 @@ struct RenderSettings {
   // with exact area coverage, clipped exactly by the iris (raster.h): noise-free, seed-free.
   enum class Method { Random, Raster };
   Method method = Method::Random;
-  int raster_grid = 128;        // cells per side of the sampling rectangle
-  int raster_wavelengths = 8;   // equal-energy wavelengths per path with a λ input
+  int raster_grid = 128;          // cells per side of the sampling rectangle
+  int raster_wavelengths = 8;     // equal-energy wavelengths per path with a λ input
   double raster_refine_px = 1024; // cells larger than this on the film (pixels²), or folded, are subdivided
-  int raster_max_refine = 8;    // ... into at most this many sub-cells a side
+  int raster_max_refine = 8;      // ... into at most this many sub-cells a side
   FilmGeometry film;
   Filter filter;
   Iris iris{10.0};

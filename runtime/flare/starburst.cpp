@@ -75,6 +75,13 @@ double Starburst::at(double u, double v) const {
   return (1 - fy) * ((1 - fx) * r0[0] + fx * r0[1]) + fy * ((1 - fx) * r1[0] + fx * r1[1]);
 }
 
+// The pattern averaged over a pixel (2 × 2 samples): the rings finer than a pixel blur out
+// instead of aliasing.
+static double pixel_mean(const Starburst& b, double u, double v, double step) {
+  const double h = 0.25 * step;
+  return 0.25 * (b.at(u - h, v - h) + b.at(u + h, v - h) + b.at(u - h, v + h) + b.at(u + h, v + h));
+}
+
 void Starburst::draw(Image& image, double cx, double cy, double pixels_per_bin, double nm,
                      const std::array<double, 3>& total) const {
   const double s = pixels_per_bin * nm / 550.0; // pixels per bin at this wavelength
@@ -90,11 +97,11 @@ void Starburst::draw(Image& image, double cx, double cy, double pixels_per_bin, 
   const int b0 = static_cast<int>(std::floor(cy - reach)), b1 = static_cast<int>(std::ceil(cy + reach));
   double norm = 0;
   for (int j = b0; j < b1; ++j)
-    for (int i = a0; i < a1; ++i) norm += at((i + 0.5 - cx) / s, (j + 0.5 - cy) / s);
+    for (int i = a0; i < a1; ++i) norm += pixel_mean(*this, (i + 0.5 - cx) / s, (j + 0.5 - cy) / s, 1.0 / s);
   if (!(norm > 0)) return;
   for (int j = j0; j < j1; ++j)
     for (int i = i0; i < i1; ++i) {
-      const double p = at((i + 0.5 - cx) / s, (j + 0.5 - cy) / s) / norm;
+      const double p = pixel_mean(*this, (i + 0.5 - cx) / s, (j + 0.5 - cy) / s, 1.0 / s) / norm;
       if (p == 0) continue;
       double* px = image.pixel(i, j);
       for (int c = 0; c < 3; ++c) px[c] += p * total[c];

@@ -76,3 +76,27 @@ TEST_CASE("PNG preview: signature, size and the automatic exposure", "[png]") {
   tone.exposure_ev = 2.0;
   CHECK(tone_map_scale(im, tone) == Approx(4.0));
 }
+
+TEST_CASE("PNG preview: exposure relative to the light, filmic roll-off", "[png]") {
+  // The key × the light's illuminance maps to 0.18; exposure shifts it.
+  Image im(2, 1);
+  ToneMap tone;
+  tone.light_lux = 2.0;
+  tone.key = 1e-3;
+  CHECK(tone_map_scale(im, tone) == Approx(0.18 / 2e-3));
+  tone.exposure_ev = -1;
+  CHECK(tone_map_scale(im, tone) == Approx(0.09 / 2e-3));
+  // The curve: black stays black, monotone, a visible toe, highlights roll off below 1.
+  CHECK(filmic_curve(0.0) == 0.0);
+  CHECK(filmic_curve(-1.0) == 0.0);
+  double last = 0;
+  for (double x = 1e-4; x < 1e4; x *= 1.5) {
+    const double y = filmic_curve(x);
+    CHECK(y > last);
+    CHECK(y < 1.0);
+    last = y;
+  }
+  CHECK(filmic_curve(0.18) == Approx(0.26).margin(0.02)); // mid-grey: sRGB ~ 0.54
+  CHECK(filmic_curve(100.0) > 0.98);
+  CHECK(filmic_curve(INFINITY) == 1.0);
+}

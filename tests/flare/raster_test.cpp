@@ -88,7 +88,7 @@ TEST_CASE("Coverage film: every pixel gets its exact share of a polygon's area",
   CHECK(im.pixel(2, 0)[0] == Approx(0.5 * 0.75));
   CHECK(im.pixel(1, 1)[0] == Approx(0.25));
   CHECK(im.pixel(1, 1)[1] == Approx(0.5));
-  CHECK(im.pixel(4, 1)[0] == Approx(1.0));              // inside the triangle (density 1)
+  CHECK(im.pixel(4, 1)[0] == Approx(1.0));   // inside the triangle (density 1)
   CHECK(im.pixel(6, 1)[0] == Approx(0.625)); // left of the hypotenuse x = 7 - 0.75 (y - 1)
   double total = 0, least = 0;
   for (double v : im.data()) total += v, least = std::min(least, v);

@@ -19,8 +19,7 @@ int main(int argc, char** argv) {
   app.add_option("--exposure", tone.exposure_ev, "stops over the automatic exposure")->capture_default_str();
   app.add_option("--percentile", tone.percentile, "luminance percentile the automatic exposure maps to 1")
       ->capture_default_str();
-  app.add_option("--key", tone.key, "fraction of the light's illuminance that maps to mid-grey")
-      ->capture_default_str();
+  app.add_option("--key", tone.key, "fraction of the light's illuminance that maps to mid-grey")->capture_default_str();
   bool automatic = false;
   app.add_flag("--auto-exposure", automatic,
                "expose for the percentile instead of relative to the light (the EXR's illuminance attribute)");

@@ -66,7 +66,7 @@ struct Args {
   bool time_passes = false, auto_exposure = false, no_direct = false, no_starburst = false;
   double starburst_px = 1.0;
   int starburst_fft = 512;
-  double key = 1e-3;
+  double key = 5e-3;
   std::vector<std::string> print_after;
 };
 
@@ -337,9 +337,9 @@ void write_stats_csv(const std::string& path, const RenderResult& result) {
 
 // The ghosts and the light's direct image. With the starburst, the direct image (a point at
 // focus) is drawn as the iris's diffraction pattern carrying the image path's light, centred
-// on its luminance centroid; each of 8 equal-energy parts of the spectrum at its own scale ∝ λ.
-RenderResult render_scene(const PathEvaluator& evaluator, FlareRenderer& renderer, const std::vector<std::size_t>& chosen,
-                          const Light& light, const Args& a) {
+// on its luminance centroid; each of 32 equal-energy parts of the spectrum at its own scale ∝ λ.
+RenderResult render_scene(const PathEvaluator& evaluator, FlareRenderer& renderer,
+                          const std::vector<std::size_t>& chosen, const Light& light, const Args& a) {
   std::vector<std::size_t> ghosts, direct;
   for (std::size_t p : chosen) (evaluator.path(p).ghost_i > 0 ? ghosts : direct).push_back(p);
   if (direct.empty() || a.no_starburst) return renderer.render(chosen, light);
@@ -361,7 +361,7 @@ RenderResult render_scene(const PathEvaluator& evaluator, FlareRenderer& rendere
   if (point) {
     const Starburst burst(renderer.settings().iris, a.starburst_fft);
     const SpectralWeights spectral(light.spectrum, light.illuminance_lux);
-    constexpr int kParts = 8, kSub = 32;
+    constexpr int kParts = 32, kSub = 8; // enough parts that the rings blur into colour fringes
     std::array<std::array<double, 3>, kParts> rgb{};
     std::array<double, 3> sum{0, 0, 0};
     for (int l = 0; l < kParts; ++l)
