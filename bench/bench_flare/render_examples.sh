@@ -17,11 +17,12 @@ render() { # name, lens, options...
 render flare-tessar lenses/brendel-tessar.lens --light-dir 0.12,0.07 --blades 6 \
   --iris-radius 8 --width 768 --max-degree 9
 # Canon 70-200 mm zoom, wide open at the short end: 528 ghosts along the line through the centre.
-render flare-canon-zoom lenses/canon-zoom.lens --light-dir 0.05,0.03 --width 768 --max-degree 7 --blades 7
+render flare-canon-zoom lenses/canon-zoom.lens --light-dir 0.05,0.03 --width 768 --blades 7 --grid 48 \
+  --max-refine 1 --exposure -4
 # The 42-surface Canon anamorphic, 820 ghosts, square frame (its sensor plane is a virtual
 # image plane as transcribed: a demonstration of the ghost count, not a photograph).
 render flare-canon-anamorphic lenses/canon-anamorphic-42.lens --light-dir 0.05,0.03 \
-  --width 768 --height 768 --grid 64
+  --width 480 --height 480 --grid 32 --max-refine 1 --no-direct --exposure -4.5
 # Degree 3 vs per-ghost degrees vs exact tracing on the tessar scene above (1M samples each;
 # docs/images/flare-tessar-degrees.png, composed with Python's PIL when it is installed).
 for tag in d3:"" auto:"--max-degree 9" ref:"--reference"; do

@@ -90,7 +90,12 @@ public:
         rgb_(rgb), y_(y), buf_(buf), out_(out) {}
 
   void run() {
-    const int g = std::max(1, rs_.raster_grid);
+    int g = std::max(1, rs_.raster_grid);
+    if (rs_.raster_cell_px > 0 && st_.film_x1 >= st_.film_x0) {
+      // The pilot's image (its 48² ray centres) underestimates the extent by about a cell.
+      const double extent = 1.25 * std::max(st_.film_x1 - st_.film_x0, st_.film_y1 - st_.film_y0) / rs_.film.pitch_mm();
+      g = std::clamp(static_cast<int>(std::ceil(extent / rs_.raster_cell_px)), std::min(8, g), g);
+    }
     VertexGrid grid;
     evaluate(grid, st_.rect_x0, st_.rect_y0, st_.rect_x1, st_.rect_y1, g, g);
     struct Refine {

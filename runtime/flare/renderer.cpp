@@ -153,7 +153,13 @@ PathStats FlareRenderer::pilot(std::size_t path, const Light& light, Scratch& s)
     for (std::size_t k = 0; k < cells.size(); ++k) {
       if (!out.valid[k] || !passes_iris(settings_.iris, out, info.stop_passes, k)) continue;
       through.add(cells[k].first, cells[k].second);
-      if (on_film(near, out.sensor_x[k], out.sensor_y[k])) landing.add(cells[k].first, cells[k].second);
+      if (on_film(near, out.sensor_x[k], out.sensor_y[k])) {
+        landing.add(cells[k].first, cells[k].second);
+        st.film_x0 = std::min(st.film_x0, double(out.sensor_x[k])),
+        st.film_x1 = std::max(st.film_x1, double(out.sensor_x[k]));
+        st.film_y0 = std::min(st.film_y0, double(out.sensor_y[k])),
+        st.film_y1 = std::max(st.film_y1, double(out.sensor_y[k]));
+      }
       if (on_film(settings_.film, out.sensor_x[k], out.sensor_y[k]))
         flux += std::max(0.0f, out.transmittance[k]) * s.irradiance[k];
     }

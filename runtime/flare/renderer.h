@@ -9,6 +9,7 @@
 #include "runtime/flare/progress.h"
 
 #include <array>
+#include <cmath>
 #include <cstdint>
 #include <memory>
 #include <optional>
@@ -30,6 +31,9 @@ struct RenderSettings {
   int raster_wavelengths = 8;     // equal-energy wavelengths per path with a λ input
   double raster_refine_px = 1024; // cells larger than this on the film (pixels²), or folded, are subdivided
   int raster_max_refine = 8;      // ... into at most this many sub-cells a side
+  // Adaptive grid: a path whose pilot image spans E pixels gets about E / raster_cell_px cells a
+  // side (at least 8, at most raster_grid); 0 keeps raster_grid everywhere.
+  double raster_cell_px = 0;
   FilmGeometry film;
   Filter filter;
   Iris iris{10.0};
@@ -70,6 +74,8 @@ struct PathStats {
   double flux = 0.0;                                         // luminous flux on the film, lux·mm² (µlm)
   double pilot_flux = 0.0;                                   // the pilot grid's estimate of the same
   double rect_x0 = 0, rect_y0 = 0, rect_x1 = 0, rect_y1 = 0; // sampling rectangle, mm
+  // The pilot's rays landing near the film span this box, mm (empty: x0 > x1).
+  double film_x0 = INFINITY, film_y0 = INFINITY, film_x1 = -INFINITY, film_y1 = -INFINITY;
 };
 
 struct RenderResult {

@@ -54,6 +54,7 @@ struct Args {
   std::string method = "raster";
   double refine_px = 1024;
   int grid = 128, raster_lambdas = 8, max_refine = 8;
+  double cell_px = 0;
   std::string ghosts = "all", filter = "tent:1", device = "cpu", backend = "jit", stats_csv, band = "380,780", fit;
   double light_distance = 0, illuminance = 1.0, exposure = 0, iris_radius = 0, iris_rotation = NAN;
   double sensor_width = 0, lambda_fixed = 0, degree_tolerance = 0.02, max_radius = 16.0;
@@ -102,6 +103,10 @@ void add_options(CLI::App& app, Args& a) {
                  "raster: subdivide cells larger than this on the film, pixels² (or folded cells)")
       ->capture_default_str()
       ->check(CLI::Range(0.01, 1e9));
+  app.add_option("--cell-px", a.cell_px,
+                 "raster: adaptive grid, about this many pixels per cell on each ghost's image (0: --grid everywhere)")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 1e4));
   app.add_option("--max-refine", a.max_refine, "raster: at most this many sub-cells a side (1: no refinement)")
       ->capture_default_str()
       ->check(CLI::Range(1, 64));
@@ -263,6 +268,7 @@ RenderSettings render_settings(const Args& a, const FlareLens& lens, Backend bac
   rs.raster_wavelengths = a.raster_lambdas;
   rs.raster_refine_px = a.refine_px;
   rs.raster_max_refine = a.max_refine;
+  rs.raster_cell_px = a.cell_px;
   rs.samples = a.samples;
   rs.seed = a.seed;
   rs.threads = a.threads;
