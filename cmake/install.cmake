@@ -18,7 +18,7 @@ set_target_properties(polyc_opencl PROPERTIES EXPORT_NAME opencl_executor)
 #   runtime   polyc.h (abi) and the module loader          Threads, libdl
 #   compiler  the pipeline, the JIT and .so back end       LLVM 15
 #   opencl    SPIR / SPIR-V / OpenCL C and the executor    LLVMSPIRVLib, OpenCL
-#   flare     the flare renderer over modules              OpenEXR, PNG
+#   flare     the flare renderer over modules              OpenEXR, PNG, FFTW3
 set(POLYC_COMPONENT_runtime polyc_abi polyc_runtime)
 set(POLYC_COMPONENT_compiler polyc_poly polyc_frontend polyc_optics polyc_paths polyc_passes polyc_fit polyc_codegen
                              polyc_driver polyc_compiler)

@@ -2,6 +2,7 @@
 # sampling, EXR/PNG output, the renderer core over the PathEvaluator interface, ModuleEvaluator
 # for polyc modules). Links the runtime only: no compiler library or header.
 add_library(polyc_flare STATIC
+  coverage_film.cpp
   film.cpp
   image_io.cpp
   iris.cpp
@@ -10,11 +11,13 @@ add_library(polyc_flare STATIC
   path_binding.cpp
   progress.cpp
   pupil_density.cpp
+  raster.cpp
   renderer.cpp
   spectral_weights.cpp
+  starburst.cpp
   spectrum.cpp
   worker_pool.cpp)
 target_include_directories(polyc_flare PUBLIC ${POLYC_SOURCE_INCLUDES})
 target_link_libraries(polyc_flare
   PUBLIC polyc_runtime Threads::Threads
-  PRIVATE OpenEXR::OpenEXR PNG::PNG $<BUILD_INTERFACE:polyc_warnings>)
+  PRIVATE OpenEXR::OpenEXR PNG::PNG PkgConfig::FFTW3 $<BUILD_INTERFACE:polyc_warnings>)

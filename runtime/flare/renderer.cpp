@@ -5,6 +5,7 @@
 #include "runtime/flare/renderer.h"
 
 #include "runtime/flare/pupil_density.h"
+#include "runtime/flare/raster.h"
 #include "runtime/flare/rng.h"
 #include "runtime/flare/spectral_weights.h"
 #include "runtime/flare/worker_pool.h"
@@ -152,7 +153,13 @@ PathStats FlareRenderer::pilot(std::size_t path, const Light& light, Scratch& s)
     for (std::size_t k = 0; k < cells.size(); ++k) {
       if (!out.valid[k] || !passes_iris(settings_.iris, out, info.stop_passes, k)) continue;
       through.add(cells[k].first, cells[k].second);
-      if (on_film(near, out.sensor_x[k], out.sensor_y[k])) landing.add(cells[k].first, cells[k].second);
+      if (on_film(near, out.sensor_x[k], out.sensor_y[k])) {
+        landing.add(cells[k].first, cells[k].second);
+        st.film_x0 = std::min(st.film_x0, double(out.sensor_x[k])),
+        st.film_x1 = std::max(st.film_x1, double(out.sensor_x[k]));
+        st.film_y0 = std::min(st.film_y0, double(out.sensor_y[k])),
+        st.film_y1 = std::max(st.film_y1, double(out.sensor_y[k]));
+      }
       if (on_film(settings_.film, out.sensor_x[k], out.sensor_y[k]))
         flux += std::max(0.0f, out.transmittance[k]) * s.irradiance[k];
     }
@@ -212,6 +219,11 @@ std::vector<PathStats> FlareRenderer::survey(const std::vector<std::size_t>& pat
 
 RenderResult FlareRenderer::render(const std::vector<std::size_t>& paths, const Light& light) {
   const auto start = std::chrono::steady_clock::now();
+  if (settings_.method == RenderSettings::Method::Raster) {
+    RenderResult r = render_raster(lens_, settings_, *pool_, survey(paths, light), light);
+    r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    return r;
+  }
   RenderResult result;
   result.paths = survey(paths, light);
   const FilmGeometry& film = settings_.film;
