@@ -20,16 +20,28 @@ __all__ = [
 __version__ = "0.1.0"
 
 
-def load_lens(path, format=""):
+def _focus_text(focus):
+    # None: the file's own sensor; a number: mm in front of the first vertex; or polyc's text.
+    if focus is None:
+        return ""
+    if isinstance(focus, str):
+        return focus
+    return repr(float(focus))
+
+
+def load_lens(path, format="", *, repair=False, focus=None):
     """Load a lens file: .lens (the DSL), .fx, .dat (pbrt-v4), .zmx (Zemax); `format` when the
-    extension does not tell. Raises LensError with FILE:LINE:COL on a malformed file."""
-    return _polyc._load_lens(_os.fspath(path), format)
+    extension does not tell. Raises LensError with FILE:LINE:COL on a malformed file.
+    `repair=True` clamps semi-apertures the geometry does not allow, with a warning each (polyc
+    --repair); `focus` ("infinity", "2 m", or a distance in mm) places the sensor at the image of
+    an object that far in front of the first vertex (polyc --focus)."""
+    return _polyc._load_lens(_os.fspath(path), format, repair, _focus_text(focus))
 
 
-def parse_lens(text, name="<string>", format=""):
+def parse_lens(text, name="<string>", format="", *, repair=False, focus=None):
     """The same from text; `name` is used in messages and, with format "", chooses the format
     by its extension (no extension: the DSL)."""
-    return _polyc._parse_lens(text, name, format)
+    return _polyc._parse_lens(text, name, format, repair, _focus_text(focus))
 
 
 def trace(lens, x, y, dx, dy, lambda_nm=587.56, path="image", *, zoom=0, input_plane=0.0, threads=0):

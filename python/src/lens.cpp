@@ -3,6 +3,7 @@
 #include "lens.h"
 
 #include "compiler/driver/driver.h"
+#include "frontend/focus.h"
 #include "frontend/load.h"
 #include "frontend/paraxial.h"
 #include "frontend/print.h"
@@ -51,6 +52,14 @@ nb::dict meridian_dict(const frontend::MeridianData& m) {
 
 // First-order data of the y meridian at the top level (x too when the lens is anamorphic),
 // distances in mm, signed along +z; pupil positions from the first / last vertex.
+// repair and focus as polyc's --repair and --focus ("" keeps the file's sensor; "infinity", "2 m").
+frontend::LoadOptions load_options(bool repair, const std::string& focus) {
+  frontend::LoadOptions options;
+  options.repair = repair;
+  if (!focus.empty()) options.focus_mm = frontend::parse_focus_distance(focus);
+  return options;
+}
+
 nb::dict info(const Lens& l, int zoom, double lambda_nm) {
   const LensSystem& lens = l.lens();
   if (zoom < 0 || zoom >= lens.zoom_count())
@@ -111,16 +120,20 @@ void bind_lens(nb::module_& m) {
 
   m.def(
       "_load_lens",
-      [](const std::string& path, const std::string& format) {
-    return Lens{std::make_shared<const LensFile>(driver::load(path, format)), path};
+      [](const std::string& path, const std::string& format, bool repair, const std::string& focus) {
+    return Lens{std::make_shared<const LensFile>(driver::load(path, format, nullptr, load_options(repair, focus))),
+                path};
       },
-      "path"_a, "format"_a = "");
+      "path"_a, "format"_a = "", "repair"_a = false, "focus"_a = "");
   m.def(
       "_parse_lens",
-      [](const std::string& text, const std::string& name, const std::string& format) {
-    return Lens{std::make_shared<const LensFile>(frontend::parse_lens_string(text, name, format)), name};
+      [](const std::string& text, const std::string& name, const std::string& format, bool repair,
+         const std::string& focus) {
+    return Lens{
+        std::make_shared<const LensFile>(frontend::parse_lens_string(text, name, format, load_options(repair, focus))),
+        name};
       },
-      "text"_a, "name"_a, "format"_a = "");
+      "text"_a, "name"_a, "format"_a = "", "repair"_a = false, "focus"_a = "");
 }
 
 } // namespace polyc::python

@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 import polyc
-from conftest import LENSES
+from conftest import LENSES, ROOT
 
 
 def rays(n=64, seed=3, radius=9.0, field=0.08):
@@ -161,6 +161,28 @@ def test_broken_lens_raises_with_its_line(tmp_path):
         polyc.parse_lens("this is not a lens", name="<mine>")
     with pytest.raises(polyc.LensError, match="nonexistent.lens"):
         polyc.load_lens(tmp_path / "nonexistent.lens")
+
+
+def test_repair_and_focus_equal_the_cli(run_cli):
+    crossing = ROOT / "tests/frontend/data/corpus/crossing.zmx"
+    # Refused as polyc refuses it, with the hint; loaded with repair=True as `convert --repair`.
+    with pytest.raises(polyc.LensError, match=r"crossing\.zmx:\d+:\d+: error: .*--repair"):
+        polyc.load_lens(crossing)
+    repaired = polyc.load_lens(crossing, repair=True)
+    assert any("reduced to" in w for w in repaired.warnings)
+    # The CLI's converted lens, parsed again, is the same lens as the module's.
+    converted = polyc.parse_lens(run_cli("convert", "--repair", crossing), name="converted.lens")
+    assert converted.text().split("\n", 1)[1] == repaired.text().split("\n", 1)[1]
+    # focus: the sensor moves to the image of an object at that distance, as `convert --focus`.
+    tessar_file = LENSES / "brendel-tessar.lens"
+    near = polyc.load_lens(tessar_file, focus="2 m")
+    converted = polyc.parse_lens(run_cli("convert", "--focus", "2m", tessar_file), name="converted.lens")
+    assert converted.info()["bfd"] == pytest.approx(near.info()["bfd"], rel=1e-12)
+    assert converted.text().split("\n", 1)[1] == near.text().split("\n", 1)[1]
+    assert polyc.load_lens(tessar_file, focus=2000.0).text() == near.text()
+    assert near.text() != polyc.load_lens(tessar_file, focus="infinity").text()
+    with pytest.raises(ValueError, match="infinity"):
+        polyc.load_lens(tessar_file, focus="near")
 
 
 def test_parse_lens_equals_load_lens(tessar):
