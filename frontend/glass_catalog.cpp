@@ -33,15 +33,30 @@ std::vector<std::string_view> split_fields(std::string_view text, char sep) {
   return f;
 }
 
+[[noreturn]] void bad_row(int row, const std::string& what) {
+  throw std::invalid_argument("glass catalog: row " + std::to_string(row) + ": " + what);
+}
+
 double number(std::string_view s, int row) {
   auto x = parse_number(s);
-  if (!x) throw std::logic_error("glass catalog: bad number in row " + std::to_string(row));
+  if (!x || !std::isfinite(*x)) bad_row(row, "'" + std::string(s.substr(0, 32)) + "' is not a finite number");
   return *x;
+}
+
+// What every glass of a table must satisfy, whatever the formula: a name, nd and Vd a glass can
+// have, a wavelength range.
+void check_glass(const Glass& g, int row) {
+  const Dispersion& d = g.dispersion;
+  if (g.name.empty()) bad_row(row, "the glass has no name");
+  if (!(d.nd >= 1.0 && d.nd < 4.0)) bad_row(row, "nd must lie in [1, 4)");
+  if (!(d.vd > 0.0 && d.vd < 1000.0)) bad_row(row, "Vd must lie in (0, 1000)");
+  if (!(d.lambda_min_nm > 0.0 && d.lambda_max_nm > d.lambda_min_nm && d.lambda_max_nm < 1e5))
+    bad_row(row, "the wavelength range must satisfy 0 < min < max < 100000 nm");
 }
 
 // schott-2017.csv: name,B1,B2,B3,C1,C2,C3,nd,Vd,lambda_min_nm,lambda_max_nm
 Glass schott_row(const std::vector<std::string_view>& f, int row) {
-  if (f.size() != 11) throw std::logic_error("glass catalog: bad row " + std::to_string(row));
+  if (f.size() != 11) bad_row(row, "expected 11 fields (name,B1,B2,B3,C1,C2,C3,nd,Vd,lambda_min_nm,lambda_max_nm)");
   double v[10];
   for (int i = 0; i < 10; ++i) v[i] = number(f[size_t(i) + 1], row);
   Glass g;
@@ -53,6 +68,7 @@ Glass schott_row(const std::vector<std::string_view>& f, int row) {
   g.dispersion.vd = v[7];
   g.dispersion.lambda_min_nm = v[8];
   g.dispersion.lambda_max_nm = v[9];
+  check_glass(g, row);
   g.code = glass_code(v[6], v[7]);
   return g;
 }
@@ -60,15 +76,19 @@ Glass schott_row(const std::vector<std::string_view>& f, int row) {
 // The makers' tables (lenses/glass/convert_specs.py):
 // name,formula,nd,Vd,code,lambda_min_nm,lambda_max_nm,coefficients (refractiveindex.info order)
 Glass maker_row(const std::vector<std::string_view>& f, int row) {
-  if (f.size() != 8) throw std::logic_error("glass catalog: bad row " + std::to_string(row));
+  if (f.size() != 8)
+    bad_row(row, "expected 8 fields (name,formula,nd,Vd,code,lambda_min_nm,lambda_max_nm,coefficients)");
   Glass g;
   g.name = std::string(f[0]);
   Dispersion& d = g.dispersion;
   d.nd = number(f[2], row);
   d.vd = number(f[3], row);
-  g.code = int(number(f[4], row));
+  const double code = number(f[4], row);
+  if (!(code >= 0 && code <= 999999 && code == std::floor(code))) bad_row(row, "the glass code must be 0..999999");
+  g.code = int(code);
   d.lambda_min_nm = number(f[5], row);
   d.lambda_max_nm = number(f[6], row);
+  check_glass(g, row);
   std::vector<double> c;
   for (std::string_view w : split_fields(f[7], ' ')) c.push_back(number(w, row));
   const std::string_view formula = f[1];
@@ -80,14 +100,39 @@ Glass maker_row(const std::vector<std::string_view>& f, int row) {
     d.model = Dispersion::Model::Polynomial; // n² = c₀ + Σ cᵢ λ^eᵢ, eᵢ even
     d.poly_c0 = c[0];
     for (size_t i = 1; i + 1 < c.size(); i += 2) {
+      const double e = c[i + 1];
+      if (!(std::abs(e) <= 32 && e == 2 * std::floor(e / 2)))
+        bad_row(row, "formula 3 needs even integer powers of lambda (|e| <= 32)");
       d.poly_c[i / 2] = c[i];
-      d.poly_k[i / 2] = int(std::lround(c[i + 1] / 2));
+      d.poly_k[i / 2] = int(e / 2);
     }
   } else {
-    throw std::logic_error("glass catalog: unsupported formula in row " + std::to_string(row));
+    bad_row(row, "unsupported formula '" + std::string(formula.substr(0, 16)) +
+                     "' (2: Sellmeier with 7 coefficients, the first 0; 3: polynomial with an odd count up to 17)");
   }
   return g;
 }
+
+} // namespace
+
+std::vector<Glass> parse_glass_table(std::string_view csv, std::string_view maker) {
+  std::vector<Glass> glasses;
+  bool header = true;
+  for (const TextLine& line : split_lines(csv)) {
+    if (line.text.empty() || line.text.front() == '#') continue;
+    if (header) {
+      header = false;
+      continue;
+    }
+    const auto f = split_fields(line.text, ',');
+    Glass g = maker == "SCHOTT" ? schott_row(f, line.number) : maker_row(f, line.number);
+    g.maker = std::string(maker);
+    glasses.push_back(std::move(g));
+  }
+  return glasses;
+}
+
+namespace {
 
 struct Catalogs {
   std::vector<std::string> makers;
@@ -103,16 +148,7 @@ const Catalogs& catalogs() {
       const EmbeddedGlassCatalog& e = kEmbeddedGlassCatalogs[k];
       const std::string maker = e.maker;
       const size_t begin = c.glasses.size();
-      bool header = true;
-      for (const TextLine& line : split_lines(e.csv)) {
-        if (line.text.empty() || line.text.front() == '#') continue;
-        if (header) {
-          header = false;
-          continue;
-        }
-        const auto f = split_fields(line.text, ',');
-        Glass g = maker == "SCHOTT" ? schott_row(f, line.number) : maker_row(f, line.number);
-        g.maker = maker;
+      for (Glass& g : parse_glass_table(e.csv, maker)) {
         c.keys.push_back(normalize_glass_name(g.name));
         c.glasses.push_back(std::move(g));
       }

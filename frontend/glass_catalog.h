@@ -21,6 +21,13 @@ struct Glass {
   Dispersion dispersion; // Sellmeier or polynomial, with nd, vd and the valid wavelength range
 };
 
+// Parses one catalog table in the form of lenses/glass/*.csv: '#' comments, one header line, then
+// a glass per row, in the Schott form (maker "SCHOTT": name,B1..B3,C1..C3,nd,Vd,lambda range) or
+// the makers' form (name,formula 2|3,nd,Vd,code,lambda range,coefficients). Throws
+// std::invalid_argument naming the row for a wrong field count, a bad number, an unsupported
+// formula or values no glass has. The embedded catalogs are read with it at first use.
+std::vector<Glass> parse_glass_table(std::string_view csv, std::string_view maker);
+
 // The makers in the order a bare name is looked up (the first catalog that has it wins).
 std::span<const std::string> glass_makers();
 // The Schott 2017 catalog (158 glasses), the one polyc shipped alone before the others.

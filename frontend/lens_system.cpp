@@ -65,4 +65,9 @@ const Medium& LensSystem::medium_before(int surface) const {
   return surfaces[size_t(std::min<int>(surface, int(surfaces.size()))) - 1].medium;
 }
 
+bool LensSystem::same_medium_across(int surface) const {
+  if (surface < 0 || surface >= int(surfaces.size())) return false;
+  return surfaces[size_t(surface)].medium.dispersion == medium_before(surface).dispersion;
+}
+
 } // namespace polyc

@@ -111,6 +111,10 @@ struct LensSystem {
   double sensor_z(int zoom = 0) const;              // after the last thickness
   // The medium in front of surface i (object_medium for i == 0).
   const Medium& medium_before(int surface) const;
+  // Surface i has the same dispersion on both sides: a dummy surface (Zemax files are full of
+  // them), or a stop that is only an aperture. Light crosses it unchanged and it reflects nothing
+  // (a coating on it is ignored for reflections), so it is no ghost surface (compiler/paths).
+  bool same_medium_across(int surface) const;
   bool operator==(const LensSystem&) const = default;
 };
 

@@ -212,11 +212,8 @@ std::string format_first_order(const FirstOrderData& p) {
 
 int two_bounce_ghost_count(const LensSystem& lens) {
   int n = 0;
-  for (size_t i = 0; i < lens.surfaces.size(); ++i) {
-    const Surface& s = lens.surfaces[i];
-    const bool pure_aperture = s.is_stop && s.shape == SurfaceShape::Flat && s.medium == lens.medium_before(int(i));
-    if (!pure_aperture) ++n;
-  }
+  for (int i = 0; i < int(lens.surfaces.size()); ++i)
+    if (!lens.same_medium_across(i)) ++n;
   return n * (n - 1) / 2;
 }
 

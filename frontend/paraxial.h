@@ -89,8 +89,8 @@ FirstOrderData first_order_data(const LensSystem& lens, int zoom = 0, double lam
 // A multi-line human-readable summary (what `polyc info` prints).
 std::string format_first_order(const FirstOrderData& data);
 
-// Number of two-bounce ghost paths: unordered pairs of reflecting surfaces (the stop of an
-// iris-only surface does not reflect): C(n, 2).
+// Number of two-bounce ghost paths: unordered pairs of reflecting surfaces, C(n, 2); a surface
+// with the same medium on both sides (a pure aperture stop, a dummy surface) does not reflect.
 int two_bounce_ghost_count(const LensSystem& lens);
 
 } // namespace polyc::frontend

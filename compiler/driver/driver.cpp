@@ -61,9 +61,11 @@ void select_paths(Compilation& c, const Options& o) {
       const std::string name = "ghost " + std::to_string(i) + "," + std::to_string(j);
       if (!(1 <= i && i < j)) throw std::invalid_argument(name + ": needs 1 <= I < J");
       if (j > n) throw std::invalid_argument(name + ": the lens has surfaces 1.." + std::to_string(n));
-      if (!paths::can_reflect(lens, i - 1) || !paths::can_reflect(lens, j - 1))
-        throw std::invalid_argument(name + ": surface " + std::to_string(paths::can_reflect(lens, i - 1) ? j : i) +
-                                    " cannot reflect (the aperture stop)");
+      if (!paths::can_reflect(lens, i - 1) || !paths::can_reflect(lens, j - 1)) {
+        const int k = paths::can_reflect(lens, i - 1) ? j : i;
+        throw std::invalid_argument(name + ": surface " + std::to_string(k) + " cannot reflect: it is " +
+                                    paths::why_not_reflecting(lens, k - 1));
+      }
       c.paths.push_back(paths::ghost_path(lens, i - 1, j - 1, po));
     }
   }

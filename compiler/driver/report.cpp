@@ -28,6 +28,13 @@ void header(std::ostringstream& o, const Compilation& m) {
     o << ")";
   }
   o << "\n";
+  // Surfaces with one medium on both sides reflect nothing: no ghost is generated at them.
+  if (r < n) {
+    o << "not reflecting: " << n - r << " (same medium on both sides):";
+    for (int i = 0; i < n; ++i)
+      if (!paths::can_reflect(lens, i)) o << " " << i + 1 << " (" << paths::why_not_reflecting(lens, i) << ")";
+    o << "\n";
+  }
   o << "culled: " << m.culled.size();
   if (!m.culled.empty()) o << " (ghost energy below " << m.setup.scene.ghost_threshold << ")";
   o << "\n";

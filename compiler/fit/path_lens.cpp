@@ -28,6 +28,7 @@ void check_inputs(const poly::PolySystem& system, const paths::ExpansionSetup& s
 std::vector<PathAccuracy> fit_lens_systems(const LensSystem& lens, const Scene& scene,
                                            std::vector<poly::PolySystem>& systems, const LensFitOptions& options) {
   std::vector<PathAccuracy> report;
+  std::size_t spent = 0; // candidate rays traced for the paths that are only measured
   for (poly::PolySystem& system : systems) {
     const auto t0 = std::chrono::steady_clock::now();
     PathAccuracy acc;
@@ -39,12 +40,43 @@ std::vector<PathAccuracy> fit_lens_systems(const LensSystem& lens, const Scene& 
     system.accuracy = {}; // Taylor, not measured, until a measurement says otherwise
     const bool fitting = options.fit && (options.ghosts || !path.ghost);
     if (!fitting && path.ghost && (!options.measure_ghosts || systems.size() > options.measure_ghosts_max_paths)) {
+      acc.unmeasured = PathAccuracy::Unmeasured::Skipped;
       report.push_back(std::move(acc));
       continue;
     }
+    PathFitOptions measuring = options.measure.value_or(options.path);
+    const std::size_t cap = measuring.domain.max_candidates;
+    const std::size_t left = options.measure_budget > spent ? options.measure_budget - spent : 0;
+    if (!fitting && options.measure_budget > 0) {
+      if (left == 0) {
+        acc.unmeasured = PathAccuracy::Unmeasured::Budget;
+        acc.note = "not measured: the measuring budget (" + std::to_string(options.measure_budget) +
+                   " candidate rays) was spent on the paths before";
+        system.accuracy = path_accuracy(acc.taylor, "taylor");
+        report.push_back(std::move(acc));
+        continue;
+      }
+      measuring.domain.max_candidates = std::min(cap, left);
+    }
     try {
       if (!fitting) {
-        acc.taylor = measure(system, test_rays(path, setup, options.measure.value_or(options.path)));
+        SamplingStats stats;
+        try {
+          acc.taylor = measure(system, test_rays(path, setup, measuring, &stats));
+          acc.candidates = stats.candidates;
+          spent += stats.candidates;
+        } catch (const FitError&) {
+          acc.candidates = stats.candidates;
+          spent += stats.candidates;
+          acc.unmeasured = measuring.domain.max_candidates < cap && stats.candidates >= measuring.domain.max_candidates
+                               ? PathAccuracy::Unmeasured::Budget
+                               : PathAccuracy::Unmeasured::TooFewRays;
+          if (acc.unmeasured == PathAccuracy::Unmeasured::Budget)
+            acc.note = "not measured: the measuring budget (" + std::to_string(options.measure_budget) +
+                       " candidate rays) ran out after " + std::to_string(stats.accepted) + " of " +
+                       std::to_string(measuring.test) + " test rays";
+          throw;
+        }
       } else {
         const PathFit f = fit_path(path, setup, system, options.path);
         acc.taylor = f.taylor;
@@ -62,7 +94,7 @@ std::vector<PathAccuracy> fit_lens_systems(const LensSystem& lens, const Scene& 
         }
       }
     } catch (const FitError& e) {
-      acc.note = std::string(fitting ? "kept Taylor: " : "not measured: ") + e.what();
+      if (acc.note.empty()) acc.note = std::string(fitting ? "kept Taylor: " : "not measured: ") + e.what();
       if (fitting) { // the fit failed, the domain may still be measurable
         try {
           acc.taylor = measure(system, test_rays(path, setup, options.path));
@@ -76,6 +108,37 @@ std::vector<PathAccuracy> fit_lens_systems(const LensSystem& lens, const Scene& 
     report.push_back(std::move(acc));
   }
   return report;
+}
+
+MeasureSummary summarize(const std::vector<PathAccuracy>& report) {
+  MeasureSummary m;
+  m.paths = report.size();
+  for (const PathAccuracy& a : report) {
+    m.candidates += a.candidates;
+    if (a.fitted) ++m.fitted;
+    switch (a.unmeasured) {
+    case PathAccuracy::Unmeasured::No: m.measured += a.fitted || a.taylor.samples > 0 ? 1 : 0; break;
+    case PathAccuracy::Unmeasured::Skipped: ++m.skipped; break;
+    case PathAccuracy::Unmeasured::TooFewRays: ++m.too_few; break;
+    case PathAccuracy::Unmeasured::Budget: ++m.over_budget; break;
+    }
+  }
+  return m;
+}
+
+std::string format_summary(const MeasureSummary& m, std::size_t budget) {
+  std::ostringstream o;
+  o << "# measured " << m.measured << " of " << m.paths << " paths";
+  if (m.fitted > 0) o << " (" << m.fitted << " fitted)";
+  std::vector<std::string> left;
+  if (m.too_few > 0) left.push_back(std::to_string(m.too_few) + " whose domains pass too few rays");
+  if (m.over_budget > 0) left.push_back(std::to_string(m.over_budget) + " beyond the measuring budget");
+  if (m.skipped > 0) left.push_back(std::to_string(m.skipped) + " not asked for (--measure)");
+  for (std::size_t k = 0; k < left.size(); ++k) o << (k == 0 ? "; not measured: " : ", ") << left[k];
+  o << "; " << m.candidates << " candidate rays traced";
+  if (budget > 0) o << " of a budget of " << budget;
+  o << "\n";
+  return o.str();
 }
 
 std::string format_accuracy(const std::vector<poly::PolySystem>& systems, const std::vector<PathAccuracy>& comparison) {
@@ -114,6 +177,7 @@ std::string format_accuracy(const std::vector<poly::PolySystem>& systems, const 
     o << "\n";
     if (compare && !comparison[p].note.empty()) o << "#   " << s.name << ": " << comparison[p].note << "\n";
   }
+  if (compare) o << format_summary(summarize(comparison), 0);
   return o.str();
 }
 

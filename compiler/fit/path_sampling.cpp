@@ -8,6 +8,7 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <string>
 #include <thread>
 
 namespace polyc::fit {
@@ -88,14 +89,29 @@ SampleSet sample_path(const paths::LightPath& path, const paths::ExpansionSetup&
   s.output_names = paths::output_names(setup, path.stop_passes);
   const std::size_t V = s.input_names.size(), K = s.output_names.size();
   SamplingStats total;
+  auto finish = [&] {
+    total.accepted = s.size();
+    total.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    if (stats) *stats = total;
+  };
+  auto give_up = [&](const std::string& why) {
+    finish();
+    throw FitError("fit: only " + std::to_string(s.size()) + " of " + std::to_string(total.candidates) +
+                   " candidate rays pass path '" + path.path.name + "' (" + std::to_string(count) + " wanted)" + why +
+                   " (" + std::to_string(total.vignetted) + " vignetted, " + std::to_string(total.failed) +
+                   " missed a surface)");
+  };
+  // The pass rate that finds `count` rays within max_candidates; below it, with 3 sigma to spare
+  // after enough chunks, the domain will not deliver.
+  const double needed_rate = double(count) / double(std::max<std::size_t>(domain.max_candidates, 1));
+  auto hopeless = [&] {
+    if (!domain.stop_early || total.candidates < 8 * kChunk) return false;
+    const double expected = needed_rate * double(total.candidates);
+    return double(s.size()) < expected - 3.0 * std::sqrt(expected);
+  };
   const int threads = std::max(1, domain.threads);
   std::size_t next_chunk = 0;
   while (s.size() < count) {
-    if (total.candidates >= domain.max_candidates)
-      throw FitError("fit: only " + std::to_string(s.size()) + " of " + std::to_string(total.candidates) +
-                     " candidate rays pass path '" + path.path.name + "' (" + std::to_string(count) +
-                     " wanted): the sampled domain barely meets the apertures (" + std::to_string(total.vignetted) +
-                     " vignetted, " + std::to_string(total.failed) + " missed a surface)");
     // A wave of chunks, traced in parallel, merged in chunk order.
     const std::size_t wave = std::size_t(threads) * 4;
     std::vector<Chunk> chunks(wave);
@@ -111,6 +127,12 @@ SampleSet sample_path(const paths::LightPath& path, const paths::ExpansionSetup&
     }
     next_chunk += wave;
     for (const Chunk& c : chunks) {
+      if (total.candidates >= domain.max_candidates)
+        give_up(": the sampled domain barely meets the apertures within " + std::to_string(domain.max_candidates) +
+                " candidates");
+      if (hopeless())
+        give_up(": the domain passes too few rays to find them within " + std::to_string(domain.max_candidates) +
+                " candidates, so sampling stopped early");
       total.candidates += c.stats.candidates;
       total.vignetted += c.stats.vignetted;
       total.failed += c.stats.failed;
@@ -121,9 +143,7 @@ SampleSet sample_path(const paths::LightPath& path, const paths::ExpansionSetup&
       if (s.size() >= count) break;
     }
   }
-  total.accepted = s.size();
-  total.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  if (stats) *stats = total;
+  finish();
   return s;
 }
 

@@ -25,6 +25,10 @@ struct DomainOptions {
   bool keep_vignetted = false; // true: keep rays that are vignetted but traced (never missed/TIR)
   int threads = 1;
   std::size_t max_candidates = 50'000'000; // give up (with an error) beyond this many draws
+  // Give up as soon as the domain's pass rate is clearly too low to find the rays within
+  // max_candidates (3 standard deviations below the rate needed, after 8 chunks), instead of
+  // drawing them all: a ghost whose domain passes almost nothing costs a few chunks.
+  bool stop_early = false;
 };
 
 struct SamplingStats {
@@ -32,9 +36,11 @@ struct SamplingStats {
   double seconds = 0;
 };
 
-// `count` rays of `path` that pass, deterministic for (seed, domain) whatever the thread count.
+// `count` rays of `path` that pass, deterministic for (seed, domain) whatever the thread count
+// (so are the stats: candidates are counted chunk by chunk up to the one that completes the set).
 // Output columns are paths::output_names(setup, path.stop_passes). Throws FitError when the
-// domain yields no or too few passing rays within max_candidates.
+// domain yields no or too few passing rays within max_candidates (or, with stop_early, clearly
+// will not); `stats` is set in either case.
 SampleSet sample_path(const paths::LightPath& path, const paths::ExpansionSetup& setup, std::size_t count,
                       std::uint64_t seed, const DomainOptions& domain = {}, SamplingStats* stats = nullptr);
 

@@ -50,8 +50,8 @@ struct Event {
   double radius = 0.0; // signed, mm; > 0: centre of curvature on the +z side; 0 for Flat
   AsphereCoefficients asphere;
   // mm; 0 = unlimited. The exact tracer reports "vignetted" when the true hit point of a
-  // Refract/Reflect, or the ray at a Record (a stop pass) not followed by the stop's own
-  // interface event, lies outside it (optics::outside_semi_aperture).
+  // Refract/Reflect, or the recorded ray of a Record (a stop pass: its hit), lies outside it
+  // (optics::outside_semi_aperture).
   double semi_aperture = 0.0;
   const Dispersion* before = nullptr;
   const Dispersion* after = nullptr;
@@ -60,8 +60,12 @@ struct Event {
   double coating_index = 1.38, coating_design_nm = 550.0;
 
   // Record: what is recorded here — stop_label(K) for the K-th stop pass, kSensorLabel at the end
-  // of a path (see is_stop_pass below).
+  // of a path (see is_stop_pass below). at_hit: the record follows the interface event of its
+  // surface (a stop that is a surface, curved or between two media) and holds the ray at that
+  // event's true hit point — (x, y) on the surface, the direction after it — rather than at the
+  // vertex plane, so that a stop pass is where the light meets the stop.
   std::string label;
+  bool at_hit = false;
 };
 
 // Record labels. The K-th pass through the aperture stop (K = 1..) is labelled "stopK", the end of

@@ -9,6 +9,8 @@
 
 #include <algorithm>
 #include <cstddef>
+#include <stdexcept>
+#include <string>
 #include <utility>
 
 namespace polyc::optics {
@@ -50,24 +52,15 @@ RayStatus apply_event(const Event& e, Ray<S>& ray, const S& lambda_nm, const S& 
 
 // The vignetting rule of the exact tracer, for observers with S = double: after event i of the
 // path the ray lies outside the event's clear semi-aperture (0 = unlimited), tested where the ray
-// meets the surface — at the true hit point of an interface; at the recorded ray of a Record (a stop
-// pass) whose stop is a pure aperture (a plane in one medium, so the recorded ray is the hit). A
-// stop that is itself a surface (curved, or between two media) is recorded at its vertex plane and
-// followed by its own interface event, which tests the same semi-aperture at the true hit instead.
+// meets the surface — at the true hit point of an interface, at the recorded ray of a Record (a
+// stop pass: at the vertex plane of a pure aperture, which is its hit; at the hit of the stop's own
+// interface event for a stop that is a surface, Event::at_hit).
 inline bool outside_semi_aperture(const Path& path, std::size_t i, const Ray<double>& ray_after,
                                   const InterfaceHit<double>* hit) {
   const Event& e = path.events[i];
   const double r = e.semi_aperture;
   auto outside = [r](double x, double y) { return r > 0.0 && x * x + y * y > r * r; };
-  if (e.kind == EventKind::Record) {
-    if (i + 1 < path.events.size()) {
-      const Event& next = path.events[i + 1];
-      const bool surface_follows = (next.kind == EventKind::Refract || next.kind == EventKind::Reflect) &&
-                                   next.surface == e.surface && next.semi_aperture == e.semi_aperture;
-      if (surface_follows) return false;
-    }
-    return outside(ray_after.x, ray_after.y);
-  }
+  if (e.kind == EventKind::Record) return outside(ray_after.x, ray_after.y);
   return hit && outside(hit->surface.x, hit->surface.y);
 }
 
@@ -82,20 +75,37 @@ struct NoObserver {
 // called as
 //   observer(event, event_index, ray_after, hit_or_null)
 // (hit only for Refract/Reflect) — the hook for semi-aperture tests, stop records and Fresnel
-// factors. Stops at the first event the ray cannot pass (missed surface, total internal
-// reflection); checks the input direction first. Never reports Vignetted (that is a decision of
-// the caller's observer).
+// factors. For a Record with at_hit, ray_after is the ray at the preceding interface's hit point
+// (x, y on the surface, the direction after it); the walk's own ray stays at the vertex plane.
+// Stops at the first event the ray cannot pass (missed surface, total internal reflection);
+// checks the input direction first. Never reports Vignetted (that is a decision of the caller's
+// observer).
 template <class S, class Observer = NoObserver>
 TraceStatus transfer(const Path& path, std::size_t begin, std::size_t end, Ray<S>& ray, const S& lambda_nm,
                      const S& zoom, Observer&& observer = {}) {
   if (!valid_direction(ray)) return {RayStatus::BadInput, -1, -1};
   InterfaceHit<S> hit;
+  std::size_t hit_event = path.events.size(); // the event whose hit `hit` holds
   end = std::min(end, path.events.size());
   for (std::size_t i = begin; i < end; ++i) {
     const Event& e = path.events[i];
     const bool interface = e.kind == EventKind::Refract || e.kind == EventKind::Reflect;
     const RayStatus status = apply_event(e, ray, lambda_nm, zoom, interface ? &hit : nullptr);
     if (status != RayStatus::Ok) return {status, e.surface, int(i)};
+    if (interface) hit_event = i;
+    if (e.kind == EventKind::Record && e.at_hit) {
+      // The path builder puts such a record right after its surface's interface event, and no
+      // walk starts between the two (compiler/paths segments cut between surface passes).
+      if (hit_event + 1 != i || path.events[hit_event].surface != e.surface)
+        throw std::logic_error("path '" + path.name + "': the record at the hit on surface " +
+                               std::to_string(e.surface + 1) + " does not follow that surface's interface event");
+      Ray<S> at = ray;
+      at.x = hit.surface.x;
+      at.y = hit.surface.y;
+      at.t_origin = 0.0;
+      observer(e, i, static_cast<const Ray<S>&>(at), static_cast<const InterfaceHit<S>*>(nullptr));
+      continue;
+    }
     observer(e, i, ray, interface ? &hit : static_cast<const InterfaceHit<S>*>(nullptr));
   }
   return {};

@@ -75,10 +75,13 @@ public:
   }
 
   // The interaction at surface i travelling forwards (+z) or backwards; the stop records.
+  // A stop that is a surface is recorded after its interface event, at the hit point on it.
   void pass(int i, bool forwards) {
     const Surface& s = lens_.surfaces[size_t(i)];
-    if (s.is_stop) record_stop(i);
-    if (is_pure_aperture(lens_, i)) return;
+    if (is_pure_aperture(lens_, i)) {
+      record_stop(i, false);
+      return;
+    }
     Event e = interface_event(i);
     e.kind = EventKind::Refract;
     const Dispersion* front = &lens_.medium_before(i).dispersion;
@@ -86,25 +89,27 @@ public:
     e.before = forwards ? front : back;
     e.after = forwards ? back : front;
     push(e, nullptr);
+    if (s.is_stop) record_stop(i, true);
   }
 
   void reflect(int i, bool forwards) {
     const Surface& s = lens_.surfaces[size_t(i)];
-    if (s.is_stop) record_stop(i);
     Event e = interface_event(i);
     e.kind = EventKind::Reflect;
     const Dispersion* front = &lens_.medium_before(i).dispersion;
     const Dispersion* back = &s.medium.dispersion;
     e.before = e.after = forwards ? front : back;
     push(e, forwards ? back : front);
+    if (s.is_stop) record_stop(i, true);
   }
 
-  void record(const std::string& label, int surface, double semi_aperture) {
+  void record(const std::string& label, int surface, double semi_aperture, bool at_hit = false) {
     Event e;
     e.kind = EventKind::Record;
     e.surface = surface;
     e.label = label;
     e.semi_aperture = semi_aperture;
+    e.at_hit = at_hit;
     push(e, nullptr);
   }
 
@@ -123,9 +128,9 @@ private:
     e.coating_design_nm = s.coating.design_wavelength_nm;
     return e;
   }
-  void record_stop(int i) {
+  void record_stop(int i, bool at_hit) {
     ++out_.stop_passes;
-    record(optics::stop_label(out_.stop_passes), i, lens_.surfaces[size_t(i)].semi_aperture);
+    record(optics::stop_label(out_.stop_passes), i, lens_.surfaces[size_t(i)].semi_aperture, at_hit);
   }
   void push(const Event& e, const Dispersion* beyond) {
     out_.path.events.push_back(e);
@@ -154,7 +159,15 @@ void finish(PathBuilder& b, const LensSystem& lens) {
 } // namespace
 
 bool can_reflect(const LensSystem& lens, int surface) {
-  return surface >= 0 && surface < int(lens.surfaces.size()) && !is_pure_aperture(lens, surface);
+  return surface >= 0 && surface < int(lens.surfaces.size()) && !lens.same_medium_across(surface);
+}
+
+std::string why_not_reflecting(const LensSystem& lens, int surface) {
+  if (can_reflect(lens, surface) || surface < 0 || surface >= int(lens.surfaces.size())) return "";
+  const Surface& s = lens.surfaces[size_t(surface)];
+  const std::string medium = s.medium.display_name();
+  if (s.is_stop) return "the aperture stop, with " + medium + " on both sides";
+  return "a dummy surface, with " + medium + " on both sides";
 }
 
 int reflecting_surface_count(const LensSystem& lens) {
@@ -246,9 +259,11 @@ LightPath ghost_path(const LensSystem& lens, int i, int j, const PathOptions& op
   const int n = int(lens.surfaces.size());
   if (!(0 <= i && i < j && j < n))
     throw std::invalid_argument("ghost reflections must satisfy 1 <= I < J <= " + std::to_string(n));
-  if (!can_reflect(lens, i) || !can_reflect(lens, j))
-    throw std::invalid_argument("surface " + std::to_string((can_reflect(lens, i) ? j : i) + 1) +
-                                " is the aperture stop, which cannot reflect");
+  if (!can_reflect(lens, i) || !can_reflect(lens, j)) {
+    const int k = can_reflect(lens, i) ? j : i;
+    throw std::invalid_argument("surface " + std::to_string(k + 1) + " cannot reflect: it is " +
+                                why_not_reflecting(lens, k));
+  }
   LightPath out;
   out.ghost = true;
   out.first = j;
@@ -362,8 +377,8 @@ PathSelector parse_path_selector(const std::string& text, const LensSystem& lens
                                 " (surfaces numbered as in the lens file, the stop included)");
   for (int s : {a, b})
     if (!can_reflect(lens, s - 1))
-      throw std::invalid_argument("path '" + text + "': surface " + std::to_string(s) +
-                                  " is the aperture stop, which cannot reflect");
+      throw std::invalid_argument("path '" + text + "': surface " + std::to_string(s) + " cannot reflect: it is " +
+                                  why_not_reflecting(lens, s - 1));
   sel.ghost = true;
   sel.second = a - 1;
   sel.first = b - 1;
@@ -426,7 +441,8 @@ std::string describe(const LightPath& lp, const LensSystem& lens) {
       break;
     case EventKind::Record:
       o << "  record " << e.label;
-      if (e.surface < int(lens.surfaces.size())) o << " at surface " << e.surface + 1;
+      if (e.surface < int(lens.surfaces.size()))
+        o << (e.at_hit ? " at the hit on surface " : " at surface ") << e.surface + 1;
       o << "\n";
       break;
     }

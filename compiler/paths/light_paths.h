@@ -15,11 +15,15 @@ namespace polyc::paths {
 // file: 1..N front to back, the stop included. Event::surface holds the 0-based index.
 //
 // A ghost reflects first at surface J, travels back, reflects at I < J and goes on to the
-// sensor. The stop cannot reflect: a pure aperture (flat stop with the same medium on both
-// sides) is skipped as a reflector but still passed (and recorded) 1 or 3 times. A lens
-// with M reflecting surfaces has M(M-1)/2 ghosts: 820 for the 42-line Canon anamorphic,
-// whose 42 lines include the iris (the paper's 861 = 42·41/2 counts the iris as well).
+// sensor. A surface with the same medium (dispersion) on both sides reflects nothing (T = 0 for
+// every ghost at it): a pure aperture stop (flat, one medium), a dummy surface of an imported
+// file, a curved stop in air. It is still passed (the stop recorded, 1 or 3 times) but is no
+// reflector. A lens with M reflecting surfaces has M(M-1)/2 ghosts: 820 for the 42-line Canon
+// anamorphic, whose 42 lines include the iris (the paper's 861 = 42·41/2 counts the iris as well).
 bool can_reflect(const LensSystem& lens, int surface);
+// Why surface `surface` (0-based) is no reflector, for messages and the paths report ("the aperture
+// stop, with air on both sides"); empty when it reflects.
+std::string why_not_reflecting(const LensSystem& lens, int surface);
 int reflecting_surface_count(const LensSystem& lens);
 int ghost_count(const LensSystem& lens); // M(M-1)/2
 

@@ -1,4 +1,4 @@
-# libFuzzer targets for the lens parser, each importer and the polynomial CSV reader (POLYC_FUZZ=ON,
+# libFuzzer targets for the lens parser, each importer, the glass catalog reader and the polynomial CSV reader (POLYC_FUZZ=ON,
 # clang: the `fuzz` preset). They link instrumented copies of polyc_frontend and polyc_poly, so
 # the rest of the build stays uninstrumented. tests/fuzz/run.sh runs each for a bounded time.
 set(POLYC_FUZZ_FLAGS -fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined)
@@ -25,6 +25,12 @@ foreach(format dsl fx dat zmx)
   target_link_options(fuzz_${format} PRIVATE -fsanitize=fuzzer,address,undefined)
   target_link_libraries(fuzz_${format} PRIVATE polyc_frontend_fuzz polyc_warnings)
 endforeach()
+
+# The glass catalog tables and lookups (frontend/glass_catalog.h).
+add_executable(fuzz_glass fuzz_glass.cpp)
+target_compile_options(fuzz_glass PRIVATE ${POLYC_FUZZ_FLAGS})
+target_link_options(fuzz_glass PRIVATE -fsanitize=fuzzer,address,undefined)
+target_link_libraries(fuzz_glass PRIVATE polyc_frontend_fuzz polyc_warnings)
 
 # The polynomial-system CSV of `polyc compile --from-poly` (compiler/poly/print.h).
 get_target_property(POLYC_POLY_SOURCES polyc_poly SOURCES)

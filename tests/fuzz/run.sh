@@ -1,7 +1,7 @@
 #!/bin/sh
-# Runs every fuzzer (lens formats, polynomial CSV) for a bounded time: tests/fuzz/run.sh SECONDS [BUILD_DIR]
+# Runs every fuzzer (lens formats, glass catalogs, polynomial CSV) for a bounded time: tests/fuzz/run.sh SECONDS [BUILD_DIR]
 # Builds nothing: configure and build the `fuzz` preset first
-#   cmake --preset fuzz && cmake --build --preset fuzz --target fuzz_dsl fuzz_fx fuzz_dat fuzz_zmx fuzz_poly_csv
+#   cmake --preset fuzz && cmake --build --preset fuzz --target fuzz_dsl fuzz_fx fuzz_dat fuzz_zmx fuzz_glass fuzz_poly_csv
 # Each fuzzer starts from its seed corpus (tests/fuzz/corpus/FORMAT, never modified: new
 # inputs go to a scratch folder). Exits non-zero if any fuzzer finds a crash, leak or hang.
 set -eu
@@ -11,7 +11,7 @@ build=${2:-$here/../../build/fuzz}
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 status=0
-for format in dsl fx dat zmx poly_csv; do
+for format in dsl fx dat zmx glass poly_csv; do
   exe=$build/tests/fuzz/fuzz_$format
   if [ ! -x "$exe" ]; then echo "run.sh: $exe is not built" >&2; exit 2; fi
   mkdir -p "$work/$format"

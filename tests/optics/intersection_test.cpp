@@ -6,6 +6,7 @@
 #include "compiler/optics/trace.h"
 #include "compiler/optics/transfer.h"
 #include "compiler/paths/light_paths.h"
+#include "compiler/paths/walk.h"
 #include "frontend/load.h"
 
 #include <catch2/catch.hpp>
@@ -343,9 +344,10 @@ TEST_CASE("a curved stop is tested at the ray's hit point", "[trace][aperture]")
     double hx = NAN;
     transfer(light.path, r, kLambdaD_nm, 0.0,
              [&](const Event& e, std::size_t, const Ray<double>& ray, const InterfaceHit<double>* hit) {
+      if (e.kind == EventKind::Propagate && e.surface == 1) plane_x = ray.x; // arrived at the stop's plane
       if (e.surface != 2) return;
       if (hit) hx = hit->surface.x;
-      if (e.kind == EventKind::Record) plane_x = ray.x;
+      if (e.kind == EventKind::Record) CHECK(ray.x == hx); // the stop pass is recorded at the hit
     });
     return hx;
   };
@@ -406,4 +408,32 @@ TEST_CASE("a refraction that turns the ray back is backward:K; TIR is tir:K", "[
   grazing.events = {rim, propagate(0, -5.0)};
   const TraceResult rr = trace(grazing, {9.99, 0.0, 0.0, 0.0, +1}, kLambdaD_nm);
   CHECK(to_string(rr.status) == "backward:1");
+}
+
+// A ray that fails by total internal reflection reports tir:K at the surface where it happens, in
+// the exact tracer and in the paths stage's walk (the two ways statuses reach users), and never
+// missed:K. Glass 1.8 ending in a sphere of radius -15: a parallel ray at height h meets it at
+// sin(i) = h/15, past the critical angle (1/1.8) above h = 8.33 mm.
+TEST_CASE("total internal reflection is reported as tir:K", "[trace][tir]") {
+  const LensFile file = frontend::parse_lens_string(R"(lens "TIR block" {
+  stop {    flat       thickness 5  semi_aperture 12 }
+  surface { flat       thickness 20 medium index 1.8 semi_aperture 12 }
+  surface { radius -15 thickness 30 medium air semi_aperture 12 }
+})",
+                                                    "tir.lens");
+  const paths::LightPath light = paths::image_path(file.lens, {});
+  const double critical = 15.0 / 1.8;
+  for (double h : {0.0, 5.0, critical - 1e-6, critical + 1e-6, 9.0, 11.9}) {
+    INFO("h = " << h);
+    const bool tir = h > critical;
+    for (const Ray<double>& in : {Ray<double>{h, 0, 0, 0, +1}, Ray<double>{0, -h, 0, 0, +1}}) {
+      const TraceResult r = trace(light.path, in, kLambdaD_nm);
+      CHECK(to_string(r.status) == (tir ? "tir:3" : "ok"));
+      paths::PathState<double> st;
+      st.ray = in;
+      const paths::WalkStatus w = paths::walk(light, st, kLambdaD_nm, 0.0);
+      CHECK(to_string(w.fatal) == (tir ? "tir:3" : "ok"));
+      if (tir) CHECK(describe(w.fatal) == "total internal reflection at surface 3");
+    }
+  }
 }

@@ -170,3 +170,55 @@ TEST_CASE("zoom thickness quadratic passes through the zoom positions", "[paths]
   CHECK(l.c0 + l.c1 == Approx(59.0));
   CHECK(l.c2 == 0.0);
 }
+
+TEST_CASE("dummy surfaces (one medium on both sides) are no ghost surfaces", "[paths][dummy]") {
+  // The tessar with three dummies: a plane in air in front, a plane inside the first LAK9 element
+  // (LAK9 on both sides) and a curved surface in air behind the last element. They change no ray
+  // but would add ghosts whose reflectance is exactly 0.
+  const char* with_dummies = R"(lens "tessar with dummies" {
+  surface { flat           thickness 5      medium air              semi_aperture 30   }
+  surface { radius 42.97   thickness 4.9    medium LAK9 1.691/54.8  semi_aperture 19.2 }
+  surface { flat           thickness 4.9    medium LAK9 1.691/54.8  semi_aperture 19.2 }
+  surface { radius -115.33 thickness 2.1    medium LLF7 1.5486/45.4 semi_aperture 19.2 }
+  surface { radius 306.84  thickness 4.16   medium air              semi_aperture 19.2 }
+  stop {    flat           thickness 4                              semi_aperture 15   }
+  surface { radius -59.06  thickness 1.87   medium SF7 1.6398/34.6  semi_aperture 17.3 }
+  surface { radius 40.93   thickness 10.64  medium air              semi_aperture 17.3 }
+  surface { radius 183.92  thickness 7.05   medium LAK9 1.691/54.8  semi_aperture 16.5 }
+  surface { radius -48.91  thickness 10     medium air              semi_aperture 16.5 }
+  surface { radius -80     thickness 69.831 medium air              semi_aperture 25   }
+})";
+  const LensSystem lens = frontend::parse_lens_string(with_dummies, "dummies.lens").lens;
+  REQUIRE(lens.surfaces.size() == 11);
+  // 1-based: 1, 3 and 11 are dummies, 6 the stop; the 7 real interfaces give C(7, 2) ghosts.
+  for (int k : {0, 2, 5, 10}) {
+    CHECK_FALSE(can_reflect(lens, k));
+    CHECK(lens.same_medium_across(k));
+  }
+  CHECK(why_not_reflecting(lens, 0) == "a dummy surface, with air on both sides");
+  CHECK(why_not_reflecting(lens, 2) == "a dummy surface, with LAK9 on both sides");
+  CHECK(why_not_reflecting(lens, 5) == "the aperture stop, with air on both sides");
+  CHECK(why_not_reflecting(lens, 1).empty());
+  CHECK(reflecting_surface_count(lens) == 7);
+  CHECK(ghost_count(lens) == 21);
+  CHECK(frontend::two_bounce_ghost_count(lens) == 21);
+  const auto paths = enumerate_paths(lens, Scene{}, {});
+  REQUIRE(paths.size() == 22);
+  for (const LightPath& p : paths) {
+    if (!p.ghost) continue;
+    INFO(p.path.name);
+    CHECK(can_reflect(lens, p.first));
+    CHECK(can_reflect(lens, p.second));
+  }
+  CHECK_THROWS_WITH(parse_path_selector("ghost:1,4", lens),
+                    "path 'ghost:1,4': surface 1 cannot reflect: it is a dummy surface, with air on both sides");
+  CHECK_THROWS_WITH(ghost_path(lens, 1, 2, {}),
+                    "surface 3 cannot reflect: it is a dummy surface, with LAK9 on both sides");
+  // A different glass with the same name is a real interface; a coated dummy still reflects nothing.
+  LensSystem other = lens;
+  other.surfaces[2].medium.dispersion.nd = 1.7;
+  CHECK(can_reflect(other, 2));
+  LensSystem coated = lens;
+  coated.surfaces[0].coating.present = true;
+  CHECK_FALSE(can_reflect(coated, 0));
+}

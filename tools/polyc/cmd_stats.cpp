@@ -60,6 +60,7 @@ int lens_stats(const StatsOptions& o) {
   if (options.fit) {
     const bool fitted = !o.fit.norm.empty() && o.fit.norm != "taylor";
     std::cout << fit::format_accuracy(c.systems, fitted ? c.accuracy : std::vector<fit::PathAccuracy>{});
+    if (!fitted) std::cout << fit::format_summary(fit::summarize(c.accuracy), options.fit->measure_budget);
   }
   if (o.hook.time_passes) std::cerr << hook.format_times();
   return cli::kOk;

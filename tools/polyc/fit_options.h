@@ -89,6 +89,16 @@ struct MeasureCliOptions {
   // image path (the anamorphic's 820 ghosts would take minutes).
   static constexpr std::size_t kAutoAllPaths = 64;
   std::size_t rays = 2000; // test rays per path
+  // Candidate rays traced for measuring, the whole compile: auto's default keeps a compile of
+  // any lens about a second (~0.7 us per candidate of a 10-surface ghost on one core of the
+  // development machine; the tessar's 22 paths need ~0.5 M). -1: the default of --measure
+  // (auto: kAutoBudget, all and image: unlimited); 0: unlimited.
+  static constexpr std::size_t kAutoBudget = 1'500'000;
+  long long budget = -1;
+  std::size_t budget_for() const {
+    if (budget >= 0) return std::size_t(budget);
+    return paths == "auto" ? kAutoBudget : 0;
+  }
 };
 
 // Returns the group, whose count_all() says whether any of its options was given.
@@ -97,12 +107,18 @@ inline CLI::Option_group* add_measure_options(CLI::App& sub, MeasureCliOptions& 
   g->add_option("--measure", o.paths,
                 "measure the compiled polynomials against the exact tracer on test rays over each path's "
                 "plausible domain: image (the image path; cheap), all (ghosts too: ~0.4 s for the tessar, minutes "
-                "for lenses with hundreds of ghosts), auto (all for at most 64 paths, else image), none")
+                "for lenses with hundreds of ghosts), auto (all for at most 64 paths, else image, within "
+                "--measure-budget), none")
       ->capture_default_str()
       ->check(CLI::IsMember({"auto", "all", "image", "none"}));
   g->add_option("--measure-rays", o.rays, "test rays per measured path")
       ->capture_default_str()
       ->check(CLI::Range(std::size_t(10), std::size_t(10000000)));
+  g->add_option("--measure-budget", o.budget,
+                "candidate rays traced for measuring, all paths together (image path first); paths beyond it "
+                "stay 'not measured'. Default: 1500000 for auto (about a second), unlimited for all and image; "
+                "0: unlimited")
+      ->check(CLI::Range(0LL, 1000000000000LL));
   return g;
 }
 
@@ -115,7 +131,9 @@ inline fit::LensFitOptions lens_measure_options(const FitCliOptions& fit, const 
   fit::PathFitOptions m = l.path;
   m.test = measure.rays;
   m.domain.max_candidates = std::max<std::size_t>(200 * measure.rays, 100000);
+  m.domain.stop_early = true; // a ghost whose domain passes almost nothing costs a few chunks
   l.measure = m;
+  l.measure_budget = measure.budget_for();
   l.measure_ghosts = measure.paths == "all" || measure.paths == "auto";
   if (measure.paths == "auto") l.measure_ghosts_max_paths = MeasureCliOptions::kAutoAllPaths;
   return l;
