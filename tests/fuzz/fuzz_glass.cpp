@@ -26,8 +26,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
         // n(λ) is computed (a pole of a nonsense Sellmeier term may make it inf or NaN: no crash).
         (void)polyc::refractive_index(d, 0.5 * (d.lambda_min_nm + d.lambda_max_nm));
       }
-    } catch (const std::invalid_argument&) {
-    }
+    } catch (const std::invalid_argument&) {}
   }
   // Lookups: the whole text as a name (bare, or MAKER:NAME when it has a colon), each line too.
   const std::string_view name = text.substr(0, 4096);

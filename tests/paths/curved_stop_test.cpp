@@ -23,8 +23,8 @@ struct Agreement {
   double worst_stop_error = 0; // |polynomial − exact| of the stop hit within 0.5 mm of the rim, mm
 };
 
-// Rays over the path's input domain (positions over 1.25 × the entrance radius, the field box);
-// the other semi-apertures are wide, so only the stop vignettes. `band` is the tolerance around
+// Rays over the path's input domain (positions over 1.25 × the entrance radius, the field box),
+// those vignetted by another surface left out. `band` is the tolerance around
 // the rim (mm) within which the two may disagree.
 Agreement compare_at_stop(const char* text, int degree, double band) {
   const LensFile file = frontend::parse_lens_string(text, "curved-stop.lens");
@@ -53,12 +53,14 @@ Agreement compare_at_stop(const char* text, int degree, double band) {
       p[v] = setup.inputs[v].offset + setup.inputs[v].scale * u(rng) * (v < 2 ? 1.25 : 1.0);
     const paths::ExactOutputs e = paths::exact_outputs(path, setup, p.data());
     if (!e.status.ok()) continue; // missed or TIR: not a vignetting question
+    if (!e.status.vignetted.ok() && e.status.vignetted.surface != lens.stop_index) continue; // another rim
     ++a.rays;
     poly::evaluate(system, p.data(), out.data());
     const double r_exact = std::hypot(e.values[sx], e.values[sx + 1]);
     const double r_poly = std::hypot(out[sx], out[sx + 1]);
     if (std::abs(r_exact - R) < 0.5) // the polynomial's error where it decides
-      a.worst_stop_error = std::max(a.worst_stop_error, std::hypot(out[sx] - e.values[sx], out[sx + 1] - e.values[sx + 1]));
+      a.worst_stop_error = std::max(a.worst_stop_error,
+                                    std::hypot(out[sx] - e.values[sx], out[sx + 1] - e.values[sx + 1]));
     // The exact tracer's status says the same as its stop hit (the only narrow aperture).
     const bool exact_passes = e.status.vignetted.ok();
     REQUIRE(exact_passes == (r_exact <= R));
@@ -83,11 +85,11 @@ Agreement compare_at_stop(const char* text, int degree, double band) {
 TEST_CASE("curved stop: polynomial and exact agree on vignetting away from the rim", "[paths][stop]") {
   SECTION("a curved stop in air (R -20) behind a positive lens") {
     const Agreement a = compare_at_stop(R"(lens "curved stop in air" {
-  surface { radius 60   thickness 3  medium index 1.5 semi_aperture 30 }
-  surface { radius -200 thickness 10 medium air semi_aperture 30 }
+  surface { radius 60   thickness 3  medium index 1.5 semi_aperture 14 }
+  surface { radius -200 thickness 10 medium air semi_aperture 14 }
   stop {    radius -20  thickness 30 semi_aperture 6 }
-  surface { radius 80   thickness 3  medium index 1.5 semi_aperture 30 }
-  surface { flat        thickness 60 medium air semi_aperture 30 }
+  surface { radius 80   thickness 6  medium index 1.5 semi_aperture 25 }
+  surface { flat        thickness 60 medium air semi_aperture 25 }
 })",
                                         7, 0.02);
     INFO("rays " << a.rays << ", near the rim " << a.near_rim << ", worst stop error " << a.worst_stop_error
@@ -100,10 +102,11 @@ TEST_CASE("curved stop: polynomial and exact agree on vignetting away from the r
   }
   SECTION("a stop that is a glass surface (R 25, air to glass)") {
     const Agreement a = compare_at_stop(R"(lens "curved glass stop" {
-  surface { radius 50   thickness 3  medium index 1.5 semi_aperture 30 }
-  surface { radius -300 thickness 8  medium air semi_aperture 30 }
-  stop {    radius 25   thickness 4  medium index 1.6 semi_aperture 7 }
-  surface { radius -60  thickness 40 medium air semi_aperture 30 }
+  sensor 12 x 8
+  surface { radius 50   thickness 3  medium index 1.5 semi_aperture 14 }
+  surface { radius -300 thickness 8  medium air semi_aperture 14 }
+  stop {    radius 25   thickness 8  medium index 1.6 semi_aperture 7 }
+  surface { radius -60  thickness 40 medium air semi_aperture 16 }
 })",
                                         7, 0.02);
     INFO("rays " << a.rays << ", near the rim " << a.near_rim << ", worst stop error " << a.worst_stop_error
