@@ -84,7 +84,8 @@ Glass maker_row(const std::vector<std::string_view>& f, int row) {
   d.nd = number(f[2], row);
   d.vd = number(f[3], row);
   const double code = number(f[4], row);
-  if (!(code >= 0 && code <= 999999 && code == std::floor(code))) bad_row(row, "the glass code must be 0..999999");
+  if (!(code >= 0 && code <= 9999999 && code == std::floor(code)))
+    bad_row(row, "the glass code must be an integer 0..9999999");
   g.code = int(code);
   d.lambda_min_nm = number(f[5], row);
   d.lambda_max_nm = number(f[6], row);

@@ -20,7 +20,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   for (std::string_view maker : {"SCHOTT", "OHARA"}) {
     try {
       for (const Glass& g : parse_glass_table(text, maker)) {
-        if (g.name.empty() || g.maker != maker || g.code < 0 || g.code > 999999) std::abort();
+        if (g.name.empty() || g.maker != maker || g.code < 0 || g.code > 9999999) std::abort();
         const polyc::Dispersion& d = g.dispersion;
         if (!(d.lambda_min_nm > 0 && d.lambda_max_nm > d.lambda_min_nm)) std::abort();
         // n(λ) is computed (a pole of a nonsense Sellmeier term may make it inf or NaN: no crash).

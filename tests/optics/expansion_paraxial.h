@@ -72,7 +72,9 @@ inline frontend::FirstOrderData expansion_paraxial_data(const Path& path, double
     if (is_stop_pass(path.events[i])) {
       p.has_stop = true;
       p.stop_radius = path.events[i].semi_aperture;
-      stop = i;
+      // A stop that is a surface is recorded after its interface event (at the hit): the stop's
+      // plane is where that event starts, so its refraction belongs to the part behind it.
+      stop = path.events[i].at_hit ? i - 1 : i;
     }
   const auto whole = expansion_matrices(slice(first, last + 1), lambda_nm, zoom);
   std::array<frontend::Abcd, 2> front{}, rear{};

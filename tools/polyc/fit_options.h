@@ -90,10 +90,10 @@ struct MeasureCliOptions {
   static constexpr std::size_t kAutoAllPaths = 64;
   std::size_t rays = 2000; // test rays per path
   // Candidate rays traced for measuring, the whole compile: auto's default keeps a compile of
-  // any lens about a second (~0.7 us per candidate of a 10-surface ghost on one core of the
-  // development machine; the tessar's 22 paths need ~0.5 M). -1: the default of --measure
-  // (auto: kAutoBudget, all and image: unlimited); 0: unlimited.
-  static constexpr std::size_t kAutoBudget = 1'500'000;
+  // any lens it measures fully about a second (about 1 us of CPU per candidate of a 10-surface
+  // ghost on the loaded development machine, 2 threads; the tessar's 22 paths need 727 040).
+  // -1: the default of --measure (auto: kAutoBudget, all and image: unlimited); 0: unlimited.
+  static constexpr std::size_t kAutoBudget = 1'000'000;
   long long budget = -1;
   std::size_t budget_for() const {
     if (budget >= 0) return std::size_t(budget);
@@ -116,7 +116,7 @@ inline CLI::Option_group* add_measure_options(CLI::App& sub, MeasureCliOptions& 
       ->check(CLI::Range(std::size_t(10), std::size_t(10000000)));
   g->add_option("--measure-budget", o.budget,
                 "candidate rays traced for measuring, all paths together (image path first); paths beyond it "
-                "stay 'not measured'. Default: 1500000 for auto (about a second), unlimited for all and image; "
+                "stay 'not measured'. Default: 1000000 for auto (about a second), unlimited for all and image; "
                 "0: unlimited")
       ->check(CLI::Range(0LL, 1000000000000LL));
   return g;
