@@ -45,7 +45,6 @@ std::vector<PathAccuracy> fit_lens_systems(const LensSystem& lens, const Scene& 
       continue;
     }
     PathFitOptions measuring = options.measure.value_or(options.path);
-    const std::size_t cap = measuring.domain.max_candidates;
     const std::size_t left = options.measure_budget > spent ? options.measure_budget - spent : 0;
     if (!fitting && options.measure_budget > 0) {
       if (left == 0) {
@@ -56,7 +55,7 @@ std::vector<PathAccuracy> fit_lens_systems(const LensSystem& lens, const Scene& 
         report.push_back(std::move(acc));
         continue;
       }
-      measuring.domain.max_candidates = std::min(cap, left);
+      measuring.domain.budget = left;
     }
     try {
       if (!fitting) {
@@ -68,13 +67,11 @@ std::vector<PathAccuracy> fit_lens_systems(const LensSystem& lens, const Scene& 
         } catch (const FitError&) {
           acc.candidates = stats.candidates;
           spent += stats.candidates;
-          acc.unmeasured = measuring.domain.max_candidates < cap && stats.candidates >= measuring.domain.max_candidates
-                               ? PathAccuracy::Unmeasured::Budget
-                               : PathAccuracy::Unmeasured::TooFewRays;
+          acc.unmeasured = stats.over_budget ? PathAccuracy::Unmeasured::Budget : PathAccuracy::Unmeasured::TooFewRays;
           if (acc.unmeasured == PathAccuracy::Unmeasured::Budget)
-            acc.note = "not measured: the measuring budget (" + std::to_string(options.measure_budget) +
-                       " candidate rays) ran out after " + std::to_string(stats.accepted) + " of " +
-                       std::to_string(measuring.test) + " test rays";
+            acc.note = "not measured: what was left of the measuring budget (" +
+                       std::to_string(options.measure_budget) + " candidate rays) would not find its " +
+                       std::to_string(measuring.test) + " test rays (" + std::to_string(stats.accepted) + " found)";
           throw;
         }
       } else {

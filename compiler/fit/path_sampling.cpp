@@ -101,14 +101,14 @@ SampleSet sample_path(const paths::LightPath& path, const paths::ExpansionSetup&
                    " (" + std::to_string(total.vignetted) + " vignetted, " + std::to_string(total.failed) +
                    " missed a surface)");
   };
-  // The pass rate that finds `count` rays within max_candidates; below it, with 3 sigma to spare
-  // after enough chunks, the domain will not deliver.
-  const double needed_rate = double(count) / double(std::max<std::size_t>(domain.max_candidates, 1));
-  auto hopeless = [&] {
+  // The pass rate that finds `count` rays within `limit` candidates; below it, with 3 sigma to
+  // spare after enough chunks, the domain will not deliver them there.
+  auto hopeless = [&](std::size_t limit) {
     if (!domain.stop_early || total.candidates < 8 * kChunk) return false;
-    const double expected = needed_rate * double(total.candidates);
+    const double expected = double(count) / double(std::max<std::size_t>(limit, 1)) * double(total.candidates);
     return double(s.size()) < expected - 3.0 * std::sqrt(expected);
   };
+  const std::size_t cap = domain.max_candidates, budget = std::min(domain.budget, cap);
   const int threads = std::max(1, domain.threads);
   std::size_t next_chunk = 0;
   while (s.size() < count) {
@@ -127,12 +127,16 @@ SampleSet sample_path(const paths::LightPath& path, const paths::ExpansionSetup&
     }
     next_chunk += wave;
     for (const Chunk& c : chunks) {
-      if (total.candidates >= domain.max_candidates)
-        give_up(": the sampled domain barely meets the apertures within " + std::to_string(domain.max_candidates) +
-                " candidates");
-      if (hopeless())
-        give_up(": the domain passes too few rays to find them within " + std::to_string(domain.max_candidates) +
+      if (total.candidates >= cap)
+        give_up(": the sampled domain barely meets the apertures within " + std::to_string(cap) + " candidates");
+      if (hopeless(cap))
+        give_up(": the domain passes too few rays to find them within " + std::to_string(cap) +
                 " candidates, so sampling stopped early");
+      if (total.candidates >= budget || hopeless(budget)) {
+        total.over_budget = true;
+        give_up(": the " + std::to_string(budget) + " candidates left of the measuring budget " +
+                (total.candidates >= budget ? "ran out" : "would not find them, so sampling stopped early"));
+      }
       total.candidates += c.stats.candidates;
       total.vignetted += c.stats.vignetted;
       total.failed += c.stats.failed;

@@ -29,11 +29,16 @@ struct DomainOptions {
   // max_candidates (3 standard deviations below the rate needed, after 8 chunks), instead of
   // drawing them all: a ghost whose domain passes almost nothing costs a few chunks.
   bool stop_early = false;
+  // An outside limit (a budget shared by several paths), not a property of the domain: sampling
+  // throws once this many candidates are drawn, or (stop_early) once the pass rate shows it would
+  // not find the rays within it, leaving the rest of the budget to other paths.
+  std::size_t budget = std::size_t(-1);
 };
 
 struct SamplingStats {
   std::size_t candidates = 0, accepted = 0, vignetted = 0, failed = 0, outside = 0;
   double seconds = 0;
+  bool over_budget = false; // gave up because of DomainOptions::budget, not of the domain
 };
 
 // `count` rays of `path` that pass, deterministic for (seed, domain) whatever the thread count

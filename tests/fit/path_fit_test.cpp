@@ -223,3 +223,75 @@ TEST_CASE("measuring only: the Taylor systems carry their measured error", "[fit
     CHECK_THAT(format_accuracy(systems), Catch::Contains("ghost_1_2    taylor           -         -       -"));
   }
 }
+
+TEST_CASE("measuring has a bounded cost: a budget for all paths, an early stop per path", "[fit][path][budget]") {
+  const LensFile file = frontend::load_lens(std::string(POLYC_SOURCE_DIR) + "/lenses/brendel-tessar.lens");
+  driver::Options po;
+  po.scene.degree = 3;
+  const driver::Compilation model = driver::compile(file, po);
+  LensFitOptions o;
+  o.fit = false;
+  o.path.test = 500;
+  o.path.domain.max_candidates = 100000;
+  o.path.domain.stop_early = true;
+  auto run = [&](std::size_t budget, int threads) {
+    std::vector<poly::PolySystem> systems = model.systems;
+    LensFitOptions b = o;
+    b.measure_budget = budget;
+    b.path.domain.threads = threads;
+    const auto report = fit_lens_systems(file.lens, model.setup.scene, systems, b);
+    return std::make_pair(systems, report);
+  };
+  const auto [all, all_report] = run(0, 1);
+  const MeasureSummary unlimited = summarize(all_report);
+  REQUIRE(unlimited.paths == 22);
+  CHECK(unlimited.over_budget == 0);
+  CHECK(unlimited.measured + unlimited.too_few == 22);
+  // A budget of a third of what the whole lens takes: the paths in front are measured as
+  // without a budget until one would not fit in what is left; a later path is measured only if it
+  // fits (with the same figures), else not; the same on 1 and 2 threads (candidates are counted
+  // chunk by chunk, in order).
+  const std::size_t budget = unlimited.candidates / 3;
+  const auto [cut, cut_report] = run(budget, 1);
+  const auto [cut2, cut2_report] = run(budget, 2);
+  const MeasureSummary s = summarize(cut_report);
+  CHECK(s.over_budget > 0);
+  CHECK(s.measured < unlimited.measured);
+  CHECK(s.candidates <= budget + 2048);
+  std::size_t p = 0;
+  for (; p < cut.size() && cut_report[p].unmeasured != PathAccuracy::Unmeasured::Budget; ++p) {
+    INFO(cut[p].name);
+    CHECK(cut[p].accuracy.measured() == all[p].accuracy.measured());
+    if (cut[p].accuracy.measured()) CHECK(cut[p].accuracy.max_error == all[p].accuracy.max_error);
+  }
+  REQUIRE(p < cut.size());
+  CHECK_FALSE(cut[p].accuracy.measured());
+  for (; p < cut.size(); ++p) {
+    INFO(cut[p].name);
+    if (cut[p].accuracy.measured()) CHECK(cut[p].accuracy.max_error == all[p].accuracy.max_error);
+    else CHECK(cut_report[p].unmeasured != PathAccuracy::Unmeasured::No);
+  }
+  for (std::size_t q = 0; q < cut.size(); ++q) {
+    CHECK(cut[q].accuracy.measured() == cut2[q].accuracy.measured());
+    CHECK(cut_report[q].candidates == cut2_report[q].candidates);
+  }
+  CHECK_THAT(format_summary(s, budget), Catch::Contains("beyond the measuring budget") &&
+                                            Catch::Contains("of a budget of " + std::to_string(budget)));
+}
+
+TEST_CASE("sampling gives up early on a domain that passes no rays", "[fit][path][budget]") {
+  Tessar t = tessar(3);
+  // A stop of 1 um: practically nothing passes.
+  for (Surface& s : t.file.lens.surfaces)
+    if (s.is_stop) s.semi_aperture = 0.001;
+  t.path = paths::image_path(t.file.lens, t.setup.path_options);
+  DomainOptions d;
+  d.max_candidates = 400000;
+  SamplingStats stats;
+  CHECK_THROWS_WITH(sample_path(t.path, t.setup, 2000, 1, d, &stats), Catch::Contains("candidate rays pass"));
+  CHECK(stats.candidates >= 400000); // without the early stop: the whole cap
+  d.stop_early = true;
+  CHECK_THROWS_WITH(sample_path(t.path, t.setup, 2000, 1, d, &stats), Catch::Contains("stopped early"));
+  CHECK(stats.candidates == 8 * 2048); // after 8 chunks
+  CHECK(stats.accepted < 10);
+}
