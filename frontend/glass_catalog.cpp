@@ -251,8 +251,9 @@ std::vector<std::string> suggest_glasses(std::string_view name, int max) {
     const Glass* glass;
   };
   std::vector<Scored> scored;
+  const Catalogs& c = catalogs();
   for (const Glass& g : maker_span(maker)) {
-    const std::string n = normalize_glass_name(g.name);
+    const std::string& n = c.keys[size_t(&g - c.glasses.data())]; // normalized once, at load
     // Ties go to the name sharing the most characters (NSF75: N-SF57 before N-SF15).
     int common = 0;
     std::string left = n;

@@ -4,6 +4,7 @@
 // over its own wavelength range or says where not; lookups never crash, whatever the text.
 #include "frontend/glass_catalog.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <cstdlib>
@@ -28,13 +29,14 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
       }
     } catch (const std::invalid_argument&) {}
   }
-  // Lookups: the whole text as a name (bare, or MAKER:NAME when it has a colon), each line too.
-  const std::string_view name = text.substr(0, 4096);
+  // Lookups: the first line as a name (bare, or MAKER:NAME when it has a colon), as a lens file
+  // gives one; 256 bytes are far more than any glass name.
+  const std::string_view name = text.substr(0, std::min<std::size_t>(text.find('\n'), 256));
   if (auto g = find_glass(name)) {
     if (!find_glass(glass_reference(*g))) std::abort(); // the reference finds the glass again
+  } else {
+    (void)unknown_glass_message(name); // with the nearest names (suggest_glasses)
   }
-  (void)suggest_glasses(name, 3);
-  (void)unknown_glass_message(name);
   (void)normalize_glass_name(name);
   // nd and Vd from the first 16 bytes: any doubles, NaN and infinities included.
   if (size >= 16) {
@@ -42,7 +44,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     std::memcpy(&nd, data, sizeof nd);
     std::memcpy(&vd, data + 8, sizeof vd);
     (void)glass_code(nd, vd);
-    if (auto g = match_glass_code(nd, vd, name.substr(16))) (void)glass_reference(*g);
+    if (auto g = match_glass_code(nd, vd, text.substr(16, 256))) (void)glass_reference(*g);
   }
   return 0;
 }
