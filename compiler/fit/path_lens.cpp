@@ -97,6 +97,7 @@ std::vector<PathAccuracy> fit_lens_systems(const LensSystem& lens, const Scene& 
           acc.taylor = measure(system, test_rays(path, setup, options.path));
         } catch (const FitError&) {
           acc.note += " (not measured)";
+          acc.unmeasured = PathAccuracy::Unmeasured::TooFewRays;
         }
       }
     }
