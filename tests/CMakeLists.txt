@@ -14,7 +14,7 @@ endfunction()
 add_library(polyc_test_main STATIC test_main.cpp)
 target_link_libraries(polyc_test_main PUBLIC Catch2::Catch2)
 
-foreach(area poly frontend optics paths codegen flare opencl numerics fit driver)
+foreach(area poly frontend optics paths codegen flare opencl numerics fit driver camera)
   add_subdirectory(${area})
 endforeach()
 

@@ -279,6 +279,23 @@ LightPath ghost_path(const LensSystem& lens, int i, int j, const PathOptions& op
   return out;
 }
 
+LightPath camera_path(const LensSystem& lens, const PathOptions& options) {
+  check_lens(lens);
+  LightPath out;
+  out.path.name = POLYC_PATH_CAMERA;
+  PathBuilder b(lens, options, out);
+  const int n = int(lens.surfaces.size());
+  b.reserve(size_t(n));
+  // From the sensor plane (vertex N) back to the first vertex: the image path in reverse, so
+  // the stop is passed (and recorded) once and the Fresnel factors are the image path's.
+  for (int k = n - 1; k >= 0; --k) {
+    b.propagate_between(k + 1, k);
+    b.pass(k, false);
+  }
+  b.record(kFrontLabel, 0, 0.0);
+  return out;
+}
+
 SharedSegments shared_segments(const LensSystem& lens, const PathOptions& options) {
   check_lens(lens);
   const int n = int(lens.surfaces.size());

@@ -56,6 +56,13 @@ LightPath ghost_path(const LensSystem& lens, int second_reflection, int first_re
 // All paths the scene asks for: the image path first, then ghosts ordered by J then I.
 std::vector<LightPath> enumerate_paths(const LensSystem& lens, const Scene& scene, const PathOptions& options);
 
+// The camera path: the image path traversed from the sensor plane towards the scene (every
+// Propagate distance negative, refractions in reverse, the stop recorded once as stop1), ending
+// with a Record labelled kFrontLabel at the first vertex plane. Its rays start at the sensor with
+// direction −1 (dz < 0); by reciprocity its Fresnel product equals the image path's.
+inline const std::string kFrontLabel = "front";
+LightPath camera_path(const LensSystem& lens, const PathOptions& options);
+
 // The pieces that paths have in common, for the shared expansion (expand.h). Ghost (I, J) is
 //   image[0, vertex[J]) + chain[J][0, arrive[J][I]) + turn[I] + image[leave[I], end)
 // event for event (tests check this against ghost_path).

@@ -29,7 +29,15 @@ extern "C" {
 #define POLYC_STOP_OUTPUT_FORMAT "stop%d_%c"     /* position at the K-th stop pass (K = 1..), x or y */
 #define POLYC_JACOBIAN_OUTPUT_FORMAT "jac_%s_%s" /* d output / d input, per physical unit */
 #define POLYC_PATH_IMAGE "image"                 /* the image path */
-#define POLYC_GHOST_PATH_FORMAT "ghost_%d_%d"    /* reflects at surface J, then at I < J (1-based) */
+#define POLYC_PATH_CAMERA "camera"               /* the camera path: sensor point and aperture point -> scene ray */
+#define POLYC_INPUT_X_SENSOR "x_sensor"          /* camera path: position on the sensor, mm */
+#define POLYC_INPUT_Y_SENSOR "y_sensor"
+#define POLYC_INPUT_U "u" /* camera path: aperture point as a fraction of the stop radius, u^2 + v^2 <= 1 */
+#define POLYC_INPUT_V "v"
+#define POLYC_OUTPUT_WEIGHT \
+  "weight" /* camera path: T x projected solid angle per unit aperture area (sr), see abi.md */
+#define POLYC_APERTURE_OUTPUT_FORMAT "aperture%d" /* camera path: (x^2+y^2)/r^2 at the hit of surface K (1-based) */
+#define POLYC_GHOST_PATH_FORMAT "ghost_%d_%d"     /* reflects at surface J, then at I < J (1-based) */
 
 /* snprintf-style: writes "stopK_x" / "stopK_y"; returns the length it needs. */
 static inline int polyc_stop_output_name(char* buf, size_t size, int pass, char axis) {
@@ -194,6 +202,11 @@ inline std::string ghost_path(int i, int j) {
 inline std::string jacobian_output(const std::string& output, const std::string& input) {
   std::string name(output.size() + input.size() + 8, '\0');
   name.resize(size_t(snprintf(name.data(), name.size(), POLYC_JACOBIAN_OUTPUT_FORMAT, output.c_str(), input.c_str())));
+  return name;
+}
+inline std::string aperture_output(int surface) {
+  char name[32];
+  snprintf(name, sizeof name, POLYC_APERTURE_OUTPUT_FORMAT, surface);
   return name;
 }
 inline bool is_ghost_path(const std::string& name) {

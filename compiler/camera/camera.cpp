@@ -1,0 +1,213 @@
+// Building the camera polynomial: one Tps ray walked from the sensor to the front element, the
+// map (sensor point, sensor-side direction) → (sensor point, stop point) inverted as a series
+// and composed into every output; the weight from the inverse's derivatives.
+#include "compiler/camera/camera.h"
+
+#include "compiler/optics/transfer.h"
+#include "compiler/paths/walk.h"
+#include "compiler/poly/map_inverse.h"
+#include "compiler/poly/print.h"
+#include "polyc/polyc.h"
+
+#include <cmath>
+#include <numbers>
+#include <stdexcept>
+
+namespace polyc::camera {
+namespace {
+
+using poly::Tps;
+using poly::TpsSystem;
+
+// What the walk of the camera path collects beside the ray: the stop pass, the Fresnel product
+// and, for each aperture surface, (x² + y²)/r² at the hit.
+template <class S> struct CameraWalk {
+  const CameraGeometry& g;
+  const S& lambda_nm;
+  S stop_x = 0.0, stop_y = 0.0, transmittance = 1.0;
+  std::vector<S> apertures;
+  void operator()(const optics::Event& e, std::size_t i, const optics::Ray<S>& ray, const optics::InterfaceHit<S>* hit) {
+    if (i == g.stop_event) stop_x = ray.x, stop_y = ray.y;
+    if (!hit) return;
+    transmittance = transmittance * paths::fresnel_factor(e, g.path.beyond[i], *hit, lambda_nm);
+    if (e.semi_aperture > 0.0 && e.surface != g.stop_surface) {
+      const double r2 = e.semi_aperture * e.semi_aperture;
+      apertures.push_back((hit->surface.x * hit->surface.x + hit->surface.y * hit->surface.y) / r2);
+    }
+  }
+};
+
+void check_options(const CameraOptions& o) {
+  if (o.degree < 1 || o.degree + 1 > poly::kMaxDegree - 1)
+    throw std::invalid_argument("camera degree " + std::to_string(o.degree) + " is out of range (1.." +
+                                std::to_string(poly::kMaxDegree - 2) + ")");
+  if (!(o.lambda_nm > 0.0) || (o.vary_lambda() && !(o.lambda_min_nm > 0.0)))
+    throw std::invalid_argument("the camera's wavelength must be positive (nm)");
+}
+
+} // namespace
+
+CameraGeometry camera_geometry(const LensSystem& lens, const CameraOptions& options) {
+  check_options(options);
+  CameraGeometry g;
+  if (lens.stop_index < 0) throw std::invalid_argument("the lens has no aperture stop; the camera samples the stop");
+  g.stop_surface = lens.stop_index;
+  g.stop_radius = lens.surfaces[std::size_t(g.stop_surface)].semi_aperture;
+  if (!(g.stop_radius > 0.0))
+    throw std::invalid_argument("the aperture stop (surface " + std::to_string(g.stop_surface + 1) +
+                                ") has no semi-aperture; the camera needs the stop radius");
+  if (options.zoom < 0 || options.zoom >= lens.zoom_count())
+    throw std::invalid_argument("zoom position " + std::to_string(options.zoom) + " is out of range (0.." +
+                                std::to_string(lens.zoom_count() - 1) + ")");
+  g.zoom = options.zoom;
+  paths::PathOptions po;
+  po.zoom = options.zoom;
+  g.path = paths::camera_path(lens, po);
+  bool found = false;
+  for (std::size_t i = 0; i < g.path.path.events.size(); ++i) {
+    const optics::Event& e = g.path.path.events[i];
+    if (optics::is_stop_pass(e) && !found) g.stop_event = i, found = true;
+    if (options.apertures && e.kind == optics::EventKind::Refract && e.semi_aperture > 0.0 &&
+        e.surface != g.stop_surface)
+      g.aperture_surfaces.push_back(e.surface);
+  }
+  if (!found) throw std::invalid_argument("the camera path does not pass the stop");
+  g.sensor_half_x = lens.sensor.width / 2;
+  g.sensor_half_y = lens.sensor.height / 2;
+  if (options.vary_lambda()) {
+    g.lambda_nm = 0.5 * (options.lambda_min_nm + options.lambda_max_nm);
+    g.lambda_half_band = 0.5 * (options.lambda_max_nm - options.lambda_min_nm);
+  } else {
+    g.lambda_nm = options.lambda_nm;
+  }
+
+  // The direction scale: the axial sensor point's cone that fills the stop, to first order
+  // (stop_x ≈ B dx), so that u, v and the normalized direction are alike in size.
+  const double probe = 1e-5;
+  optics::Ray<double> ray{0.0, 0.0, probe, 0.0, -1};
+  double stop_x = 0.0;
+  const optics::TraceStatus s =
+      optics::transfer(g.path.path, 0, g.stop_event + 1, ray, g.lambda_nm, 0.0,
+                       [&](const optics::Event&, std::size_t i, const optics::Ray<double>& r,
+                           const optics::InterfaceHit<double>*) {
+                         if (i == g.stop_event) stop_x = r.x;
+                       });
+  const double b = stop_x / probe;
+  if (!s.ok() || !(std::abs(b) > 1e-9))
+    throw std::invalid_argument("the axial ray from the sensor does not reach the stop (" + optics::describe(s) + ")");
+  g.direction_scale = std::min(0.9, g.stop_radius / std::abs(b));
+  return g;
+}
+
+CameraPolynomial build_camera(const LensSystem& lens, const CameraOptions& options) {
+  CameraPolynomial cam;
+  cam.geometry = camera_geometry(lens, options);
+  const CameraGeometry& g = cam.geometry;
+  const int N = options.degree, D = N + 1;
+  const bool lambda_var = options.vary_lambda();
+  const int V = 4 + (lambda_var ? 1 : 0);
+  const auto table = poly::MonomialTable::get(V, D);
+  auto var = [&](int v) { return Tps::variable(table, v); };
+
+  optics::Ray<Tps> ray;
+  ray.x = g.sensor_half_x * var(0);
+  ray.y = g.sensor_half_y * var(1);
+  ray.dx = g.direction_scale * var(2);
+  ray.dy = g.direction_scale * var(3);
+  ray.direction = -1;
+  const Tps lambda = lambda_var ? g.lambda_nm + g.lambda_half_band * var(4) : Tps(g.lambda_nm) + Tps(table);
+  const Tps zoom = Tps(table);
+  CameraWalk<Tps> walk{g, lambda, 0.0, 0.0, 1.0, {}};
+  const optics::TraceStatus s = optics::transfer(g.path.path, ray, lambda, zoom, walk);
+  if (!s.ok())
+    throw std::invalid_argument("the camera path cannot be expanded about the axis: the axial ray " +
+                                optics::describe(s));
+
+  auto lifted = [&](const Tps& t) { return t.has_table() ? t : t + Tps(table); };
+  std::vector<Tps> fwd = {var(0), var(1), lifted(walk.stop_x) / g.stop_radius, lifted(walk.stop_y) / g.stop_radius};
+  if (lambda_var) fwd.push_back(var(4));
+  cam.forward = TpsSystem(fwd);
+  cam.inverse = poly::inverse(cam.forward);
+  const TpsSystem& inv = cam.inverse;
+
+  std::vector<Tps> ends = {lifted(ray.x), lifted(ray.y), lifted(ray.dx), lifted(ray.dy), lifted(walk.transmittance)};
+  for (const Tps& a : walk.apertures) ends.push_back(lifted(a));
+  const TpsSystem composed = TpsSystem(ends).compose(inv);
+
+  // weight = π T |det ∂(dx_s, dy_s)/∂(u, v)|: the projected solid angle at the sensor per unit
+  // of the (u, v) disk, whose area is π; exact to degree N from the degree-(N+1) inverse.
+  const Tps det = (inv[2].derivative(2) * inv[3].derivative(3) - inv[2].derivative(3) * inv[3].derivative(2)) *
+                  (g.direction_scale * g.direction_scale);
+  const double sign = det.constant_term() < 0.0 ? -1.0 : 1.0;
+  const Tps weight = std::numbers::pi * sign * det * composed[4];
+
+  std::vector<Tps> outs;
+  for (std::size_t k = 0; k < 5; ++k) outs.push_back(composed[k].with_degree(N));
+  outs.push_back(weight.with_degree(N));
+  for (std::size_t k = 5; k < composed.size(); ++k) outs.push_back(composed[k].with_degree(N));
+
+  std::vector<poly::Variable> inputs = {{POLYC_INPUT_X_SENSOR, 0.0, g.sensor_half_x},
+                                        {POLYC_INPUT_Y_SENSOR, 0.0, g.sensor_half_y},
+                                        {POLYC_INPUT_U, 0.0, 1.0},
+                                        {POLYC_INPUT_V, 0.0, 1.0}};
+  if (lambda_var) inputs.push_back({POLYC_INPUT_LAMBDA, g.lambda_nm, g.lambda_half_band});
+  std::vector<std::string> names = {POLYC_OUTPUT_X,  POLYC_OUTPUT_Y, POLYC_OUTPUT_DX,
+                                    POLYC_OUTPUT_DY, POLYC_OUTPUT_T, POLYC_OUTPUT_WEIGHT};
+  for (int surface : g.aperture_surfaces) names.push_back(names::aperture_output(surface + 1));
+  cam.system = poly::to_poly_system(TpsSystem(outs), POLYC_PATH_CAMERA, inputs, names);
+  cam.system.degree = N;
+  cam.sensor_direction = poly::to_poly_system(
+      TpsSystem({(g.direction_scale * inv[2]).with_degree(N), (g.direction_scale * inv[3]).with_degree(N)}),
+      "camera_sensor_direction", inputs, {"dx_sensor", "dy_sensor"});
+  cam.sensor_direction.degree = N;
+  return cam;
+}
+
+std::string to_string(const CameraRay& r) {
+  switch (r.status) {
+  case CameraStatus::Ok: return "ok";
+  case CameraStatus::Vignetted: return "vignetted:" + std::to_string(r.blocked.surface + 1);
+  case CameraStatus::OutsideAperture: return "outside-aperture";
+  case CameraStatus::NoSolution: return r.blocked.ok() ? "no-solution" : "no-solution:" + optics::to_string(r.blocked);
+  case CameraStatus::BadInput: return "bad-input";
+  }
+  return "unknown";
+}
+
+CameraRay ray_from_outputs(const CameraPolynomial& camera, const CameraSample& sample, const double* out) {
+  CameraRay r;
+  r.ray = {out[kOutX], out[kOutY], out[kOutDx], out[kOutDy], -1};
+  r.transmittance = out[kOutT];
+  r.weight = out[kOutWeight];
+  const double rho2 = sample.u * sample.u + sample.v * sample.v;
+  if (!std::isfinite(rho2) || !std::isfinite(sample.x_sensor) || !std::isfinite(sample.y_sensor)) {
+    r.status = CameraStatus::BadInput;
+  } else if (rho2 > 1.0) {
+    r.status = CameraStatus::OutsideAperture;
+  } else {
+    const auto& apertures = camera.geometry.aperture_surfaces;
+    for (std::size_t k = 0; k < apertures.size(); ++k)
+      if (out[kOutFirstAperture + k] > 1.0) {
+        r.status = CameraStatus::Vignetted;
+        r.blocked = {optics::RayStatus::Vignetted, apertures[k], -1};
+        break;
+      }
+  }
+  if (r.status != CameraStatus::Ok) r.weight = 0.0;
+  return r;
+}
+
+void evaluate_polynomial(const CameraPolynomial& camera, std::span<const CameraSample> samples,
+                         std::span<CameraRay> rays) {
+  const poly::PolySystem& sys = camera.system;
+  std::vector<double> in(sys.inputs.size()), out(sys.outputs.size());
+  for (std::size_t i = 0; i < samples.size() && i < rays.size(); ++i) {
+    const CameraSample& s = samples[i];
+    in[0] = s.x_sensor, in[1] = s.y_sensor, in[2] = s.u, in[3] = s.v;
+    if (in.size() > 4) in[4] = s.lambda_nm;
+    poly::evaluate(sys, in.data(), out.data());
+    rays[i] = ray_from_outputs(camera, s, out.data());
+  }
+}
+
+} // namespace polyc::camera

@@ -1,0 +1,5 @@
+# Camera tests: the series inversion on real lenses, the exact inverse's round trip through the
+# image path and its convergence on the Angenieux, polynomial vs exact, the weight against the
+# exact relative illumination.
+polyc_add_test(camera_test SOURCES camera_test.cpp LIBS polyc_camera polyc_frontend)
+target_compile_definitions(camera_test PRIVATE POLYC_LENS_DIR="${PROJECT_SOURCE_DIR}/lenses")
