@@ -28,7 +28,8 @@ std::vector<CameraSample> samples_over(const CameraGeometry& g, int n, unsigned 
   std::vector<CameraSample> s;
   while (int(s.size()) < n) {
     const double u = unit(rng), v = unit(rng);
-    if (u * u + v * v <= 1.0) s.push_back({g.sensor_half_x * unit(rng), g.sensor_half_y * unit(rng), u, v, g.lambda_nm});
+    if (u * u + v * v <= 1.0)
+      s.push_back({g.sensor_half_x * unit(rng), g.sensor_half_y * unit(rng), u, v, g.lambda_nm});
   }
   return s;
 }
@@ -103,8 +104,8 @@ int main(int argc, char** argv) {
     for (const CameraRay& r : solved) failed += r.status == CameraStatus::NoSolution, iterations += r.iterations;
     // Speed: JIT float on the same samples as the exact inverse, one thread.
     JitCamera jit(reference, codegen::Precision::f32);
-    std::vector<std::vector<float>> in(4, std::vector<float>(s.size())), out(reference.system.outputs.size(),
-                                                                            std::vector<float>(s.size()));
+    std::vector<std::vector<float>> in(4, std::vector<float>(s.size())),
+        out(reference.system.outputs.size(), std::vector<float>(s.size()));
     for (std::size_t i = 0; i < s.size(); ++i)
       in[0][i] = float(s[i].x_sensor), in[1][i] = float(s[i].y_sensor), in[2][i] = float(s[i].u),
       in[3][i] = float(s[i].v);

@@ -26,7 +26,8 @@ template <class S> struct CameraWalk {
   const S& lambda_nm;
   S stop_x = 0.0, stop_y = 0.0, transmittance = 1.0;
   std::vector<S> apertures;
-  void operator()(const optics::Event& e, std::size_t i, const optics::Ray<S>& ray, const optics::InterfaceHit<S>* hit) {
+  void operator()(const optics::Event& e, std::size_t i, const optics::Ray<S>& ray,
+                  const optics::InterfaceHit<S>* hit) {
     if (i == g.stop_event) stop_x = ray.x, stop_y = ray.y;
     if (!hit) return;
     transmittance = transmittance * paths::fresnel_factor(e, g.path.beyond[i], *hit, lambda_nm);
@@ -86,12 +87,11 @@ CameraGeometry camera_geometry(const LensSystem& lens, const CameraOptions& opti
   const double probe = 1e-5;
   optics::Ray<double> ray{0.0, 0.0, probe, 0.0, -1};
   double stop_x = 0.0;
-  const optics::TraceStatus s =
-      optics::transfer(g.path.path, 0, g.stop_event + 1, ray, g.lambda_nm, 0.0,
-                       [&](const optics::Event&, std::size_t i, const optics::Ray<double>& r,
-                           const optics::InterfaceHit<double>*) {
-                         if (i == g.stop_event) stop_x = r.x;
-                       });
+  const optics::TraceStatus s = optics::transfer(
+      g.path.path, 0, g.stop_event + 1, ray, g.lambda_nm, 0.0,
+      [&](const optics::Event&, std::size_t i, const optics::Ray<double>& r, const optics::InterfaceHit<double>*) {
+    if (i == g.stop_event) stop_x = r.x;
+      });
   const double b = stop_x / probe;
   if (!s.ok() || !(std::abs(b) > 1e-9))
     throw std::invalid_argument("the axial ray from the sensor does not reach the stop (" + optics::describe(s) + ")");

@@ -103,4 +103,10 @@ void evaluate_polynomial(const CameraPolynomial& camera, std::span<const CameraS
 // Turn one row of the system's outputs into a CameraRay (shared by every evaluator).
 CameraRay ray_from_outputs(const CameraPolynomial& camera, const CameraSample& sample, const double* outputs);
 
+// Fill camera.system.accuracy: over `samples` uniform (sensor × aperture disk) samples whose exact
+// inverse is ok, the distance from the sensor point at which the polynomial's ray, traced
+// forward exactly through the image path, lands (mm); max and rms. Returns the worst stop error
+// as a fraction of the stop radius.
+double measure_accuracy(CameraPolynomial& camera, const LensSystem& lens, int samples, unsigned seed = 1);
+
 } // namespace polyc::camera

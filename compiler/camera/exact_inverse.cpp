@@ -26,11 +26,11 @@ StopMap stop_map(const CameraGeometry& g, double x_sensor, double y_sensor, doub
   const poly::Tps lambda = lambda_nm + zero, zoom = zero;
   poly::Tps sx, sy;
   try {
-  m.status = optics::transfer(g.path.path, 0, g.stop_event + 1, ray, lambda, zoom,
-                              [&](const optics::Event&, std::size_t i, const optics::Ray<poly::Tps>& r,
-                                  const optics::InterfaceHit<poly::Tps>*) {
-                                if (i == g.stop_event) sx = r.x, sy = r.y;
-                              });
+    m.status = optics::transfer(g.path.path, 0, g.stop_event + 1, ray, lambda, zoom,
+                                [&](const optics::Event&, std::size_t i, const optics::Ray<poly::Tps>& r,
+                                    const optics::InterfaceHit<poly::Tps>*) {
+      if (i == g.stop_event) sx = r.x, sy = r.y;
+    });
   } catch (const poly::TpsError&) {
     // A degenerate series operation (a division by an exactly vanishing first-order series) is
     // a ray this tracer cannot follow: Newton's line search backs away from it.
@@ -64,7 +64,9 @@ CameraRay exact_inverse(const CameraGeometry& g, const CameraSample& s, const do
     return out;
   }
   const double tx = s.u * g.stop_radius, ty = s.v * g.stop_radius;
-  auto usable = [](double dx, double dy) { return std::isfinite(dx) && std::isfinite(dy) && dx * dx + dy * dy < 0.999; };
+  auto usable = [](double dx, double dy) {
+    return std::isfinite(dx) && std::isfinite(dy) && dx * dx + dy * dy < 0.999;
+  };
   auto residual = [&](const StopMap& m) { return std::hypot(m.x - tx, m.y - ty); };
 
   // Start at the given direction; where the tracer cannot follow it, back towards the axis.
@@ -88,7 +90,7 @@ CameraRay exact_inverse(const CameraGeometry& g, const CameraSample& s, const do
   bool converged = r <= o.tolerance_mm;
   int it = 0;
   for (; it < o.max_iterations && !converged; ++it) {
-    const double (&J)[2][2] = m.jacobian;
+    const double(&J)[2][2] = m.jacobian;
     const double det = J[0][0] * J[1][1] - J[0][1] * J[1][0];
     if (!(std::abs(det) > 0.0) || !std::isfinite(det)) break;
     const double ex = m.x - tx, ey = m.y - ty;

@@ -66,10 +66,12 @@ SampleTable read_sample_csv(std::istream& in, const std::string& source) {
     for (int k = 0; k < 4; ++k)
       if (index[k] < 0)
         fail(source, number, 1,
-             std::string("the header line lacks column '") + names[k] + "' (expected x_sensor,y_sensor,u,v[,lambda_nm])");
+             std::string("the header line lacks column '") + names[k] +
+                 "' (expected x_sensor,y_sensor,u,v[,lambda_nm])");
     header = true;
   }
-  if (!header) fail(source, number + 1, 1, "empty sample table: expected a header line x_sensor,y_sensor,u,v[,lambda_nm]");
+  if (!header)
+    fail(source, number + 1, 1, "empty sample table: expected a header line x_sensor,y_sensor,u,v[,lambda_nm]");
   table.has_lambda = index[4] >= 0;
   int needed = 0;
   for (int i : index) needed = std::max(needed, i + 1);

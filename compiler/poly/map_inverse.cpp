@@ -56,7 +56,8 @@ TpsSystem inverse(const TpsSystem& f) {
   std::vector<Tps> nonlinear;
   for (const Tps& o : outputs) {
     Tps t = o;
-    for (std::size_t i = table->block_begin(1); i < table->block_begin(2) && i < t.size(); ++i) t.coefficients()[i] = 0.0;
+    for (std::size_t i = table->block_begin(1); i < table->block_begin(2) && i < t.size(); ++i)
+      t.coefficients()[i] = 0.0;
     nonlinear.push_back(std::move(t));
   }
   const TpsSystem n_map(nonlinear);
@@ -66,7 +67,8 @@ TpsSystem inverse(const TpsSystem& f) {
     for (int k = 0; k < V; ++k) {
       Tps s(table);
       for (int j = 0; j < V; ++j)
-        if (linv[std::size_t(k)][std::size_t(j)] != 0.0) s += linv[std::size_t(k)][std::size_t(j)] * rhs[std::size_t(j)];
+        if (linv[std::size_t(k)][std::size_t(j)] != 0.0)
+          s += linv[std::size_t(k)][std::size_t(j)] * rhs[std::size_t(j)];
       out.push_back(std::move(s));
     }
     return TpsSystem(std::move(out));

@@ -264,10 +264,10 @@ TEST_CASE("camera: the weight integrates to the exact relative illumination", "[
       }
       half *= 1.3;
       by_directions.push_back(irradiance_by_directions(g, xs, ys, centre, half, 240));
-      by_exact_weight.push_back(irradiance_by_weight(
-          xs, ys, g.lambda_nm, 80, [&](const auto& s, auto& r) { evaluate_exact(cam, s, r); }));
-      by_poly_weight.push_back(irradiance_by_weight(
-          xs, ys, g.lambda_nm, 240, [&](const auto& s, auto& r) { evaluate_polynomial(cam, s, r); }));
+      by_exact_weight.push_back(
+          irradiance_by_weight(xs, ys, g.lambda_nm, 80, [&](const auto& s, auto& r) { evaluate_exact(cam, s, r); }));
+      by_poly_weight.push_back(irradiance_by_weight(xs, ys, g.lambda_nm, 240,
+                                                    [&](const auto& s, auto& r) { evaluate_polynomial(cam, s, r); }));
     }
     for (std::size_t k = 0; k < by_directions.size(); ++k) {
       INFO(file << " field point " << k << ": directions " << by_directions[k] << ", exact weight "

@@ -26,81 +26,81 @@ struct CameraCommandOptions {
 
 POLYC_COMMAND("camera", "Camera rays: sensor point and aperture point to the ray into the lens, with its weight",
               [](CLI::App& sub) {
-                auto o = std::make_shared<CameraCommandOptions>();
-                sub.add_option("lens", o->lens, "lens file: .lens, .fx, .dat, .zmx")->required();
-                sub.add_option("--format", o->format, "input format when the extension does not tell")
-                    ->check(CLI::IsMember({"lens", "fx", "dat", "zmx"}));
-                sub.add_option("--rays", o->rays,
-                               "input CSV with a header: x_sensor,y_sensor,u,v[,lambda_nm] (mm on the sensor; u, v "
-                               "the stop point over the stop radius, u^2+v^2 <= 1; '-': standard input)")
-                    ->required();
-                sub.add_option("-o,--output", o->output, "output CSV: x,y,dx,dy,weight,status ('-': standard output)")
-                    ->capture_default_str();
-                sub.add_option("--degree", o->degree, "degree of the camera polynomial")
-                    ->capture_default_str()
-                    ->check(CLI::Range(1, 13));
-                sub.add_option("--lambda", o->lambda_nm, "wavelength in nm (a lambda_nm column overrides it)")
-                    ->capture_default_str()
-                    ->check(CLI::PositiveNumber);
-                sub.add_option("--zoom", o->zoom, "zoom position: its name or 0-based index (default: the first)");
-                sub.add_flag("--exact", o->exact,
-                             "solve each sample exactly (safeguarded Newton on the exact tracer, to 1e-10 mm at the "
-                             "stop, started from the polynomial)");
-                sub.footer("Output: the ray at the first vertex plane travelling into the lens; weight: sensor "
-                           "irradiance per scene radiance contributed by the sample when sensor and aperture points "
-                           "are sampled uniformly (its mean over the aperture disk is E/L, sr; 0 unless ok). Status: "
-                           "ok | vignetted:K (a clear semi-aperture of surface K blocks it) | outside-aperture "
-                           "(u^2+v^2 > 1) | no-solution[:REASON] (--exact: no ray from that sensor point reaches that "
-                           "stop point; REASON as polyc trace's status) | bad-input. docs/camera.md.");
-                return [o]() -> int {
-                  const auto file = cli::load_lens_file(o->lens, o->format);
-                  if (!file) return cli::kError;
-                  camera::SampleTable table;
-                  try {
-                    table = camera::read_sample_csv_file(o->rays);
-                  } catch (const camera::SampleCsvError& e) {
-                    std::cerr << e.what() << "\n";
-                    return cli::kError;
-                  }
-                  camera::CameraOptions co;
-                  co.degree = o->degree;
-                  co.lambda_nm = o->lambda_nm;
-                  try {
-                    co.zoom = o->zoom.empty() ? 0 : driver::zoom_position(file->lens, o->zoom);
-                  } catch (const std::invalid_argument& e) {
-                    std::cerr << "polyc camera: error: " << e.what() << "\n";
-                    return cli::kUsage;
-                  }
-                  if (table.has_lambda && !table.rows.empty()) {
-                    double lo = table.rows.front().lambda_nm, hi = lo;
-                    for (const auto& r : table.rows) lo = std::min(lo, r.lambda_nm), hi = std::max(hi, r.lambda_nm);
-                    if (hi > lo) co.lambda_min_nm = lo, co.lambda_max_nm = hi;
-                    else co.lambda_nm = lo;
-                  }
-                  for (auto& r : table.rows)
-                    if (!table.has_lambda) r.lambda_nm = co.lambda_nm;
-                  std::vector<camera::CameraRay> rays(table.rows.size());
-                  try {
-                    const camera::CameraPolynomial cam = camera::build_camera(file->lens, co);
-                    if (o->exact) camera::evaluate_exact(cam, table.rows, rays);
-                    else camera::evaluate_polynomial(cam, table.rows, rays);
-                  } catch (const std::exception& e) {
-                    std::cerr << o->lens << ": error: " << e.what() << "\n";
-                    return cli::kError;
-                  }
-                  std::ofstream file_out;
-                  if (o->output != "-") {
-                    file_out.open(o->output);
-                    if (!file_out) {
-                      std::cerr << o->output << ": error: cannot write the output\n";
-                      return cli::kError;
-                    }
-                  }
-                  std::ostream& out = o->output == "-" ? std::cout : file_out;
-                  optics::RayCsvWriter writer(out, {POLYC_OUTPUT_WEIGHT});
-                  for (const camera::CameraRay& r : rays) writer.write(r.incoming(), camera::to_string(r), {r.weight});
-                  return cli::kOk;
-                };
-              });
+  auto o = std::make_shared<CameraCommandOptions>();
+  sub.add_option("lens", o->lens, "lens file: .lens, .fx, .dat, .zmx")->required();
+  sub.add_option("--format", o->format, "input format when the extension does not tell")
+      ->check(CLI::IsMember({"lens", "fx", "dat", "zmx"}));
+  sub.add_option("--rays", o->rays,
+                 "input CSV with a header: x_sensor,y_sensor,u,v[,lambda_nm] (mm on the sensor; u, v "
+                 "the stop point over the stop radius, u^2+v^2 <= 1; '-': standard input)")
+      ->required();
+  sub.add_option("-o,--output", o->output, "output CSV: x,y,dx,dy,weight,status ('-': standard output)")
+      ->capture_default_str();
+  sub.add_option("--degree", o->degree, "degree of the camera polynomial")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 13));
+  sub.add_option("--lambda", o->lambda_nm, "wavelength in nm (a lambda_nm column overrides it)")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  sub.add_option("--zoom", o->zoom, "zoom position: its name or 0-based index (default: the first)");
+  sub.add_flag("--exact", o->exact,
+               "solve each sample exactly (safeguarded Newton on the exact tracer, to 1e-10 mm at the "
+               "stop, started from the polynomial)");
+  sub.footer("Output: the ray at the first vertex plane travelling into the lens; weight: sensor "
+             "irradiance per scene radiance contributed by the sample when sensor and aperture points "
+             "are sampled uniformly (its mean over the aperture disk is E/L, sr; 0 unless ok). Status: "
+             "ok | vignetted:K (a clear semi-aperture of surface K blocks it) | outside-aperture "
+             "(u^2+v^2 > 1) | no-solution[:REASON] (--exact: no ray from that sensor point reaches that "
+             "stop point; REASON as polyc trace's status) | bad-input. docs/camera.md.");
+  return [o]() -> int {
+    const auto file = cli::load_lens_file(o->lens, o->format);
+    if (!file) return cli::kError;
+    camera::SampleTable table;
+    try {
+      table = camera::read_sample_csv_file(o->rays);
+    } catch (const camera::SampleCsvError& e) {
+      std::cerr << e.what() << "\n";
+      return cli::kError;
+    }
+    camera::CameraOptions co;
+    co.degree = o->degree;
+    co.lambda_nm = o->lambda_nm;
+    try {
+      co.zoom = o->zoom.empty() ? 0 : driver::zoom_position(file->lens, o->zoom);
+    } catch (const std::invalid_argument& e) {
+      std::cerr << "polyc camera: error: " << e.what() << "\n";
+      return cli::kUsage;
+    }
+    if (table.has_lambda && !table.rows.empty()) {
+      double lo = table.rows.front().lambda_nm, hi = lo;
+      for (const auto& r : table.rows) lo = std::min(lo, r.lambda_nm), hi = std::max(hi, r.lambda_nm);
+      if (hi > lo) co.lambda_min_nm = lo, co.lambda_max_nm = hi;
+      else co.lambda_nm = lo;
+    }
+    for (auto& r : table.rows)
+      if (!table.has_lambda) r.lambda_nm = co.lambda_nm;
+    std::vector<camera::CameraRay> rays(table.rows.size());
+    try {
+      const camera::CameraPolynomial cam = camera::build_camera(file->lens, co);
+      if (o->exact) camera::evaluate_exact(cam, table.rows, rays);
+      else camera::evaluate_polynomial(cam, table.rows, rays);
+    } catch (const std::exception& e) {
+      std::cerr << o->lens << ": error: " << e.what() << "\n";
+      return cli::kError;
+    }
+    std::ofstream file_out;
+    if (o->output != "-") {
+      file_out.open(o->output);
+      if (!file_out) {
+        std::cerr << o->output << ": error: cannot write the output\n";
+        return cli::kError;
+      }
+    }
+    std::ostream& out = o->output == "-" ? std::cout : file_out;
+    optics::RayCsvWriter writer(out, {POLYC_OUTPUT_WEIGHT});
+    for (const camera::CameraRay& r : rays) writer.write(r.incoming(), camera::to_string(r), {r.weight});
+    return cli::kOk;
+  };
+});
 
 } // namespace

@@ -6,6 +6,7 @@
 #include "opencl_compile.h"
 #include "scene_options.h"
 
+#include "compiler/camera/camera.h"
 #include "compiler/codegen/codegen.h"
 #include "compiler/codegen/derivatives.h"
 #include "compiler/driver/lower.h"
@@ -32,7 +33,7 @@ struct CompileArgs {
   int opt = 2, ir_passes = 0, degree = -1, jacobian_order = 0, max_error_rays = 256;
   unsigned width = 0, threads = 2, max_ops = 2500;
   double union_slack = 0.25, max_error_domain = 1.0;
-  bool header = false, quiet = false, fast_isel = false;
+  bool header = false, quiet = false, fast_isel = false, camera = false;
   cli::FitCliOptions fit;
   cli::MeasureCliOptions measure;
   CLI::Option_group* measure_group = nullptr;
@@ -105,6 +106,9 @@ void add_compile_options(CLI::App& sub, CompileArgs& a) {
       ->capture_default_str()
       ->check(CLI::Range(0.01, 1.0));
   sub.add_flag("-q,--quiet", a.quiet, "no progress bar");
+  sub.add_flag("--camera", a.camera,
+               "also build the camera path (inputs x_sensor, y_sensor, u, v; outputs the ray towards the scene, "
+               "T, weight, apertureK; degree --degree, default 7; docs/camera.md)");
   cli::add_fit_options(sub, a.fit);
   a.measure_group = cli::add_measure_options(sub, a.measure);
 }
@@ -141,6 +145,16 @@ std::optional<std::vector<poly::PolySystem>> front_end(CompileArgs& a, driver::I
   if (c.use_double && a.precision == "float") {
     std::cerr << "  (switching to double precision: float rounding would exceed the bound)\n";
     a.precision = "double";
+  }
+  if (a.camera) {
+    camera::CameraOptions co;
+    co.degree = a.degree > 0 ? std::min(a.degree, 13) : 7;
+    camera::CameraPolynomial cam = camera::build_camera(file->lens, co);
+    camera::measure_accuracy(cam, file->lens, 512);
+    std::cerr << "camera: degree " << co.degree << ", " << cam.system.total_terms() << " terms, landing error max "
+              << 1e3 * cam.system.accuracy.max_error << " um, rms " << 1e3 * cam.system.accuracy.rms_error
+              << " um over " << cam.system.accuracy.rays << " samples\n";
+    c.systems.push_back(std::move(cam.system));
   }
   return std::move(c.systems);
 }

@@ -1,0 +1,51 @@
+// The camera's accuracy as every compiled path carries it: the sensor landing error of the
+// polynomial's ray against the exact inverse's samples.
+#include "compiler/camera/camera.h"
+#include "compiler/camera/exact_inverse.h"
+#include "compiler/optics/trace.h"
+
+#include <cmath>
+#include <random>
+
+namespace polyc::camera {
+
+double measure_accuracy(CameraPolynomial& camera, const LensSystem& lens, int count, unsigned seed) {
+  const CameraGeometry& g = camera.geometry;
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  std::vector<CameraSample> s;
+  while (int(s.size()) < count) {
+    const double u = unit(rng), v = unit(rng);
+    if (u * u + v * v <= 1.0) s.push_back({g.sensor_half_x * unit(rng), g.sensor_half_y * unit(rng), u, v, g.lambda_nm});
+  }
+  std::vector<CameraRay> exact(s.size()), poly(s.size());
+  evaluate_exact(camera, s, exact);
+  evaluate_polynomial(camera, s, poly);
+  paths::PathOptions po;
+  po.zoom = g.zoom;
+  const paths::LightPath image = paths::image_path(lens, po);
+  double worst = 0, sum = 0, worst_stop = 0;
+  std::uint64_t n = 0;
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    if (exact[i].status != CameraStatus::Ok) continue;
+    const optics::TraceResult t = optics::trace(image.path, poly[i].incoming(), g.lambda_nm);
+    double sx = NAN, sy = NAN;
+    for (const auto& rec : t.records)
+      if (rec.label == optics::stop_label(1)) sx = rec.ray.x, sy = rec.ray.y;
+    double land = std::hypot(t.ray.x - s[i].x_sensor, t.ray.y - s[i].y_sensor);
+    double stop = std::hypot(sx - s[i].u * g.stop_radius, sy - s[i].v * g.stop_radius) / g.stop_radius;
+    if (!std::isfinite(land)) land = 1e3; // the ray misses a surface: 1 m
+    if (!std::isfinite(stop)) stop = 1.0;
+    worst = std::max(worst, land);
+    worst_stop = std::max(worst_stop, stop);
+    sum += land * land;
+    ++n;
+  }
+  camera.system.accuracy.method = "taylor";
+  camera.system.accuracy.rays = n;
+  camera.system.accuracy.max_error = n ? worst : -1.0;
+  camera.system.accuracy.rms_error = n ? std::sqrt(sum / double(n)) : -1.0;
+  return worst_stop;
+}
+
+} // namespace polyc::camera
