@@ -2,6 +2,7 @@
 // degree: sensor landing error (the polynomial's ray traced forward exactly) and stop-position
 // error; the exact inverse's convergence on valid samples; rays/s of JIT float vs exact, one
 // core, in one run. Usage: bench_camera [SAMPLES] [VALID_SAMPLES] (docs/BENCHMARKS.md).
+#include "compiler/camera/camera_fit.h"
 #include "compiler/camera/exact_inverse.h"
 #include "compiler/camera/jit_camera.h"
 #include "compiler/optics/trace.h"
@@ -41,7 +42,7 @@ int main(int argc, char** argv) {
   const int valid_n = argc > 2 ? std::atoi(argv[2]) : 20000;
   const char* lenses[] = {"brendel-tessar.lens", "double-gauss.lens", "double-gauss-angenieux.lens", "fisheye.lens"};
   std::printf("samples %d over the full sensor x aperture disk (uniform), valid samples %d\n\n", n, valid_n);
-  std::printf("%-28s %3s %10s %12s %12s %12s %12s\n", "lens", "deg", "exact ok", "land max um", "land rms um",
+  std::printf("%-28s %4s %10s %12s %12s %12s %12s\n", "lens", "deg", "exact ok", "land max um", "land rms um",
               "stop max %r", "stop rms %r");
   for (const char* file : lenses) {
     const LensSystem lens = frontend::load_lens(std::string(POLYC_LENS_DIR) + "/" + file).lens;
@@ -57,10 +58,17 @@ int main(int argc, char** argv) {
     const double exact_s = seconds_since(t_exact);
     int ok = 0;
     for (const CameraRay& r : exact) ok += r.status == CameraStatus::Ok;
-    for (int degree : {3, 5, 7, 9}) {
+    struct Variant {
+      int degree;
+      bool fitted;
+    };
+    for (const Variant variant : {Variant{3, false}, Variant{5, false}, Variant{7, false}, Variant{9, false},
+                                  Variant{5, true}, Variant{7, true}}) {
+      const int degree = variant.degree;
       CameraOptions o;
       o.degree = degree;
-      const CameraPolynomial cam = build_camera(lens, o);
+      CameraPolynomial cam = build_camera(lens, o);
+      if (variant.fitted) fit_camera(cam, {});
       std::vector<CameraRay> poly(s.size());
       evaluate_polynomial(cam, s, poly);
       double land_max = 0, land_sum = 0, stop_max = 0, stop_sum = 0;
@@ -79,9 +87,9 @@ int main(int argc, char** argv) {
         stop_max = std::max(stop_max, stop), stop_sum += stop * stop;
         ++counted;
       }
-      std::printf("%-28s %3d %9.1f%% %12.2f %12.2f %12.4f %12.4f\n", file, degree, 100.0 * ok / double(s.size()),
-                  1e3 * land_max, 1e3 * std::sqrt(land_sum / std::max(1, counted)), 100 * stop_max,
-                  100 * std::sqrt(stop_sum / std::max(1, counted)));
+      std::printf("%-28s %3d%s %9.1f%% %12.2f %12.2f %12.4f %12.4f\n", file, degree, variant.fitted ? "m" : " ",
+                  100.0 * ok / double(s.size()), 1e3 * land_max, 1e3 * std::sqrt(land_sum / std::max(1, counted)),
+                  100 * stop_max, 100 * std::sqrt(stop_sum / std::max(1, counted)));
     }
     // Convergence on valid samples: sensor-side rays that reach the front through the stop disk.
     std::mt19937 rng(7);

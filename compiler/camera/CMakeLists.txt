@@ -1,5 +1,5 @@
 # polyc_camera: the polynomial camera (sensor point, aperture point → scene ray and weight),
 # its exact inverse and batch evaluators (interpreted, JIT) for renderers and tools.
-add_library(polyc_camera STATIC camera.cpp exact_inverse.cpp jit_camera.cpp sample_csv.cpp accuracy.cpp)
+add_library(polyc_camera STATIC camera.cpp exact_inverse.cpp jit_camera.cpp sample_csv.cpp accuracy.cpp camera_fit.cpp)
 target_include_directories(polyc_camera PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(polyc_camera PUBLIC polyc_paths polyc_poly polyc_optics polyc_codegen PRIVATE polyc_warnings)
+target_link_libraries(polyc_camera PUBLIC polyc_fit polyc_paths polyc_poly polyc_optics polyc_codegen PRIVATE polyc_warnings)

@@ -16,7 +16,8 @@ double measure_accuracy(CameraPolynomial& camera, const LensSystem& lens, int co
   std::vector<CameraSample> s;
   while (int(s.size()) < count) {
     const double u = unit(rng), v = unit(rng);
-    if (u * u + v * v <= 1.0) s.push_back({g.sensor_half_x * unit(rng), g.sensor_half_y * unit(rng), u, v, g.lambda_nm});
+    if (u * u + v * v <= 1.0)
+      s.push_back({g.sensor_half_x * unit(rng), g.sensor_half_y * unit(rng), u, v, g.lambda_nm});
   }
   std::vector<CameraRay> exact(s.size()), poly(s.size());
   evaluate_exact(camera, s, exact);
@@ -41,7 +42,6 @@ double measure_accuracy(CameraPolynomial& camera, const LensSystem& lens, int co
     sum += land * land;
     ++n;
   }
-  camera.system.accuracy.method = "taylor";
   camera.system.accuracy.rays = n;
   camera.system.accuracy.max_error = n ? worst : -1.0;
   camera.system.accuracy.rms_error = n ? std::sqrt(sum / double(n)) : -1.0;
