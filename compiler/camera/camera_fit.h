@@ -14,7 +14,7 @@ struct CameraFitOptions {
 };
 
 struct CameraFitReport {
-  std::size_t training = 0;       // samples the fit used
+  std::size_t training = 0; // samples the fit used
   std::vector<fit::OutputFit> outputs;
 };
 

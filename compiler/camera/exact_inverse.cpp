@@ -50,6 +50,24 @@ StopMap stop_map(const CameraGeometry& g, double x_sensor, double y_sensor, doub
   return m;
 }
 
+namespace {
+
+// The stop position alone, by the double tracer (the line search's residuals): a tenth of the
+// cost of the first-order series.
+optics::TraceStatus stop_position(const CameraGeometry& g, double xs, double ys, double dx, double dy, double lambda_nm,
+                                  double& x, double& y) {
+  optics::Ray<double> ray{xs, ys, dx, dy, -1};
+  const optics::TraceStatus st = optics::transfer(
+      g.path.path, 0, g.stop_event + 1, ray, lambda_nm, 0.0,
+      [&](const optics::Event&, std::size_t i, const optics::Ray<double>& r, const optics::InterfaceHit<double>*) {
+    if (i == g.stop_event) x = r.x, y = r.y;
+      });
+  if (st.ok() && !(std::isfinite(x) && std::isfinite(y))) return {optics::RayStatus::BadInput, -1, -1};
+  return st;
+}
+
+} // namespace
+
 CameraRay exact_inverse(const CameraGeometry& g, const CameraSample& s, const double start[2],
                         const ExactInverseOptions& o) {
   CameraRay out;
@@ -102,16 +120,23 @@ CameraRay exact_inverse(const CameraGeometry& g, const CameraSample& s, const do
     for (int h = 0; h <= o.max_halvings; ++h, alpha *= 0.5) {
       const double c[2] = {d[0] + alpha * step[0], d[1] + alpha * step[1]};
       if (!usable(c[0], c[1])) continue;
-      const StopMap mc = stop_map(g, s.x_sensor, s.y_sensor, c[0], c[1], s.lambda_nm);
-      if (!mc.status.ok()) {
-        last_failure = mc.status;
+      double cx = NAN, cy = NAN;
+      const optics::TraceStatus cs = stop_position(g, s.x_sensor, s.y_sensor, c[0], c[1], s.lambda_nm, cx, cy);
+      if (!cs.ok()) {
+        last_failure = cs;
         continue;
       }
-      const double rc = residual(mc);
+      const double rc = std::hypot(cx - tx, cy - ty);
       if (rc < (1.0 - 1e-4 * alpha) * r || rc <= o.tolerance_mm) {
+        // Accepted: the exact derivative at the new point (the next step, and the weight).
+        const StopMap mc = stop_map(g, s.x_sensor, s.y_sensor, c[0], c[1], s.lambda_nm);
+        if (!mc.status.ok()) {
+          last_failure = mc.status;
+          continue;
+        }
         d[0] = c[0], d[1] = c[1];
         m = mc;
-        r = rc;
+        r = residual(mc);
         accepted = true;
         break;
       }
