@@ -3,6 +3,7 @@
 // point and the stop point, it converges on every valid sample of the Angenieux f/1.1, and the
 // weight integrates to the exact relative illumination.
 #include "compiler/camera/camera.h"
+#include "compiler/camera/camera_fit.h"
 #include "compiler/camera/exact_inverse.h"
 #include "compiler/camera/jit_camera.h"
 #include "compiler/optics/trace.h"
@@ -280,4 +281,23 @@ TEST_CASE("camera: the weight integrates to the exact relative illumination", "[
     INFO(file);
     CHECK(by_directions[2] < by_directions[0]); // cos⁴ and vignetting do fall off
   }
+}
+
+TEST_CASE("camera: the minimax-fitted degree-7 camera lands within 4 um over the whole sensor", "[camera][fit]") {
+  // Taylor about the axis misses the goal at the field corners (double Gauss ~10 um at degree 7);
+  // the fit over sensor x aperture meets it on samples it was not trained on.
+  const LensSystem lens = lens_named("double-gauss.lens");
+  CameraOptions o;
+  o.degree = 7;
+  CameraPolynomial taylor = build_camera(lens, o);
+  CameraPolynomial fitted = taylor;
+  fit_camera(fitted, {});
+  CHECK(fitted.system.accuracy.method == "minimax");
+  measure_accuracy(taylor, lens, 400, 9);
+  const double stop_error = measure_accuracy(fitted, lens, 400, 9);
+  INFO("Taylor max " << taylor.system.accuracy.max_error << " mm, fitted " << fitted.system.accuracy.max_error);
+  REQUIRE(fitted.system.accuracy.rays > 300);
+  CHECK(fitted.system.accuracy.max_error < 0.004);
+  CHECK(stop_error < 0.005);
+  CHECK(fitted.system.accuracy.max_error < taylor.system.accuracy.max_error);
 }

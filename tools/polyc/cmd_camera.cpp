@@ -6,6 +6,7 @@
 #include "lens_input.h"
 
 #include "compiler/camera/camera.h"
+#include "compiler/camera/camera_fit.h"
 #include "compiler/camera/exact_inverse.h"
 #include "compiler/camera/sample_csv.h"
 #include "compiler/optics/ray_csv.h"
@@ -18,7 +19,7 @@ namespace {
 using namespace polyc;
 
 struct CameraCommandOptions {
-  std::string lens, format, rays, output = "-", zoom;
+  std::string lens, format, rays, output = "-", zoom, fit;
   int degree = 7;
   double lambda_nm = 587.56;
   bool exact = false;
@@ -43,6 +44,10 @@ POLYC_COMMAND("camera", "Camera rays: sensor point and aperture point to the ray
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
   sub.add_option("--zoom", o->zoom, "zoom position: its name or 0-based index (default: the first)");
+  sub.add_option("--fit", o->fit,
+                 "refit the polynomial over the whole sensor x aperture to the exact inverse: minimax (the "
+                 "maximum error) | lsq (least squares); docs/camera.md")
+      ->check(CLI::IsMember({"minimax", "lsq"}));
   sub.add_flag("--exact", o->exact,
                "solve each sample exactly (safeguarded Newton on the exact tracer, to 1e-10 mm at the "
                "stop, started from the polynomial)");
@@ -81,7 +86,14 @@ POLYC_COMMAND("camera", "Camera rays: sensor point and aperture point to the ray
       if (!table.has_lambda) r.lambda_nm = co.lambda_nm;
     std::vector<camera::CameraRay> rays(table.rows.size());
     try {
-      const camera::CameraPolynomial cam = camera::build_camera(file->lens, co);
+      camera::CameraPolynomial cam = camera::build_camera(file->lens, co);
+      if (!o->fit.empty() && !o->exact) {
+        camera::CameraFitOptions fo;
+        fo.norm = o->fit == "lsq" ? fit::Norm::LeastSquares : fit::Norm::Minimax;
+        const camera::CameraFitReport report = camera::fit_camera(cam, fo);
+        std::cerr << "camera: " << o->fit << " fit of degree " << co.degree << " on " << report.training
+                  << " exact samples\n";
+      }
       if (o->exact) camera::evaluate_exact(cam, table.rows, rays);
       else camera::evaluate_polynomial(cam, table.rows, rays);
     } catch (const std::exception& e) {
