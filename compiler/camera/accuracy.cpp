@@ -22,9 +22,7 @@ double measure_accuracy(CameraPolynomial& camera, const LensSystem& lens, int co
   std::vector<CameraRay> exact(s.size()), poly(s.size());
   evaluate_exact(camera, s, exact);
   evaluate_polynomial(camera, s, poly);
-  paths::PathOptions po;
-  po.zoom = g.zoom;
-  const paths::LightPath image = paths::image_path(lens, po);
+  const paths::LightPath image = image_path_to_sensor(lens, g.zoom, g.focus_mm);
   double worst = 0, sum = 0, worst_stop = 0;
   std::uint64_t n = 0;
   for (std::size_t i = 0; i < s.size(); ++i) {

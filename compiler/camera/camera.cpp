@@ -64,6 +64,20 @@ CameraGeometry camera_geometry(const LensSystem& lens, const CameraOptions& opti
   paths::PathOptions po;
   po.zoom = options.zoom;
   g.path = paths::camera_path(lens, po);
+  // The sensor shift lengthens the first flight (sensor → last vertex, a negative distance); as
+  // an input it rides on the flight's zoom coefficient, the only one the camera path uses.
+  optics::Event& first = g.path.path.events.front();
+  if (first.kind != optics::EventKind::Propagate)
+    throw std::invalid_argument("the camera path starts without a flight");
+  g.focus_mm = options.focus_mm;
+  first.distance -= options.focus_mm;
+  if (options.vary_focus()) {
+    first.distance_t1 = -1.0;
+    g.focus_half_range = options.focus_range_mm;
+  }
+  if (!(first.distance < 0.0))
+    throw std::invalid_argument("a sensor shift of " + std::to_string(options.focus_mm) +
+                                " mm puts the sensor in front of the last surface");
   bool found = false;
   for (std::size_t i = 0; i < g.path.path.events.size(); ++i) {
     const optics::Event& e = g.path.path.events[i];
@@ -81,6 +95,9 @@ CameraGeometry camera_geometry(const LensSystem& lens, const CameraOptions& opti
   } else {
     g.lambda_nm = options.lambda_nm;
   }
+  int next_input = 4;
+  if (options.vary_lambda()) g.lambda_input = next_input++;
+  if (options.vary_focus()) g.focus_input = next_input++;
 
   // The direction scale: the axial sensor point's cone that fills the stop, to first order
   // (stop_x ≈ B dx), so that u, v and the normalized direction are alike in size.
@@ -105,7 +122,7 @@ CameraPolynomial build_camera(const LensSystem& lens, const CameraOptions& optio
   const CameraGeometry& g = cam.geometry;
   const int N = options.degree, D = N + 1;
   const bool lambda_var = options.vary_lambda();
-  const int V = 4 + (lambda_var ? 1 : 0);
+  const int V = 4 + (lambda_var ? 1 : 0) + (options.vary_focus() ? 1 : 0);
   const auto table = poly::MonomialTable::get(V, D);
   auto var = [&](int v) { return Tps::variable(table, v); };
 
@@ -115,8 +132,9 @@ CameraPolynomial build_camera(const LensSystem& lens, const CameraOptions& optio
   ray.dx = g.direction_scale * var(2);
   ray.dy = g.direction_scale * var(3);
   ray.direction = -1;
-  const Tps lambda = lambda_var ? g.lambda_nm + g.lambda_half_band * var(4) : Tps(g.lambda_nm) + Tps(table);
-  const Tps zoom = Tps(table);
+  const Tps lambda = lambda_var ? g.lambda_nm + g.lambda_half_band * var(g.lambda_input)
+                                : Tps(g.lambda_nm) + Tps(table);
+  const Tps zoom = g.focus_input >= 0 ? g.focus_half_range * var(g.focus_input) : Tps(table);
   CameraWalk<Tps> walk{g, lambda, 0.0, 0.0, 1.0, {}};
   const optics::TraceStatus s = optics::transfer(g.path.path, ray, lambda, zoom, walk);
   if (!s.ok())
@@ -125,7 +143,7 @@ CameraPolynomial build_camera(const LensSystem& lens, const CameraOptions& optio
 
   auto lifted = [&](const Tps& t) { return t.has_table() ? t : t + Tps(table); };
   std::vector<Tps> fwd = {var(0), var(1), lifted(walk.stop_x) / g.stop_radius, lifted(walk.stop_y) / g.stop_radius};
-  if (lambda_var) fwd.push_back(var(4));
+  for (int v = 4; v < V; ++v) fwd.push_back(var(v)); // lambda, focus: passed through
   cam.forward = TpsSystem(fwd);
   cam.inverse = poly::inverse(cam.forward);
   const TpsSystem& inv = cam.inverse;
@@ -151,6 +169,7 @@ CameraPolynomial build_camera(const LensSystem& lens, const CameraOptions& optio
                                         {POLYC_INPUT_U, 0.0, 1.0},
                                         {POLYC_INPUT_V, 0.0, 1.0}};
   if (lambda_var) inputs.push_back({POLYC_INPUT_LAMBDA, g.lambda_nm, g.lambda_half_band});
+  if (g.focus_input >= 0) inputs.push_back({POLYC_INPUT_FOCUS, g.focus_mm, g.focus_half_range});
   std::vector<std::string> names = {POLYC_OUTPUT_X,  POLYC_OUTPUT_Y, POLYC_OUTPUT_DX,
                                     POLYC_OUTPUT_DY, POLYC_OUTPUT_T, POLYC_OUTPUT_WEIGHT};
   for (int surface : g.aperture_surfaces) names.push_back(names::aperture_output(surface + 1));
@@ -161,6 +180,24 @@ CameraPolynomial build_camera(const LensSystem& lens, const CameraOptions& optio
       "camera_sensor_direction", inputs, {"dx_sensor", "dy_sensor"});
   cam.sensor_direction.degree = N;
   return cam;
+}
+
+paths::LightPath image_path_to_sensor(const LensSystem& lens, int zoom, double focus_mm) {
+  paths::PathOptions po;
+  po.zoom = zoom;
+  paths::LightPath image = paths::image_path(lens, po);
+  for (auto e = image.path.events.rbegin(); e != image.path.events.rend(); ++e)
+    if (e->kind == optics::EventKind::Propagate) {
+      e->distance += focus_mm; // the last flight, to the sensor
+      break;
+    }
+  return image;
+}
+
+void physical_inputs(const CameraGeometry& g, const CameraSample& s, double* in) {
+  in[0] = s.x_sensor, in[1] = s.y_sensor, in[2] = s.u, in[3] = s.v;
+  if (g.lambda_input >= 0) in[g.lambda_input] = s.lambda_nm;
+  if (g.focus_input >= 0) in[g.focus_input] = s.focus_mm;
 }
 
 std::string to_string(const CameraRay& r) {
@@ -203,8 +240,7 @@ void evaluate_polynomial(const CameraPolynomial& camera, std::span<const CameraS
   std::vector<double> in(sys.inputs.size()), out(sys.outputs.size());
   for (std::size_t i = 0; i < samples.size() && i < rays.size(); ++i) {
     const CameraSample& s = samples[i];
-    in[0] = s.x_sensor, in[1] = s.y_sensor, in[2] = s.u, in[3] = s.v;
-    if (in.size() > 4) in[4] = s.lambda_nm;
+    physical_inputs(camera.geometry, s, in.data());
     poly::evaluate(sys, in.data(), out.data());
     rays[i] = ray_from_outputs(camera, s, out.data());
   }

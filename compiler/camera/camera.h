@@ -23,7 +23,11 @@ struct CameraOptions {
   double lambda_min_nm = 0.0, lambda_max_nm = 0; // max > min: lambda is an input over the band
   int zoom = 0;                                  // zoom position (index)
   bool apertures = true;                         // aperture outputs: vignetting by every clear semi-aperture
+  // Focus: the sensor moved by focus_mm along the axis from the lens's sensor plane (> 0: away
+  // from the lens); focus_range_mm > 0 makes it an input over focus_mm ± focus_range_mm.
+  double focus_mm = 0.0, focus_range_mm = 0.0;
   bool vary_lambda() const { return lambda_max_nm > lambda_min_nm; }
+  bool vary_focus() const { return focus_range_mm > 0.0; }
 };
 
 // The camera path and how its inputs are normalized: x_sensor = sensor_half_x · x̃ (half the
@@ -37,6 +41,8 @@ struct CameraGeometry {
   double sensor_half_x = 18.0, sensor_half_y = 12.0;
   double direction_scale = 0.1;
   double lambda_nm = 587.56, lambda_half_band = 0.0;
+  double focus_mm = 0.0, focus_half_range = 0.0; // the sensor shift, and its range when an input
+  int lambda_input = -1, focus_input = -1;       // their positions among the inputs (-1: fixed)
   int zoom = 0;
   std::vector<int> aperture_surfaces; // 0-based surfaces with an aperture output, in path order
 };
@@ -50,7 +56,7 @@ enum CameraOutput : std::size_t { kOutX = 0, kOutY, kOutDx, kOutDy, kOutT, kOutW
 
 struct CameraPolynomial {
   CameraGeometry geometry;
-  // "camera": inputs x_sensor, y_sensor (mm), u, v [, lambda (nm)]; outputs x, y, dx, dy (the
+  // "camera": inputs x_sensor, y_sensor (mm), u, v [, lambda (nm)][, focus (mm)]; outputs x, y, dx, dy (the
   // ray at the first vertex plane travelling towards the scene, dz < 0), T, weight, then
   // apertureK = (x² + y²)/r² at the hit of surface K (1-based) for each aperture surface.
   poly::PolySystem system;
@@ -68,7 +74,20 @@ CameraPolynomial build_camera(const LensSystem& lens, const CameraOptions& optio
 // radius, the wavelength (nm; used when the camera varies it or for the exact inverse).
 struct CameraSample {
   double x_sensor = 0, y_sensor = 0, u = 0, v = 0, lambda_nm = 587.56;
+  double focus_mm = 0; // sensor shift (used when the camera varies it)
 };
+
+// The image path (front to sensor, polyc trace's) to the sensor shifted by focus_mm: what the
+// camera's rays are checked against.
+paths::LightPath image_path_to_sensor(const LensSystem& lens, int zoom, double focus_mm);
+
+// The sample as the system's physical inputs (x_sensor, y_sensor, u, v[, lambda][, focus]).
+void physical_inputs(const CameraGeometry& g, const CameraSample& s, double* inputs);
+// What the exact optics take for the focus: the shift beyond the geometry's fixed one (the camera
+// path's first flight carries it as its "zoom" coefficient, distance_t1 = −1).
+inline double focus_offset(const CameraGeometry& g, const CameraSample& s) {
+  return g.focus_input >= 0 ? s.focus_mm - g.focus_mm : 0.0;
+}
 
 enum class CameraStatus {
   Ok,

@@ -14,7 +14,7 @@ CameraFitReport fit_camera(CameraPolynomial& camera, const CameraFitOptions& opt
   for (std::size_t k = 0; k <= kOutWeight; ++k) largest = std::max(largest, sys.outputs[k].terms.size());
   const int wanted = options.samples > 0 ? options.samples : int(4 * largest + 200);
 
-  const bool lambda = sys.inputs.size() > 4;
+  const bool lambda = g.lambda_input >= 0, focus = g.focus_input >= 0;
   std::mt19937 rng(options.seed);
   std::uniform_real_distribution<double> unit(-1.0, 1.0);
   fit::SampleSet training;
@@ -28,14 +28,14 @@ CameraFitReport fit_camera(CameraPolynomial& camera, const CameraFitOptions& opt
       const double u = unit(rng), v = unit(rng);
       if (u * u + v * v > 1.0) continue;
       const double l = lambda ? g.lambda_nm + g.lambda_half_band * unit(rng) : g.lambda_nm;
-      s.push_back({g.sensor_half_x * unit(rng), g.sensor_half_y * unit(rng), u, v, l});
+      const double f = focus ? g.focus_mm + g.focus_half_range * unit(rng) : g.focus_mm;
+      s.push_back({g.sensor_half_x * unit(rng), g.sensor_half_y * unit(rng), u, v, l, f});
     }
     std::vector<CameraRay> exact(s.size());
     evaluate_exact(camera, s, exact);
     for (std::size_t i = 0; i < s.size() && int(training.size()) < wanted; ++i) {
       if (exact[i].status != CameraStatus::Ok) continue;
-      in[0] = s[i].x_sensor, in[1] = s[i].y_sensor, in[2] = s[i].u, in[3] = s[i].v;
-      if (lambda) in[4] = s[i].lambda_nm;
+      physical_inputs(g, s[i], in.data());
       poly::evaluate(sys, in.data(), model.data()); // the aperture outputs keep the model's values
       model[kOutX] = exact[i].ray.x, model[kOutY] = exact[i].ray.y;
       model[kOutDx] = exact[i].ray.dx, model[kOutDy] = exact[i].ray.dy;

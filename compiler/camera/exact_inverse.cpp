@@ -12,7 +12,8 @@
 
 namespace polyc::camera {
 
-StopMap stop_map(const CameraGeometry& g, double x_sensor, double y_sensor, double dx, double dy, double lambda_nm) {
+StopMap stop_map(const CameraGeometry& g, double x_sensor, double y_sensor, double dx, double dy, double lambda_nm,
+                 double focus_offset) {
   static thread_local const auto table = poly::MonomialTable::get(2, 1);
   StopMap m;
   optics::Ray<poly::Tps> ray;
@@ -23,7 +24,7 @@ StopMap stop_map(const CameraGeometry& g, double x_sensor, double y_sensor, doub
   ray.dx = poly::Tps::variable(table, 0, dx);
   ray.dy = poly::Tps::variable(table, 1, dy);
   ray.direction = -1;
-  const poly::Tps lambda = lambda_nm + zero, zoom = zero;
+  const poly::Tps lambda = lambda_nm + zero, zoom = focus_offset + zero;
   poly::Tps sx, sy;
   try {
     m.status = optics::transfer(g.path.path, 0, g.stop_event + 1, ray, lambda, zoom,
@@ -55,10 +56,10 @@ namespace {
 // The stop position alone, by the double tracer (the line search's residuals): a tenth of the
 // cost of the first-order series.
 optics::TraceStatus stop_position(const CameraGeometry& g, double xs, double ys, double dx, double dy, double lambda_nm,
-                                  double& x, double& y) {
+                                  double focus, double& x, double& y) {
   optics::Ray<double> ray{xs, ys, dx, dy, -1};
   const optics::TraceStatus st = optics::transfer(
-      g.path.path, 0, g.stop_event + 1, ray, lambda_nm, 0.0,
+      g.path.path, 0, g.stop_event + 1, ray, lambda_nm, focus,
       [&](const optics::Event&, std::size_t i, const optics::Ray<double>& r, const optics::InterfaceHit<double>*) {
     if (i == g.stop_event) x = r.x, y = r.y;
       });
@@ -82,6 +83,7 @@ CameraRay exact_inverse(const CameraGeometry& g, const CameraSample& s, const do
     return out;
   }
   const double tx = s.u * g.stop_radius, ty = s.v * g.stop_radius;
+  const double focus = focus_offset(g, s);
   auto usable = [](double dx, double dy) {
     return std::isfinite(dx) && std::isfinite(dy) && dx * dx + dy * dy < 0.999;
   };
@@ -90,10 +92,10 @@ CameraRay exact_inverse(const CameraGeometry& g, const CameraSample& s, const do
   // Start at the given direction; where the tracer cannot follow it, back towards the axis.
   double d[2] = {0.0, 0.0};
   if (start && usable(start[0], start[1])) d[0] = start[0], d[1] = start[1];
-  StopMap m = stop_map(g, s.x_sensor, s.y_sensor, d[0], d[1], s.lambda_nm);
+  StopMap m = stop_map(g, s.x_sensor, s.y_sensor, d[0], d[1], s.lambda_nm, focus);
   for (int k = 0; k < 30 && !m.status.ok(); ++k) {
     d[0] *= 0.5, d[1] *= 0.5;
-    m = stop_map(g, s.x_sensor, s.y_sensor, d[0], d[1], s.lambda_nm);
+    m = stop_map(g, s.x_sensor, s.y_sensor, d[0], d[1], s.lambda_nm, focus);
   }
   if (!m.status.ok()) {
     out.status = CameraStatus::NoSolution;
@@ -121,7 +123,7 @@ CameraRay exact_inverse(const CameraGeometry& g, const CameraSample& s, const do
       const double c[2] = {d[0] + alpha * step[0], d[1] + alpha * step[1]};
       if (!usable(c[0], c[1])) continue;
       double cx = NAN, cy = NAN;
-      const optics::TraceStatus cs = stop_position(g, s.x_sensor, s.y_sensor, c[0], c[1], s.lambda_nm, cx, cy);
+      const optics::TraceStatus cs = stop_position(g, s.x_sensor, s.y_sensor, c[0], c[1], s.lambda_nm, focus, cx, cy);
       if (!cs.ok()) {
         last_failure = cs;
         continue;
@@ -129,7 +131,7 @@ CameraRay exact_inverse(const CameraGeometry& g, const CameraSample& s, const do
       const double rc = std::hypot(cx - tx, cy - ty);
       if (rc < (1.0 - 1e-4 * alpha) * r || rc <= o.tolerance_mm) {
         // Accepted: the exact derivative at the new point (the next step, and the weight).
-        const StopMap mc = stop_map(g, s.x_sensor, s.y_sensor, c[0], c[1], s.lambda_nm);
+        const StopMap mc = stop_map(g, s.x_sensor, s.y_sensor, c[0], c[1], s.lambda_nm, focus);
         if (!mc.status.ok()) {
           last_failure = mc.status;
           continue;
@@ -155,7 +157,7 @@ CameraRay exact_inverse(const CameraGeometry& g, const CameraSample& s, const do
   // The whole camera path exactly: the ray at the front, T, the first vignetting.
   paths::PathState<double> st;
   st.ray = {s.x_sensor, s.y_sensor, d[0], d[1], -1};
-  const paths::WalkStatus w = paths::walk(g.path, st, s.lambda_nm, 0.0);
+  const paths::WalkStatus w = paths::walk(g.path, st, s.lambda_nm, focus);
   if (!w.ok()) {
     out.status = CameraStatus::NoSolution;
     out.blocked = w.fatal;
@@ -181,9 +183,8 @@ void evaluate_exact(const CameraPolynomial& camera, std::span<const CameraSample
   double start[2];
   for (std::size_t i = 0; i < samples.size() && i < rays.size(); ++i) {
     CameraSample s = samples[i];
-    if (in.size() == 4) s.lambda_nm = camera.geometry.lambda_nm; // the camera's fixed wavelength
-    in[0] = s.x_sensor, in[1] = s.y_sensor, in[2] = s.u, in[3] = s.v;
-    if (in.size() > 4) in[4] = s.lambda_nm;
+    if (camera.geometry.lambda_input < 0) s.lambda_nm = camera.geometry.lambda_nm; // the camera's fixed one
+    physical_inputs(camera.geometry, s, in.data());
     poly::evaluate(sys, in.data(), start);
     rays[i] = exact_inverse(camera.geometry, s, start, options);
   }

@@ -19,7 +19,8 @@ struct StopMap {
   double x = 0, y = 0;        // stop position, mm
   double jacobian[2][2] = {}; // ∂(x, y)/∂(dx, dy)
 };
-StopMap stop_map(const CameraGeometry& g, double x_sensor, double y_sensor, double dx, double dy, double lambda_nm);
+StopMap stop_map(const CameraGeometry& g, double x_sensor, double y_sensor, double dx, double dy, double lambda_nm,
+                 double focus_offset = 0.0);
 
 // Newton from `start` (the sensor-side direction, e.g. the polynomial's) to the exact solution;
 // then the whole camera path traced exactly: the ray, T, vignetting and the exact weight

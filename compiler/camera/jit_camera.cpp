@@ -21,10 +21,10 @@ void evaluate_as(const JitCamera& jit, std::span<const CameraSample> samples, st
   const std::size_t n = std::min(samples.size(), rays.size());
   const std::size_t ni = sys.inputs.size(), no = sys.outputs.size();
   std::vector<std::vector<T>> in(ni, std::vector<T>(n)), out(no, std::vector<T>(n));
+  std::vector<double> physical(ni);
   for (std::size_t i = 0; i < n; ++i) {
-    const CameraSample& s = samples[i];
-    in[0][i] = T(s.x_sensor), in[1][i] = T(s.y_sensor), in[2][i] = T(s.u), in[3][i] = T(s.v);
-    if (ni > 4) in[4][i] = T(s.lambda_nm);
+    physical_inputs(jit.camera().geometry, samples[i], physical.data());
+    for (std::size_t k = 0; k < ni; ++k) in[k][i] = T(physical[k]);
   }
   std::vector<const T*> ip;
   std::vector<T*> op;

@@ -301,3 +301,55 @@ TEST_CASE("camera: the minimax-fitted degree-7 camera lands within 4 um over the
   CHECK(stop_error < 0.005);
   CHECK(fitted.system.accuracy.max_error < taylor.system.accuracy.max_error);
 }
+
+TEST_CASE("camera: focus as an input agrees with a camera built at that sensor shift", "[camera][focus]") {
+  const LensSystem lens = lens_named("double-gauss.lens");
+  CameraOptions varying;
+  varying.degree = 6;
+  varying.focus_range_mm = 2.0;
+  const CameraPolynomial cam = build_camera(lens, varying);
+  REQUIRE(cam.system.inputs.size() == 5);
+  CHECK(cam.system.inputs[4].name == "focus");
+  CameraOptions fixed = varying;
+  fixed.focus_range_mm = 0.0;
+  fixed.focus_mm = 1.5;
+  const CameraPolynomial at = build_camera(lens, fixed);
+  const std::vector<CameraSample> base = random_samples(cam.geometry, 60, 0.5, 13);
+  std::vector<CameraSample> s = base;
+  for (CameraSample& x : s) x.focus_mm = 1.5;
+  std::vector<CameraRay> var_exact(s.size()), fixed_exact(s.size()), var_poly(s.size());
+  evaluate_exact(cam, s, var_exact);
+  evaluate_exact(at, s, fixed_exact);
+  evaluate_polynomial(cam, s, var_poly);
+  const paths::LightPath image = image_path_to_sensor(lens, 0, 1.5);
+  std::vector<CameraSample> unshifted = s;
+  for (CameraSample& x : unshifted) x.focus_mm = 0.0;
+  std::vector<CameraRay> ignoring(s.size());
+  evaluate_polynomial(cam, unshifted, ignoring);
+  int ok = 0;
+  double worst = 0.0, worst_ignoring = 0.0;
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    if (fixed_exact[i].status != CameraStatus::Ok) continue;
+    ++ok;
+    REQUIRE(var_exact[i].status == CameraStatus::Ok);
+    CHECK(var_exact[i].ray.x == Approx(fixed_exact[i].ray.x).margin(1e-9));
+    CHECK(var_exact[i].ray.dx == Approx(fixed_exact[i].ray.dx).margin(1e-11));
+    CHECK(var_exact[i].weight == Approx(fixed_exact[i].weight).epsilon(1e-9));
+    // the varying polynomial's ray lands on the shifted sensor (degree 6 in five variables:
+    // a few tens of µm at half the field), far closer than the rays for the unshifted sensor
+    const optics::TraceResult t = optics::trace(image.path, var_poly[i].incoming(), cam.geometry.lambda_nm);
+    const optics::TraceResult t0 = optics::trace(image.path, ignoring[i].incoming(), cam.geometry.lambda_nm);
+    worst = std::max(worst, std::hypot(t.ray.x - s[i].x_sensor, t.ray.y - s[i].y_sensor));
+    worst_ignoring = std::max(worst_ignoring, std::hypot(t0.ray.x - s[i].x_sensor, t0.ray.y - s[i].y_sensor));
+  }
+  CHECK(ok > 40);
+  INFO("landing on the shifted sensor: " << worst << " mm, ignoring the shift " << worst_ignoring << " mm");
+  CHECK(worst < 0.05);
+  CHECK(worst < 0.2 * worst_ignoring);
+  // The shift moves the rays: at 1.5 mm the axial sample's rim ray leaves at another height.
+  std::vector<CameraSample> rim = {{0, 0, 1.0, 0, cam.geometry.lambda_nm, 0.0},
+                                   {0, 0, 1.0, 0, cam.geometry.lambda_nm, 1.5}};
+  std::vector<CameraRay> r(2);
+  evaluate_exact(cam, rim, r);
+  CHECK(std::abs(r[1].ray.dx - r[0].ray.dx) > 1e-4);
+}

@@ -21,7 +21,7 @@ using namespace polyc;
 struct CameraCommandOptions {
   std::string lens, format, rays, output = "-", zoom, fit;
   int degree = 7;
-  double lambda_nm = 587.56;
+  double lambda_nm = 587.56, focus_shift_mm = 0.0;
   bool exact = false;
 };
 
@@ -44,6 +44,10 @@ POLYC_COMMAND("camera", "Camera rays: sensor point and aperture point to the ray
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
   sub.add_option("--zoom", o->zoom, "zoom position: its name or 0-based index (default: the first)");
+  sub.add_option("--focus-shift", o->focus_shift_mm,
+                 "move the sensor this many mm along the axis from the lens's sensor plane (> 0: away from the "
+                 "lens), i.e. refocus nearer")
+      ->capture_default_str();
   sub.add_option("--fit", o->fit,
                  "refit the polynomial over the whole sensor x aperture to the exact inverse: minimax (the "
                  "maximum error) | lsq (least squares); docs/camera.md")
@@ -70,6 +74,7 @@ POLYC_COMMAND("camera", "Camera rays: sensor point and aperture point to the ray
     camera::CameraOptions co;
     co.degree = o->degree;
     co.lambda_nm = o->lambda_nm;
+    co.focus_mm = o->focus_shift_mm;
     try {
       co.zoom = o->zoom.empty() ? 0 : driver::zoom_position(file->lens, o->zoom);
     } catch (const std::invalid_argument& e) {
@@ -84,6 +89,7 @@ POLYC_COMMAND("camera", "Camera rays: sensor point and aperture point to the ray
     }
     for (auto& r : table.rows)
       if (!table.has_lambda) r.lambda_nm = co.lambda_nm;
+    for (auto& r : table.rows) r.focus_mm = co.focus_mm;
     std::vector<camera::CameraRay> rays(table.rows.size());
     try {
       camera::CameraPolynomial cam = camera::build_camera(file->lens, co);

@@ -34,6 +34,8 @@ extern "C" {
 #define POLYC_INPUT_Y_SENSOR "y_sensor"
 #define POLYC_INPUT_U "u" /* camera path: aperture point as a fraction of the stop radius, u^2 + v^2 <= 1 */
 #define POLYC_INPUT_V "v"
+#define POLYC_INPUT_FOCUS \
+  "focus" /* camera path: sensor shift from the lens's sensor plane, mm (> 0: away from the lens) */
 #define POLYC_OUTPUT_WEIGHT \
   "weight" /* camera path: T x projected solid angle per unit aperture area (sr), see abi.md */
 #define POLYC_APERTURE_OUTPUT_FORMAT "aperture%d" /* camera path: (x^2+y^2)/r^2 at the hit of surface K (1-based) */
