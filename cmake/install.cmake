@@ -8,7 +8,7 @@ set(POLYC_INSTALL_CMAKEDIR ${CMAKE_INSTALL_LIBDIR}/cmake/polyc)
 # The umbrella targets a host links; the others (polyc::driver, polyc::codegen, ...) are
 # exported too, under their names without the prefix.
 add_library(polyc_compiler INTERFACE)
-target_link_libraries(polyc_compiler INTERFACE polyc_driver polyc_codegen)
+target_link_libraries(polyc_compiler INTERFACE polyc_driver polyc_codegen polyc_camera)
 add_library(polyc_opencl_all INTERFACE)
 target_link_libraries(polyc_opencl_all INTERFACE polyc_codegen_opencl polyc_opencl)
 set_target_properties(polyc_opencl_all PROPERTIES EXPORT_NAME opencl)
@@ -21,7 +21,7 @@ set_target_properties(polyc_opencl PROPERTIES EXPORT_NAME opencl_executor)
 #   flare     the flare renderer over modules              OpenEXR, PNG, FFTW3
 set(POLYC_COMPONENT_runtime polyc_abi polyc_runtime)
 set(POLYC_COMPONENT_compiler polyc_poly polyc_frontend polyc_optics polyc_paths polyc_passes polyc_fit polyc_codegen
-                             polyc_driver polyc_compiler)
+                             polyc_camera polyc_driver polyc_compiler)
 set(POLYC_COMPONENT_opencl polyc_codegen_opencl polyc_opencl polyc_opencl_all)
 set(POLYC_COMPONENT_flare polyc_flare)
 foreach(component runtime compiler opencl flare)
