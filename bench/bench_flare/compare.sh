@@ -31,7 +31,7 @@ echo "== $name: d3 with 2N samples vs N (energy vs sample count)"
 "$diff" "$out/$name-d3-2n.exr" "$out/$name-d3.exr"
 echo "== $name: per-path flux (lux mm2): d3, d5, per-ghost degree, reference; paths > 5 % off at d3"
 paste -d, "$out/$name-d3.csv" "$out/$name-d5.csv" "$out/$name-auto.csv" "$out/$name-ref.csv" |
-  awk -F, 'NR > 1 { d3 = $6; d5 = $17; auto = $28; ref = $39;
+  awk -F, 'NR > 1 { d3 = $6; d5 = $18; auto = $30; ref = $42;
                     rel = ref > 0 ? (d3 - ref) / ref : 0; rel_auto = ref > 0 ? (auto - ref) / ref : 0;
                     if (rel > 0.05 || rel < -0.05)
                       printf "%-12s %10.4g %10.4g %10.4g %10.4g  %+.1f %% %+.1f %%\n", $1, d3, d5, auto, ref,

@@ -37,7 +37,7 @@ echo "== $name: random-10x seed 2 vs seed 1 (its noise floor)"
 "$diff" "$out/$name-random-10x-seed2.exr" "$out/$name-random-10x.exr"
 echo "== $name: per-ghost flux vs reference (lux mm2): raster, random-10x, reference; |raster| > 1 % listed"
 paste -d, "$out/$name-raster.csv" "$out/$name-random-10x.csv" "$out/$name-ref.csv" |
-  awk -F, 'NR > 1 { r = $6; m = $17; e = $28; n++;
+  awk -F, 'NR > 1 { r = $6; m = $18; e = $30; n++;
                     if (e > 0) { d = (r - e) / e; if (d < 0.01 && d > -0.01) ok++;
                       else printf "%-12s %10.4g %10.4g %10.4g  raster %+.2f %%  random %+.2f %%\n", $1, r, m, e,
                                   100 * d, 100 * (m - e) / e } }

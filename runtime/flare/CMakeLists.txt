@@ -12,6 +12,7 @@ add_library(polyc_flare STATIC
   progress.cpp
   pupil_density.cpp
   raster.cpp
+  raster_budget.cpp
   renderer.cpp
   spectral_weights.cpp
   starburst.cpp

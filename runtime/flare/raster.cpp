@@ -4,6 +4,7 @@
 #include "runtime/flare/raster.h"
 
 #include "runtime/flare/coverage_film.h"
+#include "runtime/flare/raster_budget.h"
 #include "runtime/flare/spectral_weights.h"
 #include "runtime/flare/worker_pool.h"
 
@@ -81,6 +82,16 @@ struct Item {
   int lambda;       // wavelength index
 };
 
+// Cells a side of a path without a budget: --grid, or with --cell-px about that many pixels per
+// cell on the pilot's image of the path (at least 8, at most --grid).
+int full_grid(const RenderSettings& rs, const PathStats& st) {
+  const int g = std::max(1, rs.raster_grid);
+  if (!(rs.raster_cell_px > 0) || !(st.film_x1 >= st.film_x0)) return g;
+  // The pilot's image (its 48² ray centres) underestimates the extent by about a cell.
+  const double extent = 1.25 * std::max(st.film_x1 - st.film_x0, st.film_y1 - st.film_y0) / rs.film.pitch_mm();
+  return std::clamp(static_cast<int>(std::ceil(extent / rs.raster_cell_px)), std::min(8, g), g);
+}
+
 class ItemRasterizer {
 public:
   ItemRasterizer(const PathEvaluator& lens, const RenderSettings& rs, const Light& light, const PathStats& st,
@@ -90,19 +101,17 @@ public:
         rgb_(rgb), y_(y), buf_(buf), out_(out) {}
 
   void run() {
-    int g = std::max(1, rs_.raster_grid);
-    if (rs_.raster_cell_px > 0 && st_.film_x1 >= st_.film_x0) {
-      // The pilot's image (its 48² ray centres) underestimates the extent by about a cell.
-      const double extent = 1.25 * std::max(st_.film_x1 - st_.film_x0, st_.film_y1 - st_.film_y0) / rs_.film.pitch_mm();
-      g = std::clamp(static_cast<int>(std::ceil(extent / rs_.raster_cell_px)), std::min(8, g), g);
-    }
+    const int g = std::max(1, st_.raster_grid);
     VertexGrid grid;
     evaluate(grid, st_.rect_x0, st_.rect_y0, st_.rect_x1, st_.rect_y1, g, g);
     struct Refine {
       int i, j, s;
     };
     std::vector<Refine> refine;
-    const double limit = std::max(rs_.raster_refine_px, 1e-3);
+    // A path the budget made coarser refines only cells that would be large at its full grid
+    // too: refinement must not undo the budget.
+    const double coarse = double(full_grid(rs_, st_)) / g;
+    const double limit = std::max(rs_.raster_refine_px, 1e-3) * coarse * coarse;
     for (int j = 0; j < g; ++j)
       for (int i = 0; i < g; ++i) {
         const int v00 = j * (g + 1) + i, v10 = v00 + 1, v01 = v00 + g + 1, v11 = v01 + 1;
@@ -344,10 +353,14 @@ RenderResult render_raster(const PathEvaluator& lens, const RenderSettings& rs, 
   const int lambdas = std::clamp(rs.raster_wavelengths, 1, 256);
 
   std::vector<Item> items;
+  std::vector<RasterDemand> demand;
   for (std::size_t k = 0; k < result.paths.size(); ++k) {
     const int n = lens.path(result.paths[k].path).uses_wavelength ? lambdas : 1;
     for (int l = 0; l < n; ++l) items.push_back({k, l});
+    demand.push_back({result.paths[k].pilot_flux, n, full_grid(rs, result.paths[k])});
   }
+  const std::vector<int> grids = budget_grids(demand, rs.raster_budget, rs.raster_min_grid);
+  for (std::size_t k = 0; k < result.paths.size(); ++k) result.paths[k].raster_grid = grids[k];
   std::vector<Buffers> buffers(std::size_t(pool.size()));
   const std::size_t round = std::max<std::size_t>(16, 8 * std::size_t(pool.size()));
   std::vector<ItemResult> slots(round);

@@ -34,6 +34,11 @@ struct RenderSettings {
   // Adaptive grid: a path whose pilot image spans E pixels gets about E / raster_cell_px cells a
   // side (at least 8, at most raster_grid); 0 keeps raster_grid everywhere.
   double raster_cell_px = 0;
+  // Bounded cost (raster_budget.h): when Σ wavelengths × grid² over the paths exceeds this many
+  // cells, each path's grid shrinks by its share of the pilot flux, to no fewer than
+  // raster_min_grid cells a side; 0: no budget.
+  double raster_budget = 3e6; // just above the tessar's 21 ghosts × 8 λ × 128²
+  int raster_min_grid = 16;
   FilmGeometry film;
   Filter filter;
   Iris iris{10.0};
@@ -76,6 +81,7 @@ struct PathStats {
   double rect_x0 = 0, rect_y0 = 0, rect_x1 = 0, rect_y1 = 0; // sampling rectangle, mm
   // The pilot's rays landing near the film span this box, mm (empty: x0 > x1).
   double film_x0 = INFINITY, film_y0 = INFINITY, film_x1 = -INFINITY, film_y1 = -INFINITY;
+  int raster_grid = 0; // raster: cells a side of its grid (before refinement); 0: not rasterized
 };
 
 struct RenderResult {

@@ -12,6 +12,7 @@
 #include "frontend/focus.h"
 
 #include <CLI/CLI.hpp>
+#include <algorithm>
 
 #include <cmath>
 #include <cstdio>
@@ -55,7 +56,8 @@ struct Args {
   std::string method = "raster";
   double refine_px = 1024;
   int grid = 128, raster_lambdas = 8, max_refine = 8;
-  double cell_px = 0;
+  double cell_px = 0, raster_budget = 3e6;
+  int raster_min_grid = 16;
   std::string ghosts = "all", filter = "tent:1", device = "cpu", backend = "jit", stats_csv, band = "380,780", fit;
   double light_distance = 0, illuminance = 1.0, exposure = 0, iris_radius = 0, iris_rotation = NAN;
   double sensor_width = 0, lambda_fixed = 0, degree_tolerance = 0.02, max_radius = 16.0;
@@ -109,6 +111,14 @@ void add_options(CLI::App& app, Args& a) {
                  "raster: adaptive grid, about this many pixels per cell on each ghost's image (0: --grid everywhere)")
       ->capture_default_str()
       ->check(CLI::Range(0.0, 1e4));
+  app.add_option("--raster-budget", a.raster_budget,
+                 "raster: at most this many cells in all (paths x wavelengths x grid^2); above it each ghost's "
+                 "grid shrinks by its share of the light (0: no budget)")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 1e12));
+  app.add_option("--raster-min-grid", a.raster_min_grid, "raster: the budget never gives a ghost fewer cells a side")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 4096));
   app.add_option("--max-refine", a.max_refine, "raster: at most this many sub-cells a side (1: no refinement)")
       ->capture_default_str()
       ->check(CLI::Range(1, 64));
@@ -287,6 +297,8 @@ RenderSettings render_settings(const Args& a, const FlareLens& lens, Backend bac
   rs.raster_refine_px = a.refine_px;
   rs.raster_max_refine = a.max_refine;
   rs.raster_cell_px = a.cell_px;
+  rs.raster_budget = a.raster_budget;
+  rs.raster_min_grid = a.raster_min_grid;
   rs.samples = a.samples;
   rs.seed = a.seed;
   rs.threads = a.threads;
@@ -352,11 +364,26 @@ void write_stats_csv(const std::string& path, const RenderResult& result) {
   std::ofstream csv(path);
   if (!csv) throw std::runtime_error(path + ": cannot open for writing");
   csv << "path,samples,rays,through_iris,on_sensor,flux_lux_mm2,pilot_flux_lux_mm2,"
-         "rect_x0,rect_y0,rect_x1,rect_y1\n";
+         "rect_x0,rect_y0,rect_x1,rect_y1,raster_grid\n";
   for (const PathStats& p : result.paths)
     csv << p.name << ',' << p.samples << ',' << p.rays << ',' << p.through << ',' << p.passed << ','
         << fmt("%.9g", p.flux) << ',' << fmt("%.9g", p.pilot_flux) << ',' << fmt("%.4g", p.rect_x0) << ','
-        << fmt("%.4g", p.rect_y0) << ',' << fmt("%.4g", p.rect_x1) << ',' << fmt("%.4g", p.rect_y1) << '\n';
+        << fmt("%.4g", p.rect_y0) << ',' << fmt("%.4g", p.rect_x1) << ',' << fmt("%.4g", p.rect_y1) << ','
+        << p.raster_grid << '\n';
+}
+
+// What the raster budget chose: the grids' range and how many paths it made coarser.
+std::string raster_summary(const RenderSettings& rs, const RenderResult& result) {
+  std::vector<int> grids;
+  for (const PathStats& p : result.paths)
+    if (p.raster_grid > 0) grids.push_back(p.raster_grid);
+  if (grids.empty()) return "raster: no paths";
+  std::sort(grids.begin(), grids.end());
+  const auto coarser = std::count_if(grids.begin(), grids.end(), [&](int g) { return g < rs.raster_grid; });
+  return "raster grids " + std::to_string(grids.front()) + ".." + std::to_string(grids.back()) +
+         " cells a side (median " + std::to_string(grids[grids.size() / 2]) + "), " + std::to_string(coarser) + " of " +
+         std::to_string(grids.size()) + " paths below --grid " + std::to_string(rs.raster_grid) +
+         (rs.raster_budget > 0 ? " (--raster-budget " + fmt("%.4g", rs.raster_budget) + " cells)" : std::string());
 }
 
 // The ghosts and the light's direct image. With the starburst, the direct image (a point at
@@ -443,6 +470,7 @@ int run(Args& a) {
               << " rays/s), " << lens->evaluator->describe() << "\n"
               << "polyflare: flux on the sensor " << fmt("%.4g", result.total_flux()) << " lux mm2; wrote " << a.out
               << (png_file.empty() ? "" : " and " + png_file) << "\n";
+    if (rs.method == RenderSettings::Method::Raster) std::cerr << "polyflare: " << raster_summary(rs, result) << "\n";
   }
   return kOk;
 }
