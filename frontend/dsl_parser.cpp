@@ -1,6 +1,7 @@
 // The .lens parser: tokens → LensFile, then validate(). Recursive descent over a small
 // keyword-led grammar (docs/lens-language.md). On an error it reports, skips to the next
 // statement keyword and goes on, so one run shows several mistakes.
+#include "frontend/coatings.h"
 #include "frontend/dsl_lexer.h"
 #include "frontend/glass_catalog.h"
 #include "frontend/load.h"
@@ -616,20 +617,24 @@ private:
     map.surfaces.push_back(f);
   }
 
-  // coating none | coating quarter_wave [index N] [at WAVELENGTH]
+  // coating none | coating quarter_wave [index N] [at WAVELENGTH] | coating multi [at WAVELENGTH]
+  //   | coating layers INDEX THICKNESS, INDEX THICKNESS, ...   (air side first; thickness in nm or um)
   bool coating(Coating& c) {
     if (is_word("none")) {
       advance();
       c = Coating{};
       return true;
     }
-    if (!is_word("quarter_wave")) {
-      error(cur(), "expected `coating none` or `coating quarter_wave [index 1.38] [at 550 nm]`");
+    if (is_word("layers")) return coating_layers(c);
+    const bool multi = is_word("multi");
+    if (!multi && !is_word("quarter_wave")) {
+      error(cur(), "expected `coating none`, `coating quarter_wave [index 1.38] [at 550 nm]`, `coating multi [at "
+                   "550 nm]` or `coating layers 1.38 99.6 nm, 2.05 134.1 nm, ...`");
       return false;
     }
     advance();
-    c.present = true;
-    if (is_word("index")) {
+    c = quarter_wave_coating();
+    if (!multi && is_word("index")) {
       advance();
       auto n = number("the coating index");
       if (!n) return false;
@@ -641,6 +646,38 @@ private:
       if (!l) return false;
       c.design_wavelength_nm = *l;
     }
+    if (multi) c = multi_layer_coating(c.design_wavelength_nm);
+    return true;
+  }
+
+  // The films of `coating layers`: index and physical thickness, separated by commas.
+  bool coating_layers(Coating& c) {
+    advance();
+    c = Coating{};
+    c.present = true;
+    do {
+      if (!c.layers.empty()) advance(); // the comma
+      const Token& at_index = cur();
+      auto n = number("a coating layer's refractive index");
+      if (!n) return false;
+      if (!(*n >= 1.0 && *n < 10.0)) {
+        error(at_index, "a coating layer's refractive index must be in [1, 10), got " + std::string(at_index.text));
+        return false;
+      }
+      const Token& at_thickness = cur();
+      auto d = wavelength("a coating layer's thickness (nm or um)");
+      if (!d) return false;
+      if (!(*d >= 0.0 && *d <= 1e5)) {
+        error(at_thickness,
+              "a coating layer's thickness must be 0 to 100000 nm, got " + std::string(at_thickness.text));
+        return false;
+      }
+      c.layers.push_back({*n, *d});
+      if (c.layers.size() > 64) {
+        error(at_index, "a coating has at most 64 layers");
+        return false;
+      }
+    } while (at(Kind::Comma));
     return true;
   }
 

@@ -53,12 +53,21 @@ struct Asphere {
   bool operator==(const Asphere&) const = default;
 };
 
-// Single-layer quarter-wave anti-reflection coating: a layer of `index` whose optical
-// thickness is a quarter of design_wavelength_nm.
+// One film of a multi-layer coating: refractive index (constant) and physical thickness.
+struct CoatingFilm {
+  double index = 1.38;
+  double thickness_nm = 0;
+  bool operator==(const CoatingFilm&) const = default;
+};
+
+// Anti-reflection coating: a single quarter-wave layer of `index` whose optical thickness is a
+// quarter of design_wavelength_nm, or, when `layers` is not empty, that stack of films, listed
+// from the air side to the glass.
 struct Coating {
   bool present = false;
   double index = 1.38; // MgF2
   double design_wavelength_nm = 550;
+  std::vector<CoatingFilm> layers;
   bool operator==(const Coating&) const = default;
 };
 

@@ -198,7 +198,12 @@ std::string print_lens(const LensFile& file, const PrintOptions& opt) {
     r[3] = (medium_implied && !norm) ? "" : "medium " + medium_text(s.medium);
     r[4] = "semi_aperture " + format_number(s.semi_aperture);
     std::string extra;
-    if (s.coating.present)
+    if (s.coating.present && !s.coating.layers.empty()) {
+      extra += " coating layers";
+      for (std::size_t k = 0; k < s.coating.layers.size(); ++k)
+        extra += (k ? ", " : " ") + format_number(s.coating.layers[k].index) + " " +
+                 format_number(s.coating.layers[k].thickness_nm) + " nm";
+    } else if (s.coating.present)
       extra += " coating quarter_wave index " + format_number(s.coating.index) + " at " +
                format_number(s.coating.design_wavelength_nm) + " nm";
     else if (norm) extra += " coating none";

@@ -110,6 +110,7 @@ bool numbers_in_range(const Surface& s) {
   bool ok = in_range(s.radius) && in_range(s.semi_aperture) && in_range(s.asphere.conic) && in_range(s.coating.index) &&
             in_range(s.coating.design_wavelength_nm) && in_range(s.iris.rotation_deg);
   for (double a : s.asphere.a) ok = ok && in_range(a);
+  for (const CoatingFilm& f : s.coating.layers) ok = ok && in_range(f.index) && in_range(f.thickness_nm);
   for (double t : s.thickness) ok = ok && in_range(t);
   for (double b : s.medium.dispersion.B) ok = ok && in_range(b);
   for (double c : s.medium.dispersion.C) ok = ok && in_range(c);
@@ -199,6 +200,9 @@ void check_medium(const Surface& s, const Scene& scene, const SurfaceFieldLocs& 
 void check_coating_and_iris(const Surface& s, const std::string& which, const Report& report) {
   if (s.coating.present && (!valid_index(s.coating.index) || !(s.coating.design_wavelength_nm > 0)))
     report.error(s.loc, which + ": the coating needs an index >= 1 and a positive design wavelength");
+  for (const CoatingFilm& f : s.coating.layers)
+    if (!valid_index(f.index) || !(f.thickness_nm >= 0))
+      report.error(s.loc, which + ": a coating layer needs an index in [1, 10) and a thickness >= 0 nm");
   if (s.iris.blades != 0 && (s.iris.blades < 3 || s.iris.blades > 64))
     report.error(s.loc, which + ": an iris has 3 to 64 blades (or is circular), got " + std::to_string(s.iris.blades));
   if (!s.is_stop && s.iris.blades != 0) report.error(s.loc, which + ": only the aperture stop has an iris");

@@ -1,6 +1,8 @@
 // A light path as the optics core sees it: an ordered list of events (propagate, refract, reflect,
 // record) produced by compiler/paths from a LensSystem, consumed by the templated transfer code.
 #pragma once
+#include "compiler/optics/thin_film.h"
+
 #include <array>
 #include <string>
 #include <vector>
@@ -58,6 +60,7 @@ struct Event {
   // Single-layer quarter-wave coating on this surface (for the transmittance), if any.
   bool coated = false;
   double coating_index = 1.38, coating_design_nm = 550.0;
+  std::vector<ThinFilm> coating_layers; // a multi-layer stack instead (air side first), if not empty
 
   // Record: what is recorded here — stop_label(K) for the K-th stop pass, kSensorLabel at the end
   // of a path (see is_stop_pass below).

@@ -121,6 +121,7 @@ private:
     e.coated = s.coating.present;
     e.coating_index = s.coating.index;
     e.coating_design_nm = s.coating.design_wavelength_nm;
+    for (const CoatingFilm& f : s.coating.layers) e.coating_layers.push_back({f.index, f.thickness_nm});
     return e;
   }
   void record_stop(int i) {
@@ -420,7 +421,12 @@ std::string describe(const LightPath& lp, const LensSystem& lens) {
       if (e.shape != optics::Shape::Flat) o << " R=" << format_number(e.radius);
       if (e.kind == EventKind::Refract) o << " " << medium_name(lens, e.before) << " -> " << medium_name(lens, e.after);
       else o << " in " << medium_name(lens, e.before) << " off " << medium_name(lens, lp.beyond[k]);
-      if (e.coated)
+      if (e.coated && !e.coating_layers.empty()) {
+        o << " coated";
+        for (const optics::ThinFilm& f : e.coating_layers)
+          o << (&f == &e.coating_layers.front() ? " " : ",") << format_number(f.index) << ":"
+            << format_number(f.thickness_nm) << "nm";
+      } else if (e.coated)
         o << " coated n=" << format_number(e.coating_index) << "@" << format_number(e.coating_design_nm) << "nm";
       o << "\n";
       break;

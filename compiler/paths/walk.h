@@ -26,7 +26,7 @@ template <class S> struct PathState {
 
 // The coating of an interface event, for the Fresnel code.
 inline CoatingLayer coating_of(const optics::Event& e) {
-  return CoatingLayer{e.coated, e.coating_index, e.coating_design_nm};
+  return CoatingLayer{e.coated, e.coating_index, e.coating_design_nm, &e.coating_layers};
 }
 
 // n(λ) of the media of a lens, computed once per expansion (with λ a series, each index is a
