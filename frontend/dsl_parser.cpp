@@ -613,6 +613,9 @@ private:
     }
     if (!have_semi && std::find(seen.begin(), seen.end(), "semi_aperture") == seen.end() && !had_unknown)
       error(kw, which + " needs `semi_aperture R`: the clear radius in mm");
+    if (multi_coating_) // `coating multi`: fitted to this surface's glass, known now
+      s.coating = multi_layer_coating(multi_design_nm_, multi_substrate_nd(lens, s));
+    multi_coating_ = false;
     lens.surfaces.push_back(std::move(s));
     map.surfaces.push_back(f);
   }
@@ -623,8 +626,10 @@ private:
     if (is_word("none")) {
       advance();
       c = Coating{};
+      multi_coating_ = false;
       return true;
     }
+    multi_coating_ = false;
     if (is_word("layers")) return coating_layers(c);
     const bool multi = is_word("multi");
     if (!multi && !is_word("quarter_wave")) {
@@ -646,9 +651,19 @@ private:
       if (!l) return false;
       c.design_wavelength_nm = *l;
     }
+    multi_coating_ = multi, multi_design_nm_ = c.design_wavelength_nm;
     if (multi) c = multi_layer_coating(c.design_wavelength_nm);
     return true;
   }
+
+  // The glass side of the surface being parsed (after the surfaces before it).
+  static double multi_substrate_nd(const LensSystem& lens, const Surface& s) {
+    const Medium& before = lens.medium_before(int(lens.surfaces.size()));
+    if (before.is_air() == s.medium.is_air()) return 1.52;
+    return before.is_air() ? s.medium.nd() : before.nd();
+  }
+  bool multi_coating_ = false;
+  double multi_design_nm_ = 550;
 
   // The films of `coating layers`: index and physical thickness, separated by commas.
   bool coating_layers(Coating& c) {

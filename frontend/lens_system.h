@@ -62,7 +62,7 @@ struct CoatingFilm {
 
 // Anti-reflection coating: a single quarter-wave layer of `index` whose optical thickness is a
 // quarter of design_wavelength_nm, or, when `layers` is not empty, that stack of films, listed
-// from the air side to the glass.
+// from the air side to the glass (index and design_wavelength_nm then unused, at their defaults).
 struct Coating {
   bool present = false;
   double index = 1.38; // MgF2

@@ -1,4 +1,5 @@
 // The .lens DSL: what it accepts, what it means, and how it reports mistakes.
+#include "frontend/coatings.h"
 #include "frontend/load.h"
 #include "frontend/print.h"
 #include "test_util.h"
@@ -252,4 +253,59 @@ TEST_CASE("format_number round-trips doubles", "[print]") {
   }
   CHECK(format_number(42.97) == "42.97");
   CHECK(format_number(-0.0) == "0");
+}
+
+TEST_CASE("multi-layer coatings: `coating layers` and `coating multi` parse, print and round-trip", "[dsl][coating]") {
+  const std::string text = R"(lens "coated" {
+  sensor 24 x 16
+  stop    { flat thickness 5 semi_aperture 10 }
+  surface { radius 65.22 thickness 9.6 medium N-SSK8 semi_aperture 19.5 coating layers 1.38 99.6 nm, 2.05 0.1341 um, 1.63 84.4nm }
+  surface { radius -62.03 thickness 4.2 medium N-SF10 semi_aperture 19.5 }
+  surface { radius -1240.67 thickness 111 medium air semi_aperture 19.5 coating multi at 600 nm }
+}
+)";
+  LensFile a = parse_lens_string(text, "coated.lens");
+  const Coating& c = a.lens.surfaces[1].coating;
+  CHECK(c.present);
+  REQUIRE(c.layers.size() == 3);
+  CHECK(c.layers[0] == CoatingFilm{1.38, 99.6});
+  CHECK(c.layers[1].thickness_nm == Approx(134.1));
+  CHECK(c.layers[2] == CoatingFilm{1.63, 84.4});
+  // `multi` at 600 nm, fitted to N-SF10 (the glass before the air): n3 = 1.38 √nd.
+  const Coating& m = a.lens.surfaces[3].coating;
+  REQUIRE(m.layers.size() == 3);
+  const double nd = a.lens.surfaces[2].medium.nd();
+  CHECK(m.layers[2].index == Approx(std::min(2.05, 1.38 * std::sqrt(nd))));
+  CHECK(m.layers[0].thickness_nm == Approx(600 / (4 * 1.38)));
+  CHECK(m.layers[1].thickness_nm == Approx(600 / (2 * 2.05)));
+  CHECK(m == multi_layer_coating(600, nd));
+  const LensFile b = parse_lens_string(print_lens(a), "printed.lens");
+  CHECK(a.lens == b.lens);
+  // The scene option coats the uncoated air-glass surface (surface 1 is glass-glass: cemented).
+  LensSystem lens = a.lens;
+  CHECK(coat_air_glass_surfaces(lens, quarter_wave_coating(550)) == 0);
+  lens.surfaces[3].coating = Coating{};
+  CHECK(coat_air_glass_surfaces(lens, quarter_wave_coating(550)) == 1);
+  CHECK(lens.surfaces[3].coating == quarter_wave_coating(550));
+  CHECK(lens.surfaces[1].coating == a.lens.surfaces[1].coating); // its own coating stays
+}
+
+TEST_CASE("coating errors and coating specs", "[dsl][coating]") {
+  auto surface = [](const std::string& coating) {
+    return errors_of("lens \"x\" {\n  stop { flat thickness 5 semi_aperture 10 }\n  surface { radius 50 thickness 5 "
+                     "medium N-BK7 semi_aperture 10 coating " +
+                     coating + " }\n  surface { flat thickness 40 medium air semi_aperture 10 }\n}\n");
+  };
+  CHECK_THAT(surface("layers 0.5 100 nm"), Catch::Contains("t.lens:3:") && Catch::Contains("index must be in [1, 10)"));
+  CHECK_THAT(surface("layers 1.38 -5 nm"), Catch::Contains("thickness must be 0 to 100000 nm"));
+  CHECK_THAT(surface("layers 1.38 99 nm,"), Catch::Contains("refractive index"));
+  CHECK_THAT(surface("triple"), Catch::Contains("coating layers 1.38 99.6 nm"));
+  std::string error;
+  CHECK(parse_coating_spec("quarter_wave@0.6um", &error) == quarter_wave_coating(600));
+  CHECK(parse_coating_spec("multi", &error) == multi_layer_coating(550));
+  CHECK_FALSE(parse_coating_spec("none", &error)->present);
+  CHECK_FALSE(parse_coating_spec("quarter_wave@fast", &error));
+  CHECK_THAT(error, Catch::Contains("100 to 20000 nm"));
+  CHECK_FALSE(parse_coating_spec("vaseline", &error));
+  CHECK_THAT(error, Catch::Contains("expected none, quarter_wave or multi"));
 }

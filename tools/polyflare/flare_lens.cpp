@@ -2,6 +2,7 @@
 #include "tools/polyflare/flare_lens.h"
 
 #include "compiler/driver/lower.h"
+#include "frontend/coatings.h"
 #include "runtime/flare/module_evaluator.h"
 #include "tools/polyflare/exact_evaluator.h"
 #include "tools/polyflare/ghost_degree.h"
@@ -206,6 +207,11 @@ std::unique_ptr<FlareLens> load_flare_lens(LensFile file, const std::string& len
                                 std::to_string(o.degree));
   auto f = std::make_unique<FlareLens>();
   f->lens_path = lens_path;
+  if (o.coat_all) {
+    const int n = coat_air_glass_surfaces(file.lens, *o.coat_all);
+    log("coated " + std::to_string(n) + " air-glass surfaces (" +
+        (o.coat_all->layers.empty() ? "quarter wave" : std::to_string(o.coat_all->layers.size()) + " layers") + ")");
+  }
 
   driver::Options p;
   p.scene = flare_scene(o);

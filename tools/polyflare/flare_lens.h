@@ -13,6 +13,7 @@
 
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -48,6 +49,9 @@ struct FlareLensOptions {
   // the light agrees with exact tracing within degree_tolerance (ghost_degree.h).
   int max_degree = 0;
   double degree_tolerance = 0.02;
+  // --coating: this coating on every air–glass surface that has none of its own (the scene's
+  // lens as if coated by its maker; frontend/coatings.h).
+  std::optional<Coating> coat_all;
   std::string opencl_device;                   // executor device spec for Backend::opencl ("" the first device)
   std::function<void(const std::string&)> log; // progress notes (may be empty)
 };

@@ -9,6 +9,7 @@
 #include "tools/polyflare/flare_lens.h"
 
 #include "compiler/driver/driver.h"
+#include "frontend/coatings.h"
 #include "frontend/focus.h"
 
 #include <CLI/CLI.hpp>
@@ -68,7 +69,7 @@ struct Args {
   bool reference = false, direct = false, no_ghosts = false, no_png = false, half = false, quiet = false;
   bool progress = false, no_fit = false, front = false, fit_report = false, no_importance = false;
   bool time_passes = false, repair = false, auto_exposure = false, no_direct = false, no_starburst = false;
-  std::string focus;
+  std::string focus, coating;
   double starburst_px = 1.0;
   int starburst_fft = 512;
   double key = 5e-3;
@@ -111,6 +112,9 @@ void add_options(CLI::App& app, Args& a) {
                  "raster: adaptive grid, about this many pixels per cell on each ghost's image (0: --grid everywhere)")
       ->capture_default_str()
       ->check(CLI::Range(0.0, 1e4));
+  app.add_option("--coating", a.coating,
+                 "coat every air-glass surface that has no coating of its own: quarter_wave[@550nm] (MgF2) or "
+                 "multi[@550nm] (three layers), none: the lens file's coatings only");
   app.add_option("--raster-budget", a.raster_budget,
                  "raster: at most this many cells in all (paths x wavelengths x grid^2); above it each ghost's "
                  "grid shrinks by its share of the light (0: no budget)")
@@ -238,6 +242,13 @@ FlareLensOptions lens_options(Args& a, const Light& light, const GhostSelection&
     throw std::invalid_argument("--device '" + a.device + "': expected cpu or opencl[:SPEC]");
   }
   if (a.reference) a.backend = "reference";
+  std::optional<polyc::Coating> coat_all;
+  if (!a.coating.empty()) {
+    std::string error;
+    coat_all = polyc::parse_coating_spec(a.coating, &error);
+    if (!coat_all) throw std::invalid_argument("--coating: " + error);
+    if (!coat_all->present) coat_all.reset(); // none
+  }
   for (const std::string& file : {a.out, a.png, a.stats_csv}) {
     if (file.empty()) continue;
     const std::filesystem::path dir = std::filesystem::path(file).parent_path();
@@ -275,6 +286,7 @@ FlareLensOptions lens_options(Args& a, const Light& light, const GhostSelection&
   lo.max_degree = a.max_degree;
   lo.degree_tolerance = a.degree_tolerance;
   if (!a.quiet) lo.log = [](const std::string& s) { std::cerr << "polyflare: " << s << "\n"; };
+  lo.coat_all = coat_all;
   return lo;
 }
 
