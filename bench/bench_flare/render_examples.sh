@@ -71,3 +71,25 @@ for i, (t, label) in enumerate(zip(tiles, labels)):
 sheet.save("docs/images/flare-tessar-raster.png", optimize=True)
 PY
 fi
+# The tessar scene above uncoated (as the lens file), single-coated (MgF2 quarter wave at 550 nm
+# on every air-glass surface) and multi-coated (three layers), one exposure:
+# docs/images/flare-tessar-coatings.png.
+for c in none quarter_wave@550nm multi; do
+  "$polyflare" lenses/brendel-tessar.lens --light-dir 0.12,0.07 --blades 6 --iris-radius 8 --width 512 -q \
+    --coating "$c" --out "$out/tessar-coating-${c%%@*}.exr" --png "$out/tessar-coating-${c%%@*}.png"
+done
+python3 - "$out" <<'PY' || echo "(no PIL: the three previews are in $out/tessar-coating-*.png)"
+import sys
+from PIL import Image, ImageDraw
+out = sys.argv[1]
+names = [("none", "uncoated"), ("quarter_wave", "--coating quarter_wave@550nm"), ("multi", "--coating multi")]
+tiles = [Image.open(f"{out}/tessar-coating-{n}.png").convert("RGB") for n, _ in names]
+tiles = [t.resize((t.width * 3 // 4, t.height * 3 // 4), Image.LANCZOS) for t in tiles]
+w, h = tiles[0].size
+sheet = Image.new("RGB", (3 * w + 8, h + 22), (255, 255, 255))
+draw = ImageDraw.Draw(sheet)
+for i, (t, (_, label)) in enumerate(zip(tiles, names)):
+    sheet.paste(t, (i * (w + 4), 22))
+    draw.text((i * (w + 4) + 4, 5), label, fill=(0, 0, 0))
+sheet.save("docs/images/flare-tessar-coatings.png", optimize=True)
+PY
