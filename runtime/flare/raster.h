@@ -7,7 +7,8 @@
 // ∫ T · irradiance dA of its entrance area and is drawn on the film with exact area coverage
 // (CoverageFilm), spread over its film area. Folded triangles (a caustic inside the cell) add
 // with their absolute area; cells large on the film or folded are subdivided (new rays).
-// Nothing is random: two renders are identical, whatever the seed or thread count.
+// Nothing is random: two renders are identical, whatever the seed or thread count. Over the
+// cell budget each path's grid is sized by its share of the light (raster_budget.h).
 #pragma once
 #include "runtime/flare/renderer.h"
 

@@ -1,6 +1,7 @@
 // The grid rasterizer (raster.h) and its exact-coverage film: polygon coverage against
 // analytic areas, iris clipping of a cell exactly, energy against closed form and the random
 // renderer, folded cells, determinism, and a real lens against exact tracing.
+#include "frontend/coatings.h"
 #include "runtime/flare/coverage_film.h"
 #include "runtime/flare/renderer.h"
 #include "synthetic_lens.h"
@@ -217,4 +218,36 @@ TEST_CASE("Raster: tessar ghost flux against exact tracing", "[raster][polyflare
   const RenderResult b = FlareRenderer(*exact->evaluator, s).render({0}, l);
   CHECK(a.total_flux() == Approx(b.total_flux()).epsilon(0.01));
   CHECK(relative_l1(a.image, b.image) < 0.05);
+}
+
+TEST_CASE("Raster: a multi-coated tessar ghost against exact tracing (--coating multi)", "[raster][polyflare]") {
+  // The same ghost with every air-glass surface coated: the stack enters T identically in the
+  // polynomial and the exact tracer, and the ghost is far dimmer than uncoated. At one
+  // wavelength away from the design's reflectance zero: near it, and over the band with λ a
+  // variable, degree 5 does not follow the stack's T (docs/flare.md, "Coatings").
+  using namespace polyc::flare::tool;
+  FlareLensOptions o;
+  o.degree = 5;
+  o.ghost_list = {{2, 5}};
+  o.vary_wavelength = false;
+  o.lambda_nm = 650;
+  const std::string path = std::string(POLYC_SOURCE_DIR) + "/lenses/brendel-tessar.lens";
+  o.backend = Backend::reference;
+  auto bare = load_flare_lens(path, o);
+  o.coat_all = polyc::multi_layer_coating(550);
+  auto exact = load_flare_lens(path, o);
+  o.backend = Backend::jit;
+  auto poly = load_flare_lens(path, o);
+  RenderSettings s = raster_settings(32);
+  s.film.width = 180, s.film.height = 120, s.film.sensor_width_mm = poly->lens().sensor.width;
+  s.iris = poly->iris();
+  Light l;
+  l.dx = 0.05, l.dy = 0.03;
+  const RenderResult a = FlareRenderer(*poly->evaluator, s).render({0}, l);
+  const RenderResult b = FlareRenderer(*exact->evaluator, s).render({0}, l);
+  const RenderResult u = FlareRenderer(*bare->evaluator, s).render({0}, l);
+  INFO("ghost flux: multi-coated " << b.total_flux() << ", uncoated " << u.total_flux());
+  CHECK(a.total_flux() == Approx(b.total_flux()).epsilon(0.01));
+  CHECK(relative_l1(a.image, b.image) < 0.05);
+  CHECK(b.total_flux() < 0.15 * u.total_flux()); // 0.094 at 650 nm (exact tracing, both)
 }
