@@ -9,9 +9,11 @@
 #include "tools/polyflare/flare_lens.h"
 
 #include "compiler/driver/driver.h"
+#include "frontend/coatings.h"
 #include "frontend/focus.h"
 
 #include <CLI/CLI.hpp>
+#include <algorithm>
 
 #include <cmath>
 #include <cstdio>
@@ -55,7 +57,8 @@ struct Args {
   std::string method = "raster";
   double refine_px = 1024;
   int grid = 128, raster_lambdas = 8, max_refine = 8;
-  double cell_px = 0;
+  double cell_px = 0, raster_budget = 3e6;
+  int raster_min_grid = 16;
   std::string ghosts = "all", filter = "tent:1", device = "cpu", backend = "jit", stats_csv, band = "380,780", fit;
   double light_distance = 0, illuminance = 1.0, exposure = 0, iris_radius = 0, iris_rotation = NAN;
   double sensor_width = 0, lambda_fixed = 0, degree_tolerance = 0.02, max_radius = 16.0;
@@ -66,7 +69,7 @@ struct Args {
   bool reference = false, direct = false, no_ghosts = false, no_png = false, half = false, quiet = false;
   bool progress = false, no_fit = false, front = false, fit_report = false, no_importance = false;
   bool time_passes = false, repair = false, auto_exposure = false, no_direct = false, no_starburst = false;
-  std::string focus;
+  std::string focus, coating;
   double starburst_px = 1.0;
   int starburst_fft = 512;
   double key = 5e-3;
@@ -109,6 +112,17 @@ void add_options(CLI::App& app, Args& a) {
                  "raster: adaptive grid, about this many pixels per cell on each ghost's image (0: --grid everywhere)")
       ->capture_default_str()
       ->check(CLI::Range(0.0, 1e4));
+  app.add_option("--coating", a.coating,
+                 "coat every air-glass surface that has no coating of its own: quarter_wave[@550nm] (MgF2) or "
+                 "multi[@550nm] (three layers), none: the lens file's coatings only");
+  app.add_option("--raster-budget", a.raster_budget,
+                 "raster: at most this many cells in all (paths x wavelengths x grid^2); above it each ghost's "
+                 "grid shrinks by its share of the light (0: no budget)")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 1e12));
+  app.add_option("--raster-min-grid", a.raster_min_grid, "raster: the budget never gives a ghost fewer cells a side")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 4096));
   app.add_option("--max-refine", a.max_refine, "raster: at most this many sub-cells a side (1: no refinement)")
       ->capture_default_str()
       ->check(CLI::Range(1, 64));
@@ -228,6 +242,13 @@ FlareLensOptions lens_options(Args& a, const Light& light, const GhostSelection&
     throw std::invalid_argument("--device '" + a.device + "': expected cpu or opencl[:SPEC]");
   }
   if (a.reference) a.backend = "reference";
+  std::optional<polyc::Coating> coat_all;
+  if (!a.coating.empty()) {
+    std::string error;
+    coat_all = polyc::parse_coating_spec(a.coating, &error);
+    if (!coat_all) throw std::invalid_argument("--coating: " + error);
+    if (!coat_all->present) coat_all.reset(); // none
+  }
   for (const std::string& file : {a.out, a.png, a.stats_csv}) {
     if (file.empty()) continue;
     const std::filesystem::path dir = std::filesystem::path(file).parent_path();
@@ -265,6 +286,7 @@ FlareLensOptions lens_options(Args& a, const Light& light, const GhostSelection&
   lo.max_degree = a.max_degree;
   lo.degree_tolerance = a.degree_tolerance;
   if (!a.quiet) lo.log = [](const std::string& s) { std::cerr << "polyflare: " << s << "\n"; };
+  lo.coat_all = coat_all;
   return lo;
 }
 
@@ -287,6 +309,8 @@ RenderSettings render_settings(const Args& a, const FlareLens& lens, Backend bac
   rs.raster_refine_px = a.refine_px;
   rs.raster_max_refine = a.max_refine;
   rs.raster_cell_px = a.cell_px;
+  rs.raster_budget = a.raster_budget;
+  rs.raster_min_grid = a.raster_min_grid;
   rs.samples = a.samples;
   rs.seed = a.seed;
   rs.threads = a.threads;
@@ -352,11 +376,26 @@ void write_stats_csv(const std::string& path, const RenderResult& result) {
   std::ofstream csv(path);
   if (!csv) throw std::runtime_error(path + ": cannot open for writing");
   csv << "path,samples,rays,through_iris,on_sensor,flux_lux_mm2,pilot_flux_lux_mm2,"
-         "rect_x0,rect_y0,rect_x1,rect_y1\n";
+         "rect_x0,rect_y0,rect_x1,rect_y1,raster_grid\n";
   for (const PathStats& p : result.paths)
     csv << p.name << ',' << p.samples << ',' << p.rays << ',' << p.through << ',' << p.passed << ','
         << fmt("%.9g", p.flux) << ',' << fmt("%.9g", p.pilot_flux) << ',' << fmt("%.4g", p.rect_x0) << ','
-        << fmt("%.4g", p.rect_y0) << ',' << fmt("%.4g", p.rect_x1) << ',' << fmt("%.4g", p.rect_y1) << '\n';
+        << fmt("%.4g", p.rect_y0) << ',' << fmt("%.4g", p.rect_x1) << ',' << fmt("%.4g", p.rect_y1) << ','
+        << p.raster_grid << '\n';
+}
+
+// What the raster budget chose: the grids' range and how many paths it made coarser.
+std::string raster_summary(const RenderSettings& rs, const RenderResult& result) {
+  std::vector<int> grids;
+  for (const PathStats& p : result.paths)
+    if (p.raster_grid > 0) grids.push_back(p.raster_grid);
+  if (grids.empty()) return "raster: no paths";
+  std::sort(grids.begin(), grids.end());
+  const auto coarser = std::count_if(grids.begin(), grids.end(), [&](int g) { return g < rs.raster_grid; });
+  return "raster grids " + std::to_string(grids.front()) + ".." + std::to_string(grids.back()) +
+         " cells a side (median " + std::to_string(grids[grids.size() / 2]) + "), " + std::to_string(coarser) + " of " +
+         std::to_string(grids.size()) + " paths below --grid " + std::to_string(rs.raster_grid) +
+         (rs.raster_budget > 0 ? " (--raster-budget " + fmt("%.4g", rs.raster_budget) + " cells)" : std::string());
 }
 
 // The ghosts and the light's direct image. With the starburst, the direct image (a point at
@@ -443,6 +482,7 @@ int run(Args& a) {
               << " rays/s), " << lens->evaluator->describe() << "\n"
               << "polyflare: flux on the sensor " << fmt("%.4g", result.total_flux()) << " lux mm2; wrote " << a.out
               << (png_file.empty() ? "" : " and " + png_file) << "\n";
+    if (rs.method == RenderSettings::Method::Raster) std::cerr << "polyflare: " << raster_summary(rs, result) << "\n";
   }
   return kOk;
 }
