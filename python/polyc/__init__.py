@@ -1,7 +1,8 @@
 """polyc: polynomial optics (Hullin, Hanika & Heidrich 2012) compiled with LLVM.
 
 Load a lens, trace rays exactly, compile its light paths to machine code in memory and evaluate
-them on NumPy arrays, read back the polynomials, render a lens flare. docs/python.md is the
+them on NumPy arrays, read back the polynomials, build the lens's camera (sensor and aperture
+point to the ray into the lens), render a lens flare. docs/python.md is the
 reference; every function says what it returns in its docstring.
 """
 
@@ -11,11 +12,11 @@ import numpy as _np
 
 from . import _polyc
 from ._arrays import as_inputs as _as_inputs, reshape_outputs as _reshape
-from ._polyc import CompileError, Lens, LensError, Module, status_text
+from ._polyc import Camera, CompileError, Lens, LensError, Module, status_text
 
 __all__ = [
-    "Lens", "Module", "LensError", "CompileError", "load_lens", "parse_lens", "trace", "compile",
-    "flare", "status_text",
+    "Lens", "Module", "Camera", "LensError", "CompileError", "load_lens", "parse_lens", "trace", "compile",
+    "camera", "flare", "status_text",
 ]
 __version__ = "0.1.0"
 
@@ -128,5 +129,73 @@ def flare(lens, light_dir=(0.05, 0.03), width=512, height=None, samples=10**5, *
                          float(illuminance), fit, sensor_width, iris_radius, int(seed), int(threads))
 
 
-# polyc.camera(lens, degree=5, fit="minimax", focus=2000.0) and Camera.sample (the camera path of
-# issue #16) go here, bound in python/src/camera.cpp next to the camera API of compiler/.
+def camera(lens, degree=5, fit=None, precision=None, *, focus_shift=0.0, focus_range=None, lambda_nm=None,
+           band=None, zoom=None, exact=False, fit_samples=0):
+    """The lens's camera (paper sec. 5, docs/camera.md): for a point on the sensor and a point on
+    the aperture stop, the ray into the lens and its weight. Returns a polyc.Camera.
+
+    By default the camera polynomial of `degree` in (x_sensor, y_sensor, u, v), built without
+    iteration and JIT-compiled; fit "minimax" or "lsq" refits it to the exact inverse over the
+    whole sensor x aperture disk (`fit_samples` training samples, 0: 4 per coefficient + 200).
+    exact=True solves every sample by Newton on the exact tracer instead (float64, 1-8 k samples
+    per second and core). precision: "float" (default) or "double" for the polynomial; the exact
+    inverse is "double". focus_shift: the sensor moved that many mm along the axis from the lens's
+    sensor plane (> 0: away from the lens); focus_range=R makes the shift an input of sample()
+    over focus_shift +- R (refocus without rebuilding). A lens loaded with load_lens(...,
+    focus=DISTANCE) has its sensor placed already. lambda_nm: the wavelength (default 587.56, as
+    `polyc camera`); band=(MIN, MAX) makes it an input of sample(). zoom: position name or index.
+    """
+    if precision is None:
+        precision = "double" if exact else "float"
+    if zoom is not None:
+        zoom = str(zoom)
+    if band is not None:
+        if lambda_nm is not None:
+            raise ValueError("give lambda_nm (a fixed wavelength) or band=(MIN, MAX) (the wavelength an input), not both")
+        band = (float(band[0]), float(band[1]))
+    lam = 587.56 if lambda_nm is None else float(lambda_nm)
+    return _polyc._camera(lens, int(degree), fit, str(precision), float(focus_shift),
+                          None if focus_range is None else float(focus_range), lam, band, zoom, bool(exact),
+                          int(fit_samples))
+
+
+def _camera_sample(self, x_sensor, y_sensor, u, v, lambda_nm=None, *, focus_shift=None, threads=0):
+    """The camera rays of samples (x_sensor, y_sensor) on the sensor (mm) and (u, v) on the stop
+    (a fraction of its radius, u^2 + v^2 <= 1): arrays of one shape or scalars, broadcast.
+    lambda_nm (nm) is required when the camera was built with a band and must be the camera's
+    wavelength (or None) otherwise; focus_shift likewise with focus_range. Returns a dict of
+    arrays of that shape, the columns of `polyc camera`'s OUT.csv: x, y, dx, dy (the ray at the
+    first vertex plane travelling into the lens, as polyc.trace takes it), weight (0 unless ok),
+    T (Fresnel transmittance), and int32 status (0 ok, 1 vignetted, 2 outside-aperture,
+    3 no-solution, 4 bad-input), status_surface (1-based, 0 for none) and status_reason (for
+    no-solution: the polyc.trace status of the last tried ray); status_text(rays) gives the text."""
+    named = [("x_sensor", x_sensor), ("y_sensor", y_sensor), ("u", u), ("v", v)]
+    band = self.band
+    if band is not None:
+        if lambda_nm is None:
+            raise ValueError(f"this camera takes the wavelength as an input (band {band[0]:g}..{band[1]:g} nm): "
+                             "pass lambda_nm")
+        named.append(("lambda_nm", lambda_nm))
+    elif lambda_nm is not None and not _np.all(_np.asarray(lambda_nm) == self.lambda_nm):
+        raise ValueError(f"this camera is built for {self.lambda_nm:g} nm; build it with band=(MIN, MAX) "
+                         "to vary the wavelength")
+    if self.focus_range is not None:
+        named.append(("focus_shift", self.focus_shift if focus_shift is None else focus_shift))
+    elif focus_shift is not None and not _np.all(_np.asarray(focus_shift) == self.focus_shift):
+        raise ValueError(f"this camera's sensor is fixed at focus_shift={self.focus_shift:g} mm; build it with "
+                         "focus_range=R to vary it")
+    arrays, shape = _as_inputs(named, _np.dtype(self.dtype))
+    return _reshape(self._sample(arrays, int(threads)), shape)
+
+
+def _camera_status_text(self, rays):
+    """The command line's status texts of sample()'s result (ok, vignetted:K, outside-aperture,
+    no-solution[:REASON], bad-input): a NumPy array of str of the rays' shape."""
+    status, surface, reason = (_np.asarray(rays[k]) for k in ("status", "status_surface", "status_reason"))
+    text = [_polyc._camera_status_text(int(s), int(k), int(r))
+            for s, k, r in zip(status.ravel(), surface.ravel(), reason.ravel())]
+    return _np.array(text, dtype=str).reshape(status.shape)
+
+
+Camera.sample = _camera_sample
+Camera.status_text = _camera_status_text

@@ -1,5 +1,5 @@
-// The extension module polyc._polyc: the classes and functions of lens.cpp, trace.cpp, jit.cpp
-// and flare.cpp, and polyc's errors as Python exceptions (python/polyc/__init__.py wraps them).
+// The extension module polyc._polyc: the classes and functions of lens.cpp, trace.cpp, jit.cpp,
+// flare.cpp and camera.cpp, and polyc's errors as Python exceptions (python/polyc/__init__.py wraps them).
 #include "polyc/module.h"
 #include "compiler/codegen/codegen.h"
 #include "compiler/optics/expansion.h"
@@ -13,6 +13,7 @@ void bind_lens(nb::module_& m);
 void bind_trace(nb::module_& m);
 void bind_jit(nb::module_& m);
 void bind_flare(nb::module_& m);
+void bind_camera(nb::module_& m);
 } // namespace polyc::python
 
 NB_MODULE(_polyc, m) {
@@ -36,4 +37,5 @@ NB_MODULE(_polyc, m) {
   polyc::python::bind_trace(m);
   polyc::python::bind_jit(m);
   polyc::python::bind_flare(m);
+  polyc::python::bind_camera(m);
 }

@@ -23,6 +23,7 @@ struct CameraCommandOptions {
   int degree = 7;
   double lambda_nm = 587.56, focus_shift_mm = 0.0;
   bool exact = false;
+  cli::LoadFlags load; // --repair, --focus (the object distance: the sensor placed for it)
 };
 
 POLYC_COMMAND("camera", "Camera rays: sensor point and aperture point to the ray into the lens, with its weight",
@@ -43,6 +44,7 @@ POLYC_COMMAND("camera", "Camera rays: sensor point and aperture point to the ray
   sub.add_option("--lambda", o->lambda_nm, "wavelength in nm (a lambda_nm column overrides it)")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
+  cli::add_load_options(sub, o->load);
   sub.add_option("--zoom", o->zoom, "zoom position: its name or 0-based index (default: the first)");
   sub.add_option("--focus-shift", o->focus_shift_mm,
                  "move the sensor this many mm along the axis from the lens's sensor plane (> 0: away from the "
@@ -62,7 +64,7 @@ POLYC_COMMAND("camera", "Camera rays: sensor point and aperture point to the ray
              "(u^2+v^2 > 1) | no-solution[:REASON] (--exact: no ray from that sensor point reaches that "
              "stop point; REASON as polyc trace's status) | bad-input. docs/camera.md.");
   return [o]() -> int {
-    const auto file = cli::load_lens_file(o->lens, o->format);
+    const auto file = cli::load_lens_file(o->lens, o->format, nullptr, o->load);
     if (!file) return cli::kError;
     camera::SampleTable table;
     try {
