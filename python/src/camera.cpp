@@ -33,8 +33,8 @@ namespace {
 
 struct Camera {
   std::shared_ptr<const LensFile> file;
-  camera::CameraPolynomial poly;           // the polynomial (the exact inverse's start when exact)
-  std::unique_ptr<camera::JitCamera> jit;  // its machine code; null for the exact inverse
+  camera::CameraPolynomial poly;          // the polynomial (the exact inverse's start when exact)
+  std::unique_ptr<camera::JitCamera> jit; // its machine code; null for the exact inverse
   bool exact = false;
   codegen::Precision precision = codegen::Precision::f32;
   // accuracy(): measured on first request (the exact inverse on `rays` samples), then kept.
@@ -183,8 +183,8 @@ nb::dict sample_exact(const Camera& c, const std::vector<AnyArray>& inputs, int 
   {
     nb::gil_scoped_release release;
     for (std::size_t i = 0; i < n; ++i)
-      samples[i] = {in[0][i], in[1][i], in[2][i], in[3][i], lambda ? lambda[i] : g.lambda_nm,
-                    focus ? focus[i] : g.focus_mm};
+      samples[i] = {
+          in[0][i], in[1][i], in[2][i], in[3][i], lambda ? lambda[i] : g.lambda_nm, focus ? focus[i] : g.focus_mm};
     const unsigned workers = worker_count(threads, n, 64);
     std::vector<std::thread> pool;
     for (unsigned w = 0; w < workers; ++w)
@@ -217,9 +217,9 @@ nb::dict sample_exact(const Camera& c, const std::vector<AnyArray>& inputs, int 
 nb::dict sample(const Camera& c, const std::vector<AnyArray>& inputs, int threads) {
   const std::size_t expected = c.poly.system.inputs.size();
   if (inputs.size() != expected)
-    throw nb::value_error(("the camera takes " + std::to_string(expected) + " inputs, " +
-                           std::to_string(inputs.size()) + " given")
-                              .c_str());
+    throw nb::value_error(
+        ("the camera takes " + std::to_string(expected) + " inputs, " + std::to_string(inputs.size()) + " given")
+            .c_str());
   const std::size_t n = inputs.front().shape(0);
   for (std::size_t i = 0; i < inputs.size(); ++i) check_length(inputs[i], n, c.poly.system.inputs[i].name);
   if (c.exact) return sample_exact(c, inputs, threads);
@@ -273,56 +273,61 @@ std::string status_text(int status, int surface, int reason) {
 } // namespace
 
 void bind_camera(nb::module_& m) {
-  nb::class_<Camera>(m, "Camera", "A lens's camera: sensor point and aperture point to the ray into the lens (polyc.camera).")
+  nb::class_<Camera>(m, "Camera",
+                     "A lens's camera: sensor point and aperture point to the ray into the lens (polyc.camera).")
       .def_prop_ro("exact", [](const Camera& c) { return c.exact; })
       .def_prop_ro("degree", [](const Camera& c) { return c.poly.system.degree; })
-      .def_prop_ro("method", [](const Camera& c) { return c.exact ? std::string("exact") : c.poly.system.accuracy.method; })
+      .def_prop_ro("method",
+                   [](const Camera& c) { return c.exact ? std::string("exact") : c.poly.system.accuracy.method; })
       .def_prop_ro("precision",
                    [](const Camera& c) { return c.precision == codegen::Precision::f64 ? "double" : "float"; })
       .def_prop_ro("dtype",
                    [](const Camera& c) { return c.precision == codegen::Precision::f64 ? "float64" : "float32"; })
-      .def_prop_ro("inputs",
-                   [](const Camera& c) {
+      .def_prop_ro(
+          "inputs",
+          [](const Camera& c) {
     std::vector<std::string> names;
     for (const poly::Variable& v : c.poly.system.inputs) names.push_back(v.name);
     return names;
-                   })
+          })
       .def_prop_ro("lambda_nm", [](const Camera& c) { return c.geometry().lambda_nm; })
       .def_prop_ro("band",
                    [](const Camera& c) -> std::optional<std::pair<double, double>> {
-    const auto& g = c.geometry();
-    if (g.lambda_input < 0) return std::nullopt;
-    return std::pair(g.lambda_nm - g.lambda_half_band, g.lambda_nm + g.lambda_half_band);
+                     const auto& g = c.geometry();
+                     if (g.lambda_input < 0) return std::nullopt;
+                     return std::pair(g.lambda_nm - g.lambda_half_band, g.lambda_nm + g.lambda_half_band);
                    })
       .def_prop_ro("focus_shift", [](const Camera& c) { return c.geometry().focus_mm; })
       .def_prop_ro("focus_range",
                    [](const Camera& c) -> std::optional<double> {
-    if (c.geometry().focus_input < 0) return std::nullopt;
-    return c.geometry().focus_half_range;
+                     if (c.geometry().focus_input < 0) return std::nullopt;
+                     return c.geometry().focus_half_range;
                    })
       .def_prop_ro("stop_radius", [](const Camera& c) { return c.geometry().stop_radius; })
-      .def_prop_ro("sensor",
-                   [](const Camera& c) {
+      .def_prop_ro(
+          "sensor",
+          [](const Camera& c) {
     nb::dict d;
     d["width"] = 2 * c.geometry().sensor_half_x;
     d["height"] = 2 * c.geometry().sensor_half_y;
     return d;
-                   })
-      .def_prop_ro("aperture_surfaces",
-                   [](const Camera& c) {
+          })
+      .def_prop_ro(
+          "aperture_surfaces",
+          [](const Camera& c) {
     std::vector<int> s;
     for (int k : c.geometry().aperture_surfaces) s.push_back(k + 1);
     return s;
-                   })
+          })
       .def("_sample", &sample, "inputs"_a, "threads"_a)
       .def("accuracy", &accuracy, "rays"_a = 2000,
            "The polynomial's error against the exact inverse on `rays` uniform samples of the sensor x aperture "
            "disk: method, max_error, rms_error (mm on the sensor), stop_error (fraction of the stop radius), rays.")
       .def("__repr__", [](const Camera& c) {
         return std::string("<polyc.Camera ") +
-               (c.exact ? "exact inverse" : "degree " + std::to_string(c.poly.system.degree) + " " +
-                                                c.poly.system.accuracy.method + ", " +
-                                                (c.precision == codegen::Precision::f64 ? "double" : "float")) +
+               (c.exact ? "exact inverse"
+                        : "degree " + std::to_string(c.poly.system.degree) + " " + c.poly.system.accuracy.method +
+                              ", " + (c.precision == codegen::Precision::f64 ? "double" : "float")) +
                ">";
       });
   m.def("_camera", &make_camera, "lens"_a, "degree"_a, "fit"_a.none(), "precision"_a, "focus_shift"_a,

@@ -49,7 +49,7 @@ def mixed_samples():
 
 # (precision, exact, absolute tolerance on x, y (mm) and dx, dy, weight): double to 1e-9; the
 # float kernel against the CLI's double interpreter to float's rounding of a degree-5 sum.
-@pytest.mark.parametrize("precision, exact, tol", [("double", False, 1e-9), ("float", False, 2e-4),
+@pytest.mark.parametrize("precision, exact, tol", [("double", False, 1e-9), ("float", False, 2e-5),
                                                    ("double", True, 1e-9)])
 def test_sample_equals_polyc_camera(tessar, run_cli, tmp_path, mixed_samples, precision, exact, tol):
     cli = cli_camera(run_cli, tmp_path, mixed_samples, "--degree", 5, *(["--exact"] if exact else []))
