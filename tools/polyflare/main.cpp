@@ -445,6 +445,21 @@ RenderResult render_scene(const PathEvaluator& evaluator, FlareRenderer& rendere
   return result;
 }
 
+// The T of a ghost that reflects at a multi-layer stack swings over the band faster than a
+// low-degree polynomial follows (docs/flare.md, "Limitation"): say so rather than render it
+// quietly wrong. Exact tracing, or per-ghost degrees checked against it, are the remedies.
+void warn_multilayer_polynomials(const FlareLens& lens, Backend backend) {
+  if (backend == Backend::reference || !lens.degree_report.empty()) return;
+  for (const auto& s : lens.lens().surfaces) {
+    if (s.coating.present && s.coating.layers.size() > 1) {
+      std::cerr << "polyflare: warning: multi-layer coatings: a ghost's polynomial T can be off by 10 % or more "
+                   "over a wide band (docs/flare.md); --max-degree N checks each ghost against exact tracing "
+                   "and raises its degree, --reference traces exactly\n";
+      return;
+    }
+  }
+}
+
 int run(Args& a) {
   // The paths: the pipeline builds and compiles them (or sets up exact tracing).
   const GhostSelection selection = parse_ghost_selection(a.ghosts);
@@ -453,6 +468,7 @@ int run(Args& a) {
   polyc::driver::Instrumentation hook(a.print_after, a.print_after.empty() ? nullptr : &std::cerr, {"binding"});
   std::unique_ptr<FlareLens> lens = load_flare_lens(a.lens_path, lo, &hook);
   for (const std::string& w : lens->file().warnings) std::cerr << w << "\n";
+  warn_multilayer_polynomials(*lens, lo.backend);
   if (a.fit_report) std::cerr << lens->fit_report;
   if (!a.quiet && !lens->degree_report.empty()) std::cerr << "polyflare: " << lens->degree_report;
   if (a.time_passes) std::cerr << "polyflare: compilation stages\n" << hook.format_times();
