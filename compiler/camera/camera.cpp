@@ -63,7 +63,8 @@ CameraGeometry camera_geometry(const LensSystem& lens, const CameraOptions& opti
   g.zoom = options.zoom;
   paths::PathOptions po;
   po.zoom = options.zoom;
-  g.path = paths::camera_path(lens, po);
+  g.lens = std::make_shared<const LensSystem>(lens);
+  g.path = paths::camera_path(*g.lens, po);
   // The sensor shift lengthens the first flight (sensor → last vertex, a negative distance); as
   // an input it rides on the flight's zoom coefficient, the only one the camera path uses.
   optics::Event& first = g.path.path.events.front();

@@ -11,6 +11,7 @@
 #include "compiler/poly/tps_system.h"
 #include "frontend/lens_system.h"
 
+#include <memory>
 #include <span>
 #include <string>
 #include <vector>
@@ -34,7 +35,10 @@ struct CameraOptions {
 // sensor width), the aperture point u = stop_x / stop_radius, the sensor-side direction
 // dx = direction_scale · d̃ in the expansion (the image-side cone of the axial point).
 struct CameraGeometry {
-  paths::LightPath path; // sensor → first vertex (paths::camera_path)
+  // The camera's own copy of the lens: `path`'s events point into its surfaces' dispersions, so
+  // a geometry (and every copy of it) stays valid when the caller's lens is gone.
+  std::shared_ptr<const LensSystem> lens;
+  paths::LightPath path; // sensor → first vertex (paths::camera_path), over *lens
   int stop_surface = -1; // 0-based
   double stop_radius = 0.0;
   std::size_t stop_event = 0; // index of the stop's Record event in path.path.events
