@@ -1,6 +1,8 @@
 // Reading camera sample tables: the header picks the columns, each cell must be a finite number.
 #include "compiler/camera/sample_csv.h"
 
+#include "compiler/optics/ray_csv.h"
+
 #include <array>
 #include <cmath>
 #include <cstdlib>
@@ -10,39 +12,10 @@
 namespace polyc::camera {
 namespace {
 
-struct Cell {
-  std::string text;
-  int column;
-};
-
-std::string trim(const std::string& s) {
-  const auto b = s.find_first_not_of(" \t\r");
-  if (b == std::string::npos) return "";
-  return s.substr(b, s.find_last_not_of(" \t\r") - b + 1);
-}
-
-std::vector<Cell> split(const std::string& line) {
-  std::vector<Cell> cells;
-  std::size_t start = 0;
-  while (true) {
-    const std::size_t comma = line.find(',', start);
-    const std::string raw = line.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
-    const auto lead = raw.find_first_not_of(" \t");
-    cells.push_back({trim(raw), int(start + (lead == std::string::npos ? 0 : lead)) + 1});
-    if (comma == std::string::npos) break;
-    start = comma + 1;
-  }
-  return cells;
-}
-
 [[noreturn]] void fail(const std::string& source, int line, int column, const std::string& message) {
   throw SampleCsvError(source + ":" + std::to_string(line) + ":" + std::to_string(column) + ": error: " + message);
 }
 
-bool skip(const std::string& line) {
-  const std::string t = trim(line);
-  return t.empty() || t[0] == '#';
-}
 
 } // namespace
 
@@ -55,8 +28,8 @@ SampleTable read_sample_csv(std::istream& in, const std::string& source) {
   bool header = false;
   while (!header && std::getline(in, line)) {
     ++number;
-    if (skip(line)) continue;
-    const auto cells = split(line);
+    if (optics::csv_line_is_blank(line)) continue;
+    const auto cells = optics::split_csv_line(line);
     for (std::size_t c = 0; c < cells.size(); ++c)
       for (std::size_t k = 0; k < names.size(); ++k)
         if (cells[c].text == names[k]) {
@@ -77,15 +50,15 @@ SampleTable read_sample_csv(std::istream& in, const std::string& source) {
   for (int i : index) needed = std::max(needed, i + 1);
   while (std::getline(in, line)) {
     ++number;
-    if (skip(line)) continue;
-    const auto cells = split(line);
+    if (optics::csv_line_is_blank(line)) continue;
+    const auto cells = optics::split_csv_line(line);
     if (int(cells.size()) < needed)
       fail(source, number, int(line.size()) + 1,
            "the row has " + std::to_string(cells.size()) + " cells, the header needs " + std::to_string(needed));
     double value[5] = {0, 0, 0, 0, 0};
     for (int k = 0; k < 5; ++k) {
       if (index[k] < 0) continue;
-      const Cell& cell = cells[std::size_t(index[k])];
+      const optics::CsvCell& cell = cells[std::size_t(index[k])];
       char* end = nullptr;
       const double v = std::strtod(cell.text.c_str(), &end);
       if (cell.text.empty() || *end != '\0' || !std::isfinite(v))

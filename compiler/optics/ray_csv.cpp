@@ -14,11 +14,6 @@ namespace polyc::optics {
 
 namespace {
 
-struct Cell {
-  std::string text;
-  int column; // 1-based character column of the cell's start
-};
-
 std::string trim(const std::string& s) {
   const auto b = s.find_first_not_of(" \t\r");
   if (b == std::string::npos) return "";
@@ -26,8 +21,15 @@ std::string trim(const std::string& s) {
   return s.substr(b, e - b + 1);
 }
 
-std::vector<Cell> split(const std::string& line) {
-  std::vector<Cell> cells;
+[[noreturn]] void fail(const std::string& source, int line, int column, const std::string& message) {
+  throw RayCsvError(source + ":" + std::to_string(line) + ":" + std::to_string(column) + ": error: " + message);
+}
+
+
+} // namespace
+
+std::vector<CsvCell> split_csv_line(const std::string& line) {
+  std::vector<CsvCell> cells;
   std::size_t start = 0;
   while (true) {
     const std::size_t comma = line.find(',', start);
@@ -40,16 +42,10 @@ std::vector<Cell> split(const std::string& line) {
   return cells;
 }
 
-[[noreturn]] void fail(const std::string& source, int line, int column, const std::string& message) {
-  throw RayCsvError(source + ":" + std::to_string(line) + ":" + std::to_string(column) + ": error: " + message);
-}
-
-bool skip(const std::string& line) {
+bool csv_line_is_blank(const std::string& line) {
   const std::string t = trim(line);
   return t.empty() || t[0] == '#';
 }
-
-} // namespace
 
 RayTable read_ray_csv(std::istream& in, const std::string& source) {
   RayTable table;
@@ -61,8 +57,8 @@ RayTable read_ray_csv(std::istream& in, const std::string& source) {
   bool header = false;
   while (!header && std::getline(in, line)) {
     ++number;
-    if (skip(line)) continue;
-    const auto cells = split(line);
+    if (csv_line_is_blank(line)) continue;
+    const auto cells = split_csv_line(line);
     for (std::size_t c = 0; c < cells.size(); ++c)
       for (std::size_t k = 0; k < names.size(); ++k)
         if (cells[c].text == names[k]) {
@@ -82,15 +78,15 @@ RayTable read_ray_csv(std::istream& in, const std::string& source) {
 
   while (std::getline(in, line)) {
     ++number;
-    if (skip(line)) continue;
-    const auto cells = split(line);
+    if (csv_line_is_blank(line)) continue;
+    const auto cells = split_csv_line(line);
     if (int(cells.size()) < needed)
       fail(source, number, int(line.size()) + 1,
            "row has " + std::to_string(cells.size()) + " columns, the header needs " + std::to_string(needed));
     std::array<double, 5> v{};
     for (std::size_t k = 0; k < names.size(); ++k) {
       if (index[k] < 0) continue;
-      const Cell& cell = cells[std::size_t(index[k])];
+      const CsvCell& cell = cells[std::size_t(index[k])];
       char* end = nullptr;
       errno = 0;
       v[k] = std::strtod(cell.text.c_str(), &end);

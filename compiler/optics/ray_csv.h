@@ -11,6 +11,16 @@
 
 namespace polyc::optics {
 
+// One comma-separated cell, trimmed, and the 1-based column where it starts (for messages);
+// the ray and camera sample tables read their cells with it.
+struct CsvCell {
+  std::string text;
+  int column;
+};
+std::vector<CsvCell> split_csv_line(const std::string& line);
+// Blank lines and '#' comments carry no row.
+bool csv_line_is_blank(const std::string& line);
+
 // "FILE:LINE:COL: message", ready to print.
 struct RayCsvError : std::runtime_error {
   using std::runtime_error::runtime_error;
