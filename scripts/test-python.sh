@@ -11,6 +11,12 @@ $venv/bin/python -m pip install -q --disable-pip-version-check "scikit-build-cor
 launcher=()
 if command -v ccache >/dev/null; then
   launcher=(-C cmake.define.CMAKE_CXX_COMPILER_LAUNCHER=ccache -C cmake.define.CMAKE_C_COMPILER_LAUNCHER=ccache)
+  # ccache keys on the compiler's path: name the release build's compilers (/usr/bin/c++, not the
+  # g++ that pip's CMake would pick), so the libraries it compiled are cache hits here.
+  for lang in C CXX; do
+    compiler=$(sed -n "s/^CMAKE_${lang}_COMPILER:[A-Z]*=//p" build/release/CMakeCache.txt 2>/dev/null || true)
+    [ -z "$compiler" ] || launcher+=(-C "cmake.define.CMAKE_${lang}_COMPILER=$compiler")
+  done
 fi
 CMAKE_BUILD_PARALLEL_LEVEL=${CMAKE_BUILD_PARALLEL_LEVEL:-2} \
   $venv/bin/python -m pip install -q --disable-pip-version-check --no-build-isolation "${launcher[@]}" .
