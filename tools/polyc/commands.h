@@ -32,4 +32,4 @@ struct CommandRegistrar {
 #define POLYC_CONCAT(a, b) POLYC_CONCAT_(a, b)
 // Variadic so that the setup lambda may contain commas.
 #define POLYC_COMMAND(name, help, ...) \
-  static ::polyc::cli::CommandRegistrar POLYC_CONCAT(polyc_command_, __LINE__)(name, help, __VA_ARGS__)
+  static ::polyc::cli::CommandRegistrar POLYC_CONCAT(polyc_command_, __COUNTER__)(name, help, __VA_ARGS__)
