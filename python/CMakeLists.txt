@@ -12,7 +12,7 @@ endif()
 find_package(nanobind CONFIG REQUIRED)
 
 nanobind_add_module(_polyc NB_STATIC src/module.cpp src/arrays.cpp src/lens.cpp src/trace.cpp src/jit.cpp
-                    src/flare.cpp src/camera.cpp)
+                    src/flare.cpp src/camera.cpp src/system.cpp)
 target_include_directories(_polyc PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(_polyc PRIVATE polyc_driver polyc_codegen polyc_camera polyflare_lens polyc_warnings)
 

@@ -8,6 +8,7 @@ packages=(
   libopenexr-dev openexr libpng-dev libfftw3-dev pkg-config catch2 libcli11-dev zlib1g-dev libzstd-dev
   clang-14 libclang-rt-14-dev clang-format
   ccache pkg-config python3-venv python3-dev python3-pip
+  libllvm19
 )
 missing=()
 for p in "${packages[@]}"; do

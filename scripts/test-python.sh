@@ -2,12 +2,15 @@
 # The Python module's tests: a venv in build/venv (scikit-build-core, nanobind, NumPy and pytest
 # from PyPI through pip's cache), the module built from this tree by pip without build isolation
 # (build/python, ccache: the objects the release build made are reused), then pytest, which
-# compares the module with the release tree's polyc (scripts/test.sh builds it first).
+# compares the module with the release tree's polyc (scripts/test.sh builds it first). Mitsuba's
+# LLVM variants need Debian 12's libllvm19 (scripts/install-deps.sh); polyc.mitsuba finds it.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 venv=build/venv
 [ -x $venv/bin/python ] || python3 -m venv $venv
-$venv/bin/python -m pip install -q --disable-pip-version-check "scikit-build-core>=0.10" "nanobind>=2.0" numpy pytest
+# mitsuba (3.9, with drjit) for polyc.mitsuba's tests; OpenEXR's bindings to read polyflare's EXR.
+$venv/bin/python -m pip install -q --disable-pip-version-check "scikit-build-core>=0.10" "nanobind>=2.0" numpy pytest \
+  "mitsuba==3.9.*" "OpenEXR>=3.2"
 launcher=()
 if command -v ccache >/dev/null; then
   launcher=(-C cmake.define.CMAKE_CXX_COMPILER_LAUNCHER=ccache -C cmake.define.CMAKE_C_COMPILER_LAUNCHER=ccache)

@@ -4,6 +4,7 @@
 // out, as `polyc camera` writes them, evaluated with the GIL released.
 #include "arrays.h"
 #include "lens.h"
+#include "system.h"
 
 #include "compiler/camera/camera.h"
 #include "compiler/camera/camera_fit.h"
@@ -258,6 +259,29 @@ nb::dict accuracy(Camera& c, int rays) {
   return d;
 }
 
+// The camera polynomial in arrays (system.h) with what an evaluator elsewhere needs to turn its
+// outputs into rays: x, y, dx, dy are the ray at the first vertex plane travelling towards the
+// scene (sample() negates dx, dy: into the lens); a sample is vignetted when an aperture output
+// exceeds 1 and outside the aperture when u^2 + v^2 > 1. For the exact inverse it is its start.
+nb::dict camera_system(const Camera& c) {
+  const camera::CameraGeometry& g = c.geometry();
+  nb::dict d = system_arrays(c.poly.system);
+  d["direction"] = "towards the scene";
+  d["stop_radius"] = g.stop_radius;
+  d["stop_surface"] = g.stop_surface + 1;
+  nb::dict sensor;
+  sensor["width"] = 2 * g.sensor_half_x;
+  sensor["height"] = 2 * g.sensor_half_y;
+  d["sensor"] = sensor;
+  std::vector<std::string> apertures;
+  for (std::size_t k = camera::kOutFirstAperture; k < c.poly.system.outputs.size(); ++k)
+    apertures.push_back(c.poly.system.outputs[k].name);
+  d["aperture_outputs"] = apertures;
+  d["lambda_nm"] = g.lambda_nm;
+  d["focus_shift"] = g.focus_mm;
+  return d;
+}
+
 std::string status_text(int status, int surface, int reason) {
   if (status < 0 || status > int(camera::CameraStatus::BadInput))
     throw nb::value_error(("unknown camera status code " + std::to_string(status)).c_str());
@@ -320,6 +344,9 @@ void bind_camera(nb::module_& m) {
     return s;
           })
       .def("_sample", &sample, "inputs"_a, "threads"_a)
+      .def("system", &camera_system,
+           "The camera polynomial in arrays (inputs with offset/scale, outputs, exponents, coefficients) with "
+           "stop_radius, sensor, aperture_outputs, lambda_nm, focus_shift and the direction convention.")
       .def("accuracy", &accuracy, "rays"_a = 2000,
            "The polynomial's error against the exact inverse on `rays` uniform samples of the sensor x aperture "
            "disk: method, max_error, rms_error (mm on the sensor), stop_error (fraction of the stop radius), rays.")
