@@ -116,17 +116,20 @@ Module.eval = _module_eval
 
 def flare(lens, light_dir=(0.05, 0.03), width=512, height=None, samples=10**5, *, degree=3, ghosts="all",
           direct=False, spectrum="blackbody:6500", light_distance=0.0, illuminance=1.0, fit=None,
-          sensor_width=None, iris_radius=None, seed=1, threads=0):
+          sensor_width=None, iris_radius=None, seed=1, threads=0, method="raster", grid=128):
     """Render the lens flare of a point light as polyflare does; returns a float64 array of shape
     (height, width, 3): linear Rec.709 RGB whose luminance is sensor illuminance in lux.
 
     light_dir: direction (dx, dy) of the light's rays. samples: rays per light path. ghosts: "all",
     "none" or "I,J[,I,J...]"; direct=True adds the image path (the light's bokeh). height: from the
-    sensor's aspect when None. spectrum: blackbody:K, mono:NM, table:NM=W,..., lines:NM=W,..."""
+    sensor's aspect when None. spectrum: blackbody:K, mono:NM, table:NM=W,..., lines:NM=W,...
+    method: "raster" (polyflare's default: a grid of `grid` x `grid` cells per path drawn as
+    polygons, noise-free) or "random" (`samples` stratified rays per path splatted)."""
     dx, dy = light_dir
     return _polyc._flare(lens, (float(dx), float(dy)), int(width), None if height is None else int(height),
                          int(samples), int(degree), str(ghosts), bool(direct), str(spectrum), float(light_distance),
-                         float(illuminance), fit, sensor_width, iris_radius, int(seed), int(threads))
+                         float(illuminance), fit, sensor_width, iris_radius, int(seed), int(threads), str(method),
+                         int(grid))
 
 
 def camera(lens, degree=5, fit=None, precision=None, *, focus_shift=0.0, focus_range=None, lambda_nm=None,

@@ -133,7 +133,7 @@ class PolynomialEvaluator:
 
 
 def _parameter(props, name, default):
-    return props[name] if props.has_property(name) else default
+    return props[name] if name in props else default
 
 
 def _sensor_class():
@@ -146,7 +146,7 @@ def _sensor_class():
             variant = mi.variant()
             if "polarized" in variant:
                 raise ValueError(f"polyc sensor: polarized variants ({variant}) are not supported")
-            if not props.has_property("lens"):
+            if "lens" not in props:
                 raise ValueError("polyc sensor: the parameter 'lens' (a lens file: .lens, .fx, .dat, .zmx) is required")
             self.lens_path = str(props["lens"])
             self.degree = int(_parameter(props, "degree", 5))

@@ -27,7 +27,8 @@ NumpyArray<double> flare(const Lens& lens, std::pair<double, double> light_dir, 
                          std::uint64_t samples, int degree, const std::string& ghosts, bool direct,
                          const std::string& spectrum, double light_distance, double illuminance,
                          std::optional<std::string> fit, std::optional<double> sensor_width,
-                         std::optional<double> iris_radius, std::uint64_t seed, int threads) {
+                         std::optional<double> iris_radius, std::uint64_t seed, int threads, const std::string& method,
+                         int grid) {
   using namespace flare;
   using namespace flare::tool;
   Light light;
@@ -43,6 +44,9 @@ NumpyArray<double> flare(const Lens& lens, std::pair<double, double> light_dir, 
   if (width < 1 || width > 16384 || rows < 1 || rows > 16384)
     throw nb::value_error("image size must be 1..16384 pixels a side");
   if (samples < 1) throw nb::value_error("samples must be at least 1");
+  if (method != "raster" && method != "random")
+    throw nb::value_error(("method '" + method + "': expected 'raster' (polyflare's default) or 'random'").c_str());
+  if (grid < 1 || grid > 4096) throw nb::value_error("grid must be 1..4096 cells a side");
 
   FlareLensOptions o; // polyflare's defaults but for what the arguments say
   o.degree = degree;
@@ -71,6 +75,8 @@ NumpyArray<double> flare(const Lens& lens, std::pair<double, double> light_dir, 
   rs.film.height = rows;
   rs.film.sensor_width_mm = film_width_mm;
   rs.iris = iris_radius ? flare::Iris(*iris_radius, fl->iris().blades(), fl->iris().rotation_deg()) : fl->iris();
+  rs.method = method == "raster" ? RenderSettings::Method::Raster : RenderSettings::Method::Random;
+  rs.raster_grid = grid;
   rs.samples = samples;
   rs.seed = seed;
   rs.threads = threads;
@@ -87,7 +93,7 @@ NumpyArray<double> flare(const Lens& lens, std::pair<double, double> light_dir, 
 void bind_flare(nb::module_& m) {
   m.def("_flare", &flare, "lens"_a, "light_dir"_a, "width"_a, "height"_a.none(), "samples"_a, "degree"_a, "ghosts"_a,
         "direct"_a, "spectrum"_a, "light_distance"_a, "illuminance"_a, "fit"_a.none(), "sensor_width"_a.none(),
-        "iris_radius"_a.none(), "seed"_a, "threads"_a);
+        "iris_radius"_a.none(), "seed"_a, "threads"_a, "method"_a, "grid"_a);
 }
 
 } // namespace polyc::python

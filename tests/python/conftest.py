@@ -34,3 +34,11 @@ def tessar():
     import polyc
 
     return polyc.load_lens(LENSES / "brendel-tessar.lens")
+
+
+@pytest.fixture(scope="session")
+def polyflare_bin():
+    path = pathlib.Path(os.environ.get("POLYFLARE_BIN", ROOT / "build/release/tools/polyflare/polyflare"))
+    if not path.exists():
+        pytest.fail(f"{path}: no polyflare executable (build the release preset or set POLYFLARE_BIN)")
+    return path

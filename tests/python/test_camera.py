@@ -183,3 +183,37 @@ def test_camera_errors_are_clear(tessar):
         polyc.camera(tessar, zoom="tele")
     with pytest.raises(ValueError, match="puts the sensor in front of the last surface"):
         polyc.camera(tessar, focus_shift=-1000.0)
+
+
+@pytest.mark.parametrize("precision, tol", [("double", 1e-10), ("float", 2e-5)])
+def test_system_in_numpy_reproduces_sample(tessar, mixed_samples, precision, tol):
+    # Camera.system() evaluated in NumPy (docs/python.md's formula) gives sample()'s rays: to float64
+    # rounding against the double kernel, to float32's against the float one (x, y in mm; the
+    # directions and weights ~100x smaller, so 1e-2 x tol there).
+    cam = polyc.camera(tessar, degree=5, fit="minimax", precision=precision)
+    s = cam.system()
+    assert s["inputs"] == ["x_sensor", "y_sensor", "u", "v"] and s["direction"] == "towards the scene"
+    assert s["stop_radius"] == cam.stop_radius and s["sensor"] == cam.sensor and s["method"] == "minimax"
+    assert s["aperture_outputs"] == [f"aperture{k}" for k in cam.aperture_surfaces]
+    xs, ys, u, v = mixed_samples
+    p = (np.stack([xs, ys, u, v]) - s["offset"][:, None]) / s["scale"][:, None]
+    terms = s["coefficients"][:, None] * np.prod(p[None] ** s["exponents"][:, :, None], axis=1)
+    values = np.zeros((len(s["outputs"]), len(xs)))
+    np.add.at(values, s["output"], terms)
+    out = dict(zip(s["outputs"], values))
+    rays = cam.sample(xs, ys, u, v)
+    vignetted = np.max([out[k] for k in s["aperture_outputs"]], axis=0) > 1
+    outside = u * u + v * v > 1
+    np.testing.assert_array_equal(rays["status"] == 1, vignetted & ~outside)
+    np.testing.assert_array_equal(rays["status"] == 2, outside)
+    ok = rays["status"] == 0
+    assert ok.sum() > 100
+    for k, sign, scale in (("x", 1, 1.0), ("y", 1, 1.0), ("dx", -1, 1e-2), ("dy", -1, 1e-2), ("weight", 1, 1e-2)):
+        np.testing.assert_allclose(rays[k][ok], sign * out[k][ok], rtol=0, atol=tol * scale, err_msg=k)
+    # The evaluator polyc.mitsuba compiles from the same arrays, on NumPy arrays.
+    from polyc.mitsuba import PolynomialEvaluator
+
+    evaluator = PolynomialEvaluator(s)
+    again = evaluator(xs, ys, u, v)
+    for k in s["outputs"]:
+        np.testing.assert_allclose(again[k], out[k], rtol=1e-12, atol=1e-12, err_msg=k)

@@ -200,6 +200,26 @@ def test_flare_image(tessar):
     np.testing.assert_array_equal(img, again)  # deterministic for a seed
 
 
+@pytest.mark.parametrize("method", ["raster", "random"])
+def test_flare_equals_polyflare(tessar, polyflare_bin, tmp_path, method):
+    # The same inputs as polyflare's options; its EXR holds float32, so the images agree to float32's
+    # rounding (measured 4e-12 lux of 8e-5 at most: 5e-8 relative).
+    import subprocess
+
+    import OpenEXR
+
+    exr = tmp_path / "flare.exr"
+    done = subprocess.run([str(polyflare_bin), str(LENSES / "brendel-tessar.lens"), "--no-direct", "--ghosts", "2,5,1,3",
+                           "--light-dir", "0.05,0.03", "--width", "48", "--height", "32", "-n", "4000", "--seed", "7",
+                           "--method", method, "--no-png", "-o", str(exr)], capture_output=True, text=True)
+    assert done.returncode == 0, done.stderr
+    cli = OpenEXR.File(str(exr)).channels()["RGB"].pixels.astype(np.float64)
+    img = polyc.flare(tessar, light_dir=(0.05, 0.03), width=48, height=32, samples=4000, ghosts="2,5,1,3", seed=7,
+                      method=method)
+    assert img.shape == cli.shape == (32, 48, 3) and img.max() > 0
+    np.testing.assert_allclose(img, cli, rtol=1e-6, atol=1e-6 * img.max())
+
+
 def test_inputs_are_read_in_place():
     from polyc._arrays import as_inputs
 
