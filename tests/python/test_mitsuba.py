@@ -17,12 +17,12 @@ THIN = str(ROOT / "tests/python/data/thin-element.lens")
 FOCUS = 1.5  # m: the blue sphere's distance
 
 
-def scene(sensor, spp):
+def scene(sensor, spp, size=64):
     """The test scene in metres, the camera at the origin looking along +z."""
     T = mi.ScalarTransform4f()
     sensor = dict(sensor)
     sensor.setdefault("to_world", T.look_at(origin=[0, 0, 0], target=[0, 0, 1], up=[0, 1, 0]))
-    sensor["film"] = {"type": "hdrfilm", "width": 64, "height": 64, "rfilter": {"type": "box"}, "pixel_format": "rgb"}
+    sensor["film"] = {"type": "hdrfilm", "width": size, "height": size, "rfilter": {"type": "box"}, "pixel_format": "rgb"}
     sensor["sampler"] = {"type": "independent", "sample_count": spp}
     checker = {"type": "checkerboard", "color0": 0.1, "color1": 0.8, "to_uv": T.scale([6, 6, 1])}
     return mi.load_dict({
@@ -139,6 +139,31 @@ def test_scalar_and_llvm_agree():
     floor = rms(images["llvm_ad_rgb"] - images["llvm seed 2"])
     assert rms(images["scalar_rgb"] - images["llvm seed 2"]) <= 1.1 * floor
     assert abs(images["scalar_rgb"].mean() - images["llvm_ad_rgb"].mean()) <= 0.02 * images["llvm_ad_rgb"].mean()
+
+
+def test_spectral_variant_passes_the_wavelength():
+    mi.set_variant("llvm_ad_spectral")
+    try:
+        mitsuba_plugin.register()
+        s = scene(tessar_sensor(), 16)
+        sensor = s.sensors()[0]
+        assert sensor.camera.inputs == ["x_sensor", "y_sensor", "u", "v", "lambda"]
+        # One sensor point, the aperture's rim, three wavelength samples: the hero wavelength
+        # bends the ray (the tessar's residual chromatic aberration), the others get no weight.
+        ray, w = sensor.sample_ray(0.0, mi.Float([0.1, 0.5, 0.9]), mi.Point2f([0.5] * 3, [0.5] * 3),
+                                   mi.Point2f([0.95] * 3, [0.5] * 3))
+        lam = np.array(ray.wavelengths)[0]
+        d = np.array(ray.d)
+        assert len(set(np.round(lam, 3))) == 3 and len(set(np.round(d[0], 9))) == 3
+        w = np.array(w)
+        assert (w[0] > 0).all() and (w[1:] == 0).all()
+        spectral = render(s, 1).mean(axis=(0, 1))
+    finally:
+        mi.set_variant("llvm_ad_rgb")
+    mitsuba_plugin.register()
+    rgb = render(scene(tessar_sensor(), 16), 1).mean(axis=(0, 1))
+    # The RGB scene upsampled to spectra gives the same image on average: measured within 1.5 %.
+    np.testing.assert_allclose(spectral, rgb, rtol=0.04)
 
 
 def test_vignetted_samples_have_zero_weight(llvm):
