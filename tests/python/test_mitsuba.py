@@ -10,6 +10,7 @@ import polyc
 from conftest import LENSES, ROOT
 
 import polyc.mitsuba as mitsuba_plugin  # mitsuba (and OpenEXR) come from scripts/test-python.sh's venv
+import drjit as dr
 import mitsuba as mi
 
 TESSAR = str(LENSES / "brendel-tessar.lens")
@@ -196,6 +197,32 @@ def test_relative_illumination_and_f_number(llvm):
                                rtol=1e-5)
     stopped = scene(tessar_sensor(f_number=8.0), 4).sensors()[0]
     assert stopped.aperture_scale == pytest.approx(polyc.load_lens(TESSAR).info()["f_number"] / 8.0)
+
+
+def test_rays_differentiate_through_the_polynomial(llvm):
+    # Dr.Jit's AD through sample_ray: d(direction)/d(film x) by reverse mode against a central
+    # difference of the same kernel in float64 NumPy (the exported polynomial).
+    sensor = scene(tessar_sensor(), 1).sensors()[0]
+    px = mi.Float([0.3, 0.6, 0.8])
+    dr.enable_grad(px)
+    ray, _ = sensor.sample_ray(0.0, 0.5, mi.Point2f(px, mi.Float([0.4, 0.5, 0.7])), mi.Point2f(0.3, 0.6))
+    dr.backward(dr.sum(ray.d.x))
+    grad = np.array(dr.grad(px))
+    system = sensor.camera.system()
+    evaluate = mitsuba_plugin.PolynomialEvaluator(system, ["dx", "dy"])
+    disk = mi.warp.square_to_uniform_disk_concentric(mi.Point2f(0.3, 0.6))
+    u, v = float(disk.x[0]), float(disk.y[0])
+    ys = (np.array([0.4, 0.5, 0.7]) - 0.5) * 24.0
+
+    def direction_x(p):
+        out = evaluate((0.5 - p) * 24.0, ys, u, v)
+        dz = np.sqrt(1 - out["dx"] ** 2 - out["dy"] ** 2)
+        return -out["dx"] / np.sqrt(out["dx"] ** 2 + out["dy"] ** 2 + dz ** 2)
+
+    p, h = np.array([0.3, 0.6, 0.8]), 1e-6
+    numeric = (direction_x(p + h) - direction_x(p - h)) / (2 * h)
+    assert np.abs(numeric).min() > 0.1  # the field angle moves with the film position
+    np.testing.assert_allclose(grad, numeric, rtol=1e-3)
 
 
 def test_errors(llvm):
