@@ -237,6 +237,10 @@ def test_errors(llvm):
         scene({"type": "polyc", "lens": str(LENSES / "missing.lens")}, 1)
 
 
-def test_libllvm_is_found():
+def test_libllvm_is_found(llvm, monkeypatch):
     path = mitsuba_plugin.find_libllvm()
     assert path is not None and "LLVM" in path
+    # Without one, a sensor in an llvm variant says what to install instead of Dr.Jit aborting.
+    monkeypatch.setattr(mitsuba_plugin, "_LIBLLVM", None)
+    with pytest.raises((RuntimeError, ValueError), match="apt-get install libllvm19"):
+        scene(tessar_sensor(), 1)
