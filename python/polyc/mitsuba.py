@@ -148,7 +148,9 @@ def _sensor_class():
                 raise ValueError(f"polyc sensor: polarized variants ({variant}) are not supported")
             if "lens" not in props:
                 raise ValueError("polyc sensor: the parameter 'lens' (a lens file: .lens, .fx, .dat, .zmx) is required")
-            self.lens_path = str(props["lens"])
+            # As Mitsuba's own file parameters: relative to the scene file's folder when loaded from one.
+            resolver = mi.file_resolver() if hasattr(mi, "file_resolver") else mi.Thread.thread().file_resolver()
+            self.lens_path = str(resolver.resolve(str(props["lens"])))
             self.degree = int(_parameter(props, "degree", 5))
             fit = str(_parameter(props, "fit", "minimax"))
             if fit not in ("minimax", "lsq", "taylor"):
