@@ -3,3 +3,8 @@
 # exact relative illumination.
 polyc_add_test(camera_test SOURCES camera_test.cpp LIBS polyc_camera polyc_frontend)
 target_compile_definitions(camera_test PRIVATE POLYC_LENS_DIR="${PROJECT_SOURCE_DIR}/lenses")
+
+# Images through a lens (tools/lens_image): polynomial render vs exact-inverse render within the
+# noise floor of two seeds, the scene plane, targets, RGB spectra, pictures.
+polyc_add_test(lens_image_test SOURCES lens_image_test.cpp LIBS polyc_lens_image polyc_frontend)
+target_compile_definitions(lens_image_test PRIVATE POLYC_LENS_DIR="${PROJECT_SOURCE_DIR}/lenses")

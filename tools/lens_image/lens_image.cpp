@@ -121,7 +121,8 @@ flare::Image render(const camera::CameraPolynomial& cam, const camera::JitCamera
         s.lambda_nm = vary_lambda ? e.nm : cam.geometry.lambda_nm;
         s.focus_mm = cam.geometry.focus_mm;
         samples.push_back(s);
-        shades.push_back({col, e.nm, {e.rgb[0] / exposure.white[0], e.rgb[1] / exposure.white[1], e.rgb[2] / exposure.white[2]}});
+        shades.push_back(
+            {col, e.nm, {e.rgb[0] / exposure.white[0], e.rgb[1] / exposure.white[1], e.rgb[2] / exposure.white[2]}});
       }
     }
     std::vector<camera::CameraRay> rays(samples.size());

@@ -22,21 +22,21 @@ struct Scene {
 };
 
 struct RenderOptions {
-  flare::FilmGeometry film;      // pixels and the sensor's width in mm (centred on the axis)
-  int samples_per_pixel = 16;    // rounded up to a square n²
+  flare::FilmGeometry film;   // pixels and the sensor's width in mm (centred on the axis)
+  int samples_per_pixel = 16; // rounded up to a square n²
   std::uint64_t seed = 1;
-  int threads = 0;               // 0: one per hardware thread
+  int threads = 0; // 0: one per hardware thread
   // The opening in units of the stop radius (u, v): radius 1 is the stop the camera was built
   // for, < 1 stopped down (as the iris closes); blades cut it to a polygon (iris-blade bokeh).
   flare::Iris aperture{1.0};
 };
 
 struct RenderStats {
-  std::size_t samples = 0;   // drawn
-  std::size_t traced = 0;    // inside the aperture shape: given to the camera
-  std::size_t passed = 0;    // the camera's status ok
-  std::size_t on_scene = 0;  // ... and met the picture
-  double seconds = 0;        // the tracing and shading
+  std::size_t samples = 0;  // drawn
+  std::size_t traced = 0;   // inside the aperture shape: given to the camera
+  std::size_t passed = 0;   // the camera's status ok
+  std::size_t on_scene = 0; // ... and met the picture
+  double seconds = 0;       // the tracing and shading
 };
 
 // Normalization shared by the polynomial and the reference renders: the white-balance of the

@@ -30,7 +30,8 @@ RgbUpsampling::RgbUpsampling(const flare::Spectrum& light) {
   if (light.is_lines()) {
     for (const auto& [nm, w] : light.points()) add(nm, w);
   } else {
-    const double lo = std::max(light.min_nm(), flare::kVisibleMinNm), hi = std::min(light.max_nm(), flare::kVisibleMaxNm);
+    const double lo = std::max(light.min_nm(), flare::kVisibleMinNm),
+                 hi = std::min(light.max_nm(), flare::kVisibleMaxNm);
     for (double nm = lo; nm <= hi; nm += 0.5) add(nm, light.power(nm));
   }
   // White balance: each channel over its response to white (the bands sum to one).
@@ -41,7 +42,8 @@ RgbUpsampling::RgbUpsampling(const flare::Spectrum& light) {
   }
   const auto& m = response;
   const double det = m[0][0] * (m[1][1] * m[2][2] - m[1][2] * m[2][1]) -
-                     m[0][1] * (m[1][0] * m[2][2] - m[1][2] * m[2][0]) + m[0][2] * (m[1][0] * m[2][1] - m[1][1] * m[2][0]);
+                     m[0][1] * (m[1][0] * m[2][2] - m[1][2] * m[2][0]) +
+                     m[0][2] * (m[1][0] * m[2][1] - m[1][1] * m[2][0]);
   if (!(std::abs(det) > 0.1)) return; // the bands are not told apart (a line or a narrow band)
   for (int r = 0; r < 3; ++r)
     for (int c = 0; c < 3; ++c) {

@@ -70,8 +70,7 @@ void check_plane(const PlaneGeometry& p, const LensSystem& lens, int zoom) {
                                 "; put the scene farther away");
 }
 
-SceneContent::SceneContent(Picture picture, const RgbUpsampling& upsampling)
-    : mix_(picture.width(), picture.height()) {
+SceneContent::SceneContent(Picture picture, const RgbUpsampling& upsampling) : mix_(picture.width(), picture.height()) {
   for (int j = 0; j < picture.height(); ++j)
     for (int i = 0; i < picture.width(); ++i) {
       const double* p = picture.image().pixel(i, j);

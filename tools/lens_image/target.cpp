@@ -3,6 +3,7 @@
 #include "tools/lens_image/target.h"
 
 #include <cmath>
+#include <cstdio>
 #include <numbers>
 #include <stdexcept>
 
@@ -52,7 +53,8 @@ Target Target::parse(const std::string& text) {
       const std::string grid = rest.substr(0, second);
       const std::size_t x = grid.find('x');
       if (x == std::string::npos)
-        throw std::invalid_argument("target '" + text + "': expected points:COLUMNSxROWS[:RADIUS], e.g. points:7x5:0.004");
+        throw std::invalid_argument("target '" + text +
+                                    "': expected points:COLUMNSxROWS[:RADIUS], e.g. points:7x5:0.004");
       t.columns = parse_count(grid.substr(0, x), text, "the number of columns");
       t.rows = parse_count(grid.substr(x + 1), text, "the number of rows");
       if (second != std::string::npos) {
@@ -83,7 +85,8 @@ std::string Target::describe() const {
   case Kind::Checkerboard: return "checkerboard:" + std::to_string(columns);
   case Kind::Siemens: return "siemens:" + std::to_string(spokes);
   case Kind::Points: {
-    std::string r = std::to_string(dot_radius);
+    char r[32];
+    std::snprintf(r, sizeof r, "%g", dot_radius);
     return "points:" + std::to_string(columns) + "x" + std::to_string(rows) + ":" + r;
   }
   }
@@ -96,7 +99,8 @@ double Target::radiance(double s, double t, double aspect) const {
   case Kind::Checkerboard: {
     // Squares of side 1/columns of the width, the pattern centred on the picture.
     const double side = 1.0 / columns;
-    const long i = static_cast<long>(std::floor((s - 0.5) / side)), j = static_cast<long>(std::floor((t - 0.5) * aspect / side));
+    const long i = static_cast<long>(std::floor((s - 0.5) / side)),
+               j = static_cast<long>(std::floor((t - 0.5) * aspect / side));
     return ((i + j) & 1) ? 0.0 : 1.0;
   }
   case Kind::Siemens: {

@@ -9,10 +9,10 @@ namespace polyc::lens_image {
 struct Target {
   enum class Kind { White, Checkerboard, Siemens, Points };
   Kind kind = Kind::White;
-  int columns = 12, rows = 0;  // checkerboard: squares across (rows follow, squares stay square); points: the grid
-  int spokes = 24;             // siemens: dark and as many bright sectors
-  double dot_radius = 0.004;   // points: radius as a fraction of the picture's width
-  double dot_radiance = 1.0;   // points: radiance of a dot (the rest is black)
+  int columns = 12, rows = 0; // checkerboard: squares across (rows follow, squares stay square); points: the grid
+  int spokes = 24;            // siemens: dark and as many bright sectors
+  double dot_radius = 0.004;  // points: radius as a fraction of the picture's width
+  double dot_radiance = 1.0;  // points: radiance of a dot (the rest is black)
 
   // "white", "checkerboard[:N]", "siemens[:N]", "points[:CxR[:RADIUS]]"; throws
   // std::invalid_argument saying what is accepted.

@@ -120,8 +120,12 @@ POLYC_COMMAND("image", "Render what the sensor records of a planar scene (a pict
       ->capture_default_str()
       ->check(CLI::Range(1, 1 << 16));
   sub.add_option("--seed", o->seed, "random seed")->capture_default_str();
-  sub.add_option("--threads", o->threads, "threads (0: one per core)")->capture_default_str()->check(CLI::Range(0, 1024));
-  sub.add_option("--degree", o->degree, "degree of the camera polynomial")->capture_default_str()->check(CLI::Range(1, 13));
+  sub.add_option("--threads", o->threads, "threads (0: one per core)")
+      ->capture_default_str()
+      ->check(CLI::Range(0, 1024));
+  sub.add_option("--degree", o->degree, "degree of the camera polynomial")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 13));
   sub.add_option("--fit", o->fit,
                  "refit the camera over the whole sensor x aperture (x wavelength) to the exact inverse: minimax | lsq")
       ->check(CLI::IsMember({"minimax", "lsq"}));
@@ -132,19 +136,25 @@ POLYC_COMMAND("image", "Render what the sensor records of a planar scene (a pict
                  "camera takes the wavelength as an input over its band")
       ->capture_default_str();
   sub.add_option("--zoom", o->zoom, "zoom position: its name or 0-based index (default: the first)");
-  sub.add_option("--focus-shift", o->focus_shift_mm,
-                 "move the sensor this many mm along the axis (> 0: away from the lens, i.e. focus nearer); after --focus")
+  sub.add_option(
+         "--focus-shift", o->focus_shift_mm,
+         "move the sensor this many mm along the axis (> 0: away from the lens, i.e. focus nearer); after --focus")
       ->capture_default_str();
-  sub.add_option("--stop-scale", o->stop_scale,
-                 "close the aperture to this fraction of the stop radius, in (0, 1] (the camera is built for the open stop)");
-  sub.add_option("--f-number", o->f_number, "stop down to this f-number (>= the lens's own; paraxial, object at infinity)");
+  sub.add_option(
+      "--stop-scale", o->stop_scale,
+      "close the aperture to this fraction of the stop radius, in (0, 1] (the camera is built for the open stop)");
+  sub.add_option("--f-number", o->f_number,
+                 "stop down to this f-number (>= the lens's own; paraxial, object at infinity)");
   sub.add_option("--blades", o->blades, "iris blades: 0 round, >= 3 a regular polygon (default: the lens file's)")
       ->check(CLI::Range(0, 64));
-  sub.add_option("--blade-rotation", o->blade_rotation_deg, "rotation of the iris polygon's first vertex from +x, degrees")
+  sub.add_option("--blade-rotation", o->blade_rotation_deg,
+                 "rotation of the iris polygon's first vertex from +x, degrees")
       ->capture_default_str();
   sub.add_option("--compare", o->compare,
                  "print the relative L1 difference of this render to a reference EXR, summed over --bin pixel bins");
-  sub.add_option("--bin", o->bin, "bin size in pixels for --compare")->capture_default_str()->check(CLI::Range(1, 4096));
+  sub.add_option("--bin", o->bin, "bin size in pixels for --compare")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 4096));
   sub.footer("The scene plane is perpendicular to the axis (unless --tilt) at --distance in front of the first vertex; "
              "a picture keeps its aspect, targets take the frame's. Every pixel estimates the sensor irradiance "
              "(camera weight x scene radiance) over the stop, normalized so that a white scene reads 1 at the frame "
@@ -212,8 +222,10 @@ POLYC_COMMAND("image", "Render what the sensor records of a planar scene (a pict
     lens_image::RenderOptions ro;
     ro.film.width = o->width;
     ro.film.sensor_width_mm = lens.sensor.width;
-    ro.film.height = o->height > 0 ? o->height
-                                   : std::max(1, static_cast<int>(std::lround(o->width * lens.sensor.height / lens.sensor.width)));
+    ro.film.height = o->height > 0
+                         ? o->height
+                         : std::max(1,
+                                    static_cast<int>(std::lround(o->width * lens.sensor.height / lens.sensor.width)));
     lens.sensor.height = ro.film.sensor_height_mm();
     ro.samples_per_pixel = o->samples;
     ro.seed = o->seed;
@@ -227,10 +239,8 @@ POLYC_COMMAND("image", "Render what the sensor records of a planar scene (a pict
     // The scene.
     std::optional<lens_image::SceneContent> content;
     try {
-      if (lens_image::Target::is_target(o->scene))
-        content.emplace(lens_image::Target::parse(o->scene));
-      else
-        content.emplace(lens_image::Picture::read(o->scene), lens_image::RgbUpsampling(light));
+      if (lens_image::Target::is_target(o->scene)) content.emplace(lens_image::Target::parse(o->scene));
+      else content.emplace(lens_image::Picture::read(o->scene), lens_image::RgbUpsampling(light));
     } catch (const lens_image::PictureError& e) {
       std::cerr << e.what() << "\n";
       return cli::kError;
@@ -279,28 +289,33 @@ POLYC_COMMAND("image", "Render what the sensor records of a planar scene (a pict
                 << " mm at " << frontend::format_distance(distance)
                 << (o->tilt_deg != 0 ? ", tilted " + fmt("%g", o->tilt_deg) + " deg" : std::string()) << "\n";
       std::cerr << "image: the frame sees " << fmt("%.5g", frame_width) << " mm across at that distance ("
-                << (exact_field ? "exact chief ray at the sensor's edge" : "paraxial: the edge's chief ray does not pass")
+                << (exact_field ? "exact chief ray at the sensor's edge"
+                                : "paraxial: the edge's chief ray does not pass")
                 << ")\n";
-      std::cerr << "image: " << (o->reference ? "exact inverse" : "camera polynomial of degree " + std::to_string(co.degree) +
-                                                                       (o->fit.empty() ? " (Taylor)" : " (" + o->fit + ")"))
-                << ", " << ro.film.width << "x" << ro.film.height << " px, " << n * n << " samples/px; "
-                << stats.traced << " rays, " << fmt("%.1f", 100.0 * stats.passed / std::max<std::size_t>(1, stats.traced))
+      std::cerr << "image: "
+                << (o->reference ? "exact inverse"
+                                 : "camera polynomial of degree " + std::to_string(co.degree) +
+                                       (o->fit.empty() ? " (Taylor)" : " (" + o->fit + ")"))
+                << ", " << ro.film.width << "x" << ro.film.height << " px, " << n * n << " samples/px; " << stats.traced
+                << " rays, " << fmt("%.1f", 100.0 * stats.passed / std::max<std::size_t>(1, stats.traced))
                 << " % pass, " << fmt("%.1f", 100.0 * stats.on_scene / std::max<std::size_t>(1, stats.traced))
                 << " % reach the scene; build " << fmt("%.2f", build_s) << " s, render " << fmt("%.2f", stats.seconds)
                 << " s (" << fmt("%.3g", stats.traced / std::max(stats.seconds, 1e-9)) << " rays/s)\n";
 
-      std::map<std::string, std::string> meta = {
-          {"lens", lens.name},
-          {"scene", content->describe()},
-          {"distance_mm", fmt("%.9g", distance)},
-          {"scene_width_mm", fmt("%.9g", plane.width_mm)},
-          {"tilt_deg", fmt("%.9g", o->tilt_deg)},
-          {"camera", o->reference ? "exact inverse" : "polynomial degree " + std::to_string(co.degree) + " " + (o->fit.empty() ? "taylor" : o->fit)},
-          {"samples_per_pixel", std::to_string(n * n)},
-          {"seed", std::to_string(o->seed)},
-          {"light", light.describe()},
-          {"f_number", fmt("%.6g", paraxial.f_number / stop_scale)},
-          {"axial_irradiance_sr", fmt("%.9g", exposure.axial_irradiance)}};
+      std::map<std::string, std::string> meta = {{"lens", lens.name},
+                                                 {"scene", content->describe()},
+                                                 {"distance_mm", fmt("%.9g", distance)},
+                                                 {"scene_width_mm", fmt("%.9g", plane.width_mm)},
+                                                 {"tilt_deg", fmt("%.9g", o->tilt_deg)},
+                                                 {"camera", o->reference
+                                                                ? "exact inverse"
+                                                                : "polynomial degree " + std::to_string(co.degree) +
+                                                                      " " + (o->fit.empty() ? "taylor" : o->fit)},
+                                                 {"samples_per_pixel", std::to_string(n * n)},
+                                                 {"seed", std::to_string(o->seed)},
+                                                 {"light", light.describe()},
+                                                 {"f_number", fmt("%.6g", paraxial.f_number / stop_scale)},
+                                                 {"axial_irradiance_sr", fmt("%.9g", exposure.axial_irradiance)}};
       flare::write_exr(o->output, image, meta);
       if (!o->no_png) {
         flare::ToneMap tone;
