@@ -196,7 +196,8 @@ TEST_CASE("lens image: targets parse and draw what they name; bad target text is
   CHECK(dots.radiance(0.5 + 0.02, 0.25, 1.0) == 0.0);
   const Target star = Target::parse("siemens:8");
   CHECK(star.radiance(0.5 + 0.1 * std::cos(0.1), 0.5 + 0.1 * std::sin(0.1), 1.0) !=
-        star.radiance(0.5 + 0.1 * std::cos(0.1 + std::numbers::pi / 8), 0.5 + 0.1 * std::sin(0.1 + std::numbers::pi / 8), 1.0));
+        star.radiance(0.5 + 0.1 * std::cos(0.1 + std::numbers::pi / 8),
+                      0.5 + 0.1 * std::sin(0.1 + std::numbers::pi / 8), 1.0));
   CHECK(Target::parse("white").radiance(0.3, 0.7, 1.0) == 1.0);
   CHECK_THROWS_WITH(Target::parse("checkerboard:0"), Catch::Contains("whole number from 1"));
   CHECK_THROWS_WITH(Target::parse("points:7"), Catch::Contains("points:COLUMNSxROWS"));

@@ -179,9 +179,13 @@ POLYC_COMMAND("image", "Render what the sensor records of a planar scene (a pict
       distance = cli::parse_length_mm(o->distance, "--distance");
       if (!o->scene_width.empty()) scene_width = cli::parse_length_mm(o->scene_width, "--scene-width");
       if (!o->sensor.empty()) std::tie(lens.sensor.width, lens.sensor.height) = parse_sensor(o->sensor);
-      light = flare::Spectrum::parse(o->light);
     } catch (const std::invalid_argument& e) {
       return usage(e.what());
+    }
+    try {
+      light = flare::Spectrum::parse(o->light);
+    } catch (const std::invalid_argument& e) {
+      return usage("--light: " + std::string(e.what()));
     }
     if (o->stop_scale != 0 && o->f_number != 0) return usage("give --stop-scale or --f-number, not both");
     double stop_scale = 1.0;
