@@ -87,6 +87,7 @@ flare::Image render(const camera::CameraPolynomial& cam, const camera::JitCamera
   const double aspect = scene.plane.height_mm / scene.plane.width_mm;
   const double pitch = film.pitch_mm();
   const bool vary_lambda = cam.geometry.lambda_input >= 0;
+  const bool unbounded = scene.content.unbounded();
   // Each sample estimates ∫ weight L over the stop disk with pdf 1/π: sampling a disk scaled by
   // the aperture's radius multiplies it by that disk's area fraction.
   const double scale = o.aperture.radius() * o.aperture.radius() / (spp * exposure.axial_irradiance);
@@ -109,8 +110,8 @@ flare::Image render(const camera::CameraPolynomial& cam, const camera::JitCamera
       shuffle(lambda_strata, rng);
       for (int k = 0; k < spp; ++k) {
         camera::CameraSample s;
-        s.x_sensor = (col + (k % n + rng.uniform()) / n - 0.5 * film.width) * pitch;
-        s.y_sensor = (row + (k / n + rng.uniform()) / n - 0.5 * film.height) * pitch;
+        s.x_sensor = o.centre_x_mm + (col + (k % n + rng.uniform()) / n - 0.5 * film.width) * pitch;
+        s.y_sensor = o.centre_y_mm + (row + (k / n + rng.uniform()) / n - 0.5 * film.height) * pitch;
         const int a = aperture_strata[k];
         double u, v;
         concentric_disk((a % n + rng.uniform()) / n, (a / n + rng.uniform()) / n, u, v);
@@ -134,7 +135,7 @@ flare::Image render(const camera::CameraPolynomial& cam, const camera::JitCamera
       if (r.status != camera::CameraStatus::Ok || !(r.weight > 0) || !std::isfinite(r.weight)) continue;
       ++st.passed;
       const auto hit = intersect(scene.plane, r.ray.x, r.ray.y, r.ray.dx, r.ray.dy);
-      if (!hit || !hit->on_picture()) continue;
+      if (!hit || (!hit->on_picture() && !unbounded)) continue;
       ++st.on_scene;
       const double radiance = scene.content.radiance(*hit, shades[i].nm, aspect);
       if (radiance == 0) continue;

@@ -22,8 +22,9 @@ struct Scene {
 };
 
 struct RenderOptions {
-  flare::FilmGeometry film;   // pixels and the sensor's width in mm (centred on the axis)
-  int samples_per_pixel = 16; // rounded up to a square n²
+  flare::FilmGeometry film;                // pixels and the film width in mm
+  double centre_x_mm = 0, centre_y_mm = 0; // where the film centre lies on the sensor (0, 0 unless a crop)
+  int samples_per_pixel = 16;              // rounded up to a square n²
   std::uint64_t seed = 1;
   int threads = 0; // 0: one per hardware thread
   // The opening in units of the stop radius (u, v): radius 1 is the stop the camera was built

@@ -100,6 +100,10 @@ double SceneContent::radiance(const PlaneHit& hit, double nm, double aspect) con
   return (at(i0, j0) * (1 - fx) + at(i1, j0) * fx) * (1 - fy) + (at(i0, j1) * (1 - fx) + at(i1, j1) * fx) * fy;
 }
 
+bool SceneContent::unbounded() const {
+  return target_ && (target_->kind == Target::Kind::White || target_->kind == Target::Kind::Checkerboard);
+}
+
 std::string SceneContent::describe() const {
   if (target_) return target_->describe();
   return "picture " + std::to_string(mix_.width()) + "x" + std::to_string(mix_.height());

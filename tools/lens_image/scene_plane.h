@@ -49,10 +49,13 @@ public:
   // Height over width of the content's own shape (pictures: rows / columns; targets: nullopt,
   // they take the frame's).
   std::optional<double> aspect() const;
-  // Spectral radiance at (s, t) on the picture (inside [0, 1)²) and nm, for a plane of
+  // Spectral radiance at (s, t) (inside [0, 1)² unless unbounded) and nm, for a plane of
   // `aspect` = height / width.
   double radiance(const PlaneHit& hit, double nm, double aspect) const;
   std::string describe() const;
+  // Whether the content covers the whole plane (white, checkerboard: a tilted plane fills the
+  // frame) rather than the picture's rectangle only.
+  bool unbounded() const;
 
 private:
   std::optional<Target> target_;

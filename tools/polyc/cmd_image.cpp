@@ -28,7 +28,7 @@ using namespace polyc;
 
 struct ImageCommandOptions {
   std::string lens, format, scene = "checkerboard", output, png, zoom, fit, light = "table:400=1,700=1";
-  std::string distance = "2m", scene_width, sensor, compare;
+  std::string distance = "2m", scene_width, sensor, compare, crop;
   int degree = 7, width = 480, height = 0, samples = 16, threads = 0, blades = -1, bin = 8;
   double tilt_deg = 0, focus_shift_mm = 0, stop_scale = 0, f_number = 0, blade_rotation_deg = 0, exposure_ev = 0;
   std::uint64_t seed = 1;
@@ -114,6 +114,9 @@ POLYC_COMMAND("image", "Render what the sensor records of a planar scene (a pict
   sub.add_option("--height", o->height, "image height in pixels (default: the sensor's aspect)")
       ->check(CLI::Range(1, 16384));
   sub.add_option("--sensor", o->sensor, "sensor size WIDTHxHEIGHT in mm (default: the lens file's)");
+  sub.add_option("--crop", o->crop,
+                 "render only a window of the sensor: X,Y,WIDTH in mm (its centre and width; the height follows "
+                 "from --width/--height), e.g. 15,9,3 for a corner at 10x magnification");
   sub.add_option("--spp", o->samples,
                  "samples per pixel, rounded up to a square n^2: stratified n x n on the pixel, on the aperture "
                  "and in n^2 wavelength strata")
@@ -230,7 +233,23 @@ POLYC_COMMAND("image", "Render what the sensor records of a planar scene (a pict
                          ? o->height
                          : std::max(1,
                                     static_cast<int>(std::lround(o->width * lens.sensor.height / lens.sensor.width)));
-    lens.sensor.height = ro.film.sensor_height_mm();
+    if (o->crop.empty()) {
+      lens.sensor.height = ro.film.sensor_height_mm();
+    } else {
+      double cx = 0, cy = 0, cw = 0;
+      char c1 = 0, c2 = 0, extra = 0;
+      std::istringstream in(o->crop);
+      if (!(in >> cx >> c1 >> cy >> c2 >> cw) || c1 != ',' || c2 != ',' || (in >> extra) || !(cw > 0) ||
+          !std::isfinite(cx) || !std::isfinite(cy) || !std::isfinite(cw))
+        return usage("--crop '" + o->crop + "': expected X,Y,WIDTH in mm with WIDTH > 0, e.g. 15,9,3");
+      ro.film.sensor_width_mm = cw;
+      const double ch = ro.film.sensor_height_mm();
+      if (std::abs(cx) + cw / 2 > lens.sensor.width / 2 + 1e-9 || std::abs(cy) + ch / 2 > lens.sensor.height / 2 + 1e-9)
+        return usage("--crop '" + o->crop + "': the window " + fmt("%g", cw) + " x " + fmt("%g", ch) +
+                     " mm leaves the sensor " + fmt("%g", lens.sensor.width) + " x " + fmt("%g", lens.sensor.height) +
+                     " mm the camera is built for");
+      ro.centre_x_mm = cx, ro.centre_y_mm = cy;
+    }
     ro.samples_per_pixel = o->samples;
     ro.seed = o->seed;
     ro.threads = o->threads;
