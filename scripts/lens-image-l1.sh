@@ -1,7 +1,7 @@
 #!/bin/sh
 # The polynomial image against the --reference image (exact inverse), relative L1 in 8x8 pixel
 # bins, with the noise floor of two reference seeds (docs/camera.md, "Images through a lens").
-# LENS ZOOM FOCUS per line; about 5 minutes on 2 cores.
+# LENS ZOOM FOCUS per line; about 8 minutes on 2 cores.
 set -eu
 P=${POLYC:-build/release/tools/polyc/polyc}
 T=$(mktemp -d)
