@@ -116,7 +116,7 @@ POLYC_COMMAND("image", "Render what the sensor records of a planar scene (a pict
   sub.add_option("--sensor", o->sensor, "sensor size WIDTHxHEIGHT in mm (default: the lens file's)");
   sub.add_option("--crop", o->crop,
                  "render only a window of the sensor: X,Y,WIDTH in mm (its centre and width; the height follows "
-                 "from --width/--height), e.g. 15,9,3 for a corner at 10x magnification");
+                 "from --width/--height), e.g. 15,9,3 for a corner at 12x magnification");
   sub.add_option("--spp", o->samples,
                  "samples per pixel, rounded up to a square n^2: stratified n x n on the pixel, on the aperture "
                  "and in n^2 wavelength strata")
@@ -190,6 +190,8 @@ POLYC_COMMAND("image", "Render what the sensor records of a planar scene (a pict
     } catch (const std::invalid_argument& e) {
       return usage("--light: " + std::string(e.what()));
     }
+    if (!std::isfinite(o->focus_shift_mm) || !std::isfinite(o->exposure_ev) || !std::isfinite(o->blade_rotation_deg))
+      return usage("--focus-shift, --exposure and --blade-rotation take finite numbers");
     if (o->stop_scale != 0 && o->f_number != 0) return usage("give --stop-scale or --f-number, not both");
     double stop_scale = 1.0;
     if (o->stop_scale != 0) {
