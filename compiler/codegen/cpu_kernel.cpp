@@ -32,7 +32,36 @@ private:
   std::vector<llvm::Value*> header_;
   CoefficientSource& rest_;
 };
+
+// The table broadcast into full vectors on the stack: each multiply-add reads its coefficient as a
+// plain vector memory operand (folded into the vfmadd), not through a vbroadcastss of its own.
+class ExpandedTable final : public CoefficientSource {
+public:
+  ExpandedTable(llvm::Type* lane, llvm::Value* vectors, llvm::Align align)
+      : lane_(lane), vectors_(vectors), align_(align) {}
+  llvm::Value* get(llvm::IRBuilder<>& b, std::size_t index) override {
+    return b.CreateAlignedLoad(lane_, b.CreateConstInBoundsGEP1_64(lane_, vectors_, index), align_);
+  }
+
+private:
+  llvm::Type* lane_;
+  llvm::Value* vectors_;
+  llvm::Align align_;
+};
+
+// Half of a 32 KiB L1D: the ray buffers stream through the other half.
+constexpr std::size_t kExpandedTableBytes = 16 * 1024;
 } // namespace
+
+std::size_t table_entries(const KernelSpec& k) {
+  return 2 * static_cast<std::size_t>(k.pattern.num_inputs) + k.pattern.num_terms();
+}
+
+bool expands_table(const TargetDescription& t, const KernelSpec& k, std::size_t num_chunks) {
+  const std::size_t lane_bytes = scalar_bytes(t.precision) * std::max(1u, t.vector_width);
+  return !t.broadcast_operands && !k.folded && t.vector_width > 1 && num_chunks <= 1 &&
+         table_entries(k) * lane_bytes <= kExpandedTableBytes;
+}
 
 llvm::Function* emit_cpu_kernel(llvm::Module& m, const TargetDescription& t, const KernelSpec& k,
                                 const KernelBody& body, const std::vector<NodeRange>& chunks,
@@ -93,16 +122,44 @@ llvm::Function* emit_cpu_kernel(llvm::Module& m, const TargetDescription& t, con
   }
   TableCoefficients table(t, table_arg);
   FoldedCoefficients folded(t, folded_table);
-  CoefficientSource& terms = k.folded ? static_cast<CoefficientSource&>(folded) : table;
+  const bool expand = expands_table(t, k, chunks.size());
+  llvm::AllocaInst* vectors = nullptr;
+  if (expand) {
+    vectors = b.CreateAlloca(lane, b.getInt32(static_cast<unsigned>(table_entries(k))), "table.vectors");
+    vectors->setAlignment(lane_align);
+  }
+  ExpandedTable expanded(lane, vectors, lane_align);
+  CoefficientSource& terms = k.folded ? static_cast<CoefficientSource&>(folded)
+                             : expand ? static_cast<CoefficientSource&>(expanded)
+                                      : table;
+  // The header is broadcast once here, before the loop, whatever the shape.
+  CoefficientSource& header_source = k.folded ? static_cast<CoefficientSource&>(folded) : table;
   std::vector<llvm::Value*> header;
-  for (int i = 0; i < 2 * n_in; ++i) header.push_back(terms.get(b, i));
+  for (int i = 0; i < 2 * n_in; ++i) header.push_back(header_source.get(b, i));
   PrefetchedHeader source(header, terms);
-  b.CreateCondBr(b.CreateICmpEQ(count, b.getInt64(0)), exit, head);
+  llvm::BasicBlock* pre_head = entry;
+  if (expand) {
+    // expand: once per call, every table entry broadcast into a vector (an IR loop, so the
+    // compile time does not grow with the terms).
+    auto* loop = llvm::BasicBlock::Create(ctx, "expand", f, head);
+    b.CreateCondBr(b.CreateICmpEQ(count, b.getInt64(0)), exit, loop);
+    b.SetInsertPoint(loop);
+    llvm::PHINode* j = b.CreatePHI(i64, 2, "j");
+    j->addIncoming(b.getInt64(0), entry);
+    llvm::Value* v = b.CreateAlignedLoad(T, b.CreateInBoundsGEP(T, table_arg, j), elem_align);
+    b.CreateAlignedStore(b.CreateVectorSplat(W, v), b.CreateInBoundsGEP(lane, vectors, j), lane_align);
+    llvm::Value* j1 = b.CreateAdd(j, b.getInt64(1));
+    j->addIncoming(j1, loop);
+    b.CreateCondBr(b.CreateICmpULT(j1, b.getInt64(table_entries(k))), loop, head);
+    pre_head = loop;
+  } else {
+    b.CreateCondBr(b.CreateICmpEQ(count, b.getInt64(0)), exit, head);
+  }
 
   // head: i, and whether a full vector of rays remains.
   b.SetInsertPoint(head);
   llvm::PHINode* i = b.CreatePHI(i64, 2, "i");
-  i->addIncoming(b.getInt64(0), entry);
+  i->addIncoming(b.getInt64(0), pre_head);
   llvm::Value* rem = b.CreateSub(count, i, "rem");
   llvm::BasicBlock* tail_copy = nullptr;
   if (W > 1) {

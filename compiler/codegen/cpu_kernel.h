@@ -18,6 +18,12 @@ llvm::Function* emit_cpu_kernel(llvm::Module& m, const TargetDescription& t, con
                                 const KernelBody& body, const std::vector<NodeRange>& chunks,
                                 std::span<const double> folded_table);
 
+// Entries of a kernel's coefficient table: the normalization header, then one per pattern term.
+std::size_t table_entries(const KernelSpec& k);
+// Whether the CPU kernel broadcasts its table into vectors once per call (targets without
+// broadcast memory operands, tables small enough to stay in L1, one function).
+bool expands_table(const TargetDescription& t, const KernelSpec& k, std::size_t num_chunks);
+
 // Declaration of a kernel entry in a module that only refers to it (the descriptor).
 llvm::Function* declare_cpu_kernel(llvm::Module& m, const KernelSpec& k);
 

@@ -104,6 +104,11 @@ ResolvedTarget resolve_target(const Options& options) {
     throw CodegenError("vector width " + std::to_string(t.vector_width) + " is not a power of two up to 64");
   t.description.precision = options.precision;
   t.description.vector_width = t.vector_width;
+  // Embedded broadcast and ymm16-31 need AVX-512 (VL below 512 bits); AVX2 and SSE have 16.
+  const bool avx512 = has_feature(t.features, "avx512f") &&
+                      (t.vector_width * elem >= 512 || has_feature(t.features, "avx512vl"));
+  t.description.broadcast_operands = avx512 || t.vector_width <= 1;
+  t.description.vector_registers = avx512 ? 32 : 16;
   return t;
 }
 
@@ -157,12 +162,14 @@ Pipeline::~Pipeline() = default;
 
 std::string Pipeline::describe_plan() const {
   std::string text = "; target " + target_.cpu + ", " + std::to_string(target_.vector_width) + " lanes of " +
-                     (options_.precision == Precision::f64 ? "double" : "float") + "\n" + to_text(plan_);
+                     (options_.precision == Precision::f64 ? "double" : "float") + ", " +
+                     std::to_string(target_.description.vector_registers) + " vector registers\n" + to_text(plan_);
   for (const KernelSpec& k : plan_.kernels) {
     const KernelBody body(target_.description, k, k.accumulators);
     const std::size_t functions = body.chunks(options_.max_function_ops).size();
     text += "; " + k.name + ": " + std::to_string(functions) + (functions == 1 ? " function" : " functions") +
-            (k.multi_path ? " and a many-paths entry" : "") + "\n";
+            (k.multi_path ? " and a many-paths entry" : "") +
+            (expands_table(target_.description, k, functions) ? ", table broadcast into vectors per call" : "") + "\n";
   }
   return text;
 }

@@ -20,6 +20,11 @@ struct TargetDescription {
   unsigned pointer_address_space = 0; // 1 for OpenCL __global buffers
   CallingConvention calling_convention = CallingConvention::c;
   MultiplyAdd multiply_add = MultiplyAdd::fmuladd;
+  // Whether a multiply-add can take a broadcast scalar as its memory operand at no cost (AVX-512's
+  // embedded broadcast, {1toN}). Where it cannot (AVX2: a separate vbroadcastss per coefficient,
+  // about 20 % on Zen 3), the CPU kernel broadcasts its table once per call into full vectors.
+  bool broadcast_operands = true;
+  unsigned vector_registers = 32; // architectural vector registers (AVX-512: 32, AVX2/SSE: 16)
 };
 
 inline unsigned scalar_bytes(Precision p) { return p == Precision::f64 ? 8 : 4; }
