@@ -1,7 +1,11 @@
 // Evaluation throughput of compiled paths: rays per second per core for the JIT (both code
 // shapes, float and double, 256- and 512-bit vectors), the interpreted reference and the C
 // "source path" (clang-15 / gcc), with FLOPs per ray and the fraction of the measured FMA peak.
-//   bench_eval [--quick]        prints Markdown tables (docs/BENCHMARKS.md, codegen section)
+//   bench_eval [--quick] [--features +avx2,-avx512f] [--section ghost|family|image|lens]
+//              [--emit-asm DIR]
+// prints Markdown tables (docs/BENCHMARKS.md, codegen section) for the host CPU with the given
+// LLVM feature changes (the C rows get the same changes as -m/-mno- flags); 512-bit rows only
+// where the target has AVX-512. --emit-asm writes the assembly of the measured kernels.
 #include "bench_codegen_support.h"
 #include "compiler/codegen/c_source.h"
 #include "compiler/codegen/codegen.h"
@@ -14,6 +18,7 @@
 #include <dlfcn.h>
 
 #include <cstring>
+#include <fstream>
 #include <vector>
 
 using namespace polyc;
@@ -22,6 +27,51 @@ using namespace polyc::bench;
 namespace {
 
 constexpr std::size_t kBatch = 1024; // rays per call: inputs and outputs stay in L1
+
+// What the command line chose: every JIT row is compiled with these features, every C row with
+// the same as compiler flags.
+struct Config {
+  std::string features; // LLVM's "+avx2,-avx512f" on top of the host's
+  std::string asm_dir;  // where --emit-asm writes the kernels' assembly (empty: nowhere)
+  bool zmm = false;     // the target has 512-bit vectors (AVX-512F after the feature changes)
+};
+Config config;
+
+codegen::Options options() {
+  codegen::Options o;
+  o.features = config.features;
+  return o;
+}
+
+// "+avx2,-avx512f" as gcc/clang flags: "-mavx2 -mno-avx512f".
+std::string compiler_feature_flags(const std::string& features) {
+  std::string flags;
+  std::size_t pos = 0;
+  while (pos < features.size()) {
+    std::size_t end = std::min(features.find(',', pos), features.size());
+    std::string f = features.substr(pos, end - pos);
+    if (f.size() > 1 && (f[0] == '+' || f[0] == '-')) flags += (f[0] == '+' ? " -m" : " -mno-") + f.substr(1);
+    pos = end + 1;
+  }
+  return flags;
+}
+
+void emit_asm(std::span<const poly::PolySystem> systems, const codegen::Options& o, const std::string& name) {
+  if (config.asm_dir.empty()) return;
+  std::ofstream(config.asm_dir + "/" + name + ".s") << codegen::emit(systems, o, codegen::EmitKind::assembly);
+}
+
+std::string cpu_model() {
+  std::ifstream in("/proc/cpuinfo");
+  std::string line, model, family, number;
+  auto value = [&] { return line.substr(line.find(':') + 2); };
+  while (std::getline(in, line)) {
+    if (line.rfind("model name", 0) == 0 && model.empty()) model = value();
+    else if (line.rfind("cpu family", 0) == 0 && family.empty()) family = value();
+    else if (line.rfind("model\t", 0) == 0 && number.empty()) number = value();
+  }
+  return model + " (family " + family + ", model " + number + ")";
+}
 
 struct Buffers {
   std::vector<std::vector<float>> in_f, out_f;
@@ -124,12 +174,20 @@ void ghost_table(const Peak& peak, bool quick) {
       {"JIT tables double", codegen::Precision::f64, codegen::CodeShape::shared_tables, 4},
       {"JIT tables double", codegen::Precision::f64, codegen::CodeShape::shared_tables, 8},
   };
+  bool skipped = false;
   for (const Jit& j : jits) {
-    codegen::Options o;
+    if (j.w * (j.p == codegen::Precision::f64 ? 64 : 32) >= 512 && !config.zmm) {
+      skipped = true;
+      continue;
+    }
+    codegen::Options o = options();
     o.precision = j.p;
     o.shape = j.shape;
     o.vector_width = j.w;
     runtime::Module m = codegen::compile_jit(one, o);
+    emit_asm(one, o,
+             std::string("ghost_") + (j.shape == codegen::CodeShape::folded_constants ? "constants_" : "tables_") +
+                 (j.p == codegen::Precision::f64 ? "double_" : "float_") + std::to_string(j.w));
     const polyc_path& path = m.paths()[0];
     const polyc_kernel& k = m.kernel_of(path);
     bool f64 = j.p == codegen::Precision::f64;
@@ -163,6 +221,7 @@ void ghost_table(const Peak& peak, bool quick) {
     const char* flags;
     codegen::CodeShape shape;
   };
+  if (skipped) std::printf("| 512-bit rows | skipped: the target has no AVX-512 |||||||\n");
   std::vector<Cc> ccs = {{"clang-15", "-O2 -march=native", codegen::CodeShape::shared_tables},
                          {"clang-15", "-O3 -march=native", codegen::CodeShape::shared_tables},
                          {"gcc", "-O2 -march=native", codegen::CodeShape::shared_tables},
@@ -172,12 +231,13 @@ void ghost_table(const Peak& peak, bool quick) {
   if (quick) ccs.resize(1);
   for (const Cc& cc : ccs) {
     if (!have_program(cc.compiler)) continue;
-    codegen::Options o;
+    codegen::Options o = options();
     o.shape = cc.shape;
     std::string src = codegen::c_source(one, o);
     std::string stem = std::string("eval_") + cc.compiler +
                        (cc.shape == codegen::CodeShape::folded_constants ? "_k" : "_t") + cc.flags[2];
-    SourceCompile sc = compile_c(src, cc.compiler, cc.flags, stem);
+    const std::string flags = cc.flags + compiler_feature_flags(config.features);
+    SourceCompile sc = compile_c(src, cc.compiler, flags, stem);
     if (!sc.ok) continue;
     CModule cm = load_c(sc.so);
     if (!cm.kernels) continue;
@@ -186,7 +246,7 @@ void ghost_table(const Peak& peak, bool quick) {
     const void* table = cm.tables[0];
     double ns = ns_per_ray([&] { fn(b.in.data(), b.out.data(), kBatch, table); });
     std::string name = std::string("C ") + (cc.shape == codegen::CodeShape::folded_constants ? "constants" : "tables") +
-                       " float, " + cc.compiler + " " + cc.flags;
+                       " float, " + cc.compiler + " " + flags;
     row(name.c_str(), 0, 256, ns, flops_ref, peak, limit8);
     dlclose(cm.handle);
   }
@@ -200,8 +260,12 @@ void family_table(const Peak& peak) {
   std::printf(
       "| lanes | entry | block monomials | ns per ray per path | Mrays·paths/s/core | FLOPs/ray/path | of FMA peak |\n|---|---|---|---|---|---|---|\n");
   for (unsigned w : {8u, 16u}) {
+    if (w >= 16 && !config.zmm) {
+      std::printf("| 16 | skipped: the target has no AVX-512 ||||||\n");
+      continue;
+    }
     for (unsigned block : {0u, 16u, 24u, 64u}) {
-      codegen::Options o;
+      codegen::Options o = options();
       o.vector_width = w;
       o.block_monomials = block ? block : 16;
       runtime::Module m = codegen::compile_jit(ghosts, o);
@@ -236,8 +300,9 @@ void image_table(const Peak& peak) {
       "| degree | terms | monomials | FLOPs/ray | JIT lanes | JIT ns/ray | of FMA peak | interpreted ns/ray | speed-up |\n|---|---|---|---|---|---|---|---|---|\n");
   for (int degree : {3, 5, 7}) {
     std::vector<poly::PolySystem> one{testing::optics_system({6, degree, 9}, 99, "image")};
-    codegen::Options o;
+    codegen::Options o = options();
     runtime::Module m = codegen::compile_jit(one, o);
+    emit_asm(one, o, "image_degree" + std::to_string(degree));
     const polyc_path& path = m.paths()[0];
     Buffers b(one[0], false);
     double ns = ns_per_ray([&] { path.eval(b.in.data(), b.out.data(), kBatch, path.table); });
@@ -272,7 +337,7 @@ void lens_table(const Peak& peak) {
       po.scene.vary_wavelength = true;
       const driver::Compilation model = driver::compile(
           frontend::load_lens(std::string(POLYC_SOURCE_DIR) + "/lenses/" + name + ".lens"), po);
-      codegen::Options o;
+      codegen::Options o = options();
       runtime::Module m = codegen::compile_jit(model.systems, o);
       // The image path, the first ghost and one from the middle.
       std::vector<std::size_t> picks{0, 1, model.systems.size() / 2};
@@ -314,16 +379,60 @@ void lens_table(const Peak& peak) {
 } // namespace
 
 int main(int argc, char** argv) {
-  bool quick = argc > 1 && std::strcmp(argv[1], "--quick") == 0;
-  Peak peak{fma_per_ns_ymm(), fma_per_ns_zmm()};
-  std::printf("FMA peak of one core: %.2f ymm FMA/ns (%.1f float GFLOP/s), %.2f zmm FMA/ns (%.1f float GFLOP/s)\n",
-              peak.ymm, peak.ymm * 16, peak.zmm, peak.zmm * 32);
-  std::printf("target: %s\n", codegen::describe_target(codegen::Options{}).substr(0, 60).c_str());
-  ghost_table(peak, quick);
+  bool quick = false;
+  std::string section;
+  for (int a = 1; a < argc; ++a) {
+    std::string arg = argv[a];
+    auto value = [&]() -> std::string {
+      if (a + 1 >= argc) {
+        std::fprintf(stderr, "bench_eval: %s needs a value\n", arg.c_str());
+        std::exit(2);
+      }
+      return argv[++a];
+    };
+    if (arg == "--quick") quick = true;
+    else if (arg == "--features") config.features = value();
+    else if (arg == "--emit-asm") config.asm_dir = value();
+    else if (arg == "--section") section = value();
+    else {
+      std::fprintf(stderr,
+                   "bench_eval: unknown argument '%s'\nusage: bench_eval [--quick] [--features +avx2,-avx512f] "
+                   "[--section ghost|family|image|lens] [--emit-asm DIR]\n",
+                   arg.c_str());
+      return 2;
+    }
+  }
+  if (section != "" && section != "ghost" && section != "family" && section != "image" && section != "lens") {
+    std::fprintf(stderr, "bench_eval: --section is one of ghost, family, image, lens (got '%s')\n", section.c_str());
+    return 2;
+  }
+  std::string target;
+  try {
+    target = codegen::describe_target(options());
+    config.zmm = codegen::resolve_vector_width(options()) >= 16;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "bench_eval: --features '%s': %s\n", config.features.c_str(), e.what());
+    return 2;
+  }
+  // The zmm loop runs only where the host has AVX-512 and the features keep it.
+  Peak peak{fma_per_ns_ymm(), config.zmm ? fma_per_ns_zmm() : 0.0};
+  std::printf("CPU: %s\n", cpu_model().c_str());
+  std::printf("target: %s, %u vector registers; features changed by --features: %s\n",
+              target.substr(0, target.find(' ')).c_str(), codegen::vector_registers(options()),
+              config.features.empty() ? "none" : config.features.c_str());
+  std::printf("LLVM features: %s\n", target.substr(target.find(' ') + 1).c_str());
+  if (config.zmm)
+    std::printf("FMA peak of one core: %.2f ymm FMA/ns (%.1f float GFLOP/s), %.2f zmm FMA/ns (%.1f float GFLOP/s)\n",
+                peak.ymm, peak.ymm * 16, peak.zmm, peak.zmm * 32);
+  else
+    std::printf("FMA peak of one core: %.2f ymm FMA/ns (%.1f float GFLOP/s); no AVX-512 on this target: 512-bit rows "
+                "skipped\n",
+                peak.ymm, peak.ymm * 16);
+  if (section.empty() || section == "ghost") ghost_table(peak, quick);
   if (!quick) {
-    family_table(peak);
-    image_table(peak);
-    lens_table(peak);
+    if (section.empty() || section == "family") family_table(peak);
+    if (section.empty() || section == "image") image_table(peak);
+    if (section.empty() || section == "lens") lens_table(peak);
   }
   return 0;
 }

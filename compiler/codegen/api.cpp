@@ -16,6 +16,8 @@ std::string describe_plan(std::span<const poly::PolySystem> systems, const Optio
 
 unsigned resolve_vector_width(const Options& options) { return resolve_target(options).vector_width; }
 
+unsigned vector_registers(const Options& options) { return resolve_target(options).description.vector_registers; }
+
 std::string describe_target(const Options& options) {
   ResolvedTarget t = resolve_target(options);
   return t.cpu + " " + t.features;

@@ -97,6 +97,9 @@ std::string c_header(std::span<const poly::PolySystem> systems, const Options& o
 
 // The vector width compile_jit would choose for these options on this host.
 unsigned resolve_vector_width(const Options& options);
+// The architectural vector registers the code generator shapes kernels for (AVX-512: 32; AVX2,
+// SSE: 16).
+unsigned vector_registers(const Options& options);
 // "znver3 +avx2,+fma,..." as the code generator sees the target.
 std::string describe_target(const Options& options);
 

@@ -268,3 +268,40 @@ TEST_CASE("many paths on the same rays: eval_paths equals path-by-path evaluatio
     }
   }
 }
+
+TEST_CASE("16-register targets: the table broadcast into vectors per call agrees with the reference",
+          "[codegen][jit][avx2]") {
+  // -avx512f gives the AVX2 code (16 ymm registers, no broadcast operands) on any x86 host with
+  // AVX2, so the shape is tested on AVX-512 machines too. Sizes: a small path, the 9-output
+  // ghost, a degree-4 image path near the 16 KiB limit, and slots far beyond 16 registers
+  // (12 outputs x 2 and 9 outputs x 4 accumulators).
+  struct Case {
+    SyntheticShape shape;
+    unsigned accumulators;
+    int paths;
+  };
+  const Case cases[] = {
+      {{4, 2, 3}, 0, 2}, {{5, 3, 9}, 0, 3}, {{6, 4, 9}, 0, 1}, {{5, 3, 12}, 2, 2}, {{5, 3, 9}, 4, 2},
+  };
+  for (const Case& c : cases) {
+    auto systems = testing::ghost_family(c.paths, c.shape, 31 + c.shape.outputs);
+    for (Precision p : {Precision::f32, Precision::f64}) {
+      Options o = options(p);
+      o.features = "+avx2,+fma,-avx512f";
+      o.accumulators = c.accumulators;
+      INFO("inputs " << c.shape.inputs << ", degree " << c.shape.degree << ", outputs " << c.shape.outputs
+                     << ", accumulators " << c.accumulators << (p == Precision::f64 ? ", double" : ", float"));
+      const std::string plan = describe_plan(systems, o);
+      CHECK(plan.find("16 vector registers") != std::string::npos);
+      CHECK(plan.find("table broadcast into vectors per call") != std::string::npos);
+      if (!__builtin_cpu_supports("avx2") || !__builtin_cpu_supports("fma")) continue; // cannot run here
+      if (p == Precision::f64) {
+        CHECK(check_module<double>(systems, o).worst < 1e-12);
+      } else {
+        auto f = check_module<float>(systems, o);
+        CHECK(f.worst_ulps <= 1.0);
+        CHECK(f.rms_ulps < 2.0);
+      }
+    }
+  }
+}
