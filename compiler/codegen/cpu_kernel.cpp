@@ -3,6 +3,9 @@
 #include "compiler/codegen/cpu_kernel.h"
 
 #include <llvm/IR/Constants.h>
+#include <llvm/IR/GlobalVariable.h>
+
+#include <functional>
 
 namespace polyc::codegen {
 
@@ -57,6 +60,214 @@ std::size_t table_entries(const KernelSpec& k) {
   return 2 * static_cast<std::size_t>(k.pattern.num_inputs) + k.pattern.num_terms();
 }
 
+unsigned function_ops(const TargetDescription& t, unsigned max_function_ops) {
+  // A multiply-add costs 2 operations: 1000 operations hold at most 500 terms, 16 KiB of vectors.
+  return !t.broadcast_operands && t.vector_width > 1 ? std::min(max_function_ops, 1000u) : max_function_ops;
+}
+
+bool tiles_chunks(const TargetDescription& t, const KernelSpec& k, std::size_t num_chunks) {
+  return !t.broadcast_operands && !k.folded && t.vector_width > 1 && num_chunks > 1;
+}
+
+namespace {
+
+// The tiled form of a chunked kernel: per tile of kTileVectors full vectors, normalize all, then
+// each chunk's coefficients broadcast once into `vectors` and the chunk run on every vector of the
+// tile (its code and coefficients stay hot in the op cache and L1), then the sums stored. The last
+// partial vector goes through the kernel itself on zero-padded staging buffers.
+void emit_tiled_kernel(llvm::Function* f, const TargetDescription& t, const KernelSpec& k, const KernelBody& body,
+                       const std::vector<NodeRange>& chunks) {
+  llvm::Module& m = *f->getParent();
+  llvm::LLVMContext& ctx = m.getContext();
+  const unsigned W = t.vector_width;
+  const int n_in = k.pattern.num_inputs;
+  const int n_out = static_cast<int>(k.pattern.outputs.size());
+  const std::size_t n_slots = body.num_accumulator_slots();
+  llvm::Type* T = scalar_type(ctx, t.precision);
+  llvm::Type* lane = lane_type(ctx, t);
+  llvm::Type* ptr = llvm::PointerType::get(ctx, 0);
+  llvm::Type* i64 = llvm::Type::getInt64Ty(ctx);
+  llvm::Type* i32 = llvm::Type::getInt32Ty(ctx);
+  const llvm::Align elem_align(scalar_bytes(t.precision));
+  const llvm::Align lane_align(scalar_bytes(t.precision) * W);
+  llvm::Value* inputs = f->getArg(0);
+  llvm::Value* outputs = f->getArg(1);
+  llvm::Value* count = f->getArg(2);
+  llvm::Value* table_arg = f->getArg(3);
+
+  auto block = [&](const std::string& name) { return llvm::BasicBlock::Create(ctx, name, f); };
+  llvm::IRBuilder<> b(block("entry"));
+  std::vector<llvm::Value*> in_ptr, out_ptr;
+  for (int i = 0; i < n_in; ++i)
+    in_ptr.push_back(b.CreateAlignedLoad(ptr, b.CreateConstInBoundsGEP1_64(ptr, inputs, i), llvm::Align(8)));
+  for (int o = 0; o < n_out; ++o)
+    out_ptr.push_back(b.CreateAlignedLoad(ptr, b.CreateConstInBoundsGEP1_64(ptr, outputs, o), llvm::Align(8)));
+  auto stack = [&](llvm::Type* type, std::size_t n, const char* name, llvm::Align align) {
+    llvm::AllocaInst* a = b.CreateAlloca(type, b.getInt32(static_cast<unsigned>(n)), name);
+    a->setAlignment(align);
+    return a;
+  };
+  std::vector<std::vector<std::size_t>> terms;
+  std::size_t most = 1;
+  for (const NodeRange& r : chunks) {
+    terms.push_back(body.chunk_terms(r));
+    most = std::max(most, terms.back().size());
+  }
+  llvm::Value* u_mem = stack(lane, kTileVectors * n_in, "u.tile", lane_align);
+  llvm::Value* slot_mem = stack(lane, kTileVectors * n_slots, "acc.tile", lane_align);
+  llvm::Value* vectors = stack(lane, most, "chunk.vectors", lane_align);
+  TableCoefficients table(t, table_arg);
+  std::vector<llvm::Value*> header;
+  for (int i = 0; i < 2 * n_in; ++i) header.push_back(table.get(b, i));
+  PrefetchedHeader source(header, table);
+  llvm::Value* full = b.CreateAnd(count, b.getInt64(~static_cast<std::uint64_t>(W - 1)), "full");
+  llvm::BasicBlock* entry = b.GetInsertBlock();
+  llvm::BasicBlock* tile = block("tile");
+  llvm::BasicBlock* after = block("tiles.done");
+  b.CreateCondBr(b.CreateICmpEQ(full, b.getInt64(0)), after, tile);
+
+  // A loop v = 0 .. nv over the vectors of the tile; `emit` fills its body.
+  llvm::Value* nv = nullptr;
+  auto vector_loop = [&](const std::string& name, const std::function<void(llvm::Value*)>& emit) {
+    llvm::BasicBlock* pre = b.GetInsertBlock();
+    llvm::BasicBlock* loop = block(name);
+    b.CreateBr(loop);
+    b.SetInsertPoint(loop);
+    llvm::PHINode* v = b.CreatePHI(i64, 2, "v");
+    v->addIncoming(b.getInt64(0), pre);
+    emit(v);
+    llvm::Value* v1 = b.CreateAdd(v, b.getInt64(1));
+    v->addIncoming(v1, b.GetInsertBlock());
+    llvm::BasicBlock* done = block(name + ".done");
+    b.CreateCondBr(b.CreateICmpULT(v1, nv), loop, done);
+    b.SetInsertPoint(done);
+  };
+
+  b.SetInsertPoint(tile);
+  llvm::PHINode* base = b.CreatePHI(i64, 2, "base");
+  base->addIncoming(b.getInt64(0), entry);
+  llvm::Value* left = b.CreateUDiv(b.CreateSub(full, base), b.getInt64(W));
+  nv = b.CreateSelect(b.CreateICmpULT(left, b.getInt64(kTileVectors)), left, b.getInt64(kTileVectors), "nv");
+  auto ray = [&](llvm::Value* v) { return b.CreateAdd(base, b.CreateMul(v, b.getInt64(W))); };
+  vector_loop("normalize", [&](llvm::Value* v) {
+    llvm::Value* r = ray(v);
+    std::vector<llvm::Value*> physical;
+    for (int i = 0; i < n_in; ++i)
+      physical.push_back(b.CreateAlignedLoad(lane, b.CreateInBoundsGEP(T, in_ptr[i], r), elem_align));
+    std::vector<llvm::Value*> u = body.normalize(b, physical, source);
+    llvm::Value* u_v = b.CreateInBoundsGEP(lane, u_mem, b.CreateMul(v, b.getInt64(n_in)));
+    for (int i = 0; i < n_in; ++i) b.CreateAlignedStore(u[i], b.CreateConstInBoundsGEP1_64(lane, u_v, i), lane_align);
+    std::vector<llvm::Value*> slots = body.start(b, table);
+    llvm::Value* s_v = b.CreateInBoundsGEP(lane, slot_mem, b.CreateMul(v, b.getInt64(n_slots)));
+    for (std::size_t s = 0; s < n_slots; ++s)
+      b.CreateAlignedStore(slots[s], b.CreateConstInBoundsGEP1_64(lane, s_v, s), lane_align);
+  });
+  for (std::size_t c = 0; c < chunks.size(); ++c) {
+    // The chunk's coefficients, broadcast once for the tile (indices from a constant array).
+    std::vector<std::uint32_t> idx(terms[c].begin(), terms[c].end());
+    auto* data = llvm::ConstantDataArray::get(ctx, idx);
+    auto* index = new llvm::GlobalVariable(m, data->getType(), true, llvm::GlobalValue::PrivateLinkage, data,
+                                           chunk_symbol(k, c) + ".terms");
+    llvm::BasicBlock* pre = b.GetInsertBlock();
+    llvm::BasicBlock* expand = block("expand." + std::to_string(c));
+    b.CreateBr(expand);
+    b.SetInsertPoint(expand);
+    llvm::PHINode* j = b.CreatePHI(i64, 2, "j");
+    j->addIncoming(b.getInt64(0), pre);
+    llvm::Value* at = b.CreateZExt(b.CreateAlignedLoad(i32, b.CreateInBoundsGEP(i32, index, j), llvm::Align(4)), i64);
+    llvm::Value* coefficient = b.CreateAlignedLoad(T, b.CreateInBoundsGEP(T, table_arg, at), elem_align);
+    b.CreateAlignedStore(b.CreateVectorSplat(W, coefficient), b.CreateInBoundsGEP(lane, vectors, j), lane_align);
+    llvm::Value* j1 = b.CreateAdd(j, b.getInt64(1));
+    j->addIncoming(j1, expand);
+    llvm::BasicBlock* expanded = block("expand." + std::to_string(c) + ".done");
+    b.CreateCondBr(b.CreateICmpULT(j1, b.getInt64(idx.size())), expand, expanded);
+    b.SetInsertPoint(expanded);
+    llvm::Function* fn = body.declare_chunk_function(m, chunk_symbol(k, c));
+    vector_loop("chunk." + std::to_string(c), [&](llvm::Value* v) {
+      llvm::Value* u_v = b.CreateInBoundsGEP(lane, u_mem, b.CreateMul(v, b.getInt64(n_in)));
+      llvm::Value* s_v = b.CreateInBoundsGEP(lane, slot_mem, b.CreateMul(v, b.getInt64(n_slots)));
+      llvm::CallInst* call = b.CreateCall(fn, {u_v, s_v, vectors});
+      call->setCallingConv(fn->getCallingConv());
+    });
+  }
+  vector_loop("finish", [&](llvm::Value* v) {
+    llvm::Value* r = ray(v);
+    llvm::Value* s_v = b.CreateInBoundsGEP(lane, slot_mem, b.CreateMul(v, b.getInt64(n_slots)));
+    std::vector<llvm::Value*> slots;
+    for (std::size_t s = 0; s < n_slots; ++s)
+      slots.push_back(b.CreateAlignedLoad(lane, b.CreateConstInBoundsGEP1_64(lane, s_v, s), lane_align));
+    std::vector<llvm::Value*> results = body.finish(b, slots);
+    for (int o = 0; o < n_out; ++o) b.CreateAlignedStore(results[o], b.CreateInBoundsGEP(T, out_ptr[o], r), elem_align);
+  });
+  llvm::Value* next = b.CreateAdd(base, b.getInt64(static_cast<std::uint64_t>(kTileVectors) * W));
+  base->addIncoming(next, b.GetInsertBlock());
+  b.CreateCondBr(b.CreateICmpULT(next, full), tile, after);
+
+  // tiles.done: the count % W last rays, zero-padded, through this kernel with count = W.
+  b.SetInsertPoint(after);
+  llvm::Value* rem = b.CreateSub(count, full, "rem");
+  llvm::BasicBlock* tail = block("tail");
+  llvm::BasicBlock* exit = block("exit");
+  b.CreateCondBr(b.CreateICmpEQ(rem, b.getInt64(0)), exit, tail);
+  b.SetInsertPoint(tail);
+  {
+    // The staging allocas live in the entry block (static stack frame).
+    llvm::IRBuilder<> eb(&entry->front());
+    auto entry_stack = [&](llvm::Type* type, std::size_t n, const char* name, llvm::Align align) {
+      llvm::AllocaInst* a = eb.CreateAlloca(type, eb.getInt32(static_cast<unsigned>(n)), name);
+      a->setAlignment(align);
+      return a;
+    };
+    llvm::Value* in_stage = entry_stack(lane, n_in, "in.stage", lane_align);
+    llvm::Value* out_stage = entry_stack(lane, n_out, "out.stage", lane_align);
+    llvm::Value* in_list = entry_stack(ptr, n_in, "in.list", llvm::Align(8));
+    llvm::Value* out_list = entry_stack(ptr, n_out, "out.list", llvm::Align(8));
+    for (int i = 0; i < n_in; ++i) {
+      llvm::Value* buf = b.CreateConstInBoundsGEP1_64(lane, in_stage, i);
+      b.CreateAlignedStore(llvm::ConstantFP::get(lane, 0.0), buf, lane_align);
+      b.CreateAlignedStore(buf, b.CreateConstInBoundsGEP1_64(ptr, in_list, i), llvm::Align(8));
+    }
+    for (int o = 0; o < n_out; ++o)
+      b.CreateAlignedStore(b.CreateConstInBoundsGEP1_64(lane, out_stage, o),
+                           b.CreateConstInBoundsGEP1_64(ptr, out_list, o), llvm::Align(8));
+    auto copy = [&](const std::string& name, const std::function<void(llvm::Value*)>& emit) {
+      llvm::BasicBlock* pre = b.GetInsertBlock();
+      llvm::BasicBlock* loop = block(name);
+      b.CreateBr(loop);
+      b.SetInsertPoint(loop);
+      llvm::PHINode* j = b.CreatePHI(i64, 2, "j");
+      j->addIncoming(b.getInt64(0), pre);
+      emit(j);
+      llvm::Value* j1 = b.CreateAdd(j, b.getInt64(1));
+      j->addIncoming(j1, loop);
+      llvm::BasicBlock* done = block(name + ".done");
+      b.CreateCondBr(b.CreateICmpULT(j1, rem), loop, done);
+      b.SetInsertPoint(done);
+    };
+    copy("tail.in", [&](llvm::Value* j) {
+      llvm::Value* r = b.CreateAdd(full, j);
+      for (int i = 0; i < n_in; ++i) {
+        llvm::Value* v = b.CreateAlignedLoad(T, b.CreateInBoundsGEP(T, in_ptr[i], r), elem_align);
+        llvm::Value* buf = b.CreateConstInBoundsGEP1_64(lane, in_stage, i);
+        b.CreateAlignedStore(v, b.CreateInBoundsGEP(T, buf, j), elem_align);
+      }
+    });
+    b.CreateCall(f, {in_list, out_list, b.getInt64(W), table_arg});
+    copy("tail.out", [&](llvm::Value* j) {
+      llvm::Value* r = b.CreateAdd(full, j);
+      for (int o = 0; o < n_out; ++o) {
+        llvm::Value* buf = b.CreateConstInBoundsGEP1_64(lane, out_stage, o);
+        llvm::Value* v = b.CreateAlignedLoad(T, b.CreateInBoundsGEP(T, buf, j), elem_align);
+        b.CreateAlignedStore(v, b.CreateInBoundsGEP(T, out_ptr[o], r), elem_align);
+      }
+    });
+    b.CreateBr(exit);
+  }
+  b.SetInsertPoint(exit);
+  b.CreateRetVoid();
+}
+} // namespace
+
 bool expands_table(const TargetDescription& t, const KernelSpec& k, std::size_t num_chunks) {
   const std::size_t lane_bytes = scalar_bytes(t.precision) * std::max(1u, t.vector_width);
   return !t.broadcast_operands && !k.folded && t.vector_width > 1 && num_chunks <= 1 &&
@@ -67,6 +278,10 @@ llvm::Function* emit_cpu_kernel(llvm::Module& m, const TargetDescription& t, con
                                 const KernelBody& body, const std::vector<NodeRange>& chunks,
                                 std::span<const double> folded_table) {
   llvm::Function* f = declare_cpu_kernel(m, k);
+  if (tiles_chunks(t, k, chunks.size())) {
+    emit_tiled_kernel(f, t, k, body, chunks);
+    return f;
+  }
   llvm::LLVMContext& ctx = m.getContext();
   const unsigned W = std::max(1u, t.vector_width);
   const int n_in = k.pattern.num_inputs;

@@ -24,6 +24,14 @@ std::size_t table_entries(const KernelSpec& k);
 // broadcast memory operands, tables small enough to stay in L1, one function).
 bool expands_table(const TargetDescription& t, const KernelSpec& k, std::size_t num_chunks);
 
+// Whether a chunked kernel runs tiled (targets without broadcast memory operands): each chunk
+// over a tile of ray vectors with its coefficients broadcast once per tile.
+bool tiles_chunks(const TargetDescription& t, const KernelSpec& k, std::size_t num_chunks);
+constexpr unsigned kTileVectors = 16; // ray vectors per tile: their u and slots stay in L1 (~8 KiB)
+// Operations per chunk function on a target: tiled chunks keep their broadcast coefficients
+// within 16 KiB (about 500 terms); elsewhere `max_function_ops` as asked.
+unsigned function_ops(const TargetDescription& t, unsigned max_function_ops);
+
 // Declaration of a kernel entry in a module that only refers to it (the descriptor).
 llvm::Function* declare_cpu_kernel(llvm::Module& m, const KernelSpec& k);
 

@@ -259,8 +259,39 @@ llvm::Function* KernelBody::declare_chunk_function(llvm::Module& m, const std::s
   return f;
 }
 
+std::vector<std::size_t> KernelBody::chunk_terms(NodeRange range) const {
+  const auto& nodes = kernel_.tree.nodes();
+  const auto& order = kernel_.tree.depth_first();
+  const std::size_t header = 2 * static_cast<std::size_t>(kernel_.pattern.num_inputs);
+  std::vector<std::size_t> terms;
+  for (std::size_t k = range.first; k < range.second; ++k)
+    if (order[k] != 0)
+      for (const MonomialNode::Use& use : nodes[order[k]].uses) terms.push_back(header + use.term);
+  return terms;
+}
+
+namespace {
+// A chunk's coefficients as vectors, numbered in the order the chunk reads them.
+class ChunkVectors final : public CoefficientSource {
+public:
+  ChunkVectors(llvm::Type* lane, llvm::Value* vectors, llvm::Align align, const std::vector<std::size_t>& terms)
+      : lane_(lane), vectors_(vectors), align_(align) {
+    for (std::size_t j = 0; j < terms.size(); ++j) position_.emplace(terms[j], j);
+  }
+  llvm::Value* get(llvm::IRBuilder<>& b, std::size_t index) override {
+    return b.CreateAlignedLoad(lane_, b.CreateConstInBoundsGEP1_64(lane_, vectors_, position_.at(index)), align_);
+  }
+
+private:
+  llvm::Type* lane_;
+  llvm::Value* vectors_;
+  llvm::Align align_;
+  std::unordered_map<std::size_t, std::size_t> position_;
+};
+} // namespace
+
 llvm::Function* KernelBody::emit_chunk_function(llvm::Module& m, const std::string& name, NodeRange range,
-                                                std::span<const double> folded_table) const {
+                                                std::span<const double> folded_table, bool expanded_table) const {
   llvm::Function* f = declare_chunk_function(m, name);
   llvm::LLVMContext& ctx = m.getContext();
   llvm::IRBuilder<> b(llvm::BasicBlock::Create(ctx, "entry", f));
@@ -275,7 +306,10 @@ llvm::Function* KernelBody::emit_chunk_function(llvm::Module& m, const std::stri
     slots.push_back(b.CreateAlignedLoad(lane, b.CreateConstInBoundsGEP1_64(lane, slot_mem, s), align));
   TableCoefficients table(target_, f->getArg(2));
   FoldedCoefficients folded(target_, folded_table);
-  CoefficientSource& c = kernel_.folded ? static_cast<CoefficientSource&>(folded) : table;
+  ChunkVectors vectors(lane, f->getArg(2), align, expanded_table ? chunk_terms(range) : std::vector<std::size_t>{});
+  CoefficientSource& c = kernel_.folded   ? static_cast<CoefficientSource&>(folded)
+                         : expanded_table ? static_cast<CoefficientSource&>(vectors)
+                                          : table;
   accumulate(b, u, range, c, slots);
   for (std::size_t s = 0; s < slots.size(); ++s)
     b.CreateAlignedStore(slots[s], b.CreateConstInBoundsGEP1_64(lane, slot_mem, s), align);

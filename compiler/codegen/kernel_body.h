@@ -100,8 +100,12 @@ public:
 
   // A chunk as its own function: void name(ptr u, ptr slots, ptr table), reading the normalized
   // inputs and the slots from memory and storing the slots back. Internal calling convention.
+  // With `expanded_table` the third argument points to the chunk's coefficients as vectors, in
+  // the order of chunk_terms(range) (the tiled CPU kernel broadcasts them once per tile).
   llvm::Function* emit_chunk_function(llvm::Module& m, const std::string& name, NodeRange range,
-                                      std::span<const double> folded_table) const;
+                                      std::span<const double> folded_table, bool expanded_table = false) const;
+  // Table indices of the terms of `range`, in the order accumulate() reads them.
+  std::vector<std::size_t> chunk_terms(NodeRange range) const;
   // The declaration (or definition) of a chunk function in `m`, for callers in other modules.
   llvm::Function* declare_chunk_function(llvm::Module& m, const std::string& name) const;
 

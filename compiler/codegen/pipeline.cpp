@@ -166,10 +166,15 @@ std::string Pipeline::describe_plan() const {
                      std::to_string(target_.description.vector_registers) + " vector registers\n" + to_text(plan_);
   for (const KernelSpec& k : plan_.kernels) {
     const KernelBody body(target_.description, k, k.accumulators);
-    const std::size_t functions = body.chunks(options_.max_function_ops).size();
+    const std::size_t functions = body.chunks(function_ops(target_.description, options_.max_function_ops)).size();
     text += "; " + k.name + ": " + std::to_string(functions) + (functions == 1 ? " function" : " functions") +
             (k.multi_path ? " and a many-paths entry" : "") +
-            (expands_table(target_.description, k, functions) ? ", table broadcast into vectors per call" : "") + "\n";
+            (expands_table(target_.description, k, functions) ? ", table broadcast into vectors per call" : "") +
+            (tiles_chunks(target_.description, k, functions)
+                 ? ", tiled: each function over " + std::to_string(kTileVectors) +
+                       " ray vectors, its coefficients broadcast per tile"
+                 : "") +
+            "\n";
   }
   return text;
 }
@@ -189,7 +194,8 @@ std::vector<Pipeline::Item> Pipeline::items(bool typed_tables) const {
       {systems_.size() * 4 + 16, [this, info](llvm::Module& m) { emit_descriptor(m, systems_, plan_, info); }});
   for (const KernelSpec& k : plan_.kernels) {
     KernelBody body(t, k, k.accumulators);
-    std::vector<NodeRange> chunks = body.chunks(options_.max_function_ops);
+    std::vector<NodeRange> chunks = body.chunks(function_ops(t, options_.max_function_ops));
+    const bool tiled = tiles_chunks(t, k, chunks.size());
     std::span<const double> folded;
     if (k.folded) folded = plan_.paths[k.paths.front()].table;
     std::size_t body_cost = k.tree.multiplies() + 2 * k.pattern.num_terms();
@@ -206,9 +212,9 @@ std::vector<Pipeline::Item> Pipeline::items(bool typed_tables) const {
                        }});
     if (chunks.size() > 1)
       for (std::size_t c = 0; c < chunks.size(); ++c)
-        items.push_back({body_cost / chunks.size() + 8, [&k, t, c, chunks, folded](llvm::Module& m) {
+        items.push_back({body_cost / chunks.size() + 8, [&k, t, c, chunks, folded, tiled](llvm::Module& m) {
                            KernelBody b(t, k, k.accumulators);
-                           b.emit_chunk_function(m, chunk_symbol(k, c), chunks[c], folded);
+                           b.emit_chunk_function(m, chunk_symbol(k, c), chunks[c], folded, tiled);
                          }});
   }
   return items;

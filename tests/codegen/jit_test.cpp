@@ -269,20 +269,24 @@ TEST_CASE("many paths on the same rays: eval_paths equals path-by-path evaluatio
   }
 }
 
-TEST_CASE("16-register targets: the table broadcast into vectors per call agrees with the reference",
-          "[codegen][jit][avx2]") {
+TEST_CASE("16-register targets: broadcast tables and tiled chunks agree with the reference", "[codegen][jit][avx2]") {
   // -avx512f gives the AVX2 code (16 ymm registers, no broadcast operands) on any x86 host with
-  // AVX2, so the shape is tested on AVX-512 machines too. Sizes: a small path, the 9-output
-  // ghost, a degree-4 image path near the 16 KiB limit, and slots far beyond 16 registers
-  // (12 outputs x 2 and 9 outputs x 4 accumulators).
+  // AVX2, so these shapes are tested on AVX-512 machines too. Sizes: a small path, the 9-output
+  // ghost, slots far beyond 16 registers (12 outputs x 2 and 9 outputs x 4 accumulators), and
+  // image paths of degree 4 and 5 (chunked, so tiled).
   struct Case {
     SyntheticShape shape;
     unsigned accumulators;
     int paths;
+    const char* shape_line;
   };
+  const char* broadcast = "table broadcast into vectors per call";
+  const char* tiled = "tiled: each function over 16 ray vectors";
   const Case cases[] = {
-      {{4, 2, 3}, 0, 2}, {{5, 3, 9}, 0, 3}, {{6, 4, 9}, 0, 1}, {{5, 3, 12}, 2, 2}, {{5, 3, 9}, 4, 2},
+      {{4, 2, 3}, 0, 2, broadcast}, {{5, 3, 9}, 0, 3, broadcast}, {{5, 3, 12}, 2, 2, broadcast},
+      {{5, 3, 9}, 4, 2, broadcast}, {{6, 4, 9}, 0, 1, tiled},     {{6, 5, 9}, 0, 1, tiled},
   };
+  const bool runs_here = __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
   for (const Case& c : cases) {
     auto systems = testing::ghost_family(c.paths, c.shape, 31 + c.shape.outputs);
     for (Precision p : {Precision::f32, Precision::f64}) {
@@ -293,8 +297,8 @@ TEST_CASE("16-register targets: the table broadcast into vectors per call agrees
                      << ", accumulators " << c.accumulators << (p == Precision::f64 ? ", double" : ", float"));
       const std::string plan = describe_plan(systems, o);
       CHECK(plan.find("16 vector registers") != std::string::npos);
-      CHECK(plan.find("table broadcast into vectors per call") != std::string::npos);
-      if (!__builtin_cpu_supports("avx2") || !__builtin_cpu_supports("fma")) continue; // cannot run here
+      CHECK(plan.find(c.shape_line) != std::string::npos);
+      if (!runs_here) continue; // AVX2 code cannot run on this host; the plan is still checked
       if (p == Precision::f64) {
         CHECK(check_module<double>(systems, o).worst < 1e-12);
       } else {
@@ -303,5 +307,18 @@ TEST_CASE("16-register targets: the table broadcast into vectors per call agrees
         CHECK(f.rms_ulps < 2.0);
       }
     }
+  }
+  if (!runs_here) return;
+  // Tiled kernels: counts around the vector width and the tile (16 vectors), the tail staged.
+  auto image = std::vector{testing::optics_system({6, 5, 9}, 7, "image")};
+  Options o = options(Precision::f64);
+  o.features = "+avx2,+fma,-avx512f";
+  runtime::Module m = compile_jit(image, o);
+  const std::size_t w = m.info().vector_width;
+  for (std::size_t n : {std::size_t{0}, std::size_t{1}, w - 1, w, 16 * w, 16 * w + 1, 33 * w + 3}) {
+    INFO("count " << n);
+    auto rays = testing::random_rays(image[0], n, n + 5);
+    auto got = testing::run_path<double>(m, m.paths()[0], rays); // throws on writes past n
+    CHECK(testing::compare<double>(image[0], rays, got).worst < 1e-12);
   }
 }
