@@ -2,7 +2,7 @@
 // shapes, float and double, 256- and 512-bit vectors), the interpreted reference and the C
 // "source path" (clang-15 / gcc), with FLOPs per ray and the fraction of the measured FMA peak.
 //   bench_eval [--quick] [--features +avx2,-avx512f] [--section ghost|family|image|lens]
-//              [--emit-asm DIR]
+//              [--accumulators N] [--emit-asm DIR]
 // prints Markdown tables (docs/BENCHMARKS.md, codegen section) for the host CPU with the given
 // LLVM feature changes (the C rows get the same changes as -m/-mno- flags); 512-bit rows only
 // where the target has AVX-512. --emit-asm writes the assembly of the measured kernels.
@@ -31,15 +31,17 @@ constexpr std::size_t kBatch = 1024; // rays per call: inputs and outputs stay i
 // What the command line chose: every JIT row is compiled with these features, every C row with
 // the same as compiler flags.
 struct Config {
-  std::string features; // LLVM's "+avx2,-avx512f" on top of the host's
-  std::string asm_dir;  // where --emit-asm writes the kernels' assembly (empty: nowhere)
-  bool zmm = false;     // the target has 512-bit vectors (AVX-512F after the feature changes)
+  std::string features;      // LLVM's "+avx2,-avx512f" on top of the host's
+  std::string asm_dir;       // where --emit-asm writes the kernels' assembly (empty: nowhere)
+  unsigned accumulators = 0; // --accumulators: partial sums per output (0: the code generator's)
+  bool zmm = false;          // the target has 512-bit vectors (AVX-512F after the feature changes)
 };
 Config config;
 
 codegen::Options options() {
   codegen::Options o;
   o.features = config.features;
+  o.accumulators = config.accumulators;
   return o;
 }
 
@@ -394,10 +396,11 @@ int main(int argc, char** argv) {
     else if (arg == "--features") config.features = value();
     else if (arg == "--emit-asm") config.asm_dir = value();
     else if (arg == "--section") section = value();
+    else if (arg == "--accumulators") config.accumulators = static_cast<unsigned>(std::atoi(value().c_str()));
     else {
       std::fprintf(stderr,
                    "bench_eval: unknown argument '%s'\nusage: bench_eval [--quick] [--features +avx2,-avx512f] "
-                   "[--section ghost|family|image|lens] [--emit-asm DIR]\n",
+                   "[--section ghost|family|image|lens] [--accumulators N] [--emit-asm DIR]\n",
                    arg.c_str());
       return 2;
     }

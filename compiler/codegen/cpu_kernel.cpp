@@ -515,7 +515,25 @@ llvm::Function* emit_cpu_paths_kernel(llvm::Module& m, const TargetDescription& 
   TableCoefficients first(t, table0);
   std::vector<llvm::Value*> header;
   for (int i = 0; i < 2 * n_in; ++i) header.push_back(first.get(b, i));
-  llvm::Value* full = b.CreateAnd(count, b.getInt64(~static_cast<std::uint64_t>(W - 1)), "full");
+  std::vector<NodeRange> blocks = body.monomial_blocks(block_monomials);
+  // 16-register targets without broadcast operands: two ray vectors per step, so that each
+  // coefficient broadcast feeds two multiply-adds, the outputs in groups whose accumulators for
+  // both vectors fit the registers (monomials are reloaded from the stack either way).
+  const bool paired = !t.broadcast_operands && W > 1 && blocks.size() == 1;
+  const unsigned step = paired ? 2 * W : W;
+  std::vector<std::vector<bool>> groups;
+  if (paired) {
+    const unsigned per_group = std::max(1u, (t.vector_registers - 2) /
+                                                (2 * std::max(1u, body.accumulators()))); // 2: coefficient, spare
+    const unsigned n_groups = (static_cast<unsigned>(n_out) + per_group - 1) / per_group;
+    // Outputs dealt round robin (x-like and y-like outputs alternate: measured 83 % of the FMA
+    // peak against 79 % for contiguous groups, 861 ghosts on Zen 3).
+    for (unsigned g = 0; g < n_groups; ++g) {
+      groups.emplace_back(n_out, false);
+      for (int o = 0; o < n_out; ++o) groups.back()[o] = static_cast<unsigned>(o) % n_groups == g;
+    }
+  }
+  llvm::Value* full = b.CreateAnd(count, b.getInt64(~static_cast<std::uint64_t>(step - 1)), "full");
   auto* exit = llvm::BasicBlock::Create(ctx, "exit", f);
   b.CreateCondBr(b.CreateICmpEQ(num_paths, b.getInt64(0)), exit, check);
   auto* tail = llvm::BasicBlock::Create(ctx, "tail", f);
@@ -531,7 +549,46 @@ llvm::Function* emit_cpu_paths_kernel(llvm::Module& m, const TargetDescription& 
     physical.push_back(b.CreateAlignedLoad(lane, b.CreateInBoundsGEP(T, in_ptr[v], i), elem_align));
   PrefetchedHeader norm(header, first);
   std::vector<llvm::Value*> u = body.normalize(b, physical, norm);
-  std::vector<NodeRange> blocks = body.monomial_blocks(block_monomials);
+  if (paired) {
+    llvm::Value* i_b = b.CreateAdd(i, b.getInt64(W));
+    std::vector<llvm::Value*> physical_b;
+    for (int v = 0; v < n_in; ++v)
+      physical_b.push_back(b.CreateAlignedLoad(lane, b.CreateInBoundsGEP(T, in_ptr[v], i_b), elem_align));
+    std::vector<llvm::Value*> u_b = body.normalize(b, physical_b, norm);
+    KernelBody::MonomialValues values = body.monomials(b, u, blocks[0]);
+    KernelBody::MonomialValues values_b = body.monomials(b, u_b, blocks[0]);
+    llvm::BasicBlock* pre = b.GetInsertBlock();
+    auto* loop = llvm::BasicBlock::Create(ctx, "paths.pair", f, tail);
+    b.CreateBr(loop);
+    b.SetInsertPoint(loop);
+    llvm::PHINode* p = b.CreatePHI(i64, 2, "p");
+    p->addIncoming(b.getInt64(0), pre);
+    llvm::Value* table = b.CreateAlignedLoad(ptr, b.CreateInBoundsGEP(ptr, tables, p), llvm::Align(8));
+    TableCoefficients terms(t, table);
+    llvm::Value* out_base = b.CreateInBoundsGEP(ptr, outputs, b.CreateMul(p, b.getInt64(n_out)));
+    const std::size_t header_entries = 2 * static_cast<std::size_t>(n_in);
+    for (const std::vector<bool>& group : groups) {
+      std::vector<llvm::Value*> slots(body.num_accumulator_slots(), llvm::ConstantFP::get(lane, 0.0));
+      for (const MonomialNode::Use& use : k.tree.nodes()[0].uses)
+        if (group[use.output]) slots[use.output * body.accumulators()] = terms.get(b, header_entries + use.term);
+      std::vector<llvm::Value*> slots_b = slots;
+      body.accumulate_terms_pair(b, values, values_b, blocks[0], terms, group, slots, slots_b);
+      std::vector<llvm::Value*> results = body.finish(b, slots);
+      std::vector<llvm::Value*> results_b = body.finish(b, slots_b);
+      for (int o = 0; o < n_out; ++o) {
+        if (!group[o]) continue;
+        llvm::Value* op = b.CreateAlignedLoad(ptr, b.CreateConstInBoundsGEP1_64(ptr, out_base, o), llvm::Align(8));
+        b.CreateAlignedStore(results[o], b.CreateInBoundsGEP(T, op, i), elem_align);
+        b.CreateAlignedStore(results_b[o], b.CreateInBoundsGEP(T, op, i_b), elem_align);
+      }
+    }
+    llvm::Value* p_next = b.CreateAdd(p, b.getInt64(1));
+    p->addIncoming(p_next, b.GetInsertBlock());
+    auto* after = llvm::BasicBlock::Create(ctx, "paths.pair.done", f, tail);
+    b.CreateCondBr(b.CreateICmpULT(p_next, num_paths), loop, after);
+    b.SetInsertPoint(after);
+    blocks.clear(); // done: the per-block loops below are the other shape
+  }
   for (std::size_t bi = 0; bi < blocks.size(); ++bi) {
     KernelBody::MonomialValues values = body.monomials(b, u, blocks[bi]);
     std::vector<bool> touched = body.outputs_in(blocks[bi]);
@@ -569,7 +626,7 @@ llvm::Function* emit_cpu_paths_kernel(llvm::Module& m, const TargetDescription& 
     b.CreateCondBr(b.CreateICmpULT(p_next, num_paths), loop, after);
     b.SetInsertPoint(after);
   }
-  llvm::Value* i_next = b.CreateAdd(i, b.getInt64(W));
+  llvm::Value* i_next = b.CreateAdd(i, b.getInt64(step));
   i->addIncoming(i_next, b.GetInsertBlock());
   b.CreateCondBr(b.CreateICmpULT(i_next, full), ray, tail);
 

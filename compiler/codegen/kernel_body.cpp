@@ -153,6 +153,27 @@ void KernelBody::accumulate_terms(llvm::IRBuilder<>& b, const MonomialValues& va
   }
 }
 
+void KernelBody::accumulate_terms_pair(llvm::IRBuilder<>& b, const MonomialValues& values_a,
+                                       const MonomialValues& values_b, NodeRange range, CoefficientSource& c,
+                                       const std::vector<bool>& group, std::vector<llvm::Value*>& slots_a,
+                                       std::vector<llvm::Value*>& slots_b) const {
+  const auto& nodes = kernel_.tree.nodes();
+  const auto& order = kernel_.tree.depth_first();
+  const std::size_t header = 2 * static_cast<std::size_t>(kernel_.pattern.num_inputs);
+  std::vector<unsigned> next(kernel_.pattern.outputs.size(), 0);
+  for (std::size_t k = range.first; k < range.second; ++k) {
+    int id = order[k];
+    if (id == 0) continue;
+    for (const MonomialNode::Use& use : nodes[id].uses) {
+      if (!group[use.output]) continue;
+      std::size_t slot = use.output * accumulators_ + next[use.output]++ % accumulators_;
+      llvm::Value* coefficient = c.get(b, header + use.term);
+      slots_a[slot] = multiply_add(b, coefficient, values_a[id], slots_a[slot]);
+      slots_b[slot] = multiply_add(b, coefficient, values_b[id], slots_b[slot]);
+    }
+  }
+}
+
 std::vector<bool> KernelBody::outputs_in(NodeRange range) const {
   std::vector<bool> touched(kernel_.pattern.outputs.size(), false);
   const auto& order = kernel_.tree.depth_first();

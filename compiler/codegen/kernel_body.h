@@ -79,6 +79,11 @@ public:
   MonomialValues monomials(llvm::IRBuilder<>& b, std::span<llvm::Value* const> u, NodeRange range) const;
   void accumulate_terms(llvm::IRBuilder<>& b, const MonomialValues& values, NodeRange range, CoefficientSource& c,
                         std::vector<llvm::Value*>& slots) const;
+  // accumulate_terms on two ray vectors at once, for the outputs marked in `group` only: each
+  // coefficient is read once for both (one broadcast per two multiply-adds on AVX2).
+  void accumulate_terms_pair(llvm::IRBuilder<>& b, const MonomialValues& values_a, const MonomialValues& values_b,
+                             NodeRange range, CoefficientSource& c, const std::vector<bool>& group,
+                             std::vector<llvm::Value*>& slots_a, std::vector<llvm::Value*>& slots_b) const;
   // Outputs that have a term in `range`.
   std::vector<bool> outputs_in(NodeRange range) const;
   // Depth-first ranges with at most `max_monomials` monomials each.
