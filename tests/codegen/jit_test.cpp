@@ -322,3 +322,38 @@ TEST_CASE("16-register targets: broadcast tables and tiled chunks agree with the
     CHECK(testing::compare<double>(image[0], rays, got).worst < 1e-12);
   }
 }
+
+TEST_CASE("16-register targets: eval_paths on two ray vectors per step equals the reference", "[codegen][jit][avx2]") {
+  // The paired shape (outputs in groups of accumulators for both vectors) with 9 and 12 outputs.
+  if (!__builtin_cpu_supports("avx2") || !__builtin_cpu_supports("fma")) return; // AVX2 code cannot run here
+  for (int outputs : {9, 12}) {
+    auto ghosts = testing::ghost_family(6, {5, 3, outputs}, 40 + outputs, 0.3);
+    Options o = options(Precision::f64);
+    o.features = "+avx2,+fma,-avx512f";
+    o.block_monomials = 1000; // one block: the paired shape
+    runtime::Module m = compile_jit(ghosts, o);
+    REQUIRE(m.kernel_of(m.paths()[0]).eval_paths != nullptr);
+    const std::size_t w = m.info().vector_width;
+    for (std::size_t n : {std::size_t{1}, 2 * w, 2 * w + 1, 7 * w + 3}) {
+      INFO(outputs << " outputs, rays " << n);
+      auto rays = testing::random_rays(ghosts[0], n, 90 + n);
+      std::vector<const void*> in;
+      for (auto& r : rays) in.push_back(r.data());
+      std::vector<std::vector<double>> out(ghosts.size() * outputs, std::vector<double>(n + 1, -7));
+      std::vector<void*> out_ptr;
+      for (auto& v : out) out_ptr.push_back(v.data());
+      std::vector<std::uint32_t> which;
+      for (std::uint32_t p = 0; p < ghosts.size(); ++p) which.push_back(p);
+      m.eval_paths(which, in.data(), out_ptr.data(), n);
+      for (std::size_t p = 0; p < ghosts.size(); ++p) {
+        std::vector<std::vector<double>> got;
+        for (int k = 0; k < outputs; ++k) {
+          const auto& v = out[p * outputs + k];
+          CHECK(v[n] == -7); // nothing written past count
+          got.emplace_back(v.begin(), v.end() - 1);
+        }
+        CHECK(testing::compare<double>(ghosts[p], rays, got).worst < 1e-12);
+      }
+    }
+  }
+}
