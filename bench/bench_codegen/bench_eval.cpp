@@ -95,17 +95,18 @@ struct Buffers {
   }
 };
 
-// ns per ray of fn on one core: best of 15 CPU-time runs of ~10 ms (the machine is shared; the
-// best run is the one least disturbed).
+// ns per ray of fn on one core: best of 41 CPU-time runs of ~2 ms (the machine is shared; the
+// best run is the one least disturbed: runs shorter than the scheduler's time slice of the other
+// engineers' processes, which refill L1 and the op cache after each switch).
 template <class F> double ns_per_ray(F&& fn) {
   int reps = 1;
-  for (double t = 0; t < 0.01; reps *= 2) {
+  for (double t = 0; t < 0.002; reps *= 2) {
     double t0 = thread_cpu_s();
     for (int r = 0; r < reps; ++r) fn();
     t = thread_cpu_s() - t0;
-    if (t >= 0.01) break;
+    if (t >= 0.002) break;
   }
-  double best = best_cpu(15, [&] {
+  double best = best_cpu(41, [&] {
     for (int r = 0; r < reps; ++r) fn();
   });
   return best * 1e9 / (static_cast<double>(reps) * kBatch);

@@ -1,5 +1,7 @@
 // CPU kernel wrapper: ray loop, vector tail through stack buffers (so the body is emitted once,
-// which halves compile time against a separate scalar tail), chunk calls for large kernels.
+// which halves compile time against a separate scalar tail), chunk calls for large kernels. On
+// targets without broadcast operands (AVX2) the table is broadcast into vectors per call, large
+// kernels run tiled, and the many-paths entry takes two ray vectors per step.
 #include "compiler/codegen/cpu_kernel.h"
 
 #include <llvm/IR/Constants.h>
