@@ -1,8 +1,13 @@
 // CPU kernel wrapper: ray loop, vector tail through stack buffers (so the body is emitted once,
-// which halves compile time against a separate scalar tail), chunk calls for large kernels.
+// which halves compile time against a separate scalar tail), chunk calls for large kernels. On
+// targets without broadcast operands (AVX2) the table is broadcast into vectors per call, large
+// kernels run tiled, and the many-paths entry takes two ray vectors per step.
 #include "compiler/codegen/cpu_kernel.h"
 
 #include <llvm/IR/Constants.h>
+#include <llvm/IR/GlobalVariable.h>
+
+#include <functional>
 
 namespace polyc::codegen {
 
@@ -32,12 +37,253 @@ private:
   std::vector<llvm::Value*> header_;
   CoefficientSource& rest_;
 };
+
+// The table broadcast into full vectors on the stack: each multiply-add reads its coefficient as a
+// plain vector memory operand (folded into the vfmadd), not through a vbroadcastss of its own.
+class ExpandedTable final : public CoefficientSource {
+public:
+  ExpandedTable(llvm::Type* lane, llvm::Value* vectors, llvm::Align align)
+      : lane_(lane), vectors_(vectors), align_(align) {}
+  llvm::Value* get(llvm::IRBuilder<>& b, std::size_t index) override {
+    return b.CreateAlignedLoad(lane_, b.CreateConstInBoundsGEP1_64(lane_, vectors_, index), align_);
+  }
+
+private:
+  llvm::Type* lane_;
+  llvm::Value* vectors_;
+  llvm::Align align_;
+};
+
+// Half of a 32 KiB L1D: the ray buffers stream through the other half.
+constexpr std::size_t kExpandedTableBytes = 16 * 1024;
 } // namespace
+
+std::size_t table_entries(const KernelSpec& k) {
+  return 2 * static_cast<std::size_t>(k.pattern.num_inputs) + k.pattern.num_terms();
+}
+
+unsigned function_ops(const TargetDescription& t, unsigned max_function_ops) {
+  // A multiply-add costs 2 operations: 1000 operations hold at most 500 terms, 16 KiB of vectors.
+  return !t.broadcast_operands && t.vector_width > 1 ? std::min(max_function_ops, 1000u) : max_function_ops;
+}
+
+bool tiles_chunks(const TargetDescription& t, const KernelSpec& k, std::size_t num_chunks) {
+  return !t.broadcast_operands && !k.folded && t.vector_width > 1 && num_chunks > 1;
+}
+
+namespace {
+
+// The tiled form of a chunked kernel: per tile of kTileVectors full vectors, normalize all, then
+// each chunk's coefficients broadcast once into `vectors` and the chunk run on every vector of the
+// tile (its code and coefficients stay hot in the op cache and L1), then the sums stored. The last
+// partial vector goes through the kernel itself on zero-padded staging buffers.
+void emit_tiled_kernel(llvm::Function* f, const TargetDescription& t, const KernelSpec& k, const KernelBody& body,
+                       const std::vector<NodeRange>& chunks) {
+  llvm::Module& m = *f->getParent();
+  llvm::LLVMContext& ctx = m.getContext();
+  const unsigned W = t.vector_width;
+  const int n_in = k.pattern.num_inputs;
+  const int n_out = static_cast<int>(k.pattern.outputs.size());
+  const std::size_t n_slots = body.num_accumulator_slots();
+  llvm::Type* T = scalar_type(ctx, t.precision);
+  llvm::Type* lane = lane_type(ctx, t);
+  llvm::Type* ptr = llvm::PointerType::get(ctx, 0);
+  llvm::Type* i64 = llvm::Type::getInt64Ty(ctx);
+  llvm::Type* i32 = llvm::Type::getInt32Ty(ctx);
+  const llvm::Align elem_align(scalar_bytes(t.precision));
+  const llvm::Align lane_align(scalar_bytes(t.precision) * W);
+  llvm::Value* inputs = f->getArg(0);
+  llvm::Value* outputs = f->getArg(1);
+  llvm::Value* count = f->getArg(2);
+  llvm::Value* table_arg = f->getArg(3);
+
+  auto block = [&](const std::string& name) { return llvm::BasicBlock::Create(ctx, name, f); };
+  llvm::IRBuilder<> b(block("entry"));
+  std::vector<llvm::Value*> in_ptr, out_ptr;
+  for (int i = 0; i < n_in; ++i)
+    in_ptr.push_back(b.CreateAlignedLoad(ptr, b.CreateConstInBoundsGEP1_64(ptr, inputs, i), llvm::Align(8)));
+  for (int o = 0; o < n_out; ++o)
+    out_ptr.push_back(b.CreateAlignedLoad(ptr, b.CreateConstInBoundsGEP1_64(ptr, outputs, o), llvm::Align(8)));
+  auto stack = [&](llvm::Type* type, std::size_t n, const char* name, llvm::Align align) {
+    llvm::AllocaInst* a = b.CreateAlloca(type, b.getInt32(static_cast<unsigned>(n)), name);
+    a->setAlignment(align);
+    return a;
+  };
+  std::vector<std::vector<std::size_t>> terms;
+  std::size_t most = 1;
+  for (const NodeRange& r : chunks) {
+    terms.push_back(body.chunk_terms(r));
+    most = std::max(most, terms.back().size());
+  }
+  llvm::Value* u_mem = stack(lane, kTileVectors * n_in, "u.tile", lane_align);
+  llvm::Value* slot_mem = stack(lane, kTileVectors * n_slots, "acc.tile", lane_align);
+  llvm::Value* vectors = stack(lane, most, "chunk.vectors", lane_align);
+  TableCoefficients table(t, table_arg);
+  std::vector<llvm::Value*> header;
+  for (int i = 0; i < 2 * n_in; ++i) header.push_back(table.get(b, i));
+  PrefetchedHeader source(header, table);
+  llvm::Value* full = b.CreateAnd(count, b.getInt64(~static_cast<std::uint64_t>(W - 1)), "full");
+  llvm::BasicBlock* entry = b.GetInsertBlock();
+  llvm::BasicBlock* tile = block("tile");
+  llvm::BasicBlock* after = block("tiles.done");
+  b.CreateCondBr(b.CreateICmpEQ(full, b.getInt64(0)), after, tile);
+
+  // A loop v = 0 .. nv over the vectors of the tile; `emit` fills its body.
+  llvm::Value* nv = nullptr;
+  auto vector_loop = [&](const std::string& name, const std::function<void(llvm::Value*)>& emit) {
+    llvm::BasicBlock* pre = b.GetInsertBlock();
+    llvm::BasicBlock* loop = block(name);
+    b.CreateBr(loop);
+    b.SetInsertPoint(loop);
+    llvm::PHINode* v = b.CreatePHI(i64, 2, "v");
+    v->addIncoming(b.getInt64(0), pre);
+    emit(v);
+    llvm::Value* v1 = b.CreateAdd(v, b.getInt64(1));
+    v->addIncoming(v1, b.GetInsertBlock());
+    llvm::BasicBlock* done = block(name + ".done");
+    b.CreateCondBr(b.CreateICmpULT(v1, nv), loop, done);
+    b.SetInsertPoint(done);
+  };
+
+  b.SetInsertPoint(tile);
+  llvm::PHINode* base = b.CreatePHI(i64, 2, "base");
+  base->addIncoming(b.getInt64(0), entry);
+  llvm::Value* left = b.CreateUDiv(b.CreateSub(full, base), b.getInt64(W));
+  nv = b.CreateSelect(b.CreateICmpULT(left, b.getInt64(kTileVectors)), left, b.getInt64(kTileVectors), "nv");
+  auto ray = [&](llvm::Value* v) { return b.CreateAdd(base, b.CreateMul(v, b.getInt64(W))); };
+  vector_loop("normalize", [&](llvm::Value* v) {
+    llvm::Value* r = ray(v);
+    std::vector<llvm::Value*> physical;
+    for (int i = 0; i < n_in; ++i)
+      physical.push_back(b.CreateAlignedLoad(lane, b.CreateInBoundsGEP(T, in_ptr[i], r), elem_align));
+    std::vector<llvm::Value*> u = body.normalize(b, physical, source);
+    llvm::Value* u_v = b.CreateInBoundsGEP(lane, u_mem, b.CreateMul(v, b.getInt64(n_in)));
+    for (int i = 0; i < n_in; ++i) b.CreateAlignedStore(u[i], b.CreateConstInBoundsGEP1_64(lane, u_v, i), lane_align);
+    std::vector<llvm::Value*> slots = body.start(b, table);
+    llvm::Value* s_v = b.CreateInBoundsGEP(lane, slot_mem, b.CreateMul(v, b.getInt64(n_slots)));
+    for (std::size_t s = 0; s < n_slots; ++s)
+      b.CreateAlignedStore(slots[s], b.CreateConstInBoundsGEP1_64(lane, s_v, s), lane_align);
+  });
+  for (std::size_t c = 0; c < chunks.size(); ++c) {
+    // The chunk's coefficients, broadcast once for the tile (indices from a constant array).
+    std::vector<std::uint32_t> idx(terms[c].begin(), terms[c].end());
+    auto* data = llvm::ConstantDataArray::get(ctx, idx);
+    auto* index = new llvm::GlobalVariable(m, data->getType(), true, llvm::GlobalValue::PrivateLinkage, data,
+                                           chunk_symbol(k, c) + ".terms");
+    llvm::BasicBlock* pre = b.GetInsertBlock();
+    llvm::BasicBlock* expand = block("expand." + std::to_string(c));
+    b.CreateBr(expand);
+    b.SetInsertPoint(expand);
+    llvm::PHINode* j = b.CreatePHI(i64, 2, "j");
+    j->addIncoming(b.getInt64(0), pre);
+    llvm::Value* at = b.CreateZExt(b.CreateAlignedLoad(i32, b.CreateInBoundsGEP(i32, index, j), llvm::Align(4)), i64);
+    llvm::Value* coefficient = b.CreateAlignedLoad(T, b.CreateInBoundsGEP(T, table_arg, at), elem_align);
+    b.CreateAlignedStore(b.CreateVectorSplat(W, coefficient), b.CreateInBoundsGEP(lane, vectors, j), lane_align);
+    llvm::Value* j1 = b.CreateAdd(j, b.getInt64(1));
+    j->addIncoming(j1, expand);
+    llvm::BasicBlock* expanded = block("expand." + std::to_string(c) + ".done");
+    b.CreateCondBr(b.CreateICmpULT(j1, b.getInt64(idx.size())), expand, expanded);
+    b.SetInsertPoint(expanded);
+    llvm::Function* fn = body.declare_chunk_function(m, chunk_symbol(k, c));
+    vector_loop("chunk." + std::to_string(c), [&](llvm::Value* v) {
+      llvm::Value* u_v = b.CreateInBoundsGEP(lane, u_mem, b.CreateMul(v, b.getInt64(n_in)));
+      llvm::Value* s_v = b.CreateInBoundsGEP(lane, slot_mem, b.CreateMul(v, b.getInt64(n_slots)));
+      llvm::CallInst* call = b.CreateCall(fn, {u_v, s_v, vectors});
+      call->setCallingConv(fn->getCallingConv());
+    });
+  }
+  vector_loop("finish", [&](llvm::Value* v) {
+    llvm::Value* r = ray(v);
+    llvm::Value* s_v = b.CreateInBoundsGEP(lane, slot_mem, b.CreateMul(v, b.getInt64(n_slots)));
+    std::vector<llvm::Value*> slots;
+    for (std::size_t s = 0; s < n_slots; ++s)
+      slots.push_back(b.CreateAlignedLoad(lane, b.CreateConstInBoundsGEP1_64(lane, s_v, s), lane_align));
+    std::vector<llvm::Value*> results = body.finish(b, slots);
+    for (int o = 0; o < n_out; ++o) b.CreateAlignedStore(results[o], b.CreateInBoundsGEP(T, out_ptr[o], r), elem_align);
+  });
+  llvm::Value* next = b.CreateAdd(base, b.getInt64(static_cast<std::uint64_t>(kTileVectors) * W));
+  base->addIncoming(next, b.GetInsertBlock());
+  b.CreateCondBr(b.CreateICmpULT(next, full), tile, after);
+
+  // tiles.done: the count % W last rays, zero-padded, through this kernel with count = W.
+  b.SetInsertPoint(after);
+  llvm::Value* rem = b.CreateSub(count, full, "rem");
+  llvm::BasicBlock* tail = block("tail");
+  llvm::BasicBlock* exit = block("exit");
+  b.CreateCondBr(b.CreateICmpEQ(rem, b.getInt64(0)), exit, tail);
+  b.SetInsertPoint(tail);
+  {
+    // The staging allocas live in the entry block (static stack frame).
+    llvm::IRBuilder<> eb(&entry->front());
+    auto entry_stack = [&](llvm::Type* type, std::size_t n, const char* name, llvm::Align align) {
+      llvm::AllocaInst* a = eb.CreateAlloca(type, eb.getInt32(static_cast<unsigned>(n)), name);
+      a->setAlignment(align);
+      return a;
+    };
+    llvm::Value* in_stage = entry_stack(lane, n_in, "in.stage", lane_align);
+    llvm::Value* out_stage = entry_stack(lane, n_out, "out.stage", lane_align);
+    llvm::Value* in_list = entry_stack(ptr, n_in, "in.list", llvm::Align(8));
+    llvm::Value* out_list = entry_stack(ptr, n_out, "out.list", llvm::Align(8));
+    for (int i = 0; i < n_in; ++i) {
+      llvm::Value* buf = b.CreateConstInBoundsGEP1_64(lane, in_stage, i);
+      b.CreateAlignedStore(llvm::ConstantFP::get(lane, 0.0), buf, lane_align);
+      b.CreateAlignedStore(buf, b.CreateConstInBoundsGEP1_64(ptr, in_list, i), llvm::Align(8));
+    }
+    for (int o = 0; o < n_out; ++o)
+      b.CreateAlignedStore(b.CreateConstInBoundsGEP1_64(lane, out_stage, o),
+                           b.CreateConstInBoundsGEP1_64(ptr, out_list, o), llvm::Align(8));
+    auto copy = [&](const std::string& name, const std::function<void(llvm::Value*)>& emit) {
+      llvm::BasicBlock* pre = b.GetInsertBlock();
+      llvm::BasicBlock* loop = block(name);
+      b.CreateBr(loop);
+      b.SetInsertPoint(loop);
+      llvm::PHINode* j = b.CreatePHI(i64, 2, "j");
+      j->addIncoming(b.getInt64(0), pre);
+      emit(j);
+      llvm::Value* j1 = b.CreateAdd(j, b.getInt64(1));
+      j->addIncoming(j1, loop);
+      llvm::BasicBlock* done = block(name + ".done");
+      b.CreateCondBr(b.CreateICmpULT(j1, rem), loop, done);
+      b.SetInsertPoint(done);
+    };
+    copy("tail.in", [&](llvm::Value* j) {
+      llvm::Value* r = b.CreateAdd(full, j);
+      for (int i = 0; i < n_in; ++i) {
+        llvm::Value* v = b.CreateAlignedLoad(T, b.CreateInBoundsGEP(T, in_ptr[i], r), elem_align);
+        llvm::Value* buf = b.CreateConstInBoundsGEP1_64(lane, in_stage, i);
+        b.CreateAlignedStore(v, b.CreateInBoundsGEP(T, buf, j), elem_align);
+      }
+    });
+    b.CreateCall(f, {in_list, out_list, b.getInt64(W), table_arg});
+    copy("tail.out", [&](llvm::Value* j) {
+      llvm::Value* r = b.CreateAdd(full, j);
+      for (int o = 0; o < n_out; ++o) {
+        llvm::Value* buf = b.CreateConstInBoundsGEP1_64(lane, out_stage, o);
+        llvm::Value* v = b.CreateAlignedLoad(T, b.CreateInBoundsGEP(T, buf, j), elem_align);
+        b.CreateAlignedStore(v, b.CreateInBoundsGEP(T, out_ptr[o], r), elem_align);
+      }
+    });
+    b.CreateBr(exit);
+  }
+  b.SetInsertPoint(exit);
+  b.CreateRetVoid();
+}
+} // namespace
+
+bool expands_table(const TargetDescription& t, const KernelSpec& k, std::size_t num_chunks) {
+  const std::size_t lane_bytes = scalar_bytes(t.precision) * std::max(1u, t.vector_width);
+  return !t.broadcast_operands && !k.folded && t.vector_width > 1 && num_chunks <= 1 &&
+         table_entries(k) * lane_bytes <= kExpandedTableBytes;
+}
 
 llvm::Function* emit_cpu_kernel(llvm::Module& m, const TargetDescription& t, const KernelSpec& k,
                                 const KernelBody& body, const std::vector<NodeRange>& chunks,
                                 std::span<const double> folded_table) {
   llvm::Function* f = declare_cpu_kernel(m, k);
+  if (tiles_chunks(t, k, chunks.size())) {
+    emit_tiled_kernel(f, t, k, body, chunks);
+    return f;
+  }
   llvm::LLVMContext& ctx = m.getContext();
   const unsigned W = std::max(1u, t.vector_width);
   const int n_in = k.pattern.num_inputs;
@@ -93,16 +339,44 @@ llvm::Function* emit_cpu_kernel(llvm::Module& m, const TargetDescription& t, con
   }
   TableCoefficients table(t, table_arg);
   FoldedCoefficients folded(t, folded_table);
-  CoefficientSource& terms = k.folded ? static_cast<CoefficientSource&>(folded) : table;
+  const bool expand = expands_table(t, k, chunks.size());
+  llvm::AllocaInst* vectors = nullptr;
+  if (expand) {
+    vectors = b.CreateAlloca(lane, b.getInt32(static_cast<unsigned>(table_entries(k))), "table.vectors");
+    vectors->setAlignment(lane_align);
+  }
+  ExpandedTable expanded(lane, vectors, lane_align);
+  CoefficientSource& terms = k.folded ? static_cast<CoefficientSource&>(folded)
+                             : expand ? static_cast<CoefficientSource&>(expanded)
+                                      : table;
+  // The header is broadcast once here, before the loop, whatever the shape.
+  CoefficientSource& header_source = k.folded ? static_cast<CoefficientSource&>(folded) : table;
   std::vector<llvm::Value*> header;
-  for (int i = 0; i < 2 * n_in; ++i) header.push_back(terms.get(b, i));
+  for (int i = 0; i < 2 * n_in; ++i) header.push_back(header_source.get(b, i));
   PrefetchedHeader source(header, terms);
-  b.CreateCondBr(b.CreateICmpEQ(count, b.getInt64(0)), exit, head);
+  llvm::BasicBlock* pre_head = entry;
+  if (expand) {
+    // expand: once per call, every table entry broadcast into a vector (an IR loop, so the
+    // compile time does not grow with the terms).
+    auto* loop = llvm::BasicBlock::Create(ctx, "expand", f, head);
+    b.CreateCondBr(b.CreateICmpEQ(count, b.getInt64(0)), exit, loop);
+    b.SetInsertPoint(loop);
+    llvm::PHINode* j = b.CreatePHI(i64, 2, "j");
+    j->addIncoming(b.getInt64(0), entry);
+    llvm::Value* v = b.CreateAlignedLoad(T, b.CreateInBoundsGEP(T, table_arg, j), elem_align);
+    b.CreateAlignedStore(b.CreateVectorSplat(W, v), b.CreateInBoundsGEP(lane, vectors, j), lane_align);
+    llvm::Value* j1 = b.CreateAdd(j, b.getInt64(1));
+    j->addIncoming(j1, loop);
+    b.CreateCondBr(b.CreateICmpULT(j1, b.getInt64(table_entries(k))), loop, head);
+    pre_head = loop;
+  } else {
+    b.CreateCondBr(b.CreateICmpEQ(count, b.getInt64(0)), exit, head);
+  }
 
   // head: i, and whether a full vector of rays remains.
   b.SetInsertPoint(head);
   llvm::PHINode* i = b.CreatePHI(i64, 2, "i");
-  i->addIncoming(b.getInt64(0), entry);
+  i->addIncoming(b.getInt64(0), pre_head);
   llvm::Value* rem = b.CreateSub(count, i, "rem");
   llvm::BasicBlock* tail_copy = nullptr;
   if (W > 1) {
@@ -243,7 +517,25 @@ llvm::Function* emit_cpu_paths_kernel(llvm::Module& m, const TargetDescription& 
   TableCoefficients first(t, table0);
   std::vector<llvm::Value*> header;
   for (int i = 0; i < 2 * n_in; ++i) header.push_back(first.get(b, i));
-  llvm::Value* full = b.CreateAnd(count, b.getInt64(~static_cast<std::uint64_t>(W - 1)), "full");
+  std::vector<NodeRange> blocks = body.monomial_blocks(block_monomials);
+  // 16-register targets without broadcast operands: two ray vectors per step, so that each
+  // coefficient broadcast feeds two multiply-adds, the outputs in groups whose accumulators for
+  // both vectors fit the registers (monomials are reloaded from the stack either way).
+  const bool paired = !t.broadcast_operands && W > 1 && blocks.size() == 1;
+  const unsigned step = paired ? 2 * W : W;
+  std::vector<std::vector<bool>> groups;
+  if (paired) {
+    const unsigned per_group = std::max(1u, (t.vector_registers - 2) /
+                                                (2 * std::max(1u, body.accumulators()))); // 2: coefficient, spare
+    const unsigned n_groups = (static_cast<unsigned>(n_out) + per_group - 1) / per_group;
+    // Outputs dealt round robin (x-like and y-like outputs alternate: measured 83 % of the FMA
+    // peak against 79 % for contiguous groups, 861 ghosts on Zen 3).
+    for (unsigned g = 0; g < n_groups; ++g) {
+      groups.emplace_back(n_out, false);
+      for (int o = 0; o < n_out; ++o) groups.back()[o] = static_cast<unsigned>(o) % n_groups == g;
+    }
+  }
+  llvm::Value* full = b.CreateAnd(count, b.getInt64(~static_cast<std::uint64_t>(step - 1)), "full");
   auto* exit = llvm::BasicBlock::Create(ctx, "exit", f);
   b.CreateCondBr(b.CreateICmpEQ(num_paths, b.getInt64(0)), exit, check);
   auto* tail = llvm::BasicBlock::Create(ctx, "tail", f);
@@ -259,7 +551,46 @@ llvm::Function* emit_cpu_paths_kernel(llvm::Module& m, const TargetDescription& 
     physical.push_back(b.CreateAlignedLoad(lane, b.CreateInBoundsGEP(T, in_ptr[v], i), elem_align));
   PrefetchedHeader norm(header, first);
   std::vector<llvm::Value*> u = body.normalize(b, physical, norm);
-  std::vector<NodeRange> blocks = body.monomial_blocks(block_monomials);
+  if (paired) {
+    llvm::Value* i_b = b.CreateAdd(i, b.getInt64(W));
+    std::vector<llvm::Value*> physical_b;
+    for (int v = 0; v < n_in; ++v)
+      physical_b.push_back(b.CreateAlignedLoad(lane, b.CreateInBoundsGEP(T, in_ptr[v], i_b), elem_align));
+    std::vector<llvm::Value*> u_b = body.normalize(b, physical_b, norm);
+    KernelBody::MonomialValues values = body.monomials(b, u, blocks[0]);
+    KernelBody::MonomialValues values_b = body.monomials(b, u_b, blocks[0]);
+    llvm::BasicBlock* pre = b.GetInsertBlock();
+    auto* loop = llvm::BasicBlock::Create(ctx, "paths.pair", f, tail);
+    b.CreateBr(loop);
+    b.SetInsertPoint(loop);
+    llvm::PHINode* p = b.CreatePHI(i64, 2, "p");
+    p->addIncoming(b.getInt64(0), pre);
+    llvm::Value* table = b.CreateAlignedLoad(ptr, b.CreateInBoundsGEP(ptr, tables, p), llvm::Align(8));
+    TableCoefficients terms(t, table);
+    llvm::Value* out_base = b.CreateInBoundsGEP(ptr, outputs, b.CreateMul(p, b.getInt64(n_out)));
+    const std::size_t header_entries = 2 * static_cast<std::size_t>(n_in);
+    for (const std::vector<bool>& group : groups) {
+      std::vector<llvm::Value*> slots(body.num_accumulator_slots(), llvm::ConstantFP::get(lane, 0.0));
+      for (const MonomialNode::Use& use : k.tree.nodes()[0].uses)
+        if (group[use.output]) slots[use.output * body.accumulators()] = terms.get(b, header_entries + use.term);
+      std::vector<llvm::Value*> slots_b = slots;
+      body.accumulate_terms_pair(b, values, values_b, blocks[0], terms, group, slots, slots_b);
+      std::vector<llvm::Value*> results = body.finish(b, slots);
+      std::vector<llvm::Value*> results_b = body.finish(b, slots_b);
+      for (int o = 0; o < n_out; ++o) {
+        if (!group[o]) continue;
+        llvm::Value* op = b.CreateAlignedLoad(ptr, b.CreateConstInBoundsGEP1_64(ptr, out_base, o), llvm::Align(8));
+        b.CreateAlignedStore(results[o], b.CreateInBoundsGEP(T, op, i), elem_align);
+        b.CreateAlignedStore(results_b[o], b.CreateInBoundsGEP(T, op, i_b), elem_align);
+      }
+    }
+    llvm::Value* p_next = b.CreateAdd(p, b.getInt64(1));
+    p->addIncoming(p_next, b.GetInsertBlock());
+    auto* after = llvm::BasicBlock::Create(ctx, "paths.pair.done", f, tail);
+    b.CreateCondBr(b.CreateICmpULT(p_next, num_paths), loop, after);
+    b.SetInsertPoint(after);
+    blocks.clear(); // done: the per-block loops below are the other shape
+  }
   for (std::size_t bi = 0; bi < blocks.size(); ++bi) {
     KernelBody::MonomialValues values = body.monomials(b, u, blocks[bi]);
     std::vector<bool> touched = body.outputs_in(blocks[bi]);
@@ -297,7 +628,7 @@ llvm::Function* emit_cpu_paths_kernel(llvm::Module& m, const TargetDescription& 
     b.CreateCondBr(b.CreateICmpULT(p_next, num_paths), loop, after);
     b.SetInsertPoint(after);
   }
-  llvm::Value* i_next = b.CreateAdd(i, b.getInt64(W));
+  llvm::Value* i_next = b.CreateAdd(i, b.getInt64(step));
   i->addIncoming(i_next, b.GetInsertBlock());
   b.CreateCondBr(b.CreateICmpULT(i_next, full), ray, tail);
 

@@ -18,6 +18,22 @@ llvm::Function* emit_cpu_kernel(llvm::Module& m, const TargetDescription& t, con
                                 const KernelBody& body, const std::vector<NodeRange>& chunks,
                                 std::span<const double> folded_table);
 
+// Entries of a kernel's coefficient table: the normalization header, then one per pattern term.
+std::size_t table_entries(const KernelSpec& k);
+// Whether the CPU kernel broadcasts its table into vectors once per call (targets without
+// broadcast memory operands, tables small enough to stay in L1, one function).
+bool expands_table(const TargetDescription& t, const KernelSpec& k, std::size_t num_chunks);
+
+// Whether a chunked kernel runs tiled (targets without broadcast memory operands): each chunk
+// over a tile of ray vectors with its coefficients broadcast once per tile.
+bool tiles_chunks(const TargetDescription& t, const KernelSpec& k, std::size_t num_chunks);
+// Ray vectors per tile: their u and slots (~15 KiB of float) next to a chunk's coefficients (<= 16
+// KiB). Zen 3, image degree 7: 16 vectors 63 %, 32 vectors 74 %, 64 vectors 72 % of the FMA peak.
+constexpr unsigned kTileVectors = 32;
+// Operations per chunk function on a target: tiled chunks keep their broadcast coefficients
+// within 16 KiB (about 500 terms); elsewhere `max_function_ops` as asked.
+unsigned function_ops(const TargetDescription& t, unsigned max_function_ops);
+
 // Declaration of a kernel entry in a module that only refers to it (the descriptor).
 llvm::Function* declare_cpu_kernel(llvm::Module& m, const KernelSpec& k);
 

@@ -79,6 +79,11 @@ public:
   MonomialValues monomials(llvm::IRBuilder<>& b, std::span<llvm::Value* const> u, NodeRange range) const;
   void accumulate_terms(llvm::IRBuilder<>& b, const MonomialValues& values, NodeRange range, CoefficientSource& c,
                         std::vector<llvm::Value*>& slots) const;
+  // accumulate_terms on two ray vectors at once, for the outputs marked in `group` only: each
+  // coefficient is read once for both (one broadcast per two multiply-adds on AVX2).
+  void accumulate_terms_pair(llvm::IRBuilder<>& b, const MonomialValues& values_a, const MonomialValues& values_b,
+                             NodeRange range, CoefficientSource& c, const std::vector<bool>& group,
+                             std::vector<llvm::Value*>& slots_a, std::vector<llvm::Value*>& slots_b) const;
   // Outputs that have a term in `range`.
   std::vector<bool> outputs_in(NodeRange range) const;
   // Depth-first ranges with at most `max_monomials` monomials each.
@@ -100,8 +105,12 @@ public:
 
   // A chunk as its own function: void name(ptr u, ptr slots, ptr table), reading the normalized
   // inputs and the slots from memory and storing the slots back. Internal calling convention.
+  // With `expanded_table` the third argument points to the chunk's coefficients as vectors, in
+  // the order of chunk_terms(range) (the tiled CPU kernel broadcasts them once per tile).
   llvm::Function* emit_chunk_function(llvm::Module& m, const std::string& name, NodeRange range,
-                                      std::span<const double> folded_table) const;
+                                      std::span<const double> folded_table, bool expanded_table = false) const;
+  // Table indices of the terms of `range`, in the order accumulate() reads them.
+  std::vector<std::size_t> chunk_terms(NodeRange range) const;
   // The declaration (or definition) of a chunk function in `m`, for callers in other modules.
   llvm::Function* declare_chunk_function(llvm::Module& m, const std::string& name) const;
 

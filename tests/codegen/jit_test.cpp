@@ -268,3 +268,92 @@ TEST_CASE("many paths on the same rays: eval_paths equals path-by-path evaluatio
     }
   }
 }
+
+TEST_CASE("16-register targets: broadcast tables and tiled chunks agree with the reference", "[codegen][jit][avx2]") {
+  // -avx512f gives the AVX2 code (16 ymm registers, no broadcast operands) on any x86 host with
+  // AVX2, so these shapes are tested on AVX-512 machines too. Sizes: a small path, the 9-output
+  // ghost, slots far beyond 16 registers (12 outputs x 2 and 9 outputs x 4 accumulators), and
+  // image paths of degree 4 and 5 (chunked, so tiled).
+  struct Case {
+    SyntheticShape shape;
+    unsigned accumulators;
+    int paths;
+    const char* shape_line;
+  };
+  const char* broadcast = "table broadcast into vectors per call";
+  const char* tiled = "tiled: each function over 32 ray vectors";
+  const Case cases[] = {
+      {{4, 2, 3}, 0, 2, broadcast}, {{5, 3, 9}, 0, 3, broadcast}, {{5, 3, 12}, 2, 2, broadcast},
+      {{5, 3, 9}, 4, 2, broadcast}, {{6, 4, 9}, 0, 1, tiled},     {{6, 5, 9}, 0, 1, tiled},
+  };
+  const bool runs_here = __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
+  for (const Case& c : cases) {
+    auto systems = testing::ghost_family(c.paths, c.shape, 31 + c.shape.outputs);
+    for (Precision p : {Precision::f32, Precision::f64}) {
+      Options o = options(p);
+      o.features = "+avx2,+fma,-avx512f";
+      o.accumulators = c.accumulators;
+      INFO("inputs " << c.shape.inputs << ", degree " << c.shape.degree << ", outputs " << c.shape.outputs
+                     << ", accumulators " << c.accumulators << (p == Precision::f64 ? ", double" : ", float"));
+      const std::string plan = describe_plan(systems, o);
+      CHECK(plan.find("16 vector registers") != std::string::npos);
+      CHECK(plan.find(c.shape_line) != std::string::npos);
+      if (!runs_here) continue; // AVX2 code cannot run on this host; the plan is still checked
+      if (p == Precision::f64) {
+        CHECK(check_module<double>(systems, o).worst < 1e-12);
+      } else {
+        auto f = check_module<float>(systems, o);
+        CHECK(f.worst_ulps <= 1.0);
+        CHECK(f.rms_ulps < 2.0);
+      }
+    }
+  }
+  if (!runs_here) return;
+  // Tiled kernels: counts around the vector width and the tile (32 vectors), the tail staged.
+  auto image = std::vector{testing::optics_system({6, 5, 9}, 7, "image")};
+  Options o = options(Precision::f64);
+  o.features = "+avx2,+fma,-avx512f";
+  runtime::Module m = compile_jit(image, o);
+  const std::size_t w = m.info().vector_width;
+  for (std::size_t n : {std::size_t{0}, std::size_t{1}, w - 1, w, 32 * w, 32 * w + 1, 65 * w + 3}) {
+    INFO("count " << n);
+    auto rays = testing::random_rays(image[0], n, n + 5);
+    auto got = testing::run_path<double>(m, m.paths()[0], rays); // throws on writes past n
+    CHECK(testing::compare<double>(image[0], rays, got).worst < 1e-12);
+  }
+}
+
+TEST_CASE("16-register targets: eval_paths on two ray vectors per step equals the reference", "[codegen][jit][avx2]") {
+  // The paired shape (outputs in groups of accumulators for both vectors) with 9 and 12 outputs.
+  if (!__builtin_cpu_supports("avx2") || !__builtin_cpu_supports("fma")) return; // AVX2 code cannot run here
+  for (int outputs : {9, 12}) {
+    auto ghosts = testing::ghost_family(6, {5, 3, outputs}, 40 + outputs, 0.3);
+    Options o = options(Precision::f64);
+    o.features = "+avx2,+fma,-avx512f";
+    o.block_monomials = 1000; // one block: the paired shape
+    runtime::Module m = compile_jit(ghosts, o);
+    REQUIRE(m.kernel_of(m.paths()[0]).eval_paths != nullptr);
+    const std::size_t w = m.info().vector_width;
+    for (std::size_t n : {std::size_t{1}, 2 * w, 2 * w + 1, 7 * w + 3}) {
+      INFO(outputs << " outputs, rays " << n);
+      auto rays = testing::random_rays(ghosts[0], n, 90 + n);
+      std::vector<const void*> in;
+      for (auto& r : rays) in.push_back(r.data());
+      std::vector<std::vector<double>> out(ghosts.size() * outputs, std::vector<double>(n + 1, -7));
+      std::vector<void*> out_ptr;
+      for (auto& v : out) out_ptr.push_back(v.data());
+      std::vector<std::uint32_t> which;
+      for (std::uint32_t p = 0; p < ghosts.size(); ++p) which.push_back(p);
+      m.eval_paths(which, in.data(), out_ptr.data(), n);
+      for (std::size_t p = 0; p < ghosts.size(); ++p) {
+        std::vector<std::vector<double>> got;
+        for (int k = 0; k < outputs; ++k) {
+          const auto& v = out[p * outputs + k];
+          CHECK(v[n] == -7); // nothing written past count
+          got.emplace_back(v.begin(), v.end() - 1);
+        }
+        CHECK(testing::compare<double>(ghosts[p], rays, got).worst < 1e-12);
+      }
+    }
+  }
+}
