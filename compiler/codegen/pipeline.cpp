@@ -6,8 +6,10 @@
 #include "compiler/codegen/descriptor.h"
 #include "compiler/codegen/kernel_body.h"
 
+#include <llvm/Config/llvm-config.h>
 #include <llvm/IR/LegacyPassManager.h>
 #include <llvm/IR/Verifier.h>
+#include <llvm/MC/MCSubtargetInfo.h>
 #include <llvm/MC/TargetRegistry.h>
 #include <llvm/Passes/PassBuilder.h>
 #include <llvm/Support/Host.h>
@@ -75,6 +77,20 @@ llvm::CodeGenOpt::Level codegen_level(int level) {
   }
 }
 
+// LLVM takes an unknown CPU as a generic one without even 64-bit mode and aborts later ("64-bit
+// code requested on a subtarget that doesn't support it"): refuse it here, with what to run instead.
+void require_known_cpu(const std::string& triple, const std::string& cpu) {
+  std::string error;
+  const llvm::Target* target = llvm::TargetRegistry::lookupTarget(triple, error);
+  if (!target) throw CodegenError("no LLVM target for " + triple + ": " + error);
+  std::unique_ptr<llvm::MCSubtargetInfo> info(target->createMCSubtargetInfo(triple, "", ""));
+  if (info && !info->isCPUStringValid(cpu))
+    throw CodegenError("unknown cpu '" + cpu + "' for " + triple +
+                       " (LLVM " LLVM_VERSION_STRING "): use 'native' or a name that `llc-" +
+                       std::to_string(LLVM_VERSION_MAJOR) +
+                       " -mcpu=help` lists, e.g. x86-64-v3, znver3, skylake-avx512");
+}
+
 } // namespace
 
 ResolvedTarget resolve_target(const Options& options) {
@@ -92,6 +108,7 @@ ResolvedTarget resolve_target(const Options& options) {
     }
   } else {
     t.cpu = options.cpu;
+    require_known_cpu(t.triple, t.cpu);
   }
   if (!options.features.empty()) t.features += (t.features.empty() ? "" : ",") + options.features;
 

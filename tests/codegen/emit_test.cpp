@@ -66,3 +66,16 @@ TEST_CASE("the target follows the host or the options", "[codegen][emit]") {
   o.vector_width = 3;
   CHECK_THROWS_AS(resolve_vector_width(o), CodegenError);
 }
+
+TEST_CASE("an unknown cpu is refused with what would be right", "[codegen][emit]") {
+  Options o;
+  o.cpu = "znver9"; // LLVM 15 knows no such CPU (nor znver4): it would abort in code generation
+  try {
+    resolve_vector_width(o);
+    FAIL("no error for an unknown cpu");
+  } catch (const CodegenError& e) {
+    const std::string what = e.what();
+    CHECK(what.find("unknown cpu 'znver9'") != std::string::npos);
+    CHECK(what.find("-mcpu=help") != std::string::npos);
+  }
+}
