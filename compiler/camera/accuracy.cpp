@@ -17,7 +17,7 @@ double measure_accuracy(CameraPolynomial& camera, const LensSystem& lens, int co
   while (int(s.size()) < count) {
     const double u = unit(rng), v = unit(rng);
     if (u * u + v * v <= 1.0)
-      s.push_back({g.sensor_half_x * unit(rng), g.sensor_half_y * unit(rng), u, v, g.lambda_nm});
+      s.push_back({g.sensor_half_x * unit(rng), g.sensor_half_y * unit(rng), u, v, g.lambda_nm, g.focus_mm});
   }
   std::vector<CameraRay> exact(s.size()), poly(s.size());
   evaluate_exact(camera, s, exact);

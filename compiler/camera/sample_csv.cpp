@@ -19,8 +19,9 @@ namespace {
 
 } // namespace
 
-SampleTable read_sample_csv(std::istream& in, const std::string& source) {
-  static const std::array<const char*, 5> names{"x_sensor", "y_sensor", "u", "v", "lambda_nm"};
+SampleTable read_sample_csv(std::istream& in, const std::string& source, const SampleColumns& columns) {
+  const std::array<const char*, 5> names{columns.x, columns.y, "u", "v", "lambda_nm"};
+  const std::string expected = std::string(columns.x) + "," + columns.y + ",u,v[,lambda_nm]";
   std::array<int, 5> index{-1, -1, -1, -1, -1};
   SampleTable table;
   std::string line;
@@ -39,12 +40,10 @@ SampleTable read_sample_csv(std::istream& in, const std::string& source) {
     for (int k = 0; k < 4; ++k)
       if (index[k] < 0)
         fail(source, number, 1,
-             std::string("the header line lacks column '") + names[k] +
-                 "' (expected x_sensor,y_sensor,u,v[,lambda_nm])");
+             std::string("the header line lacks column '") + names[k] + "' (expected " + expected + ")");
     header = true;
   }
-  if (!header)
-    fail(source, number + 1, 1, "empty sample table: expected a header line x_sensor,y_sensor,u,v[,lambda_nm]");
+  if (!header) fail(source, number + 1, 1, "empty sample table: expected a header line " + expected);
   table.has_lambda = index[4] >= 0;
   int needed = 0;
   for (int i : index) needed = std::max(needed, i + 1);
@@ -72,11 +71,11 @@ SampleTable read_sample_csv(std::istream& in, const std::string& source) {
   return table;
 }
 
-SampleTable read_sample_csv_file(const std::string& path) {
-  if (path == "-") return read_sample_csv(std::cin, "<stdin>");
+SampleTable read_sample_csv_file(const std::string& path, const SampleColumns& columns) {
+  if (path == "-") return read_sample_csv(std::cin, "<stdin>", columns);
   std::ifstream f(path);
   if (!f) throw SampleCsvError(path + ": error: cannot open the sample table");
-  return read_sample_csv(f, path);
+  return read_sample_csv(f, path, columns);
 }
 
 } // namespace polyc::camera

@@ -19,7 +19,13 @@ struct SampleTable {
   std::vector<CameraSample> rows; // lambda_nm = 0 where the table has no lambda_nm column
 };
 
-SampleTable read_sample_csv(std::istream& in, const std::string& source);
-SampleTable read_sample_csv_file(const std::string& path); // "-" reads standard input
+// The names of the two position columns: the sensor point (polyc camera) or the scene point
+// (polyc light-trace: x_object, y_object); the row's first two values either way.
+struct SampleColumns {
+  const char* x = "x_sensor";
+  const char* y = "y_sensor";
+};
+SampleTable read_sample_csv(std::istream& in, const std::string& source, const SampleColumns& columns = {});
+SampleTable read_sample_csv_file(const std::string& path, const SampleColumns& columns = {}); // "-": stdin
 
 } // namespace polyc::camera

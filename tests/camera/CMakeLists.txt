@@ -3,3 +3,7 @@
 # exact relative illumination.
 polyc_add_test(camera_test SOURCES camera_test.cpp LIBS polyc_camera polyc_frontend)
 target_compile_definitions(camera_test PRIVATE POLYC_LENS_DIR="${PROJECT_SOURCE_DIR}/lenses")
+polyc_add_test(light_trace_test SOURCES light_trace_test.cpp LIBS polyc_camera polyc_frontend)
+target_compile_definitions(light_trace_test PRIVATE POLYC_LENS_DIR="${PROJECT_SOURCE_DIR}/lenses")
+polyc_add_test(caustic_test SOURCES caustic_test.cpp LIBS polyc_camera polyc_frontend)
+target_compile_definitions(caustic_test PRIVATE POLYC_LENS_DIR="${PROJECT_SOURCE_DIR}/lenses")

@@ -7,6 +7,7 @@
 #include "scene_options.h"
 
 #include "compiler/camera/camera.h"
+#include "compiler/camera/camera_fit.h"
 #include "compiler/codegen/codegen.h"
 #include "compiler/codegen/derivatives.h"
 #include "compiler/driver/lower.h"
@@ -32,7 +33,7 @@ struct CompileArgs {
                                        max_error;
   int opt = 2, ir_passes = 0, degree = -1, jacobian_order = 0, max_error_rays = 256;
   unsigned width = 0, threads = 2, max_ops = 2500;
-  double union_slack = 0.25, max_error_domain = 1.0;
+  double union_slack = 0.25, max_error_domain = 1.0, camera_focus_shift = 0.0, camera_focus_range = 0.0;
   bool header = false, quiet = false, fast_isel = false, camera = false;
   cli::FitCliOptions fit;
   cli::MeasureCliOptions measure;
@@ -110,7 +111,16 @@ void add_compile_options(CLI::App& sub, CompileArgs& a) {
   sub.add_flag("-q,--quiet", a.quiet, "no progress bar");
   sub.add_flag("--camera", a.camera,
                "also build the camera path (inputs x_sensor, y_sensor, u, v; outputs the ray towards the scene, "
-               "T, weight, apertureK; degree --degree, default 7; docs/camera.md)");
+               "T, weight, apertureK; degree --degree, default 7; --fit lsq|minimax refits it over the whole "
+               "sensor x aperture too; --focus places its sensor as every path's; docs/camera.md)");
+  sub.add_option("--camera-focus-shift", a.camera_focus_shift,
+                 "the camera path's sensor moved this many mm along the axis from the lens's sensor plane (> 0: "
+                 "away from the lens), as polyc camera --focus-shift")
+      ->capture_default_str();
+  sub.add_option("--camera-focus-range", a.camera_focus_range,
+                 "make the sensor shift an input of the camera path ('focus', mm) over --camera-focus-shift +- "
+                 "this, so a renderer refocuses without recompiling")
+      ->check(CLI::NonNegativeNumber);
   cli::add_fit_options(sub, a.fit);
   a.measure_group = cli::add_measure_options(sub, a.measure);
 }
@@ -151,9 +161,18 @@ std::optional<std::vector<poly::PolySystem>> front_end(CompileArgs& a, driver::I
   if (a.camera) {
     camera::CameraOptions co;
     co.degree = a.degree > 0 ? std::min(a.degree, 13) : 7;
+    co.focus_mm = a.camera_focus_shift;
+    co.focus_range_mm = a.camera_focus_range;
     camera::CameraPolynomial cam = camera::build_camera(file->lens, co);
+    if (a.fit.norm == "lsq" || a.fit.norm == "minimax") {
+      camera::CameraFitOptions fo;
+      fo.norm = a.fit.norm == "lsq" ? fit::Norm::LeastSquares : fit::Norm::Minimax;
+      const camera::CameraFitReport report = camera::fit_camera(cam, fo);
+      std::cerr << "camera: " << a.fit.norm << " fit on " << report.training << " exact samples\n";
+    }
     camera::measure_accuracy(cam, file->lens, 512);
-    std::cerr << "camera: degree " << co.degree << ", " << cam.system.total_terms() << " terms, landing error max "
+    std::cerr << "camera: degree " << co.degree << (co.vary_focus() ? ", focus an input" : "") << ", "
+              << cam.system.total_terms() << " terms, " << cam.system.accuracy.method << " landing error max "
               << 1e3 * cam.system.accuracy.max_error << " um, rms " << 1e3 * cam.system.accuracy.rms_error
               << " um over " << cam.system.accuracy.rays << " samples\n";
     c.systems.push_back(std::move(cam.system));
