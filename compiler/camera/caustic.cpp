@@ -26,7 +26,8 @@ struct BeamWalk {
   const Tps& lambda_nm;
   Tps transmittance;
   std::vector<Tps> apertures;
-  void operator()(const optics::Event& e, std::size_t i, const optics::Ray<Tps>& ray, const optics::InterfaceHit<Tps>* hit) {
+  void operator()(const optics::Event& e, std::size_t i, const optics::Ray<Tps>& ray,
+                  const optics::InterfaceHit<Tps>* hit) {
     if (e.semi_aperture > 0.0 && (hit || e.kind == optics::EventKind::Record)) {
       const Tps& x = hit ? hit->surface.x : ray.x;
       const Tps& y = hit ? hit->surface.y : ray.y;
@@ -132,7 +133,8 @@ BeamHit beam_polynomial(const Beam& b, double x0, double y0) {
 BeamHit beam_exact(const Beam& b, double x0, double y0, double step) {
   BeamHit h;
   optics::Ray<double> ray;
-  h.passed = trace_one(b, x0, y0, ray, h.transmittance) && x0 * x0 + y0 * y0 <= b.options.radius_mm * b.options.radius_mm;
+  h.passed = trace_one(b, x0, y0, ray, h.transmittance) &&
+             x0 * x0 + y0 * y0 <= b.options.radius_mm * b.options.radius_mm;
   h.x = ray.x, h.y = ray.y, h.dx = ray.dx, h.dy = ray.dy;
   if (!h.passed) return h;
   for (int j = 0; j < 2; ++j) {
@@ -183,7 +185,8 @@ std::vector<std::array<double, 2>> beam_points(double radius, int across, unsign
 }
 
 BeamHit evaluate(const Beam& b, BeamEvaluator e, double x0, double y0, double cell) {
-  return e == BeamEvaluator::Polynomial ? beam_polynomial(b, x0, y0) : beam_exact(b, x0, y0, std::min(1e-4, 1e-2 * cell));
+  return e == BeamEvaluator::Polynomial ? beam_polynomial(b, x0, y0)
+                                        : beam_exact(b, x0, y0, std::min(1e-4, 1e-2 * cell));
 }
 
 // A normalized Gaussian footprint over the pixels of its 3-sigma box; returns false when the box
@@ -314,7 +317,8 @@ FluxImage side_view(const Beam& b, BeamEvaluator e, double z_min, double z_max, 
       const double py = (p.x - img.y_min) / img.pitch_y;
       // The fan's neighbourhood: spacing h mapped by ∂x/∂x0, as a Gaussian of that variance.
       const double sigma = std::max(0.5, std::abs(p.position_jacobian[0][0]) * h / std::sqrt(12.0) / img.pitch_y);
-      const int lo = std::max(0, int(std::floor(py - 3 * sigma))), hi = std::min(height - 1, int(std::floor(py + 3 * sigma)));
+      const int lo = std::max(0, int(std::floor(py - 3 * sigma))),
+                hi = std::min(height - 1, int(std::floor(py + 3 * sigma)));
       if (lo > hi) continue;
       double sum = 0;
       for (int j = int(std::floor(py - 3 * sigma)); j <= int(std::floor(py + 3 * sigma)); ++j) {

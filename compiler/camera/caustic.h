@@ -64,7 +64,8 @@ struct FluxImage {
   std::vector<double> flux; // row-major, row j = y
   FluxImage() = default;
   FluxImage(int w, int h, double x0, double y0, double px, double py)
-      : width(w), height(h), x_min(x0), y_min(y0), pitch_x(px), pitch_y(py), flux(std::size_t(w) * std::size_t(h), 0.0) {}
+      : width(w), height(h), x_min(x0), y_min(y0), pitch_x(px), pitch_y(py),
+        flux(std::size_t(w) * std::size_t(h), 0.0) {}
   double& at(int i, int j) { return flux[std::size_t(j) * std::size_t(width) + std::size_t(i)]; }
   double at(int i, int j) const { return flux[std::size_t(j) * std::size_t(width) + std::size_t(i)]; }
   double total() const;
@@ -73,19 +74,19 @@ struct FluxImage {
 enum class BeamEvaluator { Polynomial, Exact };
 
 struct SplatOptions {
-  int rays_across = 512;     // stratified grid of that many cells across the beam diameter
-  unsigned seed = 1;         // jitter within each cell (0: the cell centres)
+  int rays_across = 512;       // stratified grid of that many cells across the beam diameter
+  unsigned seed = 1;           // jitter within each cell (0: the cell centres)
   bool jacobian_filter = true; // false: each ray into its pixel (the noisy reference)
-  double filter_scale = 1.0; // the footprint's standard deviation over that of the mapped cell
-  double min_sigma_px = 0.5; // the narrowest footprint (where the Jacobian is singular: the caustic)
-  int max_radius_px = 64;    // footprints are cut at 3 sigma and at this half size
+  double filter_scale = 2.0;   // the footprint's standard deviation over the mapped cell's (1: ripples between rays)
+  double min_sigma_px = 0.5;   // the narrowest footprint (where the Jacobian is singular: the caustic)
+  int max_radius_px = 64;      // footprints are cut at 3 sigma and at this half size
 };
 
 struct SplatReport {
   std::size_t rays = 0, passed = 0, clipped = 0; // clipped: footprints cut at max_radius_px
-  double beam_flux = 1.0;   // W, the beam's total over its disk
-  double transmitted = 0.0; // Σ flux × T of the rays that pass (what reaches the plane)
-  double splatted = 0.0;    // what landed inside the image
+  double beam_flux = 1.0;                        // W, the beam's total over its disk
+  double transmitted = 0.0;                      // Σ flux × T of the rays that pass (what reaches the plane)
+  double splatted = 0.0;                         // what landed inside the image
 };
 
 // Splats the beam (1 W over its disk) onto the plane `plane_shift_mm` behind the polynomial's;
@@ -96,8 +97,8 @@ SplatReport splat_beam(const Beam& beam, BeamEvaluator evaluator, double plane_s
 // The beam's waist: the plane of least rms radius about the centroid, in closed form from the
 // rays' positions and slopes (flux × T weighted), over the stratified beam.
 struct BeamWaist {
-  double z_mm = 0.0;      // behind the last vertex
-  double rms_mm = 0.0;    // the rms radius there
+  double z_mm = 0.0;   // behind the last vertex
+  double rms_mm = 0.0; // the rms radius there
   std::size_t rays = 0;
 };
 BeamWaist beam_waist(const Beam& beam, BeamEvaluator evaluator, int rays_across = 200);

@@ -127,13 +127,13 @@ LightTracePolynomial build_light_trace(const LensSystem& lens, const LightTraceO
   ray.dx = g.direction_scale * var(2);
   ray.dy = g.direction_scale * var(3);
   ray.direction = +1;
-  const Tps lambda =
-      g.lambda_input >= 0 ? g.lambda_nm + g.lambda_half_band * var(g.lambda_input) : Tps(g.lambda_nm) + Tps(table);
+  const Tps lambda = g.lambda_input >= 0 ? g.lambda_nm + g.lambda_half_band * var(g.lambda_input)
+                                         : Tps(g.lambda_nm) + Tps(table);
   LightWalk<Tps> walk{g, lambda, 0.0, 0.0, 1.0, {}};
   const optics::TraceStatus s = optics::transfer(g.path.path, ray, lambda, Tps(table), walk);
   if (!s.ok())
-    throw std::invalid_argument("the image path cannot be expanded about the axis from the scene plane: the axial ray " +
-                                optics::describe(s));
+    throw std::invalid_argument(
+        "the image path cannot be expanded about the axis from the scene plane: the axial ray " + optics::describe(s));
 
   auto lifted = [&](const Tps& t) { return t.has_table() ? t : t + Tps(table); };
   std::vector<Tps> fwd = {var(0), var(1), lifted(walk.stop_x) / g.stop_radius, lifted(walk.stop_y) / g.stop_radius};
@@ -214,6 +214,8 @@ LightRay light_ray_from_outputs(const LightTracePolynomial& light, const LightSa
         break;
       }
   }
+  if (r.status == CameraStatus::OutsideAperture || r.status == CameraStatus::BadInput)
+    r.x_sensor = r.y_sensor = r.dx = r.dy = NAN; // no ray: the polynomial's values mean nothing there
   if (r.status != CameraStatus::Ok) r.weight = 0.0;
   return r;
 }

@@ -49,12 +49,12 @@ LightTraceGeometry light_trace_geometry(const LensSystem& lens, const LightTrace
 
 // Outputs of LightTracePolynomial::system.
 enum LightOutput : std::size_t {
-  kLightX = 0,   // sensor position, mm
-  kLightY,       //
-  kLightDx,      // direction of the light leaving the scene point (into the lens, dz > 0)
-  kLightDy,      //
-  kLightT,       // Fresnel transmittance
-  kLightWeight,  // π T |∂ω/∂(u, v)|: solid angle per unit of the (u, v) disk, steradians (see below)
+  kLightX = 0,  // sensor position, mm
+  kLightY,      //
+  kLightDx,     // direction of the light leaving the scene point (into the lens, dz > 0)
+  kLightDy,     //
+  kLightT,      // Fresnel transmittance
+  kLightWeight, // π T |∂ω/∂(u, v)|: solid angle per unit of the (u, v) disk, steradians (see below)
   kLightFirstAperture
 };
 

@@ -13,10 +13,10 @@ namespace polyc::camera {
 struct StopSolve {
   bool converged = false;
   double direction[2] = {0.0, 0.0};
-  StopMap map;                  // at the final direction (its Jacobian gives the weight)
+  StopMap map; // at the final direction (its Jacobian gives the weight)
   int iterations = 0;
   double residual_mm = 0.0;
-  optics::TraceStatus failure;  // what stopped the last rejected ray, or the start
+  optics::TraceStatus failure; // what stopped the last rejected ray, or the start
 };
 
 // Events [0, stop_event] of `path` from (x, y) with direction sign `sign` (+1 towards the sensor).

@@ -72,8 +72,9 @@ TEST_CASE("caustic: the polynomial's Jacobian footprint matches finite differenc
     int degree;
     double tolerance;
   };
-  for (const Case c : {Case{"edmund-nt49-291.lens", -4.0, 12.0, 7, 0.015}, Case{"edmund-nt49-291.lens", -4.0, 12.0, 3, 0.15},
-                       Case{"biconvex-100.lens", 0.0, 25.0, 7, 0.06}, Case{"biconvex-100.lens", 0.0, 25.0, 3, 0.8}}) {
+  for (const Case c :
+       {Case{"edmund-nt49-291.lens", -4.0, 12.0, 7, 0.015}, Case{"edmund-nt49-291.lens", -4.0, 12.0, 3, 0.15},
+        Case{"biconvex-100.lens", 0.0, 25.0, 7, 0.06}, Case{"biconvex-100.lens", 0.0, 25.0, 3, 0.8}}) {
     BeamOptions o;
     o.degree = c.degree;
     o.plane_mm = c.plane;
@@ -96,7 +97,8 @@ TEST_CASE("caustic: the polynomial's Jacobian footprint matches finite differenc
         worst = std::max(worst, std::sqrt(diff / norm));
       }
     }
-    INFO(c.file << " degree " << c.degree << " beam radius " << c.radius << ": worst relative Jacobian error " << worst);
+    INFO(c.file << " degree " << c.degree << " beam radius " << c.radius << ": worst relative Jacobian error "
+                << worst);
     CHECK(worst < c.tolerance);
   }
   // The exact central differences themselves: halving the step changes them by < 1e-6.
@@ -126,9 +128,9 @@ TEST_CASE("caustic: spherical aberration moves the waist of the biconvex lens in
   const Beam b7 = build_beam(lens, o);
   const BeamWaist w1 = beam_waist(b1, BeamEvaluator::Polynomial), w3 = beam_waist(b3, BeamEvaluator::Polynomial),
                   w7 = beam_waist(b7, BeamEvaluator::Polynomial), wx = beam_waist(b3, BeamEvaluator::Exact);
-  INFO("paraxial " << paraxial << ", marginal " << marginal << ", waist degree 1 " << w1.z_mm << " (rms "
-                   << w1.rms_mm << "), degree 3 " << w3.z_mm << " (rms " << w3.rms_mm << "), degree 7 " << w7.z_mm << " (rms " << w7.rms_mm << "), exact " << wx.z_mm
-                   << " (rms " << wx.rms_mm << ") mm behind the last vertex");
+  INFO("paraxial " << paraxial << ", marginal " << marginal << ", waist degree 1 " << w1.z_mm << " (rms " << w1.rms_mm
+                   << "), degree 3 " << w3.z_mm << " (rms " << w3.rms_mm << "), degree 7 " << w7.z_mm << " (rms "
+                   << w7.rms_mm << "), exact " << wx.z_mm << " (rms " << wx.rms_mm << ") mm behind the last vertex");
   CHECK(std::abs(w1.z_mm - paraxial) < 1e-6); // first order: every ray meets at the paraxial focus
   CHECK(w1.rms_mm < 1e-9);
   CHECK(marginal < wx.z_mm); // the rim rays cross first, the waist lies between

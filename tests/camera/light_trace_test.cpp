@@ -101,12 +101,16 @@ TEST_CASE("light trace: the exact solve and the polynomial land where the exact 
       ++compared;
       const Landing le = land(g, s, exact[i]);
       REQUIRE(le.trace.status.ok());
-      worst_exact = std::max(worst_exact, std::hypot(le.trace.ray.x - exact[i].x_sensor, le.trace.ray.y - exact[i].y_sensor));
-      worst_exact_stop = std::max(worst_exact_stop, std::hypot(le.stop_x - s.u * g.stop_radius, le.stop_y - s.v * g.stop_radius));
+      worst_exact = std::max(worst_exact,
+                             std::hypot(le.trace.ray.x - exact[i].x_sensor, le.trace.ray.y - exact[i].y_sensor));
+      worst_exact_stop = std::max(worst_exact_stop,
+                                  std::hypot(le.stop_x - s.u * g.stop_radius, le.stop_y - s.v * g.stop_radius));
       const Landing lp = land(g, s, poly[i]);
       REQUIRE(lp.trace.status.ok());
-      worst_poly = std::max(worst_poly, std::hypot(lp.trace.ray.x - poly[i].x_sensor, lp.trace.ray.y - poly[i].y_sensor));
-      worst_poly_stop = std::max(worst_poly_stop, std::hypot(lp.stop_x - s.u * g.stop_radius, lp.stop_y - s.v * g.stop_radius));
+      worst_poly = std::max(worst_poly,
+                            std::hypot(lp.trace.ray.x - poly[i].x_sensor, lp.trace.ray.y - poly[i].y_sensor));
+      worst_poly_stop = std::max(worst_poly_stop,
+                                 std::hypot(lp.stop_x - s.u * g.stop_radius, lp.stop_y - s.v * g.stop_radius));
       worst_weight = std::max(worst_weight, std::abs(poly[i].weight / exact[i].weight - 1.0));
     }
     INFO(c.file << ": " << compared << " samples; exact " << worst_exact << " / " << worst_exact_stop
@@ -150,7 +154,8 @@ TEST_CASE("light trace: the weight integrates to the flux a point source sends t
       // The direction grid: centred on the chief ray, 1.3 times the largest rim offset.
       for (std::size_t i = 0; i < s.size(); ++i) cx += exact[i].dx / s.size(), cy += exact[i].dy / s.size();
       for (std::size_t i = 0; i < s.size(); ++i)
-        if (std::isfinite(exact[i].dx)) half = std::max(half, std::max(std::abs(exact[i].dx - cx), std::abs(exact[i].dy - cy)));
+        if (std::isfinite(exact[i].dx))
+          half = std::max(half, std::max(std::abs(exact[i].dx - cx), std::abs(exact[i].dy - cy)));
       half *= 1.3;
       const int n = 400;
       const double h = 2 * half / n;

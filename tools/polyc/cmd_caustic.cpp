@@ -10,6 +10,7 @@
 #include "runtime/flare/image_io.h"
 #include "runtime/flare/spectrum.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <iostream>
@@ -23,7 +24,7 @@ struct CausticOptions {
   std::string lens, format, output, png, side_view, filter = "jacobian";
   int degree = 3, pixels = 512, rays = 512, wavelengths = 1, side_rays = 4000;
   double plane_mm = 0.0, angle_deg = 0.0, radius_mm = 0.0, size_mm = 0.0, lambda_nm = 587.56, exposure = 0.0,
-         side_half_mm = 0.0, filter_scale = 1.0;
+         side_half_mm = 0.0, filter_scale = 2.0;
   unsigned seed = 1;
   bool exact = false;
   cli::LoadFlags load;
@@ -90,8 +91,13 @@ int caustic_image(const CausticOptions& o, const LensSystem& lens) {
     // The image: centred on the beam's central ray, --size across (default: 1.2 × the spot).
     const camera::BeamHit centre = camera::beam_polynomial(beam, 0.0, 0.0);
     if (size <= 0.0) {
-      const camera::BeamHit rim = camera::beam_exact(beam, 0.999 * beam.options.radius_mm, 0.0);
-      size = 2.4 * std::max(0.05, std::abs(rim.x - centre.x));
+      const double r = 0.999 * beam.options.radius_mm;
+      double extent = 0.05;
+      for (const auto& [x0, y0] : {std::pair{r, 0.0}, std::pair{-r, 0.0}, std::pair{0.0, r}, std::pair{0.0, -r}}) {
+        const camera::BeamHit rim = camera::beam_exact(beam, x0, y0);
+        if (rim.passed) extent = std::max({extent, std::abs(rim.x - centre.x), std::abs(rim.y - centre.y)});
+      }
+      size = 2.0 * extent;
     }
     const double pitch = size / o.pixels;
     camera::FluxImage flux(o.pixels, o.pixels, centre.x - size / 2, centre.y - size / 2, pitch, pitch);
@@ -138,9 +144,10 @@ int caustic_side_view(const CausticOptions& o, const LensSystem& lens) {
     camera::BeamEvaluator evaluator;
     const char* name;
   };
+  const std::string nth = "degree " + std::to_string(o.degree);
   const Panel panels[3] = {{1, camera::BeamEvaluator::Polynomial, "degree 1"},
-                           {o.degree, camera::BeamEvaluator::Polynomial, "degree N"},
-                           {o.degree, camera::BeamEvaluator::Exact, "exact"}};
+                           {o.degree, camera::BeamEvaluator::Polynomial, nth.c_str()},
+                           {o.degree, camera::BeamEvaluator::Exact, "exact tracer"}};
   bo.degree = 1;
   const camera::Beam first = camera::build_beam(lens, bo);
   const double paraxial = camera::axis_crossing_mm(first, 1e-3);
@@ -149,15 +156,14 @@ int caustic_side_view(const CausticOptions& o, const LensSystem& lens) {
               o.lambda_nm);
   std::printf("paraxial focus (exact ray at 1 um)   %.4f\n", paraxial);
   std::printf("marginal focus (exact rim ray)       %.4f\n", marginal);
+  std::printf("side view: top degree 1, middle %s, bottom exact; the tick marks the paraxial focus\n", nth.c_str());
   double peak = 0.0;
   std::vector<camera::FluxImage> views;
   for (const Panel& p : panels) {
     bo.degree = p.degree;
     const camera::Beam beam = camera::build_beam(lens, bo);
     const camera::BeamWaist w = camera::beam_waist(beam, p.evaluator);
-    std::printf("waist, %-8s (%s)   %.4f  rms radius %.4f mm\n", p.name,
-                p.evaluator == camera::BeamEvaluator::Exact ? "exact tracer" : ("degree " + std::to_string(p.degree)).c_str(),
-                w.z_mm, w.rms_mm);
+    std::printf("waist, %-12s                %.4f  rms radius %.4f mm\n", p.name, w.z_mm, w.rms_mm);
     views.push_back(camera::side_view(beam, p.evaluator, z0, z1, half, width, height, o.side_rays));
     for (double v : views.back().flux) peak = std::max(peak, v);
   }
@@ -188,14 +194,18 @@ POLYC_COMMAND("caustic", "Caustic of a collimated beam through the lens, splatte
       ->check(CLI::IsMember({"lens", "fx", "dat", "zmx"}));
   sub.add_option("-o,--output", o->output, "output EXR (linear, W/mm^2 for a 1 W beam)")->required();
   sub.add_option("--png", o->png, "PNG preview (default: the output with .png)");
-  sub.add_option("--degree", o->degree, "degree of the beam polynomial")->capture_default_str()->check(CLI::Range(1, 13));
+  sub.add_option("--degree", o->degree, "degree of the beam polynomial")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 13));
   sub.add_flag("--exact", o->exact, "trace every ray exactly (footprints from central differences)");
   sub.add_option("--plane", o->plane_mm, "the receiving plane, mm behind the lens's sensor plane (< 0: nearer)")
       ->capture_default_str();
-  sub.add_option("--angle", o->angle_deg, "beam tilt in the x-z plane, degrees")->capture_default_str()->check(CLI::Range(-80.0, 80.0));
+  sub.add_option("--angle", o->angle_deg, "beam tilt in the x-z plane, degrees")
+      ->capture_default_str()
+      ->check(CLI::Range(-80.0, 80.0));
   sub.add_option("--radius", o->radius_mm, "beam radius at the first vertex, mm (default: the first surface's)")
       ->check(CLI::PositiveNumber);
-  sub.add_option("--size", o->size_mm, "width of the image on the plane, mm (default: 1.2 x the spot)")
+  sub.add_option("--size", o->size_mm, "width of the image on the plane, mm (default: 2 x the rim rays' extent)")
       ->check(CLI::PositiveNumber);
   sub.add_option("--pixels", o->pixels, "image width and height in pixels (side view: its width)")
       ->capture_default_str()
@@ -210,7 +220,9 @@ POLYC_COMMAND("caustic", "Caustic of a collimated beam through the lens, splatte
   sub.add_option("--filter-scale", o->filter_scale, "footprint size over the mapped cell's")
       ->capture_default_str()
       ->check(CLI::Range(0.1, 10.0));
-  sub.add_option("--lambda", o->lambda_nm, "wavelength, nm (one wavelength)")->capture_default_str()->check(CLI::PositiveNumber);
+  sub.add_option("--lambda", o->lambda_nm, "wavelength, nm (one wavelength)")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
   sub.add_option("--wavelengths", o->wavelengths, "spectral: this many wavelengths over 400..700 nm, a polynomial each")
       ->capture_default_str()
       ->check(CLI::Range(1, 64));

@@ -43,7 +43,9 @@ POLYC_COMMAND("light-trace",
   sub.add_option("-o,--output", o->output,
                  "output CSV: x,y,dx,dy (the ray at the scene point), x_sensor,y_sensor,weight,status")
       ->capture_default_str();
-  sub.add_option("--degree", o->degree, "degree of the light polynomial")->capture_default_str()->check(CLI::Range(1, 13));
+  sub.add_option("--degree", o->degree, "degree of the light polynomial")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 13));
   sub.add_option("--field", o->field_mm,
                  "half size of the scene field the polynomial is normalized to, mm (default: what the sensor's "
                  "half diagonal sees)")
