@@ -4,6 +4,7 @@
 // the paraxial focus (degree 1).
 #include "compiler/camera/caustic.h"
 #include "frontend/load.h"
+#include "frontend/paraxial.h"
 
 #include <catch2/catch.hpp>
 
@@ -118,6 +119,9 @@ TEST_CASE("caustic: the polynomial's Jacobian footprint matches finite differenc
 TEST_CASE("caustic: spherical aberration moves the waist of the biconvex lens in front of the paraxial focus",
           "[camera][caustic]") {
   const LensSystem lens = lens_named("biconvex-100.lens");
+  // The lens as designed (lenses/biconvex-100.lens): EFL 100 mm, f/2, sensor at the paraxial focus.
+  const frontend::ParaxialData px = frontend::paraxial_data(lens);
+  CHECK(px.efl == Approx(100.0).margin(0.05));
   BeamOptions o;
   o.degree = 1;
   const Beam b1 = build_beam(lens, o);

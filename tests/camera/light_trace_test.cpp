@@ -138,7 +138,7 @@ TEST_CASE("light trace: the weight integrates to the flux a point source sends t
     for (double f : {0.0, 0.6}) {
       const double xo = f * g.field_half_mm * 0.8, yo = f * g.field_half_mm * 0.6;
       // (u, v) stratified in r² and angle: equal-area cells of the disk, one sample at each centre.
-      const int nr = 48, nt = 96; // vignetting edges cross the disk: 24 x 48 is 1.4 % off
+      const int nr = 64, nt = 128; // vignetting edges cross the disk: 24 x 48 is 1.4 % off, 48 x 96 0.8 %
       std::vector<LightSample> s;
       for (int i = 0; i < nr; ++i)
         for (int j = 0; j < nt; ++j) {

@@ -204,7 +204,7 @@ TEST_CASE("every .fx prescription: import → print → parse is the identity", 
 
 TEST_CASE("every bundled lens parses, round-trips, and matches its .fx source", "[library][roundtrip]") {
   const auto files = files_in(POLYC_LENS_DIR, ".lens");
-  REQUIRE(files.size() == 27);
+  REQUIRE(files.size() == 28);
   for (const auto& path : files) {
     INFO(path.filename().string());
     LensFile a = load_lens(path.string());
