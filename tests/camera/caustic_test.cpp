@@ -145,4 +145,21 @@ TEST_CASE("caustic: spherical aberration moves the waist of the biconvex lens in
   CHECK(std::abs(w7.z_mm - wx.z_mm) < 0.01 * shift);
   CHECK(std::abs(w3.rms_mm / wx.rms_mm - 1.0) < 0.25);
   CHECK(std::abs(w7.rms_mm / wx.rms_mm - 1.0) < 0.02);
+
+  // The side view: every column holds the fan's transmitted flux (the view is wide enough).
+  const int rays = 400;
+  const FluxImage side = side_view(b3, BeamEvaluator::Polynomial, 84.0, 98.0, 5.0, 56, 200, rays);
+  double fan = 0.0;
+  for (int k = 0; k < rays; ++k) {
+    const BeamHit h = beam_polynomial(b3, -b3.options.radius_mm + (k + 0.5) * 2 * b3.options.radius_mm / rays, 0.0);
+    if (h.passed) fan += h.transmittance / rays;
+  }
+  double worst = 0.0;
+  for (int i = 0; i < side.width; ++i) {
+    double column = 0.0;
+    for (int j = 0; j < side.height; ++j) column += side.at(i, j);
+    worst = std::max(worst, std::abs(column / fan - 1.0));
+  }
+  CHECK(fan > 0.9);
+  CHECK(worst < 1e-6);
 }

@@ -209,7 +209,7 @@ POLYC_COMMAND("caustic", "Caustic of a collimated beam through the lens, splatte
       ->check(CLI::PositiveNumber);
   sub.add_option("--pixels", o->pixels, "image width and height in pixels (side view: its width)")
       ->capture_default_str()
-      ->check(CLI::Range(16, 8192));
+      ->check(CLI::Range(16, 4096));
   sub.add_option("--rays", o->rays, "rays across the beam's diameter (stratified, jittered)")
       ->capture_default_str()
       ->check(CLI::Range(1, 8192));
