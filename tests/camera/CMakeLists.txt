@@ -7,3 +7,8 @@ polyc_add_test(light_trace_test SOURCES light_trace_test.cpp LIBS polyc_camera p
 target_compile_definitions(light_trace_test PRIVATE POLYC_LENS_DIR="${PROJECT_SOURCE_DIR}/lenses")
 polyc_add_test(caustic_test SOURCES caustic_test.cpp LIBS polyc_camera polyc_frontend)
 target_compile_definitions(caustic_test PRIVATE POLYC_LENS_DIR="${PROJECT_SOURCE_DIR}/lenses")
+
+# Images through a lens (tools/lens_image): polynomial render vs exact-inverse render within the
+# noise floor of two seeds, the scene plane, targets, RGB spectra, pictures.
+polyc_add_test(lens_image_test SOURCES lens_image_test.cpp LIBS polyc_lens_image polyc_frontend)
+target_compile_definitions(lens_image_test PRIVATE POLYC_LENS_DIR="${PROJECT_SOURCE_DIR}/lenses")

@@ -32,12 +32,12 @@ struct CausticOptions {
 
 // Wavelengths and their linear sRGB, normalized so that a flat spectrum of total flux Φ has
 // luminance Φ.
-struct Band {
+struct CausticBand {
   std::vector<double> nm;
   std::vector<flare::Rgb> rgb;
 };
-Band band(int count, double single_nm) {
-  Band b;
+CausticBand caustic_band(int count, double single_nm) {
+  CausticBand b;
   if (count <= 1) {
     b.nm = {single_nm};
     b.rgb = {flare::Rgb{1.0, 1.0, 1.0}};
@@ -55,7 +55,7 @@ Band band(int count, double single_nm) {
   return b;
 }
 
-void write(const CausticOptions& o, const flare::Image& img, const std::map<std::string, std::string>& meta) {
+void write_caustic(const CausticOptions& o, const flare::Image& img, const std::map<std::string, std::string>& meta) {
   flare::write_exr(o.output, img, meta);
   std::string png = o.png;
   if (png.empty()) {
@@ -70,7 +70,7 @@ void write(const CausticOptions& o, const flare::Image& img, const std::map<std:
 }
 
 int caustic_image(const CausticOptions& o, const LensSystem& lens) {
-  const Band b = band(o.wavelengths, o.lambda_nm);
+  const CausticBand b = caustic_band(o.wavelengths, o.lambda_nm);
   camera::BeamOptions bo;
   bo.degree = o.degree;
   bo.radius_mm = o.radius_mm;
@@ -115,12 +115,12 @@ int caustic_image(const CausticOptions& o, const LensSystem& lens) {
             << "transmitted " << transmitted << " W, in the image " << splatted << " W";
   if (clipped) std::cerr << ", " << clipped << " footprints cut at 64 px";
   std::cerr << "\n";
-  write(o, img,
-        {{"lens", o.lens},
-         {"evaluator", o.exact ? "exact" : "polynomial degree " + std::to_string(o.degree)},
-         {"plane_mm", std::to_string(o.plane_mm)},
-         {"size_mm", std::to_string(size)},
-         {"units", "W/mm^2 for a 1 W beam"}});
+  write_caustic(o, img,
+                {{"lens", o.lens},
+                 {"evaluator", o.exact ? "exact" : "polynomial degree " + std::to_string(o.degree)},
+                 {"plane_mm", std::to_string(o.plane_mm)},
+                 {"size_mm", std::to_string(size)},
+                 {"units", "W/mm^2 for a 1 W beam"}});
   return cli::kOk;
 }
 
@@ -178,11 +178,11 @@ int caustic_side_view(const CausticOptions& o, const LensSystem& lens) {
       for (int i = 0; i < width; ++i)
         for (int c = 0; c < 3; ++c)
           img.pixel(i, k * (height + gap) - gap + j)[c] = (std::abs(i - tick) <= 1 ? 1.0 : 0.05) * peak;
-  write(o, img,
-        {{"lens", o.lens},
-         {"panels", "degree 1 / degree " + std::to_string(o.degree) + " / exact; columns z, rows x"},
-         {"z_range_mm", o.side_view},
-         {"paraxial_focus_mm", std::to_string(paraxial)}});
+  write_caustic(o, img,
+                {{"lens", o.lens},
+                 {"panels", "degree 1 / degree " + std::to_string(o.degree) + " / exact; columns z, rows x"},
+                 {"z_range_mm", o.side_view},
+                 {"paraxial_focus_mm", std::to_string(paraxial)}});
   return cli::kOk;
 }
 
