@@ -138,7 +138,10 @@ struct Scene {
   bool image_path = true;                          // model the primary image path
   bool ghosts = true;                              // model every two-bounce ghost path
   bool out_sensor_direction = false, out_stop_passes = true, out_transmittance = true,
-       out_jacobian = false;              // outputs besides the sensor position (always present)
+       out_jacobian = false; // outputs besides the sensor position (always present)
+  // Ghosts output T without their two reflectances and the cosines of incidence at them
+  // (T_refract, cos_r1, cos_r2), for a host that evaluates coatings exactly (polyflare); no DSL item.
+  bool out_reflections = false;
   double tolerance = 0;                   // prune terms whose contribution is below this (mm)
   double ghost_threshold = 0;             // cull ghosts whose estimated intensity is below this
   std::string parameterization = "pupil"; // where inputs live: "pupil" (entrance pupil)

@@ -287,6 +287,7 @@ Scene resolve_scene(const LensFile& file, const SceneOverrides& o) {
   if (o.stop_passes) s.out_stop_passes = *o.stop_passes;
   if (o.transmittance) s.out_transmittance = *o.transmittance;
   if (o.jacobian) s.out_jacobian = *o.jacobian;
+  if (o.reflections) s.out_reflections = *o.reflections;
   if (o.tolerance) s.tolerance = *o.tolerance;
   if (o.ghost_threshold) s.ghost_threshold = *o.ghost_threshold;
   return s;

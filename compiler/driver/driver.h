@@ -53,6 +53,7 @@ struct SceneOverrides {
   std::optional<bool> image_path, ghosts;
   std::optional<std::string> parameterization; // "pupil" | "vertex"
   std::optional<bool> sensor_direction, stop_passes, transmittance, jacobian;
+  std::optional<bool> reflections; // Scene::out_reflections
   std::optional<double> tolerance, ghost_threshold;
 };
 

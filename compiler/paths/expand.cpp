@@ -104,7 +104,7 @@ optics::ExpansionSpace unit_space(optics::ExpansionSpace space) {
   return space;
 }
 
-WalkOptions walk_options(const ExpansionSetup& s) { return {s.transmittance, s.stop_passes}; }
+WalkOptions walk_options(const ExpansionSetup& s) { return {s.transmittance, s.stop_passes, s.reflections}; }
 
 void require(const WalkStatus& w, const std::string& path) {
   if (!w.ok())
@@ -117,6 +117,7 @@ struct Outcome {
   Tps x, y, dx, dy;
   std::vector<StopPass<Tps>> stops;
   Tps transmittance;
+  std::vector<Tps> reflections; // cos of incidence at each reflection (ExpansionSetup::reflections)
 };
 
 TpsSystem assemble(const Outcome& o, const ExpansionSetup& s) {
@@ -131,6 +132,8 @@ TpsSystem assemble(const Outcome& o, const ExpansionSetup& s) {
       out.push_back(p.y);
     }
   if (s.transmittance) out.push_back(o.transmittance);
+  if (s.transmittance && s.reflections)
+    for (const Tps& c : o.reflections) out.push_back(c);
   if (s.jacobian)
     for (const Tps* f : {&o.x, &o.y})
       for (int v = 0; v < s.layout.count; ++v) out.push_back(f->derivative(v) * (1.0 / s.inputs[size_t(v)].scale));
@@ -141,11 +144,12 @@ TpsSystem assemble(const Outcome& o, const ExpansionSetup& s) {
 }
 
 Outcome outcome_of(const PathState<Tps>& st) {
-  return {st.ray.x, st.ray.y, st.ray.dx, st.ray.dy, st.stops, st.transmittance};
+  return {st.ray.x, st.ray.y, st.ray.dx, st.ray.dy, st.stops, st.transmittance, st.reflections};
 }
 
 poly::PolySystem to_system(const Outcome& o, const ExpansionSetup& s, const std::string& name) {
-  return poly::to_poly_system(assemble(o, s), name, s.inputs, output_names(s, int(o.stops.size())));
+  return poly::to_poly_system(assemble(o, s), name, s.inputs,
+                              output_names(s, int(o.stops.size()), int(o.reflections.size())));
 }
 
 // The suffix from vertex I as a map of the ray there: outputs [x, y, (dx, dy), stop x/y..., (T)].
@@ -200,6 +204,7 @@ Outcome compose_suffix(const PathState<Tps>& st, const SuffixMap& suffix, const 
     o.stops.push_back(sp);
   }
   o.transmittance = s.transmittance ? st.transmittance * r[k] : Tps(1.0);
+  o.reflections = st.reflections; // the suffix has none
   return o;
 }
 
@@ -244,6 +249,7 @@ ExpansionSetup make_setup(const LensSystem& lens, const Scene& scene, int degree
   s.stop_passes = scene.out_stop_passes;
   s.transmittance = scene.out_transmittance || scene.ghost_threshold > 0; // culling needs T
   s.jacobian = scene.out_jacobian;
+  s.reflections = scene.out_reflections && s.transmittance;
   return s;
 }
 
@@ -265,7 +271,10 @@ std::string to_text(const ExpansionSetup& s) {
   if (s.sensor_direction) o << ", " << POLYC_OUTPUT_DX << ", " << POLYC_OUTPUT_DY;
   if (s.stop_passes)
     o << ", " << names::stop_output(1, 'x') << ", " << names::stop_output(1, 'y') << " ... per stop pass";
-  if (s.transmittance) o << ", " << POLYC_OUTPUT_T;
+  if (s.transmittance && s.reflections)
+    o << ", " << POLYC_OUTPUT_T << " (ghosts: " << POLYC_OUTPUT_T_REFRACT << ", " << POLYC_OUTPUT_COS_REFLECT1 << ", "
+      << POLYC_OUTPUT_COS_REFLECT2 << ")";
+  else if (s.transmittance) o << ", " << POLYC_OUTPUT_T;
   if (s.jacobian)
     o << ", " << names::jacobian_output(POLYC_OUTPUT_X, "<input>") << ", "
       << names::jacobian_output(POLYC_OUTPUT_Y, "<input>");
@@ -276,7 +285,7 @@ std::string to_text(const ExpansionSetup& s) {
   return o.str();
 }
 
-std::vector<std::string> output_names(const ExpansionSetup& s, int stop_passes) {
+std::vector<std::string> output_names(const ExpansionSetup& s, int stop_passes, int reflections) {
   std::vector<std::string> n = {POLYC_OUTPUT_X, POLYC_OUTPUT_Y};
   if (s.sensor_direction) {
     n.push_back(POLYC_OUTPUT_DX);
@@ -287,7 +296,16 @@ std::vector<std::string> output_names(const ExpansionSetup& s, int stop_passes) 
       n.push_back(names::stop_output(k, 'x'));
       n.push_back(names::stop_output(k, 'y'));
     }
-  if (s.transmittance) n.push_back(POLYC_OUTPUT_T);
+  if (s.transmittance && s.reflections && reflections > 0) {
+    if (reflections != 2)
+      throw std::logic_error("reflection outputs: a path with " + std::to_string(reflections) +
+                             " reflections (ghosts have two)");
+    n.push_back(POLYC_OUTPUT_T_REFRACT);
+    n.push_back(POLYC_OUTPUT_COS_REFLECT1);
+    n.push_back(POLYC_OUTPUT_COS_REFLECT2);
+  } else if (s.transmittance) {
+    n.push_back(POLYC_OUTPUT_T);
+  }
   if (s.jacobian)
     for (const char* o : {POLYC_OUTPUT_X, POLYC_OUTPUT_Y})
       for (const poly::Variable& v : s.inputs) n.push_back(names::jacobian_output(o, v.name));
@@ -430,6 +448,7 @@ ExactOutputs exact_outputs(const LightPath& path, const ExpansionSetup& s, const
     st.ray.dy = in[s.layout.dy];
     st.ray.direction = +1;
     st.transmittance = 1.0;
+    st.reflections.clear();
     const double l = s.layout.lambda >= 0 ? in[s.layout.lambda] : lambda;
     const double z = s.layout.zoom >= 0 ? in[s.layout.zoom] : zoom;
     return walk(path, st, l, z, walk_options(s));
@@ -449,6 +468,8 @@ ExactOutputs exact_outputs(const LightPath& path, const ExpansionSetup& s, const
       r.values.push_back(sp.y);
     }
   if (s.transmittance) r.values.push_back(st.transmittance);
+  if (s.transmittance && s.reflections)
+    for (double c : st.reflections) r.values.push_back(c);
   if (s.jacobian) {
     std::vector<double> jx, jy;
     for (int v = 0; v < s.layout.count; ++v) {

@@ -23,6 +23,7 @@ struct ExpansionSetup {
   PathOptions path_options;
   int degree = 3;
   bool sensor_direction = false, stop_passes = true, transmittance = true, jacobian = false;
+  bool reflections = false; // ghosts: T_refract and cos_r1, cos_r2 instead of T (Scene::out_reflections)
 };
 
 // From the scene; degree < 0 keeps the scene's. Throws std::invalid_argument on a scene that
@@ -43,8 +44,9 @@ std::string to_text(const ExpansionSetup& setup);
 // Output names in order (spelled by polyc.h: POLYC_OUTPUT_*, names::stop_output,
 // names::jacobian_output): x, y[, dx, dy][, stop1_x, stop1_y, ...][, T][, jac_x_<in>..., jac_y_<in>...].
 // Positions in mm at the sensor plane / stop plane; T is the transmittance (0..1); jac_o_i is
-// ∂o/∂i per physical unit of input i.
-std::vector<std::string> output_names(const ExpansionSetup& setup, int stop_passes);
+// ∂o/∂i per physical unit of input i. With setup.reflections a path with `reflections` reflections
+// (a ghost: 2) has T_refract, cos_r1, cos_r2 in the place of T.
+std::vector<std::string> output_names(const ExpansionSetup& setup, int stop_passes, int reflections = 0);
 
 // The expansion of one path by walking all its events with series arithmetic (the same walk as
 // optics::expand_path, plus the stop passes and T).

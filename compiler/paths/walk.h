@@ -22,6 +22,7 @@ template <class S> struct PathState {
   optics::Ray<S> ray;
   S transmittance = 1.0;
   std::vector<StopPass<S>> stops; // in the order they are passed
+  std::vector<S> reflections;     // WalkOptions::split_reflections: cos of incidence at each reflection
 };
 
 // The coating of an interface event, for the Fresnel code.
@@ -69,6 +70,9 @@ S fresnel_factor(const optics::Event& e, const Dispersion* beyond, const optics:
 struct WalkOptions {
   bool transmittance = true; // accumulate the Fresnel product
   bool stops = true;         // record the stop passes
+  // Reflections do not enter the product; their cosines of incidence are recorded instead (the
+  // host evaluates the reflectance, e.g. of a multi-layer coating, from them).
+  bool split_reflections = false;
 };
 
 // What went wrong on the way, plus (S = double) the first semi-aperture the ray passed outside.
@@ -95,8 +99,12 @@ public:
         vignetted_ = {optics::RayStatus::Vignetted, e.surface, int(i)};
     }
     if (options_.stops && optics::is_stop_pass(e)) state_.stops.push_back({ray.x, ray.y});
-    if (hit && options_.transmittance)
-      state_.transmittance = state_.transmittance * fresnel_factor(e, segment_.beyond[i], *hit, lambda_nm_, indices_);
+    if (hit && options_.transmittance) {
+      if (options_.split_reflections && e.kind == optics::EventKind::Reflect)
+        state_.reflections.push_back(hit->cos_incidence);
+      else
+        state_.transmittance = state_.transmittance * fresnel_factor(e, segment_.beyond[i], *hit, lambda_nm_, indices_);
+    }
   }
 
 private:

@@ -50,12 +50,19 @@ PathBinding PathBinding::bind(const std::string& path, const std::vector<Input>&
     char axis = 0;
     if (n == POLYC_OUTPUT_X) b.out_x = i;
     else if (n == POLYC_OUTPUT_Y) b.out_y = i;
-    else if (n == POLYC_OUTPUT_T) b.out_t = i;
+    else if (n == POLYC_OUTPUT_T || n == POLYC_OUTPUT_T_REFRACT) b.out_t = i;
+    else if (n == POLYC_OUTPUT_COS_REFLECT1) b.out_cos[0] = i;
+    else if (n == POLYC_OUTPUT_COS_REFLECT2) b.out_cos[1] = i;
     else if (polyc_parse_stop_output(n.c_str(), &pass, &axis) && pass <= kMaxStopPasses) {
       (axis == 'x' ? b.out_stop_x : b.out_stop_y)[pass - 1] = i;
       b.info.stop_passes = std::max(b.info.stop_passes, pass);
     }
   }
+  const bool refract_only = b.out_t >= 0 && outputs[std::size_t(b.out_t)] == POLYC_OUTPUT_T_REFRACT;
+  if (refract_only != (b.out_cos[0] >= 0 && b.out_cos[1] >= 0))
+    throw std::invalid_argument("path " + path + ": " + POLYC_OUTPUT_T_REFRACT + " needs " + POLYC_OUTPUT_COS_REFLECT1 +
+                                " and " + POLYC_OUTPUT_COS_REFLECT2 + " (and they need it)");
+  b.info.split_reflectance = refract_only;
   if (b.out_x < 0 || b.out_y < 0) throw std::invalid_argument("path " + path + ": needs sensor outputs x and y");
   for (int s = 0; s < b.info.stop_passes; ++s)
     if (b.out_stop_x[s] < 0 || b.out_stop_y[s] < 0)
@@ -72,6 +79,8 @@ std::vector<float*> PathBinding::route(const PathOutputs& out, float* scratch, s
     o[std::size_t(out_stop_x[s])] = out.stop_x[s];
     o[std::size_t(out_stop_y[s])] = out.stop_y[s];
   }
+  for (int r = 0; r < 2; ++r)
+    if (out_cos[r] >= 0 && out.reflection_cos[r]) o[std::size_t(out_cos[r])] = out.reflection_cos[r];
   for (std::size_t k = 0; k < o.size(); ++k)
     if (!o[k]) o[k] = scratch + k * n;
   return o;
@@ -113,8 +122,12 @@ std::string to_text(const PathBinding& b) {
     output(b.out_stop_x[p], "stop pass " + std::to_string(p + 1) + " x (iris test)");
     output(b.out_stop_y[p], "stop pass " + std::to_string(p + 1) + " y (iris test)");
   }
-  s += b.out_t >= 0 ? "  output " + b.output_names[std::size_t(b.out_t)] + " -> transmittance\n"
-                    : "  transmittance 1 (no T output)\n";
+  s += b.out_t >= 0
+           ? "  output " + b.output_names[std::size_t(b.out_t)] +
+                 (b.info.split_reflectance ? " -> transmittance without the reflectances\n" : " -> transmittance\n")
+           : "  transmittance 1 (no T output)\n";
+  for (int r = 0; r < 2; ++r)
+    output(b.out_cos[r], std::string("cos of incidence at the ") + (r == 0 ? "first" : "second") + " reflection");
   std::snprintf(line, sizeof line, "  entrance disc: centre (%g, %g) mm, radius %g mm\n", b.disc.center_x,
                 b.disc.center_y, b.disc.radius);
   return s + line;

@@ -21,11 +21,12 @@ struct PathBinding {
   std::vector<int> input_source;         // per input: 0..4 = x, y, dx, dy, lambda; -1: a fixed value
   std::vector<double> input_fixed;       // the value where input_source is -1
   std::size_t outputs = 0;
-  int out_x = -1, out_y = -1, out_t = -1;
+  int out_x = -1, out_y = -1, out_t = -1, out_cos[2] = {-1, -1};
   int out_stop_x[kMaxStopPasses] = {-1, -1, -1}, out_stop_y[kMaxStopPasses] = {-1, -1, -1};
 
   // Inputs x, y, dx, dy, optionally lambda (nm), others from `fixed`; outputs x, y (sensor),
-  // stopK_x / stopK_y (K = 1..3) and optionally T. Throws std::invalid_argument naming the path
+  // stopK_x / stopK_y (K = 1..3) and optionally T, or T_refract with cos_r1 and cos_r2 (the path is
+  // then split_reflectance). Throws std::invalid_argument naming the path
   // and what it cannot map.
   static PathBinding bind(const std::string& path, const std::vector<Input>& inputs,
                           const std::vector<std::string>& outputs, const std::map<std::string, double>& fixed = {});

@@ -17,6 +17,11 @@ struct PathInfo {
   int ghost_i = -1, ghost_j = -1;
   int stop_passes = 0;          // recorded stop positions per ray
   bool uses_wavelength = false; // false: the path was built at one wavelength; lambda is ignored
+  // True: the path's transmittance leaves out its two reflectances and it reports the cosines of
+  // incidence at them (PathOutputs::reflection_cos; outputs T_refract, cos_r1, cos_r2). The
+  // renderer refuses such a path: an evaluator that multiplies them in (polyflare's
+  // ReflectanceEvaluator, from the coatings) must wrap it.
+  bool split_reflectance = false;
 };
 
 // Where entrance rays are sampled: a disc in the entrance plane (mm), usually the region the
@@ -46,6 +51,7 @@ struct PathOutputs {
   float* stop_x[kMaxStopPasses] = {};
   float* stop_y[kMaxStopPasses] = {};
   std::uint8_t* valid = nullptr;
+  float* reflection_cos[2] = {}; // split_reflectance paths: cos of incidence at the 1st, 2nd reflection
 };
 
 class PathEvaluator {

@@ -208,6 +208,10 @@ std::vector<PathStats> FlareRenderer::survey(const std::vector<std::size_t>& pat
   light.validate();
   for (std::size_t p : paths) {
     if (p >= lens_.path_count()) throw std::out_of_range("path index out of range");
+    if (lens_.path(p).split_reflectance)
+      throw std::invalid_argument("path " + lens_.path(p).name +
+                                  ": its T leaves out the reflectances (T_refract, cos_r1, cos_r2); render it through "
+                                  "an evaluator that computes them from the coatings");
     const EntranceDisc d = settings_.entrance ? *settings_.entrance : lens_.entrance(p);
     if (!(d.radius > 0) || !std::isfinite(d.radius) || !std::isfinite(d.center_x) || !std::isfinite(d.center_y))
       throw std::invalid_argument("path " + lens_.path(p).name + ": its entrance disc needs a finite radius > 0 mm");

@@ -3,6 +3,7 @@
 // renderer, folded cells, determinism, and a real lens against exact tracing.
 #include "frontend/coatings.h"
 #include "runtime/flare/coverage_film.h"
+#include "runtime/flare/path_binding.h"
 #include "runtime/flare/renderer.h"
 #include "synthetic_lens.h"
 #include "tools/polyflare/flare_lens.h"
@@ -250,4 +251,74 @@ TEST_CASE("Raster: a multi-coated tessar ghost against exact tracing (--coating 
   CHECK(a.total_flux() == Approx(b.total_flux()).epsilon(0.01));
   CHECK(relative_l1(a.image, b.image) < 0.05);
   CHECK(b.total_flux() < 0.15 * u.total_flux()); // 0.094 at 650 nm (exact tracing, both)
+}
+
+TEST_CASE("Raster: multi-coated ghosts over the band, reflectances from the coatings at render time",
+          "[raster][polyflare]") {
+  // λ a variable over 380..780 nm, or fixed at the design's reflectance zero (550 nm): the
+  // polynomial T of a multi-coated ghost (two small reflectances with zeros in λ) is 12 % and
+  // 11 % off at degree 5; with the reflectances evaluated from
+  // the stacks at the cosines of incidence the polynomial gives, the ghost is as accurate as an
+  // uncoated or single-coated one (1 % flux, 5 % relative L1, as above).
+  using namespace polyc::flare::tool;
+  const std::string path = std::string(POLYC_SOURCE_DIR) + "/lenses/brendel-tessar.lens";
+  RenderSettings s = raster_settings(32);
+  Light l;
+  l.dx = 0.05, l.dy = 0.03;
+  struct Case {
+    polyc::Coating coating;
+    double nm; // 0: λ over the band
+  };
+  const std::pair<int, int> ghost{2, 5};
+  for (const Case& c : {Case{polyc::multi_layer_coating(550), 0}, Case{polyc::multi_layer_coating(550), 550},
+                        Case{polyc::quarter_wave_coating(550), 0}}) {
+    FlareLensOptions o;
+    o.degree = 5;
+    o.ghost_list = {ghost};
+    o.coat_all = c.coating;
+    if (c.nm > 0) o.vary_wavelength = false, o.lambda_nm = c.nm;
+    o.backend = Backend::reference;
+    auto exact = load_flare_lens(path, o);
+    o.backend = Backend::jit;
+    o.reflectance = FlareLensOptions::Reflectance::render;
+    auto split = load_flare_lens(path, o);
+    REQUIRE(split->render_reflectance);
+    o.reflectance = FlareLensOptions::Reflectance::polynomial;
+    auto poly = load_flare_lens(path, o);
+    s.film.width = 180, s.film.height = 120, s.film.sensor_width_mm = exact->lens().sensor.width;
+    s.iris = exact->iris();
+    const RenderResult a = FlareRenderer(*split->evaluator, s).render({0}, l);
+    const RenderResult b = FlareRenderer(*exact->evaluator, s).render({0}, l);
+    const RenderResult p = FlareRenderer(*poly->evaluator, s).render({0}, l);
+    INFO(c.coating.layers.size() << " layers at " << (c.nm > 0 ? std::to_string(c.nm) + " nm" : "380..780 nm")
+                                 << ": flux render-time " << a.total_flux() << ", polynomial T " << p.total_flux()
+                                 << ", exact " << b.total_flux());
+    CHECK(a.total_flux() == Approx(b.total_flux()).epsilon(0.01));
+    CHECK(relative_l1(a.image, b.image) < 0.05);
+    // What it fixes: the polynomial T of the multi-coated ghost is far further off.
+    if (c.coating.layers.size() > 1) CHECK(std::abs(p.total_flux() / b.total_flux() - 1) > 0.03);
+  }
+}
+
+TEST_CASE("Render-time reflectances: the renderer refuses a path whose T lacks them", "[raster][polyflare]") {
+  // The split module alone (T_refract, cos_r1, cos_r2) must not be rendered as if T were whole.
+  PathBinding b = PathBinding::bind("ghost_2_5", {{"x"}, {"y"}, {"dx"}, {"dy"}},
+                                    {"x", "y", "stop1_x", "stop1_y", "T_refract", "cos_r1", "cos_r2"});
+  CHECK(b.info.split_reflectance);
+  CHECK_THROWS_WITH(PathBinding::bind("ghost_2_5", {{"x"}, {"y"}, {"dx"}, {"dy"}}, {"x", "y", "T_refract", "cos_r1"}),
+                    Catch::Contains("T_refract needs cos_r1 and cos_r2"));
+  class Split : public PathEvaluator {
+  public:
+    Split() { info_.name = "ghost_1_2", info_.split_reflectance = true; }
+    std::size_t path_count() const override { return 1; }
+    const PathInfo& path(std::size_t) const override { return info_; }
+    EntranceDisc entrance(std::size_t) const override { return {0, 0, 5}; }
+    std::string describe() const override { return "split"; }
+    void evaluate(std::size_t, const RayBatch&, const PathOutputs&) const override {}
+
+  private:
+    PathInfo info_;
+  } lens;
+  CHECK_THROWS_WITH(FlareRenderer(lens, raster_settings()).render({0}, white_light()),
+                    Catch::Contains("leaves out the reflectances"));
 }

@@ -8,6 +8,7 @@
 #include "tools/polyflare/ghost_degree.h"
 #include "tools/polyflare/opencl_evaluator.h"
 #include "tools/polyflare/poly_system_evaluator.h"
+#include "tools/polyflare/reflectance_evaluator.h"
 
 #include <algorithm>
 #include <chrono>
@@ -157,8 +158,8 @@ fit::LensFitOptions flare_fit(const FlareLensOptions& o) {
 }
 
 // The evaluator the backend names, over the compiled paths.
-std::unique_ptr<PathEvaluator> make_evaluator(FlareLens& f, const FlareLensOptions& o, driver::Instrumentation* hook,
-                                              const std::function<void(const std::string&)>& log) {
+std::unique_ptr<PathEvaluator> make_backend(FlareLens& f, const FlareLensOptions& o, driver::Instrumentation* hook,
+                                            const std::function<void(const std::string&)>& log) {
   const driver::Compilation& c = f.compilation;
   const std::map<std::string, double> fixed; // the scene varies only the ray and λ
   switch (o.backend) {
@@ -190,6 +191,21 @@ std::unique_ptr<PathEvaluator> make_evaluator(FlareLens& f, const FlareLensOptio
   return nullptr;
 }
 
+// The backend's evaluator, with the ghosts' reflectances from the coatings when they were split off.
+std::unique_ptr<PathEvaluator> make_evaluator(FlareLens& f, const FlareLensOptions& o, driver::Instrumentation* hook,
+                                              const std::function<void(const std::string&)>& log) {
+  std::unique_ptr<PathEvaluator> e = make_backend(f, o, hook, log);
+  if (!f.compilation.setup.reflections) return e;
+  return std::make_unique<ReflectanceEvaluator>(std::move(e), f.compilation.paths, f.compilation.setup.scene.lambda_nm);
+}
+
+// A surface with a multi-layer stack: its reflectance swings in λ and angle faster than a
+// low-degree polynomial T follows.
+bool has_multilayer_stack(const LensSystem& lens) {
+  return std::any_of(lens.surfaces.begin(), lens.surfaces.end(),
+                     [](const Surface& s) { return s.coating.present && s.coating.layers.size() > 1; });
+}
+
 } // namespace
 
 std::unique_ptr<FlareLens> load_flare_lens(const std::string& lens_path, const FlareLensOptions& o,
@@ -215,6 +231,11 @@ std::unique_ptr<FlareLens> load_flare_lens(LensFile file, const std::string& len
 
   driver::Options p;
   p.scene = flare_scene(o);
+  f->render_reflectance = o.backend != Backend::reference && o.ghosts && o.fit.empty() &&
+                          (o.reflectance == FlareLensOptions::Reflectance::render ||
+                           (o.reflectance == FlareLensOptions::Reflectance::automatic &&
+                            has_multilayer_stack(file.lens)));
+  p.scene.reflections = f->render_reflectance;
   p.threads = o.threads;
   if (o.ghosts) p.ghosts = o.ghost_list;
   p.expand = o.backend != Backend::reference;
@@ -248,6 +269,7 @@ std::unique_ptr<FlareLens> load_flare_lens(LensFile file, const std::string& len
         " rays each) in " + std::to_string(f->fit_seconds) + " s");
   }
   f->evaluator = make_evaluator(*f, o, hook, log);
+  if (f->render_reflectance) log("ghost reflectances from the coatings at render time (multi-layer stacks)");
   if (hook)
     hook->print("binding", [&] {
       std::string s;

@@ -52,6 +52,12 @@ struct FlareLensOptions {
   // --coating: this coating on every air–glass surface that has none of its own (the scene's
   // lens as if coated by its maker; frontend/coatings.h).
   std::optional<Coating> coat_all;
+  // Where a ghost's two reflectances come from: its T polynomial, or the coatings evaluated at
+  // render time at the cosines of incidence the polynomial gives (ReflectanceEvaluator; exact
+  // for multi-layer stacks, which a polynomial T does not follow); automatic: at render time
+  // when some surface has a multi-layer stack. Exact tracing always evaluates them exactly.
+  enum class Reflectance { automatic, polynomial, render };
+  Reflectance reflectance = Reflectance::automatic;
   std::string opencl_device;                   // executor device spec for Backend::opencl ("" the first device)
   std::function<void(const std::string&)> log; // progress notes (may be empty)
 };
@@ -66,6 +72,7 @@ struct FlareLens {
   std::string fit_report;             // per path accuracy, Taylor vs fitted (when fitted)
   std::string degree_report;          // the ghosts that needed more than `degree` (with max_degree)
   int min_degree = 0, max_degree = 0; // of the compiled paths
+  bool render_reflectance = false;    // the ghosts' reflectances come from the coatings at render time
   codegen::CompileReport compile_report;
 
   const LensFile& file() const { return *compilation.file; }

@@ -2,6 +2,7 @@
 // optionally its direct image — from the lens's polynomial systems (or by exact tracing) to
 // OpenEXR with a PNG preview. Argument parsing only: the pipeline (compiler/driver) builds the
 // paths (flare_lens.h), the renderer (runtime/flare) draws them.
+#include "runtime/flare/fake_flare.h"
 #include "runtime/flare/image_io.h"
 #include "runtime/flare/renderer.h"
 #include "runtime/flare/spectral_weights.h"
@@ -69,10 +70,13 @@ struct Args {
   bool reference = false, direct = false, no_ghosts = false, no_png = false, half = false, quiet = false;
   bool progress = false, no_fit = false, front = false, fit_report = false, no_importance = false;
   bool time_passes = false, repair = false, auto_exposure = false, no_direct = false, no_starburst = false;
-  std::string focus, coating;
+  std::string focus, coating, reflectance = "auto";
   double starburst_px = 1.0;
   int starburst_fft = 512;
   double key = 5e-3;
+  std::int64_t fake_seed = -1;
+  int fake_ghosts = 32;
+  double fake_field = 0.15;
   std::vector<std::string> print_after;
 };
 
@@ -115,6 +119,12 @@ void add_options(CLI::App& app, Args& a) {
   app.add_option("--coating", a.coating,
                  "coat every air-glass surface that has no coating of its own: quarter_wave[@550nm] (MgF2) or "
                  "multi[@550nm] (three layers), none: the lens file's coatings only");
+  app.add_option("--reflectance", a.reflectance,
+                 "a ghost's two reflectances: from its T polynomial, or render: from the coatings at the cosines "
+                 "of incidence its polynomial gives (exact for multi-layer stacks); auto: render where a surface "
+                 "has a multi-layer stack")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"auto", "polynomial", "render"}));
   app.add_option("--raster-budget", a.raster_budget,
                  "raster: at most this many cells in all (paths x wavelengths x grid^2); above it each ghost's "
                  "grid shrinks by its share of the light (0: no budget)")
@@ -152,6 +162,16 @@ void add_options(CLI::App& app, Args& a) {
   app.add_option("--starburst-fft", a.starburst_fft, "FFT size of the starburst (the pattern spans this many bins)")
       ->capture_default_str()
       ->check(CLI::Range(16, 8192));
+  app.add_option("--fake", a.fake_seed,
+                 "fake flare (the paper's Fig. 10): instead of the lens's ghosts, random ones built from the "
+                 "Fig. 7 term groups with spectral variation, the same for the same SEED")
+      ->check(CLI::Range(std::int64_t(0), std::int64_t(1) << 62));
+  app.add_option("--fake-ghosts", a.fake_ghosts, "with --fake: how many ghosts")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 10000));
+  app.add_option("--fake-field", a.fake_field, "with --fake: the light direction |dx|, |dy| the ghosts are built for")
+      ->capture_default_str()
+      ->check(CLI::Range(1e-3, 1.0));
   app.add_flag("--no-ghosts", a.no_ghosts, "render no ghosts (with --direct: the bokeh alone)");
   app.add_flag("--reference", a.reference, "exact ray tracing of every sample (slow, for checking)");
   app.add_option("--fit", a.fit,
@@ -261,6 +281,15 @@ FlareLensOptions lens_options(Args& a, const Light& light, const GhostSelection&
   if (a.direct && a.no_direct) throw std::invalid_argument("--direct and --no-direct contradict each other");
   lo.image_path = !a.no_direct;
   lo.ghosts = !a.no_ghosts;
+  if (a.fake_seed >= 0) {
+    if (a.no_ghosts) throw std::invalid_argument("--fake with --no-ghosts leaves no ghosts to fake");
+    if (a.reference || a.max_degree > 0 || !a.fit.empty())
+      throw std::invalid_argument("--fake ghosts have no lens to trace, fit or raise in degree: drop --reference, "
+                                  "--max-degree and --fit");
+    // The lens gives the film, the iris and the light's image; its ghosts are not built.
+    lo.ghosts = false;
+    lo.image_path = true;
+  }
   if (!lo.ghosts && !lo.image_path)
     throw std::invalid_argument("--no-ghosts with --no-direct leaves nothing to render");
   lo.ghost_list = selection.pairs;
@@ -287,6 +316,9 @@ FlareLensOptions lens_options(Args& a, const Light& light, const GhostSelection&
   lo.degree_tolerance = a.degree_tolerance;
   if (!a.quiet) lo.log = [](const std::string& s) { std::cerr << "polyflare: " << s << "\n"; };
   lo.coat_all = coat_all;
+  lo.reflectance = a.reflectance == "render"       ? FlareLensOptions::Reflectance::render
+                   : a.reflectance == "polynomial" ? FlareLensOptions::Reflectance::polynomial
+                                                   : FlareLensOptions::Reflectance::automatic;
   return lo;
 }
 
@@ -354,7 +386,9 @@ std::map<std::string, std::string> exr_metadata(const Args& a, const FlareLens& 
                               " wavelengths, refine > " + fmt("%g", a.refine_px) + " px2"
                         : std::to_string(a.samples) + " per path";
   meta["paths"] = std::to_string(paths) + (a.no_direct ? " ghosts" : " (with the image path)");
-  meta["evaluator"] = lens.evaluator->describe();
+  meta["evaluator"] = a.fake_seed >= 0 ? "fake flare, seed " + std::to_string(a.fake_seed) + ", " +
+                                             std::to_string(a.fake_ghosts) + " ghosts"
+                                       : lens.evaluator->describe();
   meta["degree"] = (lens.max_degree > lens.min_degree
                         ? std::to_string(lens.min_degree) + ".." + std::to_string(lens.max_degree) + " per ghost"
                         : std::to_string(a.degree)) +
@@ -446,15 +480,15 @@ RenderResult render_scene(const PathEvaluator& evaluator, FlareRenderer& rendere
 }
 
 // The T of a ghost that reflects at a multi-layer stack swings over the band faster than a
-// low-degree polynomial follows (docs/flare.md, "Limitation"): say so rather than render it
-// quietly wrong. Exact tracing, or per-ghost degrees checked against it, are the remedies.
+// low-degree polynomial follows (docs/flare.md, "Coatings"): with --reflectance polynomial say
+// so rather than render it quietly wrong. The default evaluates the reflectances at render time.
 void warn_multilayer_polynomials(const FlareLens& lens, Backend backend) {
-  if (backend == Backend::reference || !lens.degree_report.empty()) return;
+  if (backend == Backend::reference || lens.render_reflectance || !lens.degree_report.empty()) return;
   for (const auto& s : lens.lens().surfaces) {
     if (s.coating.present && s.coating.layers.size() > 1) {
-      std::cerr << "polyflare: warning: multi-layer coatings: a ghost's polynomial T can be off by 10 % or more "
-                   "over a wide band (docs/flare.md); --max-degree N checks each ghost against exact tracing "
-                   "and raises its degree, --reference traces exactly\n";
+      std::cerr << "polyflare: warning: multi-layer coatings with --reflectance polynomial: a ghost's polynomial T "
+                   "can be off by 10 % or more over a wide band (docs/flare.md); --reflectance render (the default) "
+                   "evaluates the coatings at render time, --reference traces exactly\n";
       return;
     }
   }
@@ -475,9 +509,27 @@ int run(Args& a) {
 
   // The render.
   const RenderSettings rs = render_settings(a, *lens, lo.backend, light);
-  FlareRenderer renderer(*lens->evaluator, rs);
-  const std::vector<std::size_t> chosen = chosen_paths(*lens->evaluator, renderer, selection, light);
-  RenderResult result = render_scene(*lens->evaluator, renderer, chosen, light, a);
+  std::unique_ptr<FakeFlareEvaluator> fake;
+  const PathEvaluator* evaluator = lens->evaluator.get();
+  if (a.fake_seed >= 0) {
+    FakeFlareSettings fs;
+    fs.seed = std::uint64_t(a.fake_seed);
+    fs.ghosts = a.fake_ghosts;
+    fs.entrance = evaluator->entrance(0); // the image path's disc: the lens's entrance pupil
+    fs.field = a.fake_field;
+    fs.iris_radius_mm = rs.iris.radius();
+    fs.sensor_half_width_mm = 0.5 * rs.film.sensor_width_mm;
+    fake = std::make_unique<FakeFlareEvaluator>(evaluator, fs);
+    evaluator = fake.get();
+    if (!a.quiet) std::cerr << "polyflare: " << fake->describe() << "\n";
+  }
+  FlareRenderer renderer(*evaluator, rs);
+  std::vector<std::size_t> chosen = chosen_paths(*evaluator, renderer, selection, light);
+  if (a.no_direct) // --fake builds the image path for the entrance pupil only
+    chosen.erase(
+        std::remove_if(chosen.begin(), chosen.end(), [&](std::size_t p) { return evaluator->path(p).ghost_i <= 0; }),
+        chosen.end());
+  RenderResult result = render_scene(*evaluator, renderer, chosen, light, a);
 
   // The files: linear EXR, the PNG preview, per-path statistics.
   write_exr(a.out, result.image, exr_metadata(a, *lens, rs, light, chosen.size(), result),
@@ -495,7 +547,7 @@ int run(Args& a) {
   if (!a.quiet) {
     std::cerr << "polyflare: " << chosen.size() << " paths, " << result.rays << " rays in "
               << fmt("%.2f", result.seconds) << " s (" << fmt("%.3g", result.rays / std::max(result.seconds, 1e-9))
-              << " rays/s), " << lens->evaluator->describe() << "\n"
+              << " rays/s), " << evaluator->describe() << "\n"
               << "polyflare: flux on the sensor " << fmt("%.4g", result.total_flux()) << " lux mm2; wrote " << a.out
               << (png_file.empty() ? "" : " and " + png_file) << "\n";
     if (rs.method == RenderSettings::Method::Raster) std::cerr << "polyflare: " << raster_summary(rs, result) << "\n";

@@ -25,7 +25,13 @@ extern "C" {
 #define POLYC_OUTPUT_Y "y"
 #define POLYC_OUTPUT_DX "dx" /* direction at the sensor (--sensor-direction) */
 #define POLYC_OUTPUT_DY "dy"
-#define POLYC_OUTPUT_T "T"                       /* Fresnel transmittance of the path, 0..1 */
+#define POLYC_OUTPUT_T "T" /* Fresnel transmittance of the path, 0..1 */
+/* Ghosts built with their reflections apart (polyflare, for coatings a polynomial does not follow):
+ * T without the two reflectances, and the cosines of incidence at the first (surface J) and
+ * second (surface I) reflection, from which the host computes them. */
+#define POLYC_OUTPUT_T_REFRACT "T_refract"
+#define POLYC_OUTPUT_COS_REFLECT1 "cos_r1"
+#define POLYC_OUTPUT_COS_REFLECT2 "cos_r2"
 #define POLYC_STOP_OUTPUT_FORMAT "stop%d_%c"     /* position at the K-th stop pass (K = 1..), x or y */
 #define POLYC_JACOBIAN_OUTPUT_FORMAT "jac_%s_%s" /* d output / d input, per physical unit */
 #define POLYC_PATH_IMAGE "image"                 /* the image path */
