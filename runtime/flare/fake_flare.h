@@ -26,10 +26,10 @@ struct FakeFlareSettings {
 // every coefficient c(λ) = c (1 + s_c (λ − 580 nm) / 200 nm).
 struct FakeGhost {
   enum Group { Radial, Coma, Curvature, Spherical, kGroups };
-  double a = -0.3, b = 1.0;                 // ghost size (and flip), its place on the light's line
-  std::array<double, kGroups> alpha{};      // the Fig. 7 groups' coefficients (0: not used)
-  std::array<double, 2 + kGroups> slope{};  // spectral slopes of a, b, α
-  int stop_passes = 1;                      // the iris clips at (m r + e d) · iris radius
+  double a = -0.3, b = 1.0;                // ghost size (and flip), its place on the light's line
+  std::array<double, kGroups> alpha{};     // the Fig. 7 groups' coefficients (0: not used)
+  std::array<double, 2 + kGroups> slope{}; // spectral slopes of a, b, α
+  int stop_passes = 1;                     // the iris clips at (m r + e d) · iris radius
   std::array<double, 2> m{1.2, 1.2}, e{0.0, 0.0};
   double t0 = 1e-3, tint_nm = 550, tint_period_nm = 400, tint_depth = 0.5; // T(λ)
 };

@@ -1,6 +1,8 @@
 // The renderer on a real lens through the real stages (frontend → paths → JIT / exact tracer):
 // back ends agree, energy is stable in the sample count, a well-converging ghost matches the
 // exact trace, and the tool's selection parsing.
+#include "compiler/paths/walk.h"
+#include "frontend/coatings.h"
 #include "runtime/flare/renderer.h"
 #include "tools/polyflare/flare_lens.h"
 
@@ -123,4 +125,49 @@ TEST_CASE("Tessar: per-ghost degrees raise the slow ghost and render like exact 
   o.backend = Backend::interpreted;
   o.max_degree = 2;
   CHECK_THROWS_WITH(load_flare_lens(kTessar, o), Catch::Contains("below --degree"));
+}
+
+TEST_CASE("Reflections apart: T_refract x R(cos_r1) x R(cos_r2) is the whole T of exact tracing", "[polyflare]") {
+  // The paths stage with Scene::out_reflections records each reflection's cosine of incidence
+  // instead of multiplying its reflectance in; the render-time product must be the same T.
+  using namespace polyc::flare::tool;
+  FlareLensOptions o;
+  o.ghost_list = {{2, 5}, {1, 8}};
+  o.coat_all = polyc::multi_layer_coating(550);
+  o.backend = Backend::reference;
+  auto lens = load_flare_lens(kTessar, o);
+  polyc::paths::ExpansionSetup split = lens->compilation.setup;
+  split.reflections = true;
+  const std::vector<std::string> names = polyc::paths::output_names(split, 1, 2);
+  CHECK(names.back() == "cos_r2");
+  const polyc::paths::VariableLayout& l = split.layout;
+  for (std::size_t k = 0; k < lens->compilation.paths.size(); ++k) {
+    const polyc::paths::LightPath& path = lens->compilation.paths[k];
+    for (double x : {-3.0, 0.5, 4.0}) {
+      std::vector<double> in(std::size_t(l.count), 0.0);
+      in[std::size_t(l.x)] = x, in[std::size_t(l.y)] = -0.4 * x, in[std::size_t(l.dx)] = 0.05;
+      in[std::size_t(l.dy)] = 0.03, in[std::size_t(l.lambda)] = 470 + 20 * x;
+      const auto whole = polyc::paths::exact_outputs(path, lens->compilation.setup, in.data());
+      const auto apart = polyc::paths::exact_outputs(path, split, in.data());
+      REQUIRE(whole.status.ok());
+      REQUIRE(apart.values.size() == whole.values.size() + 2);
+      const std::size_t t = 2 + 2 * std::size_t(path.stop_passes);
+      const double cos[2] = {apart.values[t + 1], apart.values[t + 2]};
+      double product = apart.values[t];
+      int found = 0;
+      for (std::size_t e = 0; e < path.path.events.size(); ++e) {
+        const polyc::optics::Event& ev = path.path.events[e];
+        if (ev.kind != polyc::optics::EventKind::Reflect) continue;
+        const double lambda = in[std::size_t(l.lambda)];
+        CHECK(cos[found] > 0.5);
+        CHECK(cos[found] <= 1.0);
+        product *= polyc::paths::reflectance(cos[found++], polyc::optics::index_of(ev.before, lambda),
+                                             polyc::optics::index_of(path.beyond[e], lambda),
+                                             polyc::paths::coating_of(ev), lambda);
+      }
+      CHECK(found == 2);
+      CHECK(product == Approx(whole.values[t]).epsilon(1e-12));
+      CHECK(product < 1e-3); // two multi-coated reflections
+    }
+  }
 }
