@@ -93,3 +93,23 @@ for i, (t, (_, label)) in enumerate(zip(tiles, names)):
     draw.text((i * (w + 4) + 4, 5), label, fill=(0, 0, 0))
 sheet.save("docs/images/flare-tessar-coatings.png", optimize=True)
 PY
+# Fake flare (the paper's Fig. 10): random ghosts from the Fig. 7 term groups on the tessar's film
+# with its light and starburst, seeds 7 and 11: docs/images/flare-fake.png.
+for seed in 7 11; do
+  "$polyflare" lenses/brendel-tessar.lens --fake "$seed" --width 768 --light-dir 0.06,0.035 --blades 6 \
+    --iris-radius 8 --raster-wavelengths 16 -q --out "$out/fake$seed.exr" --png "$out/fake$seed.png"
+done
+python3 - "$out" <<'PY' || echo "(no PIL: the two renders are in $out/fake{7,11}.png)"
+import sys
+from PIL import Image, ImageDraw
+out = sys.argv[1]
+tiles = [Image.open(f"{out}/fake{s}.png").convert("RGB") for s in (7, 11)]
+tiles = [t.resize((t.width * 2 // 3, t.height * 2 // 3), Image.LANCZOS) for t in tiles]
+w, h = tiles[0].size
+sheet = Image.new("RGB", (2 * w + 4, h + 22), (255, 255, 255))
+draw = ImageDraw.Draw(sheet)
+for i, (t, label) in enumerate(zip(tiles, ["--fake 7", "--fake 11"])):
+    sheet.paste(t, (i * (w + 4), 22))
+    draw.text((i * (w + 4) + 4, 5), label, fill=(0, 0, 0))
+sheet.save("docs/images/flare-fake.png", optimize=True)
+PY

@@ -43,10 +43,10 @@ std::vector<FakeGhost> random_fake_ghosts(std::uint64_t seed, int count) {
     while (mask == 0) mask = r.below(1u << FakeGhost::kGroups);
     for (int q = 0; q < FakeGhost::kGroups; ++q)
       g.alpha[std::size_t(q)] = (mask >> q & 1u) ? uniform(r, -1.5, 1.5) * std::abs(g.a) : 0.0;
-    for (double& s : g.slope) s = uniform(r, -0.06, 0.06);
+    for (double& s : g.slope) s = uniform(r, -0.03, 0.03);
     g.stop_passes = r.uniform() < 0.5 ? 1 : 2;
     for (int p = 0; p < 2; ++p) g.m[std::size_t(p)] = uniform(r, 1.0, 1.6), g.e[std::size_t(p)] = uniform(r, -2.5, 2.5);
-    g.t0 = 1e-4 * std::pow(30.0, r.uniform());
+    g.t0 = 2e-5 * std::pow(30.0, r.uniform());
     g.tint_nm = uniform(r, 380, 780);
     g.tint_period_nm = uniform(r, 250, 500);
     g.tint_depth = uniform(r, 0.2, 0.9);
