@@ -172,52 +172,52 @@ void SplatPyramid::splat(double px, double py, double radius, const std::array<f
 
 Image SplatPyramid::resolve() const {
   Image out = levels_[0];
-  for (int l = 1; l < kLevels; ++l) {
-    const Image& c = levels_[std::size_t(l)];
-    const int r = 1 << l;
-    // Gather form of a tent scatter of radius r: base pixel centre i + 0.5 lies at
-    // t = (i + 0.5) / r - 0.5 in coarse pixel units, between coarse pixels floor(t) and
-    // floor(t) + 1 with weights (1 - f, f). Each coarse pixel's weights are normalized over the
-    // base pixels that exist, so nothing is lost at the frame's edges.
-    struct Axis {
-      std::vector<int> cell;
-      std::vector<double> frac, norm;
-    };
-    auto axis = [r](int base, int coarse) {
-      Axis a;
-      a.norm.assign(std::size_t(coarse), 0.0);
-      for (int i = 0; i < base; ++i) {
-        const double t = (i + 0.5) / r - 0.5;
-        const int k = static_cast<int>(std::floor(t));
-        a.cell.push_back(k);
-        a.frac.push_back(t - k);
-        if (k >= 0) a.norm[std::size_t(k)] += 1.0 - (t - k);
-        if (k + 1 < coarse) a.norm[std::size_t(k + 1)] += t - k;
-      }
-      for (double& n : a.norm) n = n > 0 ? 1.0 / n : 0.0;
-      return a;
-    };
-    const Axis ax = axis(out.width(), c.width()), ay = axis(out.height(), c.height());
-    for (int j = 0; j < out.height(); ++j)
-      for (int i = 0; i < out.width(); ++i) {
-        double* o = out.pixel(i, j);
-        for (int dy = 0; dy < 2; ++dy) {
-          const int yy = ay.cell[std::size_t(j)] + dy;
-          if (yy < 0 || yy >= c.height()) continue;
-          const double fy = ay.frac[std::size_t(j)];
-          const double wy = (dy ? fy : 1.0 - fy) * ay.norm[std::size_t(yy)];
-          for (int dx = 0; dx < 2; ++dx) {
-            const int xx = ax.cell[std::size_t(i)] + dx;
-            if (xx < 0 || xx >= c.width()) continue;
-            const double fx = ax.frac[std::size_t(i)];
-            const double w = wy * (dx ? fx : 1.0 - fx) * ax.norm[std::size_t(xx)];
-            const double* v = c.pixel(xx, yy);
-            o[0] += w * v[0], o[1] += w * v[1], o[2] += w * v[2];
-          }
+  for (int l = 1; l < kLevels; ++l) add_upsampled(out, levels_[std::size_t(l)], 1 << l);
+  return out;
+}
+
+void add_upsampled(Image& out, const Image& c, int r) {
+  // Gather form of a tent scatter of radius r: base pixel centre i + 0.5 lies at
+  // t = (i + 0.5) / r - 0.5 in coarse pixel units, between coarse pixels floor(t) and
+  // floor(t) + 1 with weights (1 - f, f). Each coarse pixel's weights are normalized over the
+  // base pixels that exist, so nothing is lost at the frame's edges.
+  struct Axis {
+    std::vector<int> cell;
+    std::vector<double> frac, norm;
+  };
+  auto axis = [r](int base, int coarse) {
+    Axis a;
+    a.norm.assign(std::size_t(coarse), 0.0);
+    for (int i = 0; i < base; ++i) {
+      const double t = (i + 0.5) / r - 0.5;
+      const int k = static_cast<int>(std::floor(t));
+      a.cell.push_back(k);
+      a.frac.push_back(t - k);
+      if (k >= 0 && k < coarse) a.norm[std::size_t(k)] += 1.0 - (t - k);
+      if (k + 1 < coarse) a.norm[std::size_t(k + 1)] += t - k;
+    }
+    for (double& n : a.norm) n = n > 0 ? 1.0 / n : 0.0;
+    return a;
+  };
+  const Axis ax = axis(out.width(), c.width()), ay = axis(out.height(), c.height());
+  for (int j = 0; j < out.height(); ++j)
+    for (int i = 0; i < out.width(); ++i) {
+      double* o = out.pixel(i, j);
+      for (int dy = 0; dy < 2; ++dy) {
+        const int yy = ay.cell[std::size_t(j)] + dy;
+        if (yy < 0 || yy >= c.height()) continue;
+        const double fy = ay.frac[std::size_t(j)];
+        const double wy = (dy ? fy : 1.0 - fy) * ay.norm[std::size_t(yy)];
+        for (int dx = 0; dx < 2; ++dx) {
+          const int xx = ax.cell[std::size_t(i)] + dx;
+          if (xx < 0 || xx >= c.width()) continue;
+          const double fx = ax.frac[std::size_t(i)];
+          const double w = wy * (dx ? fx : 1.0 - fx) * ax.norm[std::size_t(xx)];
+          const double* v = c.pixel(xx, yy);
+          o[0] += w * v[0], o[1] += w * v[1], o[2] += w * v[2];
         }
       }
-  }
-  return out;
+    }
 }
 
 double relative_l1(const Image& a, const Image& b) {

@@ -65,6 +65,10 @@ private:
   std::vector<double> rgb_; // row-major, RGB interleaved, linear Rec.709
 };
 
+// Adds `coarse` (pixels r base pixels wide, values per pixel) to `out`, spread by an
+// energy-conserving tent of radius r: each coarse pixel's value is kept exactly, frame edges too.
+void add_upsampled(Image& out, const Image& coarse, int r);
+
 // An Image with coarser levels for wide splats. A splat of radius r (base pixels) goes to level
 // L = floor(log2(r / 2)) (at most kLevels - 1), whose pixels are 2^L base pixels wide, so that
 // it touches at most 9 × 9 pixels whatever its radius; resolve() adds each level into the base

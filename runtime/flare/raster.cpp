@@ -74,7 +74,9 @@ struct ItemResult {
   std::vector<float> xy;
   std::vector<Poly> polys;
   std::uint64_t rays = 0, cells = 0, lit = 0, landed = 0;
-  double flux = 0; // lux · mm²
+  double flux = 0;      // lux · mm²
+  double film_area = 0; // Σ |area| of the polygons drawn, pixels²
+  int level = 0;        // coarse film level it is drawn into (pixels 2^level wide)
 };
 
 struct Item {
@@ -267,6 +269,7 @@ private:
     }
     if (xhi < 0 || xlo >= rs_.film.width || poly.y1 < 0 || poly.y0 >= rs_.film.height) return; // off the frame
     out_.xy.insert(out_.xy.end(), xy, xy + 2 * n);
+    out_.film_area += std::abs(polygon_area(xy, n));
     for (int k = 0; k < 3; ++k) poly.value[k] = energy * rgb_[k];
     out_.polys.push_back(poly);
   }
@@ -364,7 +367,22 @@ RenderResult render_raster(const PathEvaluator& lens, const RenderSettings& rs, 
   std::vector<Buffers> buffers(std::size_t(pool.size()));
   const std::size_t round = std::max<std::size_t>(16, 8 * std::size_t(pool.size()));
   std::vector<ItemResult> slots(round);
-  CoverageFilm cover(film.width, film.height);
+  // Coarse film levels (RenderSettings::raster_coarse_px): pixels 1, 2 and 4 wide.
+  constexpr int kLevels = 3;
+  const bool coarse = rs.raster_coarse_px > 0;
+  std::vector<CoverageFilm> cover;
+  for (int l = 0; l < (coarse ? kLevels : 1); ++l)
+    cover.emplace_back((film.width + (1 << l) - 1) >> l, (film.height + (1 << l) - 1) >> l);
+  // The level of an item: by its polygons' mean area on the film; its vertices in that level's pixels.
+  auto place = [&](ItemResult& res) {
+    if (!coarse || res.polys.empty()) return;
+    const double side = std::sqrt(res.film_area / double(res.polys.size()));
+    res.level = side >= 2 * rs.raster_coarse_px ? 2 : side >= rs.raster_coarse_px ? 1 : 0;
+    if (res.level == 0) return;
+    const float s = 1.0f / float(1 << res.level);
+    for (float& v : res.xy) v *= s;
+    for (Poly& p : res.polys) p.y0 *= s, p.y1 *= s;
+  };
   const double pixel_area = film.pixel_area_mm2();
   const int bands = 4 * pool.size();
 
@@ -394,13 +412,21 @@ RenderResult render_raster(const PathEvaluator& lens, const RenderSettings& rs, 
 
   for (std::size_t begin = 0; begin < items.size(); begin += round) {
     const std::size_t count = std::min(round, items.size() - begin);
-    pool.run(count, [&](std::size_t k, int worker) { run_item(items[begin + k], slots[k], buffers[worker]); });
+    pool.run(count, [&](std::size_t k, int worker) {
+      run_item(items[begin + k], slots[k], buffers[worker]);
+      place(slots[k]);
+    });
     pool.run(std::size_t(bands), [&](std::size_t b, int) {
-      const int row0 = int(std::int64_t(b) * film.height / bands),
-                row1 = int(std::int64_t(b + 1) * film.height / bands);
-      for (std::size_t k = 0; k < count; ++k)
-        for (const Poly& p : slots[k].polys)
-          if (p.y1 >= row0 && p.y0 < row1) cover.add_polygon(&slots[k].xy[2 * p.first], int(p.n), p.value, row0, row1);
+      for (std::size_t l = 0; l < cover.size(); ++l) {
+        CoverageFilm& c = cover[l];
+        const int row0 = int(std::int64_t(b) * c.height() / bands),
+                  row1 = int(std::int64_t(b + 1) * c.height() / bands);
+        for (std::size_t k = 0; k < count; ++k) {
+          if (std::size_t(slots[k].level) != l) continue;
+          for (const Poly& p : slots[k].polys)
+            if (p.y1 >= row0 && p.y0 < row1) c.add_polygon(&slots[k].xy[2 * p.first], int(p.n), p.value, row0, row1);
+        }
+      }
     });
     for (std::size_t k = 0; k < count; ++k) {
       PathStats& st = result.paths[items[begin + k].plan];
@@ -412,7 +438,8 @@ RenderResult render_raster(const PathEvaluator& lens, const RenderSettings& rs, 
       result.rays += slots[k].rays;
     }
   }
-  result.image = cover.resolve();
+  result.image = cover[0].resolve();
+  for (std::size_t l = 1; l < cover.size(); ++l) add_upsampled(result.image, cover[l].resolve(), 1 << l);
   result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return result;
 }

@@ -39,6 +39,12 @@ struct RenderSettings {
   // raster_min_grid cells a side; 0: no budget.
   double raster_budget = 3e6; // just above the tessar's 21 ghosts × 8 λ × 128²
   int raster_min_grid = 16;
+  // Coarse film: a path and wavelength whose cells are on average at least this many pixels a
+  // side on the film is drawn into a film of 2× coarser pixels (at least twice this: 4×), added
+  // back by an energy-conserving tent; the coverage cost falls with the pixel count, and such
+  // large cells are smooth (their edges blur by about the coarse pixel). 0: every item at full
+  // resolution.
+  double raster_coarse_px = 0;
   FilmGeometry film;
   Filter filter;
   Iris iris{10.0};

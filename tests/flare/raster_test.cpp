@@ -322,3 +322,26 @@ TEST_CASE("Render-time reflectances: the renderer refuses a path whose T lacks t
   CHECK_THROWS_WITH(FlareRenderer(lens, raster_settings()).render({0}, white_light()),
                     Catch::Contains("leaves out the reflectances"));
 }
+
+TEST_CASE("Raster: the coarse film keeps the energy and the picture at its scale", "[raster]") {
+  // A large ghost on a coarse grid (cells ~20 px on the film): drawn into the 2× and 4× films
+  // it keeps its flux and, in 8 px bins, its image.
+  LinearPath p = simple_ghost("ghost_1_2");
+  p.m = -2.0, p.f = 40.0;
+  p.t1 = 0.004;
+  p.info.uses_wavelength = true;
+  p.chroma = 0.01;
+  SyntheticLens lens({p});
+  RenderSettings s = raster_settings(16);
+  s.iris = Iris(10.0, 6, 0.0);
+  const Light light = white_light(0.05, -0.02);
+  const RenderResult fine = FlareRenderer(lens, s).render({0}, light);
+  for (double px : {16.0, 8.0}) { // cells ~20 px a side: level 1, then level 2
+    s.raster_coarse_px = px;
+    const RenderResult coarse = FlareRenderer(lens, s).render({0}, light);
+    INFO("--coarse-film " << px);
+    CHECK(luminance_flux(coarse.image, s.film) == Approx(luminance_flux(fine.image, s.film)).epsilon(1e-6));
+    CHECK(relative_l1(binned(coarse.image, 8), binned(fine.image, 8)) < 0.03);
+    CHECK(relative_l1(coarse.image, fine.image) > 1e-3); // it did draw coarser
+  }
+}

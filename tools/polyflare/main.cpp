@@ -60,6 +60,7 @@ struct Args {
   int grid = 128, raster_lambdas = 8, max_refine = 8;
   double cell_px = 0, raster_budget = 3e6;
   int raster_min_grid = 16;
+  double coarse_film = 0;
   std::string ghosts = "all", filter = "tent:1", device = "cpu", backend = "jit", stats_csv, band = "380,780", fit;
   double light_distance = 0, illuminance = 1.0, exposure = 0, iris_radius = 0, iris_rotation = NAN;
   double sensor_width = 0, lambda_fixed = 0, degree_tolerance = 0.02, max_radius = 16.0;
@@ -130,6 +131,11 @@ void add_options(CLI::App& app, Args& a) {
                  "grid shrinks by its share of the light (0: no budget)")
       ->capture_default_str()
       ->check(CLI::Range(0.0, 1e12));
+  app.add_option("--coarse-film", a.coarse_film,
+                 "raster: ghosts whose cells are at least PX pixels a side on the film are drawn into a 2x coarser "
+                 "film (2 PX: 4x), added back smoothly; cheaper, edges blur by the coarse pixel (0: off)")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 1e4));
   app.add_option("--raster-min-grid", a.raster_min_grid, "raster: the budget never gives a ghost fewer cells a side")
       ->capture_default_str()
       ->check(CLI::Range(1, 4096));
@@ -343,6 +349,7 @@ RenderSettings render_settings(const Args& a, const FlareLens& lens, Backend bac
   rs.raster_cell_px = a.cell_px;
   rs.raster_budget = a.raster_budget;
   rs.raster_min_grid = a.raster_min_grid;
+  rs.raster_coarse_px = a.coarse_film;
   rs.samples = a.samples;
   rs.seed = a.seed;
   rs.threads = a.threads;

@@ -4,6 +4,7 @@
 #include "compiler/paths/walk.h"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <stdexcept>
 
@@ -12,6 +13,8 @@ namespace polyc::flare::tool {
 ReflectanceEvaluator::ReflectanceEvaluator(std::unique_ptr<PathEvaluator> base,
                                            const std::vector<paths::LightPath>& paths, double fixed_lambda_nm)
     : base_(std::move(base)), fixed_lambda_nm_(fixed_lambda_nm) {
+  static std::atomic<std::uint64_t> next_id{1};
+  id_ = next_id++;
   for (std::size_t k = 0; k < base_->path_count(); ++k) {
     PathInfo info = base_->path(k);
     std::array<Reflection, 2> refl{};
@@ -49,6 +52,42 @@ void ReflectanceEvaluator::evaluate(std::size_t index, const RayBatch& rays, con
   o.reflection_cos[0] = cos.data(), o.reflection_cos[1] = cos.data() + n;
   base_->evaluate(index, rays, o);
   const bool ray_nm = info_[index].uses_wavelength && rays.lambda_nm;
+  // A batch at one wavelength (the raster's): R(cos) tabulated at that wavelength and
+  // interpolated linearly, 512 intervals over [0, 1] (R is smooth in cos; the error is ~1e-5 of
+  // R), instead of two thin-film stacks per ray; the table stays for the next batch.
+  const bool one_nm = n >= 512 && (!ray_nm || std::all_of(rays.lambda_nm, rays.lambda_nm + n,
+                                                          [&](float l) { return l == rays.lambda_nm[0]; }));
+  if (one_nm) {
+    constexpr int kTable = 512;
+    struct Cache {
+      std::uint64_t owner = 0;
+      std::size_t index = 0;
+      double nm = 0;
+      std::vector<double> table[2];
+    };
+    thread_local Cache cache;
+    const double nm = ray_nm ? double(rays.lambda_nm[0]) : fixed_lambda_nm_;
+    if (cache.owner != id_ || cache.index != index || cache.nm != nm) {
+      for (int k = 0; k < 2; ++k) {
+        cache.table[k].resize(kTable + 1);
+        for (int i = 0; i <= kTable; ++i)
+          cache.table[k][std::size_t(i)] = reflectance(index, k, double(i) / kTable, nm);
+      }
+      cache.owner = id_, cache.index = index, cache.nm = nm;
+    }
+    auto lookup = [&](int k, float c) {
+      const double u = std::clamp(double(c), 0.0, 1.0) * kTable;
+      const int i = std::min(int(u), kTable - 1);
+      const std::vector<double>& t = cache.table[k];
+      return t[std::size_t(i)] + (u - i) * (t[std::size_t(i) + 1] - t[std::size_t(i)]);
+    };
+    for (std::size_t r = 0; r < n; ++r) {
+      if (!out.valid[r]) continue;
+      out.transmittance[r] = float(double(out.transmittance[r]) * lookup(0, cos[r]) * lookup(1, cos[n + r]));
+      if (!std::isfinite(out.transmittance[r])) out.valid[r] = 0;
+    }
+    return;
+  }
   for (std::size_t r = 0; r < n; ++r) {
     if (!out.valid[r]) continue;
     const double nm = ray_nm ? double(rays.lambda_nm[r]) : fixed_lambda_nm_;

@@ -7,6 +7,7 @@
 #include "compiler/paths/light_paths.h"
 #include "runtime/flare/path_evaluator.h"
 
+#include <cstdint>
 #include <memory>
 #include <vector>
 
@@ -41,6 +42,7 @@ private:
   std::vector<std::array<Reflection, 2>> reflections_; // per split path (others: empty events)
   int split_ = 0;
   double fixed_lambda_nm_;
+  std::uint64_t id_; // names this evaluator in the per-thread table cache
 };
 
 } // namespace polyc::flare::tool
