@@ -9,6 +9,12 @@
 #include <stdexcept>
 
 namespace polyc::flare::tool {
+namespace {
+// A polynomial cosine of incidence near or below 0 is the polynomial far outside where it holds
+// (a ray that would meet the surface from behind or at grazing): R would go to 1 there and
+// light up rays exact tracing does not carry, so such rays are invalid, like a non-finite output.
+constexpr float kMinCos = 0.05f;
+} // namespace
 
 ReflectanceEvaluator::ReflectanceEvaluator(std::unique_ptr<PathEvaluator> base,
                                            const std::vector<paths::LightPath>& paths, double fixed_lambda_nm)
@@ -83,6 +89,10 @@ void ReflectanceEvaluator::evaluate(std::size_t index, const RayBatch& rays, con
     };
     for (std::size_t r = 0; r < n; ++r) {
       if (!out.valid[r]) continue;
+      if (!(cos[r] > kMinCos && cos[n + r] > kMinCos)) {
+        out.valid[r] = 0;
+        continue;
+      }
       out.transmittance[r] = float(double(out.transmittance[r]) * lookup(0, cos[r]) * lookup(1, cos[n + r]));
       if (!std::isfinite(out.transmittance[r])) out.valid[r] = 0;
     }
@@ -90,8 +100,12 @@ void ReflectanceEvaluator::evaluate(std::size_t index, const RayBatch& rays, con
   }
   for (std::size_t r = 0; r < n; ++r) {
     if (!out.valid[r]) continue;
+    if (!(cos[r] > kMinCos && cos[n + r] > kMinCos)) {
+      out.valid[r] = 0;
+      continue;
+    }
     const double nm = ray_nm ? double(rays.lambda_nm[r]) : fixed_lambda_nm_;
-    // Polynomial cosines may stray past 1 near the axis or below 0 far out: clamp to the physical range.
+    // Polynomial cosines may stray past 1 near the axis: clamp to the physical range.
     const double c1 = std::clamp(double(cos[r]), 0.0, 1.0), c2 = std::clamp(double(cos[n + r]), 0.0, 1.0);
     const double t = double(out.transmittance[r]) * reflectance(index, 0, c1, nm) * reflectance(index, 1, c2, nm);
     out.transmittance[r] = float(t);
