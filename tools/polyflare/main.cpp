@@ -528,6 +528,12 @@ int run(Args& a) {
     fs.sensor_half_width_mm = 0.5 * rs.film.sensor_width_mm;
     fake = std::make_unique<FakeFlareEvaluator>(evaluator, fs);
     evaluator = fake.get();
+    hook.print("binding", [&] {
+      std::string s;
+      for (std::size_t k = 0; k < fake->path_count(); ++k)
+        if (fake->path(k).ghost_i > 0) s += fake->describe_path(k);
+      return s;
+    });
     if (!a.quiet) std::cerr << "polyflare: " << fake->describe() << "\n";
   }
   FlareRenderer renderer(*evaluator, rs);
