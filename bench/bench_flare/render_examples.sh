@@ -75,7 +75,7 @@ fi
 # on every air-glass surface) and multi-coated (three layers), one exposure:
 # docs/images/flare-tessar-coatings.png.
 for c in none quarter_wave@550nm multi; do
-  "$polyflare" lenses/brendel-tessar.lens --light-dir 0.12,0.07 --blades 6 --iris-radius 8 --width 512 -q \
+  "$polyflare" lenses/brendel-tessar.lens --light-dir 0.12,0.07 --blades 6 --iris-radius 8 --width 512 --starburst-scale 0.5 -q \
     --coating "$c" --out "$out/tessar-coating-${c%%@*}.exr" --png "$out/tessar-coating-${c%%@*}.png"
 done
 python3 - "$out" <<'PY' || echo "(no PIL: the three previews are in $out/tessar-coating-*.png)"
