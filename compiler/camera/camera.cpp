@@ -3,6 +3,7 @@
 // and composed into every output; the weight from the inverse's derivatives.
 #include "compiler/camera/camera.h"
 
+#include "compiler/camera/stop_walk.h"
 #include "compiler/optics/transfer.h"
 #include "compiler/paths/walk.h"
 #include "compiler/poly/map_inverse.h"
@@ -18,25 +19,6 @@ namespace {
 
 using poly::Tps;
 using poly::TpsSystem;
-
-// What the walk of the camera path collects beside the ray: the stop pass, the Fresnel product
-// and, for each aperture surface, (x² + y²)/r² at the hit.
-template <class S> struct CameraWalk {
-  const CameraGeometry& g;
-  const S& lambda_nm;
-  S stop_x = 0.0, stop_y = 0.0, transmittance = 1.0;
-  std::vector<S> apertures;
-  void operator()(const optics::Event& e, std::size_t i, const optics::Ray<S>& ray,
-                  const optics::InterfaceHit<S>* hit) {
-    if (i == g.stop_event) stop_x = ray.x, stop_y = ray.y;
-    if (!hit) return;
-    transmittance = transmittance * paths::fresnel_factor(e, g.path.beyond[i], *hit, lambda_nm);
-    if (e.semi_aperture > 0.0 && e.surface != g.stop_surface) {
-      const double r2 = e.semi_aperture * e.semi_aperture;
-      apertures.push_back((hit->surface.x * hit->surface.x + hit->surface.y * hit->surface.y) / r2);
-    }
-  }
-};
 
 void check_options(const CameraOptions& o) {
   if (o.degree < 1 || o.degree + 1 > poly::kMaxDegree - 1)
@@ -136,7 +118,7 @@ CameraPolynomial build_camera(const LensSystem& lens, const CameraOptions& optio
   const Tps lambda = lambda_var ? g.lambda_nm + g.lambda_half_band * var(g.lambda_input)
                                 : Tps(g.lambda_nm) + Tps(table);
   const Tps zoom = g.focus_input >= 0 ? g.focus_half_range * var(g.focus_input) : Tps(table);
-  CameraWalk<Tps> walk{g, lambda, 0.0, 0.0, 1.0, {}};
+  StopWalk<CameraGeometry, Tps> walk{g, lambda, 0.0, 0.0, 1.0, {}};
   const optics::TraceStatus s = optics::transfer(g.path.path, ray, lambda, zoom, walk);
   if (!s.ok())
     throw std::invalid_argument("the camera path cannot be expanded about the axis: the axial ray " +

@@ -3,6 +3,7 @@
 // the weight from the inverse's derivatives. The exact reference by stop_newton.
 #include "compiler/camera/light_trace.h"
 
+#include "compiler/camera/stop_walk.h"
 #include "compiler/optics/transfer.h"
 #include "compiler/paths/walk.h"
 #include "compiler/poly/map_inverse.h"
@@ -18,24 +19,6 @@ namespace {
 
 using poly::Tps;
 using poly::TpsSystem;
-
-// The stop pass, the Fresnel product and (x² + y²)/r² at every other clear semi-aperture.
-template <class S> struct LightWalk {
-  const LightTraceGeometry& g;
-  const S& lambda_nm;
-  S stop_x = 0.0, stop_y = 0.0, transmittance = 1.0;
-  std::vector<S> apertures;
-  void operator()(const optics::Event& e, std::size_t i, const optics::Ray<S>& ray,
-                  const optics::InterfaceHit<S>* hit) {
-    if (i == g.stop_event) stop_x = ray.x, stop_y = ray.y;
-    if (!hit) return;
-    transmittance = transmittance * paths::fresnel_factor(e, g.path.beyond[i], *hit, lambda_nm);
-    if (e.semi_aperture > 0.0 && e.surface != g.stop_surface) {
-      const double r2 = e.semi_aperture * e.semi_aperture;
-      apertures.push_back((hit->surface.x * hit->surface.x + hit->surface.y * hit->surface.y) / r2);
-    }
-  }
-};
 
 // Stop and sensor x of one exact ray from the scene plane (the linear probes of the geometry).
 bool probe(const LightTraceGeometry& g, double x, double dx, double& stop_x, double& sensor_x) {
@@ -129,7 +112,7 @@ LightTracePolynomial build_light_trace(const LensSystem& lens, const LightTraceO
   ray.direction = +1;
   const Tps lambda = g.lambda_input >= 0 ? g.lambda_nm + g.lambda_half_band * var(g.lambda_input)
                                          : Tps(g.lambda_nm) + Tps(table);
-  LightWalk<Tps> walk{g, lambda, 0.0, 0.0, 1.0, {}};
+  StopWalk<LightTraceGeometry, Tps> walk{g, lambda, 0.0, 0.0, 1.0, {}};
   const optics::TraceStatus s = optics::transfer(g.path.path, ray, lambda, Tps(table), walk);
   if (!s.ok())
     throw std::invalid_argument(

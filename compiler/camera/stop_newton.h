@@ -2,8 +2,8 @@
 // direction (dx, dy) of a ray from a given point whose exact trace meets the stop at a target
 // point. Bounded steps, a backtracking line search on the stop-position residual that backs away
 // from rays the tracer cannot follow (missed, TIR, backward); the Jacobian from the same optics
-// run on a first-order Tps. Used by the light tracer (light_trace.h); the camera's exact inverse
-// (exact_inverse.cpp) follows the same scheme on the camera path.
+// run on a first-order Tps. The camera's exact inverse (exact_inverse.h, from the sensor) and the
+// light tracer (light_trace.h, from the scene) both solve with it.
 #pragma once
 #include "compiler/camera/exact_inverse.h"
 #include "compiler/optics/path.h"
