@@ -5,7 +5,6 @@
 #include "compiler/camera/camera_fit.h"
 #include "compiler/camera/exact_inverse.h"
 #include "compiler/camera/jit_camera.h"
-#include "compiler/optics/trace.h"
 #include "compiler/paths/walk.h"
 #include "frontend/load.h"
 
@@ -75,14 +74,8 @@ int main(int argc, char** argv) {
       int counted = 0;
       for (std::size_t i = 0; i < s.size(); ++i) {
         if (exact[i].status != CameraStatus::Ok) continue;
-        const optics::TraceResult t = optics::trace(image.path, poly[i].incoming(), g.lambda_nm);
-        double sx = NAN, sy = NAN;
-        for (const auto& rec : t.records)
-          if (rec.label == optics::stop_label(1)) sx = rec.ray.x, sy = rec.ray.y;
-        double land = std::hypot(t.ray.x - s[i].x_sensor, t.ray.y - s[i].y_sensor);
-        double stop = std::hypot(sx - s[i].u * g.stop_radius, sy - s[i].v * g.stop_radius) / g.stop_radius;
-        if (!std::isfinite(land)) land = 1e3; // the polynomial's ray misses a surface: counted as 1 m
-        if (!std::isfinite(stop)) stop = 1.0;
+        const LandingError e = landing_error(image, g, s[i], poly[i]);
+        const double land = e.sensor_mm, stop = e.stop_fraction;
         land_max = std::max(land_max, land), land_sum += land * land;
         stop_max = std::max(stop_max, stop), stop_sum += stop * stop;
         ++counted;

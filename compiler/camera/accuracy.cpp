@@ -9,6 +9,19 @@
 
 namespace polyc::camera {
 
+LandingError landing_error(const paths::LightPath& image, const CameraGeometry& g, const CameraSample& s,
+                           const CameraRay& ray) {
+  const optics::TraceResult t = optics::trace(image.path, ray.incoming(), g.lambda_nm);
+  double sx = NAN, sy = NAN;
+  for (const auto& rec : t.records)
+    if (rec.label == optics::stop_label(1)) sx = rec.ray.x, sy = rec.ray.y;
+  LandingError e{std::hypot(t.ray.x - s.x_sensor, t.ray.y - s.y_sensor),
+                 std::hypot(sx - s.u * g.stop_radius, sy - s.v * g.stop_radius) / g.stop_radius};
+  if (!std::isfinite(e.sensor_mm)) e.sensor_mm = 1e3; // the ray misses a surface: 1 m
+  if (!std::isfinite(e.stop_fraction)) e.stop_fraction = 1.0;
+  return e;
+}
+
 double measure_accuracy(CameraPolynomial& camera, const LensSystem& lens, int count, unsigned seed) {
   const CameraGeometry& g = camera.geometry;
   std::mt19937 rng(seed);
@@ -27,14 +40,8 @@ double measure_accuracy(CameraPolynomial& camera, const LensSystem& lens, int co
   std::uint64_t n = 0;
   for (std::size_t i = 0; i < s.size(); ++i) {
     if (exact[i].status != CameraStatus::Ok) continue;
-    const optics::TraceResult t = optics::trace(image.path, poly[i].incoming(), g.lambda_nm);
-    double sx = NAN, sy = NAN;
-    for (const auto& rec : t.records)
-      if (rec.label == optics::stop_label(1)) sx = rec.ray.x, sy = rec.ray.y;
-    double land = std::hypot(t.ray.x - s[i].x_sensor, t.ray.y - s[i].y_sensor);
-    double stop = std::hypot(sx - s[i].u * g.stop_radius, sy - s[i].v * g.stop_radius) / g.stop_radius;
-    if (!std::isfinite(land)) land = 1e3; // the ray misses a surface: 1 m
-    if (!std::isfinite(stop)) stop = 1.0;
+    const LandingError e = landing_error(image, g, s[i], poly[i]);
+    const double land = e.sensor_mm, stop = e.stop_fraction;
     worst = std::max(worst, land);
     worst_stop = std::max(worst_stop, stop);
     sum += land * land;

@@ -126,6 +126,15 @@ void evaluate_polynomial(const CameraPolynomial& camera, std::span<const CameraS
 // Turn one row of the system's outputs into a CameraRay (shared by every evaluator).
 CameraRay ray_from_outputs(const CameraPolynomial& camera, const CameraSample& sample, const double* outputs);
 
+// One polynomial camera ray against its sample: the ray traced forward exactly through `image`
+// (image_path_to_sensor), the distance from the sample's sensor point where it lands (mm; 1e3 when
+// it misses a surface) and from its stop point (a fraction of the stop radius; 1 when it misses).
+struct LandingError {
+  double sensor_mm, stop_fraction;
+};
+LandingError landing_error(const paths::LightPath& image, const CameraGeometry& geometry, const CameraSample& sample,
+                           const CameraRay& ray);
+
 // Fill camera.system.accuracy: over `samples` uniform (sensor × aperture disk) samples whose exact
 // inverse is ok, the distance from the sensor point at which the polynomial's ray, traced
 // forward exactly through the image path, lands (mm); max and rms. Returns the worst stop error

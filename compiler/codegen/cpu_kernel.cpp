@@ -73,6 +73,25 @@ bool tiles_chunks(const TargetDescription& t, const KernelSpec& k, std::size_t n
 
 namespace {
 
+// A loop `index` = 0 .. bound - 1 (bound >= 1) from the builder's block, `emit` filling its body
+// (which may add blocks); the builder ends in the block after it.
+void counted_loop(llvm::IRBuilder<>& b, llvm::Function* f, const std::string& name, const char* index,
+                  llvm::Value* bound, const std::function<void(llvm::Value*)>& emit) {
+  llvm::LLVMContext& ctx = b.getContext();
+  llvm::BasicBlock* pre = b.GetInsertBlock();
+  llvm::BasicBlock* loop = llvm::BasicBlock::Create(ctx, name, f);
+  b.CreateBr(loop);
+  b.SetInsertPoint(loop);
+  llvm::PHINode* i = b.CreatePHI(b.getInt64Ty(), 2, index);
+  i->addIncoming(b.getInt64(0), pre);
+  emit(i);
+  llvm::Value* next = b.CreateAdd(i, b.getInt64(1));
+  i->addIncoming(next, b.GetInsertBlock());
+  llvm::BasicBlock* done = llvm::BasicBlock::Create(ctx, name + ".done", f);
+  b.CreateCondBr(b.CreateICmpULT(next, bound), loop, done);
+  b.SetInsertPoint(done);
+}
+
 // The tiled form of a chunked kernel: per tile of kTileVectors full vectors, normalize all, then
 // each chunk's coefficients broadcast once into `vectors` and the chunk run on every vector of the
 // tile (its code and coefficients stay hot in the op cache and L1), then the sums stored. The last
@@ -131,18 +150,7 @@ void emit_tiled_kernel(llvm::Function* f, const TargetDescription& t, const Kern
   // A loop v = 0 .. nv over the vectors of the tile; `emit` fills its body.
   llvm::Value* nv = nullptr;
   auto vector_loop = [&](const std::string& name, const std::function<void(llvm::Value*)>& emit) {
-    llvm::BasicBlock* pre = b.GetInsertBlock();
-    llvm::BasicBlock* loop = block(name);
-    b.CreateBr(loop);
-    b.SetInsertPoint(loop);
-    llvm::PHINode* v = b.CreatePHI(i64, 2, "v");
-    v->addIncoming(b.getInt64(0), pre);
-    emit(v);
-    llvm::Value* v1 = b.CreateAdd(v, b.getInt64(1));
-    v->addIncoming(v1, b.GetInsertBlock());
-    llvm::BasicBlock* done = block(name + ".done");
-    b.CreateCondBr(b.CreateICmpULT(v1, nv), loop, done);
-    b.SetInsertPoint(done);
+    counted_loop(b, f, name, "v", nv, emit);
   };
 
   b.SetInsertPoint(tile);
@@ -170,20 +178,11 @@ void emit_tiled_kernel(llvm::Function* f, const TargetDescription& t, const Kern
     auto* data = llvm::ConstantDataArray::get(ctx, idx);
     auto* index = new llvm::GlobalVariable(m, data->getType(), true, llvm::GlobalValue::PrivateLinkage, data,
                                            chunk_symbol(k, c) + ".terms");
-    llvm::BasicBlock* pre = b.GetInsertBlock();
-    llvm::BasicBlock* expand = block("expand." + std::to_string(c));
-    b.CreateBr(expand);
-    b.SetInsertPoint(expand);
-    llvm::PHINode* j = b.CreatePHI(i64, 2, "j");
-    j->addIncoming(b.getInt64(0), pre);
-    llvm::Value* at = b.CreateZExt(b.CreateAlignedLoad(i32, b.CreateInBoundsGEP(i32, index, j), llvm::Align(4)), i64);
-    llvm::Value* coefficient = b.CreateAlignedLoad(T, b.CreateInBoundsGEP(T, table_arg, at), elem_align);
-    b.CreateAlignedStore(b.CreateVectorSplat(W, coefficient), b.CreateInBoundsGEP(lane, vectors, j), lane_align);
-    llvm::Value* j1 = b.CreateAdd(j, b.getInt64(1));
-    j->addIncoming(j1, expand);
-    llvm::BasicBlock* expanded = block("expand." + std::to_string(c) + ".done");
-    b.CreateCondBr(b.CreateICmpULT(j1, b.getInt64(idx.size())), expand, expanded);
-    b.SetInsertPoint(expanded);
+    counted_loop(b, f, "expand." + std::to_string(c), "j", b.getInt64(idx.size()), [&](llvm::Value* j) {
+      llvm::Value* at = b.CreateZExt(b.CreateAlignedLoad(i32, b.CreateInBoundsGEP(i32, index, j), llvm::Align(4)), i64);
+      llvm::Value* coefficient = b.CreateAlignedLoad(T, b.CreateInBoundsGEP(T, table_arg, at), elem_align);
+      b.CreateAlignedStore(b.CreateVectorSplat(W, coefficient), b.CreateInBoundsGEP(lane, vectors, j), lane_align);
+    });
     llvm::Function* fn = body.declare_chunk_function(m, chunk_symbol(k, c));
     vector_loop("chunk." + std::to_string(c), [&](llvm::Value* v) {
       llvm::Value* u_v = b.CreateInBoundsGEP(lane, u_mem, b.CreateMul(v, b.getInt64(n_in)));
@@ -233,18 +232,7 @@ void emit_tiled_kernel(llvm::Function* f, const TargetDescription& t, const Kern
       b.CreateAlignedStore(b.CreateConstInBoundsGEP1_64(lane, out_stage, o),
                            b.CreateConstInBoundsGEP1_64(ptr, out_list, o), llvm::Align(8));
     auto copy = [&](const std::string& name, const std::function<void(llvm::Value*)>& emit) {
-      llvm::BasicBlock* pre = b.GetInsertBlock();
-      llvm::BasicBlock* loop = block(name);
-      b.CreateBr(loop);
-      b.SetInsertPoint(loop);
-      llvm::PHINode* j = b.CreatePHI(i64, 2, "j");
-      j->addIncoming(b.getInt64(0), pre);
-      emit(j);
-      llvm::Value* j1 = b.CreateAdd(j, b.getInt64(1));
-      j->addIncoming(j1, loop);
-      llvm::BasicBlock* done = block(name + ".done");
-      b.CreateCondBr(b.CreateICmpULT(j1, rem), loop, done);
-      b.SetInsertPoint(done);
+      counted_loop(b, f, name, "j", rem, emit);
     };
     copy("tail.in", [&](llvm::Value* j) {
       llvm::Value* r = b.CreateAdd(full, j);
