@@ -292,6 +292,25 @@ void family_table(const Peak& peak) {
       std::printf("| %u | %s | %s | %.2f | %.1f | %.0f | %.0f %% |\n", w, block ? "eval_paths" : "eval, path by path",
                   block ? std::to_string(block).c_str() : "–", ns, 1e3 / ns, flops, 100 * flops / ns / peak_gflops);
       std::fflush(stdout);
+      if (block == 64) {
+        // The same module with the 9 output arrays moved to 8 offsets mod 4 KiB (each 16 KiB
+        // apart): the kernel's speed depends on where the buffers it shares lie (one process,
+        // one module: 3.3-3.5 ns at some offsets, 4.2-5.5 at others on Zen 3), which is what
+        // made whole runs of this row read slow.
+        std::vector<float> arena(9 * 4096 + 1024 + kBatch);
+        const auto page = (reinterpret_cast<std::uintptr_t>(arena.data()) + 4095) & ~std::uintptr_t{4095};
+        double lo = 1e300, hi = 0;
+        for (std::size_t off = 0; off < 4096; off += 512) {
+          std::vector<void*> moved;
+          for (std::size_t p = 0; p < all.size(); ++p)
+            for (int o = 0; o < 9; ++o) moved.push_back(reinterpret_cast<float*>(page + off) + o * 4096);
+          double t = ns_per_ray([&] { m.eval_paths(all, b.in.data(), moved.data(), kBatch); }) / m.paths().size();
+          lo = std::min(lo, t), hi = std::max(hi, t);
+        }
+        std::printf("| %u | eval_paths, outputs at 8 offsets mod 4 KiB | %u | %.2f–%.2f | | %.0f | %.0f–%.0f %% |\n", w,
+                    block, lo, hi, flops, 100 * flops / hi / peak_gflops, 100 * flops / lo / peak_gflops);
+        std::fflush(stdout);
+      }
     }
   }
 }
@@ -300,7 +319,9 @@ void family_table(const Peak& peak) {
 void image_table(const Peak& peak) {
   std::printf("\n### Image paths (6 inputs, 9 outputs), float, JIT tables vs interpreted\n\n");
   std::printf(
-      "| degree | terms | monomials | FLOPs/ray | JIT lanes | JIT ns/ray | of FMA peak | interpreted ns/ray | speed-up |\n|---|---|---|---|---|---|---|---|---|\n");
+      "Products count 1 FLOP and multiply-adds 2, so even the FMA limit (every vector operation at the measured FMA rate) is below 100 %% of the FLOP peak: its column says how far.\n\n");
+  std::printf(
+      "| degree | terms | monomials | FLOPs/ray | JIT lanes | JIT ns/ray | of FMA peak | FMA-limit ns/ray (of FMA peak) | ratio | interpreted ns/ray | speed-up |\n|---|---|---|---|---|---|---|---|---|---|---|\n");
   for (int degree : {3, 5, 7}) {
     std::vector<poly::PolySystem> one{testing::optics_system({6, degree, 9}, 99, "image")};
     codegen::Options o = options();
@@ -320,9 +341,12 @@ void image_table(const Peak& peak) {
                     8;
     unsigned lanes = m.info().vector_width;
     double peak_gflops = lanes >= 16 ? peak.zmm * 32 : peak.ymm * 16;
-    std::printf("| %d | %d | %u | %u | %u | %.2f | %.0f %% | %.0f | %.0f× |\n", degree, one[0].total_terms(),
-                m.kernel_of(path).num_monomials, path.flops_per_ray, lanes, ns,
-                100 * path.flops_per_ray / ns / peak_gflops, ns_ref, ns_ref / ns);
+    // The FMA limit as in the ghost table: normalization, products and multiply-adds at the FMA rate.
+    double limit = fma_ops_per_ray(m.kernel_of(path), lanes) / (lanes >= 16 ? peak.zmm : peak.ymm);
+    std::printf("| %d | %d | %u | %u | %u | %.2f | %.0f %% | %.2f (%.0f %%) | %.2f× | %.0f | %.0f× |\n", degree,
+                one[0].total_terms(), m.kernel_of(path).num_monomials, path.flops_per_ray, lanes, ns,
+                100 * path.flops_per_ray / ns / peak_gflops, limit, 100 * path.flops_per_ray / limit / peak_gflops,
+                ns / limit, ns_ref, ns_ref / ns);
   }
 }
 

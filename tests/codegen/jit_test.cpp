@@ -357,3 +357,58 @@ TEST_CASE("16-register targets: eval_paths on two ray vectors per step equals th
     }
   }
 }
+
+TEST_CASE("16-register shapes give the same bits as the scalar kernel", "[codegen][jit][avx2]") {
+  // Per output the terms are added in the same depth-first order with one accumulator in every
+  // shape (the scalar kernel, the table broadcast per call, the tiled chunks, eval_paths on two
+  // ray vectors), and every multiply-add is fused: the float results must be equal, not close.
+  if (!__builtin_cpu_supports("avx2") || !__builtin_cpu_supports("fma")) return; // AVX2 code cannot run here
+  std::vector<std::vector<poly::PolySystem>> modules = {
+      testing::ghost_family(4, {5, 3, 9}, 77, 0.3),    // table broadcast, eval_paths paired
+      {testing::optics_system({6, 5, 9}, 5, "image")}, // tiled chunks
+  };
+  for (const auto& systems : modules) {
+    Options wide = options(Precision::f32);
+    wide.features = "+avx2,+fma,-avx512f";
+    wide.block_monomials = 1000; // one block: the paired eval_paths
+    Options scalar = wide;
+    scalar.vector_width = 1;
+    runtime::Module mw = compile_jit(systems, wide);
+    runtime::Module ms = compile_jit(systems, scalar);
+    const std::size_t n = 33 * mw.info().vector_width * 2 + 5; // two tiles, pairs and a tail
+    auto rays = testing::random_rays(systems[0], n, 4242);
+    std::size_t compared = 0;
+    for (std::size_t p = 0; p < systems.size(); ++p) {
+      INFO(systems.size() << " paths, path " << p);
+      auto got = testing::run_path<float>(mw, mw.paths()[p], rays);
+      auto want = testing::run_path<float>(ms, ms.paths()[p], rays);
+      for (std::size_t o = 0; o < got.size(); ++o)
+        for (std::size_t r = 0; r < n; ++r, ++compared)
+          if (got[o][r] != want[o][r])
+            FAIL("output " << o << ", ray " << r << ": " << got[o][r] << " vs " << want[o][r]);
+    }
+    CHECK(compared == systems.size() * 9 * n);
+    if (systems.size() > 1) {
+      REQUIRE(mw.kernel_of(mw.paths()[0]).eval_paths != nullptr);
+      // eval_paths on all paths at once: the same bits as each path alone.
+      std::vector<std::vector<float>> in(rays.size(), std::vector<float>(n));
+      std::vector<const void*> ip;
+      for (std::size_t v = 0; v < rays.size(); ++v) {
+        for (std::size_t r = 0; r < n; ++r) in[v][r] = static_cast<float>(rays[v][r]);
+        ip.push_back(in[v].data());
+      }
+      std::vector<std::vector<float>> out(systems.size() * 9, std::vector<float>(n));
+      std::vector<void*> op;
+      for (auto& v : out) op.push_back(v.data());
+      std::vector<std::uint32_t> which;
+      for (std::uint32_t p = 0; p < systems.size(); ++p) which.push_back(p);
+      mw.eval_paths(which, ip.data(), op.data(), n);
+      for (std::size_t p = 0; p < systems.size(); ++p) {
+        auto want = testing::run_path<float>(ms, ms.paths()[p], rays);
+        for (std::size_t o = 0; o < 9; ++o)
+          for (std::size_t r = 0; r < n; ++r)
+            if (out[p * 9 + o][r] != want[o][r]) FAIL("eval_paths path " << p << ", output " << o << ", ray " << r);
+      }
+    }
+  }
+}
