@@ -403,12 +403,14 @@ TEST_CASE("16-register shapes give the same bits as the scalar kernel", "[codege
       std::vector<std::uint32_t> which;
       for (std::uint32_t p = 0; p < systems.size(); ++p) which.push_back(p);
       mw.eval_paths(which, ip.data(), op.data(), n);
+      std::size_t equal = 0;
       for (std::size_t p = 0; p < systems.size(); ++p) {
         auto want = testing::run_path<float>(ms, ms.paths()[p], rays);
         for (std::size_t o = 0; o < 9; ++o)
-          for (std::size_t r = 0; r < n; ++r)
+          for (std::size_t r = 0; r < n; ++r, ++equal)
             if (out[p * 9 + o][r] != want[o][r]) FAIL("eval_paths path " << p << ", output " << o << ", ray " << r);
       }
+      CHECK(equal == systems.size() * 9 * n);
     }
   }
 }
