@@ -347,6 +347,24 @@ void image_table(const Peak& peak) {
                 one[0].total_terms(), m.kernel_of(path).num_monomials, path.flops_per_ray, lanes, ns,
                 100 * path.flops_per_ray / ns / peak_gflops, limit, 100 * path.flops_per_ray / limit / peak_gflops,
                 ns / limit, ns_ref, ns_ref / ns);
+    std::fflush(stdout);
+    // The same kernel as C (the source path), for what the C compilers make of it on this target.
+    if (degree <= 5)
+      for (const char* cc : {"gcc", "clang-15"}) {
+        if (!have_program(cc)) continue;
+        const std::string flags = "-O3 -march=native" + compiler_feature_flags(config.features);
+        SourceCompile sc = compile_c(codegen::c_source(one, o), cc, flags, "image" + std::to_string(degree) + "_" + cc);
+        if (!sc.ok) continue;
+        CModule cm = load_c(sc.so);
+        if (!cm.kernels) continue;
+        polyc_kernel_fn fn = cm.kernels[cm.path_kernel[0]];
+        const void* table = cm.tables[0];
+        double c_ns = ns_per_ray([&] { fn(b.in.data(), b.out.data(), kBatch, table); });
+        std::printf("| %d | C tables, %s %s | | | | %.2f | %.0f %% | | %.2f× | | JIT %.2f× faster |\n", degree, cc,
+                    flags.c_str(), c_ns, 100 * path.flops_per_ray / c_ns / peak_gflops, c_ns / limit, c_ns / ns);
+        std::fflush(stdout);
+        dlclose(cm.handle);
+      }
   }
 }
 
