@@ -27,9 +27,11 @@ bool expands_table(const TargetDescription& t, const KernelSpec& k, std::size_t 
 // Whether a chunked kernel runs tiled (targets without broadcast memory operands): each chunk
 // over a tile of ray vectors with its coefficients broadcast once per tile.
 bool tiles_chunks(const TargetDescription& t, const KernelSpec& k, std::size_t num_chunks);
-// Ray vectors per tile: their u and slots (~15 KiB of float) next to a chunk's coefficients (<= 16
-// KiB). Zen 3, image degree 7: 16 vectors 63 %, 32 vectors 74 %, 64 vectors 72 % of the FMA peak.
-constexpr unsigned kTileVectors = 32;
+// Ray vectors per tile: their u and slots (~30 KiB of float) next to a chunk's coefficients (<=
+// 16 KiB); the per-tile broadcast of the coefficients is spread over more vectors than at 32. Zen 3,
+// the same path compiled both ways and timed interleaved in one process: 64 vectors 3-10 % faster
+// than 32 at image degrees 5 and 7, 128 vectors no better than 64.
+constexpr unsigned kTileVectors = 64;
 // Operations per chunk function on a target: tiled chunks keep their broadcast coefficients
 // within 16 KiB (about 500 terms); elsewhere `max_function_ops` as asked.
 unsigned function_ops(const TargetDescription& t, unsigned max_function_ops);

@@ -281,7 +281,7 @@ TEST_CASE("16-register targets: broadcast tables and tiled chunks agree with the
     const char* shape_line;
   };
   const char* broadcast = "table broadcast into vectors per call";
-  const char* tiled = "tiled: each function over 32 ray vectors";
+  const char* tiled = "tiled: each function over 64 ray vectors";
   const Case cases[] = {
       {{4, 2, 3}, 0, 2, broadcast}, {{5, 3, 9}, 0, 3, broadcast}, {{5, 3, 12}, 2, 2, broadcast},
       {{5, 3, 9}, 4, 2, broadcast}, {{6, 4, 9}, 0, 1, tiled},     {{6, 5, 9}, 0, 1, tiled},
@@ -309,13 +309,13 @@ TEST_CASE("16-register targets: broadcast tables and tiled chunks agree with the
     }
   }
   if (!runs_here) return;
-  // Tiled kernels: counts around the vector width and the tile (32 vectors), the tail staged.
+  // Tiled kernels: counts around the vector width and the tile (64 vectors), the tail staged.
   auto image = std::vector{testing::optics_system({6, 5, 9}, 7, "image")};
   Options o = options(Precision::f64);
   o.features = "+avx2,+fma,-avx512f";
   runtime::Module m = compile_jit(image, o);
   const std::size_t w = m.info().vector_width;
-  for (std::size_t n : {std::size_t{0}, std::size_t{1}, w - 1, w, 32 * w, 32 * w + 1, 65 * w + 3}) {
+  for (std::size_t n : {std::size_t{0}, std::size_t{1}, w - 1, w, 64 * w, 64 * w + 1, 129 * w + 3}) {
     INFO("count " << n);
     auto rays = testing::random_rays(image[0], n, n + 5);
     auto got = testing::run_path<double>(m, m.paths()[0], rays); // throws on writes past n
@@ -375,7 +375,7 @@ TEST_CASE("16-register shapes give the same bits as the scalar kernel", "[codege
     scalar.vector_width = 1;
     runtime::Module mw = compile_jit(systems, wide);
     runtime::Module ms = compile_jit(systems, scalar);
-    const std::size_t n = 33 * mw.info().vector_width * 2 + 5; // two tiles, pairs and a tail
+    const std::size_t n = 66 * mw.info().vector_width + 5; // two tiles (64 vectors), pairs, a tail
     auto rays = testing::random_rays(systems[0], n, 4242);
     std::size_t compared = 0;
     for (std::size_t p = 0; p < systems.size(); ++p) {
