@@ -9,6 +9,7 @@
 #include "runtime/flare/worker_pool.h"
 
 #include <algorithm>
+#include <bit>
 #include <chrono>
 #include <cmath>
 #include <numbers>
@@ -20,9 +21,14 @@ constexpr std::size_t kBatch = 4096; // rays per evaluator call
 
 // One constraint region (entrance disc, or the iris at one stop pass) as half-planes in the
 // plane of its positions, with the radius of a circle inside all of them for the quick test.
+// The planes of an Iris are regular (normals at theta0 + k step, one offset): a point at
+// distance d > r from the centre, at angle φ, is outside exactly the planes whose normal lies
+// within acos(r / d) of φ, so a cell tests those few instead of all 256 of a circle.
 struct Region {
   std::vector<Iris::HalfPlane> planes;
   double cx = 0, cy = 0, inner2 = 0;
+  bool regular = false;
+  double inner = 0, theta0 = 0, step = 0;
 };
 
 Region make_region(std::vector<Iris::HalfPlane> planes, double cx, double cy) {
@@ -34,8 +40,68 @@ Region make_region(std::vector<Iris::HalfPlane> planes, double cx, double cy) {
     inner = std::min(inner, h.offset - h.nx * cx - h.ny * cy);
   }
   r.inner2 = inner * inner * (1 - 1e-9);
+  const std::size_t n = planes.size();
+  if (n >= 3) {
+    r.regular = true, r.inner = inner;
+    r.theta0 = std::atan2(planes[0].ny, planes[0].nx), r.step = 2 * std::numbers::pi / double(n);
+    for (std::size_t k = 0; k < n && r.regular; ++k) {
+      const double a = r.theta0 + double(k) * r.step;
+      const Iris::HalfPlane& h = planes[k];
+      r.regular = std::abs(h.nx - std::cos(a)) < 1e-9 && std::abs(h.ny - std::sin(a)) < 1e-9 &&
+                  std::abs(h.offset - h.nx * cx - h.ny * cy - inner) < 1e-9 * std::max(1.0, inner);
+    }
+  }
   r.planes = std::move(planes);
   return r;
+}
+
+// The planes that some of the points may lie outside, as a bit set (ascending order, so clipping
+// applies them in the same order as a full pass); a superset: the tests themselves stay exact.
+// `nearest` is, per point outside the inner circle, the plane it is furthest outside of.
+struct PlaneSet {
+  static constexpr int kMax = 256;
+  std::uint64_t bits[kMax / 64] = {};
+  int nearest[4] = {};
+  int outside = 0; // points outside the inner circle
+  void set_range(int lo, int hi) { // lo..hi inclusive, 0 <= lo <= hi < kMax
+    for (int w = lo / 64; w <= hi / 64; ++w) {
+      const int a = std::max(lo - 64 * w, 0), b = std::min(hi - 64 * w, 63);
+      const std::uint64_t hi_mask = b == 63 ? ~0ull : (1ull << (b + 1)) - 1;
+      bits[w] |= hi_mask & ~((1ull << a) - 1);
+    }
+  }
+  template <class F> void for_each(int n, F&& f) const {
+    for (int w = 0; w * 64 < n; ++w)
+      for (std::uint64_t m = bits[w]; m; m &= m - 1) f(64 * w + std::countr_zero(m));
+  }
+};
+
+PlaneSet candidate_planes(const Region& r, const std::vector<float>& px, const std::vector<float>& py, const int* v,
+                          int nv) {
+  PlaneSet set;
+  const int n = int(r.planes.size());
+  if (!r.regular || n > PlaneSet::kMax) {
+    set.set_range(0, std::min(n, PlaneSet::kMax) - 1);
+    set.outside = -1; // not regular: no nearest planes
+    return set;
+  }
+  for (int i = 0; i < nv; ++i) {
+    const double dx = px[v[i]] - r.cx, dy = py[v[i]] - r.cy, d2 = dx * dx + dy * dy;
+    if (d2 <= r.inner2) continue;
+    const double phi = std::atan2(dy, dx), alpha = std::acos(std::min(1.0, r.inner / std::sqrt(d2)));
+    const double t = (phi - r.theta0) / r.step;
+    set.nearest[set.outside++] = ((int(std::lround(t)) % n) + n) % n;
+    // Half a step of margin on each side against rounding; extra planes cost only a test.
+    const int lo = int(std::ceil(t - alpha / r.step - 0.5)), hi = int(std::floor(t + alpha / r.step + 0.5));
+    if (hi - lo + 1 >= n) {
+      set.set_range(0, n - 1);
+      continue;
+    }
+    const int l = ((lo % n) + n) % n, h = l + (hi - lo);
+    if (h < n) set.set_range(l, h);
+    else set.set_range(l, n - 1), set.set_range(0, h - n);
+  }
+  return set;
 }
 
 // The path's values at a grid of entrance points, stored per vertex.
@@ -132,8 +198,8 @@ public:
         cell(grid, v00, v10, v11, v01);
       }
     const double cw = (st_.rect_x1 - st_.rect_x0) / g, ch = (st_.rect_y1 - st_.rect_y0) / g;
+    VertexGrid sub; // reused: its buffers are allocated once per item
     for (const Refine& r : refine) {
-      VertexGrid sub;
       const double x0 = st_.rect_x0 + r.i * cw, y0 = st_.rect_y0 + r.j * ch;
       evaluate(sub, x0, y0, x0 + cw, y0 + ch, r.s, r.s);
       for (int j = 0; j < r.s; ++j)
@@ -201,12 +267,15 @@ private:
         inside = inside && dx * dx + dy * dy <= r.inner2;
       }
       if (inside) return true;
-      for (const Iris::HalfPlane& h : r.planes) {
-        bool out = true;
-        for (int k : v) out = out && h.nx * px[k] + h.ny * py[k] > h.offset;
-        if (out) return false;
-      }
-      return true;
+      const PlaneSet set = candidate_planes(r, px, py, v.data(), int(v.size()));
+      bool out = false;
+      set.for_each(int(r.planes.size()), [&](int c) {
+        const Iris::HalfPlane& h = r.planes[std::size_t(c)];
+        bool all = true;
+        for (int k : v) all = all && h.nx * px[k] + h.ny * py[k] > h.offset;
+        out = out || all;
+      });
+      return !out;
     };
     if (!check(disc_, g.ex, g.ey)) return false;
     for (int p = 0; p < passes_; ++p)
@@ -283,17 +352,30 @@ private:
       inside = inside && dx * dx + dy * dy <= r.inner2;
     }
     if (inside) return true;
-    for (const Iris::HalfPlane& h : r.planes) {
-      const double fa = h.nx * px[a] + h.ny * py[a] - h.offset;
-      const double fb = h.nx * px[b] + h.ny * py[b] - h.offset;
-      const double fc = h.nx * px[c] + h.ny * py[c] - h.offset;
-      if (fa <= 0 && fb <= 0 && fc <= 0) continue;
-      if (fa > 0 && fb > 0 && fc > 0) return false;
+    const int v[3] = {a, b, c};
+    const PlaneSet set = candidate_planes(r, px, py, v, 3);
+    auto f = [&](const Iris::HalfPlane& h, int k) { return h.nx * px[k] + h.ny * py[k] - h.offset; };
+    // All three points outside one plane (try the ones each is furthest outside of first):
+    // nothing passes, as the full pass below would find.
+    for (int i = 0; i < set.outside; ++i) {
+      const Iris::HalfPlane& h = r.planes[std::size_t(set.nearest[i])];
+      if (f(h, a) > 0 && f(h, b) > 0 && f(h, c) > 0) return false;
+    }
+    bool alive = true;
+    set.for_each(int(r.planes.size()), [&](int k) {
+      if (!alive) return;
+      const Iris::HalfPlane& h = r.planes[std::size_t(k)];
+      const double fa = f(h, a), fb = f(h, b), fc = f(h, c);
+      if (fa <= 0 && fb <= 0 && fc <= 0) return;
+      if (fa > 0 && fb > 0 && fc > 0) {
+        alive = false;
+        return;
+      }
       // Affine in the parameters (s, t): f = fa + s (fb - fa) + t (fc - fa).
       clip_half_plane(buf_.poly, fb - fa, fc - fa, fa);
-      if (buf_.poly.size() < 6) return false;
-    }
-    return true;
+      if (buf_.poly.size() < 6) alive = false;
+    });
+    return alive;
   }
 
   void triangle(const VertexGrid& g, int a, int b, int c) {
