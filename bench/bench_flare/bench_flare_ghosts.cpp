@@ -2,6 +2,7 @@
 // exact trace on a grid of entrance rays at one light direction, on the rays both let through
 // the iris, and how often the two disagree on the iris test. Distances in mm. Explains differences between polynomial and --reference
 // renders ghost by ghost.
+#include "compiler/paths/expand.h"
 #include "runtime/flare/renderer.h"
 #include "tools/polyflare/exact_evaluator.h"
 #include "tools/polyflare/flare_lens.h"
@@ -37,8 +38,11 @@ int main(int argc, char** argv) {
     ExactPathEvaluator exact(poly->compilation.paths, poly->compilation.setup);
     const Iris iris = poly->iris();
     const PathEvaluator& p = *poly->evaluator;
-    std::printf("%-12s %7s %7s %7s %9s %9s %9s %9s %9s %9s\n", "path", "rays", "iris_p", "iris_e", "both", "max|dxy|",
-                "rms|dxy|", "maxT_rel", "maxT_exact", "sumT_p/e");
+    // lost_e: rays through the iris for the polynomial that exact tracing loses (a surface missed,
+    // total internal reflection): the polynomial continues a path that does not exist there.
+    std::printf("%-12s %7s %7s %7s %9s %7s %9s %9s %9s %9s %9s\n", "path", "rays", "iris_p", "iris_e", "both", "lost_e",
+                "max|dxy|", "rms|dxy|", "maxT_rel", "maxT_exact", "sumT_p/e");
+    std::size_t lost_kinds[8] = {};
     for (std::size_t k = 0; k < p.path_count(); ++k) {
       const EntranceDisc disc = p.entrance(k);
       std::vector<float> x, y, dx, dy, lam;
@@ -73,11 +77,23 @@ int main(int argc, char** argv) {
           if (!iris.contains(out.o.stop_x[q][r], out.o.stop_y[q][r])) return false;
         return true;
       };
-      std::size_t ip = 0, ie = 0, both = 0;
+      std::size_t ip = 0, ie = 0, both = 0, lost = 0;
+      // Why exact tracing loses a ray the polynomial lets through: its status, by kind.
+      auto lost_status = [&](std::size_t r) {
+        const polyc::paths::ExpansionSetup& setup = poly->compilation.setup;
+        const polyc::paths::VariableLayout& l = setup.layout;
+        std::vector<double> in(std::size_t(l.count), 0.0);
+        if (l.zoom >= 0) in[std::size_t(l.zoom)] = setup.inputs[std::size_t(l.zoom)].offset;
+        in[std::size_t(l.x)] = x[r], in[std::size_t(l.y)] = y[r], in[std::size_t(l.dx)] = dx[r];
+        in[std::size_t(l.dy)] = dy[r];
+        if (l.lambda >= 0) in[std::size_t(l.lambda)] = lam[r];
+        return polyc::paths::exact_outputs(poly->compilation.paths[k], setup, in.data()).status.fatal.status;
+      };
       double maxd = 0, sum2 = 0, maxt = 0, max_te = 0, sum_tp = 0, sum_te = 0;
       for (std::size_t r = 0; r < n; ++r) {
         const bool tp = through(a, r), te = through(e, r);
-        ip += tp, ie += te;
+        ip += tp, ie += te, lost += tp && !e.valid[r];
+        if (tp && !e.valid[r]) ++lost_kinds[int(lost_status(r))];
         if (!(tp && te)) continue;
         ++both;
         const double d = std::hypot(a.sx[r] - e.sx[r], a.sy[r] - e.sy[r]);
@@ -86,9 +102,14 @@ int main(int argc, char** argv) {
         max_te = std::max(max_te, double(e.t[r]));
         sum_tp += a.t[r], sum_te += e.t[r];
       }
-      std::printf("%-12s %7zu %7zu %7zu %9zu %9.4f %9.4f %9.4f %9.3g %9.4f\n", p.path(k).name.c_str(), n, ip, ie, both,
-                  maxd, both ? std::sqrt(sum2 / both) : 0.0, maxt, max_te, sum_te > 0 ? sum_tp / sum_te : 0.0);
+      std::printf("%-12s %7zu %7zu %7zu %9zu %7zu %9.4f %9.4f %9.4f %9.3g %9.4f\n", p.path(k).name.c_str(), n, ip, ie,
+                  both, lost, maxd, both ? std::sqrt(sum2 / both) : 0.0, maxt, max_te,
+                  sum_te > 0 ? sum_tp / sum_te : 0.0);
     }
+    using polyc::optics::RayStatus;
+    std::printf("lost_e by exact status: missed %zu, total internal reflection %zu, backwards %zu, bad input %zu\n",
+                lost_kinds[int(RayStatus::Missed)], lost_kinds[int(RayStatus::TotalInternalReflection)],
+                lost_kinds[int(RayStatus::Backwards)], lost_kinds[int(RayStatus::BadInput)]);
     return 0;
   } catch (const std::exception& ex) {
     std::fprintf(stderr, "bench_flare_ghosts: error: %s\n", ex.what());

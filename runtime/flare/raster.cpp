@@ -62,7 +62,7 @@ struct PlaneSet {
   static constexpr int kMax = 256;
   std::uint64_t bits[kMax / 64] = {};
   int nearest[4] = {};
-  int outside = 0; // points outside the inner circle
+  int outside = 0;                 // points outside the inner circle
   void set_range(int lo, int hi) { // lo..hi inclusive, 0 <= lo <= hi < kMax
     for (int w = lo / 64; w <= hi / 64; ++w) {
       const int a = std::max(lo - 64 * w, 0), b = std::min(hi - 64 * w, 63);
@@ -142,7 +142,9 @@ struct ItemResult {
   std::uint64_t rays = 0, cells = 0, lit = 0, landed = 0;
   double flux = 0;      // lux · mm²
   double film_area = 0; // Σ |area| of the polygons drawn, pixels²
+  double peak = 0;      // the largest illuminance one of its polygons puts on a pixel, lux
   int level = 0;        // coarse film level it is drawn into (pixels 2^level wide)
+  bool culled = false;  // below RenderSettings::raster_cull: not drawn
 };
 
 struct Item {
@@ -338,7 +340,9 @@ private:
     }
     if (xhi < 0 || xlo >= rs_.film.width || poly.y1 < 0 || poly.y0 >= rs_.film.height) return; // off the frame
     out_.xy.insert(out_.xy.end(), xy, xy + 2 * n);
-    out_.film_area += std::abs(polygon_area(xy, n));
+    const double area = std::abs(polygon_area(xy, n));
+    out_.film_area += area;
+    out_.peak = std::max(out_.peak, energy * y_ / (std::max(area, 1.0) * rs_.film.pixel_area_mm2()));
     for (int k = 0; k < 3; ++k) poly.value[k] = energy * rgb_[k];
     out_.polys.push_back(poly);
   }
@@ -439,8 +443,13 @@ RenderResult render_raster(const PathEvaluator& lens, const RenderSettings& rs, 
 
   std::vector<Item> items;
   std::vector<RasterDemand> demand;
+  auto item_lambdas = [&](std::size_t plan) {
+    return lens.path(result.paths[plan].path).uses_wavelength ? lambdas : 1;
+  };
+  const double cull = std::max(rs.raster_cull, 0.0) * light.illuminance_lux;
   for (std::size_t k = 0; k < result.paths.size(); ++k) {
-    const int n = lens.path(result.paths[k].path).uses_wavelength ? lambdas : 1;
+    const int n = item_lambdas(k);
+    result.paths[k].raster_wavelengths = n;
     for (int l = 0; l < n; ++l) items.push_back({k, l});
     demand.push_back({result.paths[k].pilot_flux, n, full_grid(rs, result.paths[k])});
   }
@@ -496,6 +505,13 @@ RenderResult render_raster(const PathEvaluator& lens, const RenderSettings& rs, 
     const std::size_t count = std::min(round, items.size() - begin);
     pool.run(count, [&](std::size_t k, int worker) {
       run_item(items[begin + k], slots[k], buffers[worker]);
+      // Invisible: its brightest pixel, with every wavelength of the path as bright, below the
+      // threshold. Its flux still counts in the statistics.
+      const Item& it = items[begin + k];
+      if (slots[k].peak * double(item_lambdas(it.plan)) < cull) {
+        slots[k].culled = true;
+        slots[k].polys.clear();
+      }
       place(slots[k]);
     });
     pool.run(std::size_t(bands), [&](std::size_t b, int) {
@@ -517,6 +533,7 @@ RenderResult render_raster(const PathEvaluator& lens, const RenderSettings& rs, 
       st.through += slots[k].lit;
       st.passed += slots[k].landed;
       st.flux += slots[k].flux;
+      st.culled += slots[k].culled;
       result.rays += slots[k].rays;
     }
   }

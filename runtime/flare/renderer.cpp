@@ -146,7 +146,12 @@ PathStats FlareRenderer::pilot(std::size_t path, const Light& light, Scratch& s)
   const FilmGeometry near = near_film(settings_.film);
   const PathOutputs out = s.outputs();
   double flux = 0;
-  for (float nm : wavelengths) {
+  // Dispersion: the film positions of the band's two ends, ray by ray (both landing near the film).
+  std::vector<float> first_x(cells.size(), NAN), first_y(cells.size(), NAN);
+  std::vector<double> flux_at;
+  for (std::size_t l = 0; l < wavelengths.size(); ++l) {
+    const float nm = wavelengths[l];
+    const double flux_before = flux;
     for (std::size_t k = 0; k < cells.size(); ++k)
       s.set_ray(k, light, left + (cells[k].first + 0.5) * cell, bottom + (cells[k].second + 0.5) * cell, nm);
     lens_.evaluate(path, s.batch(cells.size()), out);
@@ -162,7 +167,18 @@ PathStats FlareRenderer::pilot(std::size_t path, const Light& light, Scratch& s)
       }
       if (on_film(settings_.film, out.sensor_x[k], out.sensor_y[k]))
         flux += std::max(0.0f, out.transmittance[k]) * s.irradiance[k];
+      if (on_film(near, out.sensor_x[k], out.sensor_y[k])) {
+        if (l == 0) first_x[k] = out.sensor_x[k], first_y[k] = out.sensor_y[k];
+        else if (l + 1 == wavelengths.size() && std::isfinite(first_x[k]))
+          st.dispersion_mm = std::max(st.dispersion_mm,
+                                      double(std::hypot(out.sensor_x[k] - first_x[k], out.sensor_y[k] - first_y[k])));
+      }
     }
+    flux_at.push_back(flux - flux_before);
+  }
+  if (wavelengths.size() > 1 && flux > 0) {
+    const double mean = flux / double(wavelengths.size());
+    for (double f : flux_at) st.flux_spread = std::max(st.flux_spread, std::abs(f - mean) / mean);
   }
   st.pilot_flux = flux * cell * cell * light.illuminance_lux / double(wavelengths.size());
   if (!settings_.fit_domain) return st;

@@ -45,6 +45,10 @@ struct RenderSettings {
   // large cells are smooth (their edges blur by about the coarse pixel). 0: every item at full
   // resolution.
   double raster_coarse_px = 0;
+  // Dim-ghost culling: a path and wavelength whose brightest pixel (times the path's wavelength
+  // count) stays below this fraction of the light's illuminance is not drawn (its flux still
+  // counts in PathStats). 0: every item is drawn.
+  double raster_cull = 0;
   FilmGeometry film;
   Filter filter;
   Iris iris{10.0};
@@ -88,6 +92,11 @@ struct PathStats {
   // The pilot's rays landing near the film span this box, mm (empty: x0 > x1).
   double film_x0 = INFINITY, film_y0 = INFINITY, film_x1 = -INFINITY, film_y1 = -INFINITY;
   int raster_grid = 0; // raster: cells a side of its grid (before refinement); 0: not rasterized
+  // The pilot's spectral spread: the largest film distance between a ray at the band's two ends
+  // (mm), and the largest relative deviation of one wavelength's flux from their mean.
+  double dispersion_mm = 0, flux_spread = 0;
+  int raster_wavelengths = 0; // raster: wavelengths (items) of the path
+  int culled = 0;             // raster: of those, not drawn (RenderSettings::raster_cull)
 };
 
 struct RenderResult {

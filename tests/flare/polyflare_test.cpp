@@ -4,7 +4,9 @@
 #include "compiler/paths/walk.h"
 #include "frontend/coatings.h"
 #include "runtime/flare/renderer.h"
+#include "tools/polyflare/exact_evaluator.h"
 #include "tools/polyflare/flare_lens.h"
+#include "tools/polyflare/ghost_check.h"
 
 #include <catch2/catch.hpp>
 
@@ -170,4 +172,45 @@ TEST_CASE("Reflections apart: T_refract x R(cos_r1) x R(cos_r2) is the whole T o
       CHECK(product < 1e-3); // two multi-coated reflections
     }
   }
+}
+
+TEST_CASE("Ghost check: the tessar's slowly converging ghost 1-8 is reported, exact against itself is clean",
+          "[polyflare]") {
+  FlareLensOptions o;
+  o.light = light();
+  const auto lens = load_flare_lens(kTessar, o);
+  const ExactPathEvaluator exact(lens->compilation.paths, lens->compilation.setup);
+  std::vector<std::size_t> ghosts;
+  for (std::size_t p : all_paths(*lens))
+    if (lens->evaluator->path(p).ghost_i > 0) ghosts.push_back(p);
+  REQUIRE(ghosts.size() == 21);
+  GhostCheckOptions c;
+  c.flux.grid = 16;
+  c.flux.light = light();
+  c.flux.iris_radius = lens->iris().radius();
+  c.flux.film_half_width = 0.5 * lens->lens().sensor.width;
+  c.flux.film_half_height = 0.5 * lens->lens().sensor.height;
+  const GhostCheckReport r = check_ghosts(*lens->evaluator, exact, ghosts, lens->compilation.setup, c);
+  REQUIRE(!r.checked.empty());
+  CHECK(r.checked_share >= 0.9);
+  CHECK(r.checked.size() < ghosts.size()); // the faint ones are not traced
+  // Brightest first; ghost 1-8 at degree 3 is +30 % (docs/flare.md); the others within 10 %.
+  for (std::size_t k = 1; k < r.checked.size(); ++k) CHECK(r.checked[k - 1].poly_flux >= r.checked[k].poly_flux);
+  int flagged = 0;
+  for (const GhostCheck& g : r.checked) {
+    INFO(g.name << ": " << g.error());
+    if (g.name == "ghost_1_8") CHECK(g.error() == Approx(0.30).margin(0.08));
+    else CHECK(std::abs(g.error()) < c.tolerance);
+    flagged += g.judged && std::abs(g.error()) > c.tolerance;
+  }
+  CHECK(flagged == 1);
+  CHECK(r.poor(c.tolerance) == 1);
+  const std::string text = format_ghost_check(r, c);
+  CHECK(text.find("warning: 1 of the") != std::string::npos);
+  CHECK(text.find("ghost_1_8    film flux +") != std::string::npos);
+  // Exact tracing against itself: nothing lost, nothing off, no warning.
+  const GhostCheckReport self = check_ghosts(exact, exact, ghosts, lens->compilation.setup, c);
+  CHECK(self.poor(c.tolerance) == 0);
+  for (const GhostCheck& g : self.checked) CHECK(g.lost == 0);
+  CHECK(format_ghost_check(self, c).empty());
 }

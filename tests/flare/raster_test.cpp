@@ -345,3 +345,48 @@ TEST_CASE("Raster: the coarse film keeps the energy and the picture at its scale
     CHECK(relative_l1(coarse.image, fine.image) > 1e-3); // it did draw coarser
   }
 }
+
+TEST_CASE("Raster: cells far outside the iris (clipped by the few planes they can cross) keep exact areas",
+          "[raster]") {
+  // The stop pass at 3 × (x, y) + 40 × (dx, dy): the 20 mm entrance disc spans 60 mm at the stop,
+  // off-centre, so most cell vertices lie far outside the iris in every direction and the cells
+  // that cross its rim are clipped by the planes near their vertices' angles only. The flux is
+  // T × (the iris's area) / 9, at any grid.
+  LinearPath p = simple_ghost("ghost_1_2");
+  p.s[0] = 3.0, p.g[0] = 40.0;
+  SyntheticLens lens({p});
+  for (int blades : {0, 7}) {
+    for (int grid : {1, 2, 5, 17}) {
+      RenderSettings s = raster_settings(grid);
+      s.iris = Iris(8.0, blades, 20.0);
+      INFO("blades " << blades << ", grid " << grid);
+      const RenderResult r = FlareRenderer(lens, s).render({0}, white_light(0.05, -0.03));
+      const double dz = std::sqrt(1 - 0.05 * 0.05 - 0.03 * 0.03);
+      const double expected = dz * 0.01 * s.iris.area() / 9;
+      CHECK(r.paths[0].flux == Approx(expected).epsilon(blades == 0 ? 2e-4 : 1e-5));
+      CHECK(luminance_flux(r.image, s.film) == Approx(expected).epsilon(blades == 0 ? 2e-4 : 1e-5));
+    }
+  }
+}
+
+TEST_CASE("Raster: --cull leaves out the invisible ghost only, and keeps its flux in the statistics", "[raster]") {
+  LinearPath bright = simple_ghost("ghost_1_2");
+  LinearPath dim = simple_ghost("ghost_2_3");
+  dim.t0 = 1e-9, dim.m = 0.7; // its pixels: ~1e-8 of the light's illuminance
+  SyntheticLens lens({bright, dim});
+  RenderSettings s = raster_settings(16);
+  const RenderResult all = FlareRenderer(lens, s).render({0, 1}, white_light());
+  const RenderResult alone = FlareRenderer(lens, s).render({0}, white_light());
+  s.raster_cull = 1e-6;
+  const RenderResult culled = FlareRenderer(lens, s).render({0, 1}, white_light());
+  CHECK(culled.image.data() == alone.image.data());
+  CHECK(all.image.data() != alone.image.data());
+  CHECK(culled.paths[1].culled == 1);
+  CHECK(culled.paths[0].culled == 0);
+  CHECK(culled.paths[1].flux == Approx(all.paths[1].flux).epsilon(1e-12));
+  CHECK(culled.paths[1].flux == Approx(1e-9 * std::numbers::pi * 100).epsilon(2e-4)); // T × the 10 mm iris
+  // A threshold above the bright ghost's pixels leaves out both.
+  s.raster_cull = 0.5; // its pixels: 0.01 / 0.5² = 0.04 of the light
+  const RenderResult none = FlareRenderer(lens, s).render({0, 1}, white_light());
+  CHECK(none.image.sum()[1] == 0.0);
+}

@@ -15,14 +15,7 @@
 #include <thread>
 
 namespace polyc::flare::tool {
-namespace {
-
-// The grid rays of one path (the same for every evaluator) and their irradiance factors.
-struct GridRays {
-  std::vector<float> x, y, dx, dy, lambda;
-  std::vector<double> irradiance;
-  RayBatch batch() const { return {x.size(), x.data(), y.data(), dx.data(), dy.data(), lambda.data()}; }
-};
+namespace {} // namespace
 
 GridRays grid_rays(const EntranceDisc& disc, const paths::ExpansionSetup& setup, const FluxDegreeOptions& o) {
   GridRays g;
@@ -47,6 +40,8 @@ GridRays grid_rays(const EntranceDisc& disc, const paths::ExpansionSetup& setup,
     }
   return g;
 }
+
+namespace {
 
 // Σ T · irradiance over the rays that are valid, pass every stop pass inside the iris circle and
 // land on the film.

@@ -6,6 +6,7 @@
 #include "compiler/passes/degree_select.h"
 #include "compiler/paths/expand.h"
 #include "runtime/flare/light.h"
+#include "runtime/flare/path_evaluator.h"
 
 #include <string>
 #include <vector>
@@ -22,6 +23,15 @@ struct FluxDegreeOptions {
   double film_half_width = 18, film_half_height = 12; // mm
   int threads = 2;
 };
+
+// A grid of entrance rays over `disc` (o.grid a side, inside the disc) at o.wavelengths
+// wavelengths over the band (or the scene's one wavelength), with their irradiance factors.
+struct GridRays {
+  std::vector<float> x, y, dx, dy, lambda;
+  std::vector<double> irradiance;
+  RayBatch batch() const { return {x.size(), x.data(), y.data(), dx.data(), dy.data(), lambda.data()}; }
+};
+GridRays grid_rays(const EntranceDisc& disc, const paths::ExpansionSetup& setup, const FluxDegreeOptions& o);
 
 // The pipeline's "degree" stage for a flare: passes::DegreeChoice per path, with error[i] the
 // relative film-flux error (polynomial − exact) / exact flux (at least 1e-3 of the brightest

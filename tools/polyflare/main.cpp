@@ -7,7 +7,9 @@
 #include "runtime/flare/renderer.h"
 #include "runtime/flare/spectral_weights.h"
 #include "runtime/flare/starburst.h"
+#include "tools/polyflare/exact_evaluator.h"
 #include "tools/polyflare/flare_lens.h"
+#include "tools/polyflare/ghost_check.h"
 
 #include "compiler/driver/driver.h"
 #include "frontend/coatings.h"
@@ -60,7 +62,7 @@ struct Args {
   int grid = 128, raster_lambdas = 8, max_refine = 8;
   double cell_px = 0, raster_budget = 3e6;
   int raster_min_grid = 16;
-  double coarse_film = 0;
+  double coarse_film = 0, cull = 0;
   std::string ghosts = "all", filter = "tent:1", device = "cpu", backend = "jit", stats_csv, band = "380,780", fit;
   double light_distance = 0, illuminance = 1.0, exposure = 0, iris_radius = 0, iris_rotation = NAN;
   double sensor_width = 0, lambda_fixed = 0, degree_tolerance = 0.02, max_radius = 16.0;
@@ -70,6 +72,7 @@ struct Args {
   std::size_t fit_rays = 20000;
   bool reference = false, direct = false, no_ghosts = false, no_png = false, half = false, quiet = false;
   bool progress = false, no_fit = false, front = false, fit_report = false, no_importance = false;
+  bool no_check = false;
   bool time_passes = false, repair = false, auto_exposure = false, no_direct = false, no_starburst = false;
   std::string focus, coating, reflectance = "auto";
   double starburst_px = 1.0;
@@ -131,6 +134,10 @@ void add_options(CLI::App& app, Args& a) {
                  "grid shrinks by its share of the light (0: no budget)")
       ->capture_default_str()
       ->check(CLI::Range(0.0, 1e12));
+  app.add_option("--cull", a.cull,
+                 "raster: do not draw a ghost's wavelength whose brightest pixel (times its wavelength count) is "
+                 "below this fraction of the light's illuminance (0: draw all)")
+      ->check(CLI::Range(0.0, 1.0));
   app.add_option("--coarse-film", a.coarse_film,
                  "raster: ghosts whose cells are at least PX pixels a side on the film are drawn into a 2x coarser "
                  "film (2 PX: 4x), added back smoothly; cheaper, edges blur by the coarse pixel (0: off)")
@@ -159,6 +166,9 @@ void add_options(CLI::App& app, Args& a) {
       ->capture_default_str();
   app.add_flag("--direct", a.direct, "render the direct image of the light (the default)");
   app.add_flag("--no-direct", a.no_direct, "no direct image of the light: ghosts only");
+  app.add_flag("--no-check", a.no_check,
+               "skip the check of the brightest ghosts' polynomials against exact tracing (a warning where one is "
+               "more than 10 % off)");
   app.add_flag("--no-starburst", a.no_starburst,
                "draw the direct image geometrically (its bokeh) instead of the iris's diffraction pattern");
   app.add_option("--starburst-scale", a.starburst_px,
@@ -350,6 +360,7 @@ RenderSettings render_settings(const Args& a, const FlareLens& lens, Backend bac
   rs.raster_budget = a.raster_budget;
   rs.raster_min_grid = a.raster_min_grid;
   rs.raster_coarse_px = a.coarse_film;
+  rs.raster_cull = a.cull;
   rs.samples = a.samples;
   rs.seed = a.seed;
   rs.threads = a.threads;
@@ -417,12 +428,27 @@ void write_stats_csv(const std::string& path, const RenderResult& result) {
   std::ofstream csv(path);
   if (!csv) throw std::runtime_error(path + ": cannot open for writing");
   csv << "path,samples,rays,through_iris,on_sensor,flux_lux_mm2,pilot_flux_lux_mm2,"
-         "rect_x0,rect_y0,rect_x1,rect_y1,raster_grid\n";
+         "rect_x0,rect_y0,rect_x1,rect_y1,raster_grid,raster_wavelengths,dispersion_mm,flux_spread\n";
   for (const PathStats& p : result.paths)
     csv << p.name << ',' << p.samples << ',' << p.rays << ',' << p.through << ',' << p.passed << ','
         << fmt("%.9g", p.flux) << ',' << fmt("%.9g", p.pilot_flux) << ',' << fmt("%.4g", p.rect_x0) << ','
         << fmt("%.4g", p.rect_y0) << ',' << fmt("%.4g", p.rect_x1) << ',' << fmt("%.4g", p.rect_y1) << ','
-        << p.raster_grid << '\n';
+        << p.raster_grid << ',' << p.raster_wavelengths << ',' << fmt("%.4g", p.dispersion_mm) << ','
+        << fmt("%.4g", p.flux_spread) << '\n';
+}
+
+// What --cull left out: items, and their share of the flux.
+std::string culled_summary(const RenderSettings& rs, const RenderResult& result) {
+  if (!(rs.raster_cull > 0)) return {};
+  long items = 0, culled = 0;
+  double flux = 0, culled_flux = 0;
+  for (const PathStats& p : result.paths) {
+    items += p.raster_wavelengths, culled += p.culled, flux += p.flux;
+    if (p.raster_wavelengths > 0) culled_flux += p.flux * p.culled / p.raster_wavelengths;
+  }
+  return "; --cull " + fmt("%.3g", rs.raster_cull) + ": " + std::to_string(culled) + " of " + std::to_string(items) +
+         " ghost wavelengths not drawn (about " + fmt("%.2g", flux > 0 ? 100 * culled_flux / flux : 0.0) +
+         " % of the flux)";
 }
 
 // What the raster budget chose: the grids' range and how many paths it made coarser.
@@ -436,7 +462,8 @@ std::string raster_summary(const RenderSettings& rs, const RenderResult& result)
   return "raster grids " + std::to_string(grids.front()) + ".." + std::to_string(grids.back()) +
          " cells a side (median " + std::to_string(grids[grids.size() / 2]) + "), " + std::to_string(coarser) + " of " +
          std::to_string(grids.size()) + " paths below --grid " + std::to_string(rs.raster_grid) +
-         (rs.raster_budget > 0 ? " (--raster-budget " + fmt("%.4g", rs.raster_budget) + " cells)" : std::string());
+         (rs.raster_budget > 0 ? " (--raster-budget " + fmt("%.4g", rs.raster_budget) + " cells)" : std::string()) +
+         culled_summary(rs, result);
 }
 
 // The ghosts and the light's direct image. With the starburst, the direct image (a point at
@@ -501,6 +528,32 @@ void warn_multilayer_polynomials(const FlareLens& lens, Backend backend) {
   }
 }
 
+// The brightest ghosts' polynomials against exact tracing on a few hundred rays each
+// (ghost_check.h): a warning where one puts clearly more or less light on the film.
+void check_polynomials(const FlareLens& lens, const std::vector<std::size_t>& chosen, const RenderSettings& rs,
+                       const Light& light, const Args& a) {
+  std::vector<std::size_t> ghosts;
+  for (std::size_t p : chosen)
+    if (lens.evaluator->path(p).ghost_i > 0) ghosts.push_back(p);
+  if (ghosts.empty()) return;
+  GhostCheckOptions o;
+  o.flux.grid = 16;
+  o.flux.wavelengths = 3;
+  o.flux.light = light;
+  o.flux.iris_radius = rs.iris.radius();
+  o.flux.film_half_width = 0.5 * rs.film.sensor_width_mm;
+  o.flux.film_half_height = 0.5 * rs.film.sensor_height_mm();
+  o.transmittance = !lens.render_reflectance; // exact tracing has no render-time reflectances
+  const ExactPathEvaluator exact(lens.compilation.paths, lens.compilation.setup);
+  const GhostCheckReport report = check_ghosts(*lens.evaluator, exact, ghosts, lens.compilation.setup, o);
+  const std::string warning = format_ghost_check(report, o);
+  std::cerr << warning;
+  if (!a.quiet && warning.empty() && !report.checked.empty())
+    std::cerr << "polyflare: checked the " << report.checked.size() << " brightest ghosts ("
+              << fmt("%.0f", 100 * report.checked_share) << " % of the light) against exact tracing: within "
+              << fmt("%.0f", 100 * o.tolerance) << " % (" << fmt("%.2f", report.seconds) << " s)\n";
+}
+
 int run(Args& a) {
   // The paths: the pipeline builds and compiles them (or sets up exact tracing).
   const GhostSelection selection = parse_ghost_selection(a.ghosts);
@@ -542,6 +595,8 @@ int run(Args& a) {
     chosen.erase(
         std::remove_if(chosen.begin(), chosen.end(), [&](std::size_t p) { return evaluator->path(p).ghost_i <= 0; }),
         chosen.end());
+  if (!a.no_check && a.fake_seed < 0 && lo.backend != Backend::reference)
+    check_polynomials(*lens, chosen, rs, light, a);
   RenderResult result = render_scene(*evaluator, renderer, chosen, light, a);
 
   // The files: linear EXR, the PNG preview, per-path statistics.
