@@ -3,9 +3,13 @@
 #include "tools/polyflare/ghost_check.h"
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <exception>
+#include <mutex>
+#include <thread>
 
 namespace polyc::flare::tool {
 namespace {
@@ -58,12 +62,30 @@ GhostCheckReport check_ghosts(const PathEvaluator& rendered, const PathEvaluator
   if (ghosts.empty()) return report;
   const GridRays rays = grid_rays(rendered.entrance(ghosts.front()), setup, o.flux);
   report.rays = rays.x.size();
-  std::vector<std::pair<double, std::size_t>> ranked; // polynomial flux, ghost
+  // Items in parallel (o.flux.threads); each writes its own slot, so the result does not depend
+  // on the thread count. The first exception of any worker is rethrown here.
+  auto parallel = [&](std::size_t count, auto&& body) {
+    std::atomic<std::size_t> next{0};
+    std::exception_ptr failure;
+    std::mutex failure_mutex;
+    std::vector<std::thread> pool;
+    for (int t = 0; t < std::max(1, o.flux.threads); ++t)
+      pool.emplace_back([&] {
+        try {
+          for (std::size_t k; (k = next++) < count;) body(k);
+        } catch (...) {
+          std::lock_guard lock(failure_mutex);
+          if (!failure) failure = std::current_exception();
+          next = count;
+        }
+      });
+    for (std::thread& t : pool) t.join();
+    if (failure) std::rethrow_exception(failure);
+  };
+  std::vector<std::pair<double, std::size_t>> ranked(ghosts.size()); // polynomial flux, ghost
+  parallel(ghosts.size(), [&](std::size_t k) { ranked[k] = {land(rendered, ghosts[k], rays, o).flux, ghosts[k]}; });
   double total = 0;
-  for (std::size_t g : ghosts) {
-    const double f = land(rendered, g, rays, o).flux;
-    ranked.push_back({f, g}), total += f;
-  }
+  for (const auto& r : ranked) total += r.first;
   std::stable_sort(ranked.begin(), ranked.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
   double covered = 0;
   for (const auto& [f, g] : ranked) {
@@ -72,13 +94,16 @@ GhostCheckReport check_ghosts(const PathEvaluator& rendered, const PathEvaluator
     GhostCheck c;
     c.path = g;
     c.name = rendered.path(g).name;
-    const Landing p = land(rendered, g, rays, o), e = land(exact, g, rays, o);
+    report.checked.push_back(c);
+  }
+  parallel(report.checked.size(), [&](std::size_t k) {
+    GhostCheck& c = report.checked[k];
+    const Landing p = land(rendered, c.path, rays, o), e = land(exact, c.path, rays, o);
     c.poly_flux = p.flux, c.exact_flux = e.flux, c.poly_rays = p.landed, c.exact_rays = e.landed;
     for (std::size_t r = 0; r < rays.x.size(); ++r) c.through += p.through[r], c.lost += p.through[r] && !e.valid[r];
     c.judged = std::max(c.poly_rays, c.exact_rays) >= o.min_rays;
-    report.poly_flux += c.poly_flux, report.exact_flux += c.exact_flux;
-    report.checked.push_back(c);
-  }
+  });
+  for (const GhostCheck& c : report.checked) report.poly_flux += c.poly_flux, report.exact_flux += c.exact_flux;
   report.checked_share = total > 0 ? covered / total : 0;
   report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return report;
@@ -93,8 +118,8 @@ std::string format_ghost_check(const GhostCheckReport& r, const GhostCheckOption
                 "polyflare: warning: %d of the %zu brightest ghosts (%.0f %% of the light) put more than %.0f %% more "
                 "or less light on the film than exact tracing (a check on %zu rays each; all checked together: "
                 "%.3g x exact; %.2f s)\n",
-                poor, r.checked.size(), 100 * r.checked_share, 100 * o.tolerance,
-                r.rays, r.exact_flux > 0 ? r.poly_flux / r.exact_flux : 0.0, r.seconds);
+                poor, r.checked.size(), 100 * r.checked_share, 100 * o.tolerance, r.rays,
+                r.exact_flux > 0 ? r.poly_flux / r.exact_flux : 0.0, r.seconds);
   s += buf;
   int shown = 0, lost_dominated = 0;
   for (const GhostCheck& c : r.checked) {

@@ -543,6 +543,7 @@ void check_polynomials(const FlareLens& lens, const std::vector<std::size_t>& ch
   o.flux.iris_radius = rs.iris.radius();
   o.flux.film_half_width = 0.5 * rs.film.sensor_width_mm;
   o.flux.film_half_height = 0.5 * rs.film.sensor_height_mm();
+  o.flux.threads = a.threads > 0 ? a.threads : 2;
   o.transmittance = !lens.render_reflectance; // exact tracing has no render-time reflectances
   const ExactPathEvaluator exact(lens.compilation.paths, lens.compilation.setup);
   const GhostCheckReport report = check_ghosts(*lens.evaluator, exact, ghosts, lens.compilation.setup, o);
