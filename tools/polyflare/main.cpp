@@ -550,9 +550,10 @@ void check_polynomials(const FlareLens& lens, const std::vector<std::size_t>& ch
   const std::string warning = format_ghost_check(report, o);
   std::cerr << warning;
   if (!a.quiet && warning.empty() && !report.checked.empty())
-    std::cerr << "polyflare: checked the " << report.checked.size() << " brightest ghosts ("
-              << fmt("%.0f", 100 * report.checked_share) << " % of the light) against exact tracing: within "
-              << fmt("%.0f", 100 * o.tolerance) << " % (" << fmt("%.2f", report.seconds) << " s)\n";
+    std::cerr << "polyflare: checked the brightest " << report.checked.size()
+              << (report.checked.size() == 1 ? " ghost (" : " ghosts (") << fmt("%.0f", 100 * report.checked_share)
+              << " % of the light) against exact tracing: within " << fmt("%.0f", 100 * o.tolerance) << " % ("
+              << fmt("%.2f", report.seconds) << " s)\n";
 }
 
 int run(Args& a) {
