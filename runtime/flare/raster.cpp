@@ -63,6 +63,7 @@ struct PlaneSet {
   std::uint64_t bits[kMax / 64] = {};
   int nearest[4] = {};
   int outside = 0;                 // points outside the inner circle
+  bool all = false;                // every plane (not regular, or more than kMax)
   void set_range(int lo, int hi) { // lo..hi inclusive, 0 <= lo <= hi < kMax
     for (int w = lo / 64; w <= hi / 64; ++w) {
       const int a = std::max(lo - 64 * w, 0), b = std::min(hi - 64 * w, 63);
@@ -71,6 +72,10 @@ struct PlaneSet {
     }
   }
   template <class F> void for_each(int n, F&& f) const {
+    if (all) {
+      for (int k = 0; k < n; ++k) f(k);
+      return;
+    }
     for (int w = 0; w * 64 < n; ++w)
       for (std::uint64_t m = bits[w]; m; m &= m - 1) f(64 * w + std::countr_zero(m));
   }
@@ -81,8 +86,7 @@ PlaneSet candidate_planes(const Region& r, const std::vector<float>& px, const s
   PlaneSet set;
   const int n = int(r.planes.size());
   if (!r.regular || n > PlaneSet::kMax) {
-    set.set_range(0, std::min(n, PlaneSet::kMax) - 1);
-    set.outside = -1; // not regular: no nearest planes
+    set.all = true; // and no nearest planes (outside stays 0)
     return set;
   }
   for (int i = 0; i < nv; ++i) {
