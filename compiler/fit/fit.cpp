@@ -4,7 +4,9 @@
 
 #include <algorithm>
 #include <atomic>
+#include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <exception>
 #include <stdexcept>
 #include <thread>
@@ -499,10 +501,12 @@ FitResult fit_exchange(const poly::PolySystem& model, SampleSet training, const 
   std::vector<int> column(model.outputs.size(), -1);
   for (std::size_t k = 0; k < model.outputs.size(); ++k)
     if (result.outputs[k].fitted) column[k] = pool.output_index(model.outputs[k].name);
+  const auto t0 = std::chrono::steady_clock::now();
   for (int round = 0;; ++round) {
     const std::size_t budget = exchange.max_added ? exchange.max_added : std::max<std::size_t>(1, training.size() / 20);
     std::vector<std::pair<double, std::size_t>> worst; // (error / training max, pool row)
     std::vector<double> out(model.outputs.size());
+    std::vector<double> output_excess(model.outputs.size(), 0.0);
     double excess = 0.0;
     for (std::size_t i = 0; i < pool.size(); ++i) {
       poly::evaluate(result.system, pool.input(i), out.data());
@@ -511,12 +515,22 @@ FitResult fit_exchange(const poly::PolySystem& model, SampleSet training, const 
         if (column[k] < 0) continue;
         const double e = std::abs(out[k] - pool.value(i)[column[k]]);
         const double ref = result.outputs[k].train_max;
-        score = std::max(score, ref > 0 ? e / ref : (e > 0 ? HUGE_VAL : 0.0));
+        const double s = ref > 0 ? e / ref : (e > 0 ? HUGE_VAL : 0.0);
+        output_excess[k] = std::max(output_excess[k], s);
+        score = std::max(score, s);
       }
       excess = std::max(excess, score);
       if (score > 1.0 + exchange.tolerance) worst.push_back({score, i});
     }
     rep.pool_max.push_back(excess);
+    if (options.progress) {
+      char line[160];
+      std::snprintf(line, sizeof line,
+                    "fit: %s: exchange round %d: pool max / training max %.4f (%zu pool rays over), %.1f s",
+                    model.name.c_str(), round, excess, worst.size(),
+                    std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+      options.progress(line);
+    }
     if (worst.empty() || round == exchange.rounds) break;
     const std::size_t take = std::min(budget, worst.size());
     std::partial_sort(worst.begin(), worst.begin() + take, worst.end(), [](const auto& a, const auto& b) {
@@ -528,7 +542,28 @@ FitResult fit_exchange(const poly::PolySystem& model, SampleSet training, const 
     const std::vector<std::vector<double>> start = result.basis_coefficients;
     std::vector<double> bounds;
     for (const OutputFit& f : result.outputs) bounds.push_back(f.lower_bound);
-    result = fit_system(model, training, options, &start);
+    // Refit only the outputs the pool still finds worse than their training maximum: the others'
+    // fits stand (the rays added are within the tolerance for them).
+    FitOptions refit = options;
+    refit.outputs.clear();
+    for (std::size_t k = 0; k < model.outputs.size(); ++k)
+      if (column[k] >= 0 && (exchange.refit_all || output_excess[k] > 1.0 + exchange.tolerance))
+        refit.outputs.push_back(model.outputs[k].name);
+    FitResult next = fit_system(model, training, refit, &start);
+    for (std::size_t k = 0; k < model.outputs.size(); ++k)
+      if (column[k] >= 0 && !next.outputs[k].fitted) {
+        next.system.outputs[k] = result.system.outputs[k];
+        next.outputs[k] = result.outputs[k];
+        next.basis_coefficients[k] = result.basis_coefficients[k];
+      }
+    next.system.degree = result.system.degree;
+    for (const auto& o : next.system.outputs)
+      for (const auto& t : o.terms) {
+        int d = 0;
+        for (std::size_t v = 0; v < model.inputs.size(); ++v) d += t.exponents[v];
+        next.system.degree = std::max(next.system.degree, d);
+      }
+    result = std::move(next);
     // The training set only grew, so an earlier bound still holds (a warm start's is weaker).
     for (std::size_t k = 0; k < bounds.size(); ++k)
       result.outputs[k].lower_bound = std::max(result.outputs[k].lower_bound, bounds[k]);

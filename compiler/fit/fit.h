@@ -9,6 +9,7 @@
 #include "compiler/fit/samples.h"
 #include "compiler/poly/poly_system.h"
 
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -46,6 +47,8 @@ struct FitOptions {
   double min_samples_per_term = 3.0; // fewer training rays per coefficient is an error
   std::vector<std::string> outputs;  // fit only these (the rest keep the model's terms); empty: all
   int threads = 1;                   // outputs fitted in parallel
+  // Optional: one line per stage of a long fit (the sparse selection, each exchange round).
+  std::function<void(const std::string&)> progress;
 };
 
 struct OutputFit {
@@ -86,6 +89,7 @@ struct ExchangeOptions {
   int rounds = 4;            // refits at most
   double tolerance = 0.02;   // relative excess over the training maximum that counts as a violation
   std::size_t max_added = 0; // per round; 0: a twentieth of the training set
+  bool refit_all = false;    // false: a round refits only the outputs that the pool finds over the tolerance
 };
 struct ExchangeReport {
   int rounds = 0;

@@ -32,7 +32,17 @@ PathFit fit_path(const paths::LightPath& path, const paths::ExpansionSetup& setu
                        &r.pool_stats);
   r.sample_seconds = seconds_since(t0);
   t0 = std::chrono::steady_clock::now();
-  r.fit = fit_exchange(taylor, training, pool, options.fit, options.exchange, &r.exchange);
+  if (options.sparse.flop_budget > 0) {
+    // Select the terms, then refit them (warm-started from their least-squares coefficients).
+    const poly::PolySystem selected = select_sparse(taylor, training, options.fit, options.sparse, &r.sparse);
+    FitOptions refit = options.fit;
+    refit.basis = BasisChoice::Pattern;
+    refit.term_budget = 0;
+    refit.warm_start = true;
+    r.fit = fit_exchange(selected, training, pool, refit, options.exchange, &r.exchange);
+  } else {
+    r.fit = fit_exchange(taylor, training, pool, options.fit, options.exchange, &r.exchange);
+  }
   r.fit_seconds = seconds_since(t0);
   r.fitted = measure(r.fit.system, test);
   if (options.measure_taylor) r.taylor = measure(taylor, test);

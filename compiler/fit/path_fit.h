@@ -6,6 +6,7 @@
 #include "compiler/fit/accuracy.h"
 #include "compiler/fit/fit.h"
 #include "compiler/fit/path_sampling.h"
+#include "compiler/fit/select.h"
 
 #include <string>
 
@@ -19,6 +20,9 @@ struct PathFitOptions {
   // Minimax: a pool of further rays for the exchange (fit_exchange); 0 fits the training rays only.
   std::size_t pool = 0;
   ExchangeOptions exchange;
+  // sparse.flop_budget > 0: the terms are selected to that many FLOPs per ray from the
+  // symmetric basis to sparse.degree (select.h), then refitted in fit.norm on those terms.
+  SparseOptions sparse;
   bool measure_taylor = true; // also measure the Taylor system on the test rays
 };
 
@@ -27,6 +31,7 @@ struct PathFit {
   Accuracy taylor, fitted; // on the test rays (taylor: when measured)
   SamplingStats training_stats, test_stats, pool_stats;
   ExchangeReport exchange;
+  SparseReport sparse; // when selected
   double sample_seconds = 0, fit_seconds = 0;
 };
 

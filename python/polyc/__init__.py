@@ -68,7 +68,7 @@ def trace(lens, x, y, dx, dy, lambda_nm=587.56, path="image", *, zoom=0, input_p
 
 def compile(lens, degree=3, paths="all", precision="float", fit=None, *, lambda_nm=None, band=None,
             parameterization=None, zoom=None, sensor_direction=None, measure="auto", measure_rays=2000,
-            fit_rays=20000, fit_paths="image", threads=2):
+            fit_rays=20000, fit_paths="image", fit_flops=0, fit_degree=None, fit_seed=1, threads=2):
     """Run the pipeline on a lens and JIT-compile its light paths; returns a polyc.Module.
 
     paths: "all" (the image path and every two-bounce ghost), "image", "ghosts", one name, or a
@@ -78,7 +78,10 @@ def compile(lens, degree=3, paths="all", precision="float", fit=None, *, lambda_
     Every path carries its measured accuracy (measure: auto | all | image | none, as `polyc
     compile --measure`). The scene options override the lens file's: lambda_nm, band=(MIN, MAX)
     (the wavelength becomes the input "lambda"), parameterization ("pupil" or "vertex"), zoom
-    (position name or index), sensor_direction (also output dx, dy)."""
+    (position name or index), sensor_direction (also output dx, dy). fit_flops > 0: a sparse fit, its
+    terms chosen to at most that many FLOPs per ray from every mirror-symmetric monomial to
+    fit_degree (default 11), as `--fit-flops`; without it fit_degree fits the whole symmetric basis
+    to that degree. fit_seed: the rays, and so the fit, are the same for a seed."""
     if isinstance(paths, (list, tuple)):
         paths = [str(p) for p in paths]
     if zoom is not None:
@@ -87,6 +90,7 @@ def compile(lens, degree=3, paths="all", precision="float", fit=None, *, lambda_
         band = (float(band[0]), float(band[1]))
     return _polyc._compile(lens, int(degree), paths, str(precision), fit, lambda_nm, band, parameterization, zoom,
                            sensor_direction, str(measure), int(measure_rays), int(fit_rays), str(fit_paths),
+                           int(fit_flops), None if fit_degree is None else int(fit_degree), int(fit_seed),
                            int(threads))
 
 

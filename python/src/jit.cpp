@@ -74,7 +74,8 @@ JitModule* compile(const Lens& lens, int degree, const PathsArg& paths, const st
                    std::optional<std::string> fit, std::optional<double> lambda_nm,
                    std::optional<std::pair<double, double>> band, std::optional<std::string> parameterization,
                    std::optional<std::string> zoom, std::optional<bool> sensor_direction, const std::string& measure,
-                   std::size_t measure_rays, std::size_t fit_rays, const std::string& fit_paths, unsigned threads) {
+                   std::size_t measure_rays, std::size_t fit_rays, const std::string& fit_paths, std::size_t fit_flops,
+                   std::optional<int> fit_degree, std::uint64_t fit_seed, unsigned threads) {
   if (precision != "float" && precision != "double")
     throw nb::value_error(("precision '" + precision + "': expected 'float' or 'double'").c_str());
   if (degree < 1 || degree > 15)
@@ -97,8 +98,16 @@ JitModule* compile(const Lens& lens, int degree, const PathsArg& paths, const st
     throw nb::value_error(("fit_paths '" + fit_paths + "': expected 'image' or 'all'").c_str());
   if (measure != "auto" && measure != "all" && measure != "image" && measure != "none")
     throw nb::value_error(("measure '" + measure + "': expected 'auto', 'all', 'image' or 'none'").c_str());
+  if (fit_degree && (*fit_degree < 1 || *fit_degree > 15))
+    throw nb::value_error(("fit_degree " + std::to_string(*fit_degree) + ": expected 1..15").c_str());
   f.rays = fit_rays;
   f.paths = fit_paths;
+  f.flops = fit_flops;
+  f.seed = fit_seed;
+  if (fit_degree) {
+    f.degree = *fit_degree;
+    if (fit_flops == 0) f.basis = "symmetric"; // as --fit-basis symmetric --fit-degree N
+  }
   m.paths = measure;
   m.rays = measure_rays;
   if (cli::measures(f, m)) o.fit = cli::lens_measure_options(f, m);
@@ -207,7 +216,8 @@ void bind_jit(nb::module_& m) {
 
   m.def("_compile", &compile, "lens"_a, "degree"_a, "paths"_a, "precision"_a, "fit"_a.none(), "lambda_nm"_a.none(),
         "band"_a.none(), "parameterization"_a.none(), "zoom"_a.none(), "sensor_direction"_a.none(), "measure"_a,
-        "measure_rays"_a, "fit_rays"_a, "fit_paths"_a, "threads"_a, nb::rv_policy::take_ownership);
+        "measure_rays"_a, "fit_rays"_a, "fit_paths"_a, "fit_flops"_a, "fit_degree"_a.none(), "fit_seed"_a, "threads"_a,
+        nb::rv_policy::take_ownership);
 }
 
 } // namespace polyc::python

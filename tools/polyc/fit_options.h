@@ -7,6 +7,7 @@
 #include "compiler/fit/path_lens.h"
 #include "frontend/load.h"
 
+#include <iostream>
 #include <string>
 
 namespace polyc::cli {
@@ -18,6 +19,8 @@ struct FitCliOptions {
   std::string basis = "pattern";
   int degree = -1; // symmetric basis degree (default: the system's)
   std::size_t terms = 0;
+  std::size_t flops = 0; // > 0: sparse selection to this many FLOPs per ray (compiler/fit/select.h)
+  bool progress = false; // progress lines on stderr (on by default with --fit-flops)
   std::string field = "box";
   double margin = 1.25;
   int threads = 2;
@@ -41,9 +44,17 @@ inline void add_fit_options(CLI::App& sub, FitCliOptions& o, const std::string& 
                 "pattern: the Taylor system's monomials; symmetric: every mirror-symmetric monomial to --fit-degree")
       ->capture_default_str()
       ->check(CLI::IsMember({"pattern", "symmetric"}));
-  g->add_option("--fit-degree", o.degree, "degree of the symmetric basis (default: the path's)")
+  g->add_option("--fit-degree", o.degree,
+                "degree of the symmetric basis (default: the path's; with --fit-flops: of the candidates, default 11)")
       ->check(CLI::Range(1, 15));
-  g->add_option("--fit-terms", o.terms, "keep at most this many terms per output (backward elimination)");
+  g->add_option("--fit-terms", o.terms,
+                "keep at most this many terms per output (backward elimination; with --fit-flops: a cap per output)");
+  g->add_option("--fit-flops", o.flops,
+                "sparse fit: choose each path's terms from every mirror-symmetric monomial to --fit-degree (default "
+                "11) by orthogonal matching pursuit per FLOP, to at most this many FLOPs per ray for the whole "
+                "system, then refit them in the norm (docs/fitting.md)")
+      ->check(CLI::Range(std::size_t(1), std::size_t(1000000)));
+  g->add_flag("--fit-progress", o.progress, "progress lines of long fits on stderr (on with --fit-flops)");
   g->add_option("--fit-field", o.field, "direction domain: box (the sensor frame) | disc (through its corners)")
       ->capture_default_str()
       ->check(CLI::IsMember({"box", "disc"}));
@@ -72,6 +83,14 @@ inline fit::LensFitOptions lens_fit_options(const FitCliOptions& o) {
   l.path.fit.basis = o.basis == "symmetric" ? fit::BasisChoice::Symmetric : fit::BasisChoice::Pattern;
   l.path.fit.degree = o.degree;
   l.path.fit.term_budget = o.terms;
+  if (o.flops > 0) { // the sparse selection owns --fit-degree and --fit-terms
+    l.path.sparse.flop_budget = o.flops;
+    l.path.sparse.degree = o.degree > 0 ? o.degree : 11;
+    l.path.sparse.max_terms = o.terms;
+    l.path.fit.term_budget = 0;
+  }
+  if (o.progress || o.flops > 0)
+    l.path.fit.progress = [](const std::string& line) { std::cerr << "polyc: " << line << "\n"; };
   l.path.fit.threads = o.threads;
   l.path.domain.field = o.field == "disc" ? fit::FieldShape::Disc : fit::FieldShape::Box;
   l.path.domain.position_margin = o.margin;

@@ -154,6 +154,8 @@ fit::LensFitOptions flare_fit(const FlareLensOptions& o) {
   lfo.path.fit.threads = o.threads > 0 ? o.threads : 2;
   lfo.path.domain.threads = o.threads > 0 ? o.threads : 2;
   lfo.path.training = lfo.path.test = o.fit_rays;
+  lfo.path.sparse.flop_budget = o.fit_flops;
+  lfo.path.sparse.degree = o.fit_degree;
   return lfo;
 }
 

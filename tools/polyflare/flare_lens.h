@@ -41,6 +41,8 @@ struct FlareLensOptions {
   // domain (compiler/fit: "lsq" or "minimax"; empty: keep Taylor), with this many rays.
   std::string fit;
   std::size_t fit_rays = 20000;
+  std::size_t fit_flops = 0; // > 0: sparse fits to this many FLOPs per ray per path (fit/select.h) ...
+  int fit_degree = 11;       // ... from the mirror-symmetric monomials to this degree
   // The scene, for what is modelled from it (the per-ghost degree choice): the light,
   // the iris radius (0: the stop's semi-aperture) and the sensor width (0: the lens file's).
   Light light;

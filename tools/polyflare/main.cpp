@@ -67,7 +67,8 @@ struct Args {
   int max_degree = 0, degree = 3, width = 1024, height = 0, threads = 0, blades = -1, zoom = 0, pilot = 48;
   int lambdas = 4;
   std::uint64_t samples = 1u << 18, seed = 1;
-  std::size_t fit_rays = 20000;
+  std::size_t fit_rays = 20000, fit_flops = 0;
+  int fit_degree = 11;
   bool reference = false, direct = false, no_ghosts = false, no_png = false, half = false, quiet = false;
   bool progress = false, no_fit = false, front = false, fit_report = false, no_importance = false;
   bool time_passes = false, repair = false, auto_exposure = false, no_direct = false, no_starburst = false;
@@ -184,6 +185,12 @@ void add_options(CLI::App& app, Args& a) {
                  "fit each path's polynomial to exact traces over its domain: lsq | minimax "
                  "(default: the Taylor expansion)");
   app.add_option("--fit-rays", a.fit_rays, "training (and test) rays per path for --fit")->capture_default_str();
+  app.add_option("--fit-flops", a.fit_flops,
+                 "with --fit: sparse fits, each path's terms chosen to at most this many FLOPs per ray from the "
+                 "mirror-symmetric monomials to --fit-degree (docs/fitting.md)");
+  app.add_option("--fit-degree", a.fit_degree, "with --fit-flops: the candidates' degree")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 15));
   app.add_flag("--fit-report", a.fit_report, "print the per-path accuracy of Taylor and the fit");
   app.add_option("--backend", a.backend, "jit | interpreted | reference | opencl")->capture_default_str();
   app.add_option("--device", a.device, "cpu | opencl[:SPEC] (SPEC: device index or name)")->capture_default_str();
@@ -285,6 +292,9 @@ FlareLensOptions lens_options(Args& a, const Light& light, const GhostSelection&
   lo.degree = a.degree;
   lo.backend = parse_backend(a.backend);
   if (a.direct && a.no_direct) throw std::invalid_argument("--direct and --no-direct contradict each other");
+  if (a.fit_flops > 0 && a.fit.empty())
+    throw std::invalid_argument("--fit-flops " + std::to_string(a.fit_flops) +
+                                " chooses the terms of a fit: give --fit lsq or --fit minimax as well");
   lo.image_path = !a.no_direct;
   lo.ghosts = !a.no_ghosts;
   if (a.fake_seed >= 0) {
@@ -315,6 +325,8 @@ FlareLensOptions lens_options(Args& a, const Light& light, const GhostSelection&
   lo.fit = a.fit;
   lo.opencl_device = opencl_device;
   lo.fit_rays = a.fit_rays;
+  lo.fit_flops = a.fit_flops;
+  lo.fit_degree = a.fit_degree;
   lo.light = light;
   lo.iris_radius = a.iris_radius;
   lo.sensor_width_mm = a.sensor_width;
