@@ -21,6 +21,7 @@ struct FitCliOptions {
   std::size_t terms = 0;
   std::size_t flops = 0; // > 0: sparse selection to this many FLOPs per ray (compiler/fit/select.h)
   bool progress = false; // progress lines on stderr (on by default with --fit-flops)
+  bool refit_all = false; // exchange rounds refit every output (as before; for comparing the cost)
   std::string field = "box";
   double margin = 1.25;
   int threads = 2;
@@ -55,6 +56,9 @@ inline void add_fit_options(CLI::App& sub, FitCliOptions& o, const std::string& 
                 "system, then refit them in the norm (docs/fitting.md)")
       ->check(CLI::Range(std::size_t(1), std::size_t(1000000)));
   g->add_flag("--fit-progress", o.progress, "progress lines of long fits on stderr (on with --fit-flops)");
+  g->add_flag("--fit-refit-all", o.refit_all,
+              "each exchange round refits every output, also those the pool finds within tolerance (slower; the "
+              "behaviour before, for comparison)");
   g->add_option("--fit-field", o.field, "direction domain: box (the sensor frame) | disc (through its corners)")
       ->capture_default_str()
       ->check(CLI::IsMember({"box", "disc"}));
@@ -96,6 +100,7 @@ inline fit::LensFitOptions lens_fit_options(const FitCliOptions& o) {
   l.path.domain.position_margin = o.margin;
   l.path.domain.threads = o.threads;
   l.path.exchange.rounds = 8;
+  l.path.exchange.refit_all = o.refit_all;
   l.ghosts = o.paths == "all";
   return l;
 }

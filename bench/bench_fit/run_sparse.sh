@@ -1,0 +1,39 @@
+#!/bin/sh
+# The "error vs FLOPs per ray" table of docs/fitting.md: per lens, the image path's Taylor and
+# dense minimax fits at degree 7 (and 9), and sparse fits (--fit-flops, terms chosen from every
+# mirror-symmetric monomial to degree 11) at several budgets, all with the issue's measure
+#   polyc fit LENS --degree 7 --paths image --fit-rays 20000
+# One output file per run (stdout: the accuracy table; stderr: the progress lines).
+#   bench/bench_fit/run_sparse.sh BUILD_DIR [OUT_DIR]     (e.g. build/release /tmp/fit-sparse)
+# LENSES, BUDGETS, DEGREE, RAYS override the defaults below; TIMING=1 adds the exchange's cost
+# before/after (dense degree 9, every output refitted each round vs only those over tolerance).
+set -eu
+build=${1:?usage: run_sparse.sh BUILD_DIR [OUT_DIR]}
+out=${2:-fit-sparse}
+root=$(cd "$(dirname "$0")/../.." && pwd)
+polyc="$build/tools/polyc/polyc"
+lenses=${LENSES:-"wideangle double-gauss-angenieux brendel-tessar"}
+budgets=${BUDGETS:-"1211 1800 2422"}
+degree=${DEGREE:-11}
+rays=${RAYS:-20000}
+mkdir -p "$out"
+run() { # name, lens, then polyc fit options
+  name=$1 lens=$2
+  shift 2
+  echo "== $name" >&2
+  "$polyc" fit "$root/lenses/$lens.lens" --degree 7 --paths image --fit-rays "$rays" "$@" \
+    > "$out/$name.txt" 2> "$out/$name.log"
+  sed -n 3p "$out/$name.txt" >&2
+}
+for lens in $lenses; do
+  for b in $budgets; do
+    run "$lens-sparse$degree-$b" "$lens" --fit-flops "$b" --fit-degree "$degree"
+  done
+  run "$lens-dense7" "$lens"
+done
+if [ "${TIMING:-0}" = 1 ]; then
+  for lens in $lenses; do
+    run "$lens-dense9-refit-all" "$lens" --degree 9 --fit-refit-all --fit-progress
+    run "$lens-dense9" "$lens" --degree 9 --fit-progress
+  done
+fi
