@@ -17,23 +17,23 @@ budgets=${BUDGETS:-"1211 1800 2422"}
 degree=${DEGREE:-11}
 rays=${RAYS:-20000}
 mkdir -p "$out"
-run() { # name, lens, then polyc fit options
-  name=$1 lens=$2
-  shift 2
+run() { # name, lens, Taylor degree, then polyc fit options
+  name=$1 lens=$2 taylor=$3
+  shift 3
   echo "== $name" >&2
-  "$polyc" fit "$root/lenses/$lens.lens" --degree 7 --paths image --fit-rays "$rays" "$@" \
+  "$polyc" fit "$root/lenses/$lens.lens" --degree "$taylor" --paths image --fit-rays "$rays" "$@" \
     > "$out/$name.txt" 2> "$out/$name.log"
   sed -n 3p "$out/$name.txt" >&2
 }
 for lens in $lenses; do
   for b in $budgets; do
-    run "$lens-sparse$degree-$b" "$lens" --fit-flops "$b" --fit-degree "$degree"
+    run "$lens-sparse$degree-$b" "$lens" 7 --fit-flops "$b" --fit-degree "$degree"
   done
-  run "$lens-dense7" "$lens"
+  run "$lens-dense7" "$lens" 7
 done
 if [ "${TIMING:-0}" = 1 ]; then
   for lens in $lenses; do
-    run "$lens-dense9-refit-all" "$lens" --degree 9 --fit-refit-all --fit-progress
-    run "$lens-dense9" "$lens" --degree 9 --fit-progress
+    run "$lens-dense9-refit-all" "$lens" 9 --fit-refit-all --fit-progress
+    run "$lens-dense9" "$lens" 9 --fit-progress
   done
 fi
