@@ -5,8 +5,8 @@
 #   polyc fit LENS --degree 7 --paths image --fit-rays 20000
 # One output file per run (stdout: the accuracy table; stderr: the progress lines).
 #   bench/bench_fit/run_sparse.sh BUILD_DIR [OUT_DIR]     (e.g. build/release /tmp/fit-sparse)
-# LENSES, BUDGETS, DEGREE, RAYS override the defaults below; TIMING=1 adds the exchange's cost
-# before/after (dense degree 9, every output refitted each round vs only those over tolerance).
+# LENSES, BUDGETS, DEGREE, RAYS override the defaults below; TIMING=D adds the exchange's cost
+# before/after (dense degree D, every output refitted each round vs only those over tolerance).
 set -eu
 build=${1:?usage: run_sparse.sh BUILD_DIR [OUT_DIR]}
 out=${2:-fit-sparse}
@@ -31,9 +31,9 @@ for lens in $lenses; do
   done
   run "$lens-dense7" "$lens" 7
 done
-if [ "${TIMING:-0}" = 1 ]; then
+if [ "${TIMING:-0}" != 0 ]; then
   for lens in $lenses; do
-    run "$lens-dense9-refit-all" "$lens" 9 --fit-refit-all --fit-progress
-    run "$lens-dense9" "$lens" 9 --fit-progress
+    run "$lens-dense$TIMING-refit-all" "$lens" "$TIMING" --fit-refit-all --fit-progress
+    run "$lens-dense$TIMING" "$lens" "$TIMING" --fit-progress
   done
 fi

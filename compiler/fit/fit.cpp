@@ -524,10 +524,12 @@ FitResult fit_exchange(const poly::PolySystem& model, SampleSet training, const 
     }
     rep.pool_max.push_back(excess);
     if (options.progress) {
-      char line[160];
+      int solves = 0;
+      for (const OutputFit& f : result.outputs) solves += f.solves;
+      char line[200];
       std::snprintf(line, sizeof line,
-                    "fit: %s: exchange round %d: pool max / training max %.4f (%zu pool rays over), %.1f s",
-                    model.name.c_str(), round, excess, worst.size(),
+                    "fit: %s: exchange round %d: pool max / training max %.4f (%zu pool rays over; %d solves), %.1f s",
+                    model.name.c_str(), round, excess, worst.size(), solves,
                     std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
       options.progress(line);
     }

@@ -39,7 +39,8 @@ int degree_of(const poly::Exponents& e, int V) {
 }
 
 bool wanted(const FitOptions& options, const std::string& name) {
-  return options.outputs.empty() || std::find(options.outputs.begin(), options.outputs.end(), name) != options.outputs.end();
+  return options.outputs.empty() ||
+         std::find(options.outputs.begin(), options.outputs.end(), name) != options.outputs.end();
 }
 
 // One output's compressed problem and the state of its pursuit.
@@ -100,33 +101,41 @@ struct Pursuit {
   }
 };
 
-// The QR of one output's full monomial design over the training rays.
-void compress(Pursuit& p, const std::vector<double>& u, const SampleSet& training) {
-  const int V = p.basis.variables, n = p.n;
+// The QR of the full monomial design over the training rays, once for the outputs that share
+// a basis (x and stop1_x, y and stop1_y): one right-hand side each.
+void compress(const std::vector<Pursuit*>& group, const std::vector<double>& u, const SampleSet& training) {
+  const Basis& basis = group.front()->basis;
+  const int V = basis.variables, n = int(basis.size()), q = int(group.size());
   const std::size_t m = training.size();
-  StreamingQR qr(n, 1);
-  std::vector<double> block(std::size_t(kBlockRows) * n), rhs(kBlockRows), row(n),
+  StreamingQR qr(n, q);
+  std::vector<double> block(std::size_t(kBlockRows) * n), rhs(std::size_t(kBlockRows) * q), row(n),
       scratch(std::size_t(V) * (poly::kMaxDegree + 1));
-  p.total = 0;
+  for (Pursuit* p : group) p->total = 0;
   for (std::size_t start = 0; start < m; start += kBlockRows) {
     const int k = int(std::min<std::size_t>(kBlockRows, m - start));
     for (int i = 0; i < k; ++i) {
-      evaluate_basis(p.basis, u.data() + (start + i) * V, scratch.data(), row.data());
+      evaluate_basis(basis, u.data() + (start + i) * V, scratch.data(), row.data());
       for (int j = 0; j < n; ++j) block[std::size_t(j) * k + i] = row[j];
-      rhs[i] = training.value(start + i)[p.column];
-      p.total += rhs[i] * rhs[i];
+      for (int c = 0; c < q; ++c) {
+        const double b = training.value(start + i)[group[c]->column];
+        rhs[std::size_t(c) * k + i] = b;
+        group[c]->total += b * b;
+      }
     }
     qr.add_rows(block.data(), rhs.data(), k);
   }
-  p.R = qr.r_factor();
-  p.z.assign(qr.qtb().begin(), qr.qtb().begin() + n);
-  p.rss_outside = qr.residual_sum_of_squares();
-  p.w.assign(std::size_t(n) * n, 0.0);
-  for (int j = 0; j < n; ++j)
-    for (int i = 0; i <= j; ++i) p.w[std::size_t(j) * n + i] = p.R[std::size_t(i) * n + j];
-  p.r = p.z;
-  p.gain.assign(n, 0.0);
-  p.out.assign(n, 0);
+  for (int c = 0; c < q; ++c) {
+    Pursuit& p = *group[c];
+    p.R = qr.r_factor();
+    p.z.assign(qr.qtb().begin() + std::size_t(c) * n, qr.qtb().begin() + std::size_t(c + 1) * n);
+    p.rss_outside = qr.residual_sum_of_squares(c);
+    p.w.assign(std::size_t(n) * n, 0.0);
+    for (int j = 0; j < n; ++j)
+      for (int i = 0; i <= j; ++i) p.w[std::size_t(j) * n + i] = p.R[std::size_t(i) * n + j];
+    p.r = p.z;
+    p.gain.assign(n, 0.0);
+    p.out.assign(n, 0);
+  }
 }
 
 // Nodes the monomial tree needs to reach e from what is placed (cost.cpp's rule: a placed
@@ -189,7 +198,8 @@ std::string fmt(double v) {
 } // namespace
 
 double default_weight(const std::string& output) {
-  const bool position = output == "x" || output == "y" || (output.size() > 2 && (output.ends_with("_x") || output.ends_with("_y")));
+  const bool position = output == "x" || output == "y" ||
+                        (output.size() > 2 && (output.ends_with("_x") || output.ends_with("_y")));
   return position ? 1.0 : 1e2; // mm²; dimensionless outputs: an error of 1e-4 weighs as 1 µm
 }
 
@@ -245,18 +255,29 @@ poly::PolySystem select_sparse(const poly::PolySystem& model, const SampleSet& t
   for (std::size_t i = 0; i < u.size(); ++i)
     if (!std::isfinite(u[i])) throw FitError("fit: training ray " + std::to_string(i / V) + " has a non-finite input");
 
-  // The QR of each output's full design: the expensive part, outputs in parallel.
+  // The QR of each output's full design: the expensive part, once per basis (outputs of the same
+  // mirror parity share it), the bases in parallel.
   {
-    std::vector<std::exception_ptr> errors(pursuits.size());
+    std::vector<std::vector<Pursuit*>> groups;
+    for (Pursuit& p : pursuits) {
+      bool joined = false;
+      for (auto& g : groups)
+        if (!joined && g.front()->basis.monomials == p.basis.monomials) {
+          g.push_back(&p);
+          joined = true;
+        }
+      if (!joined) groups.push_back({&p});
+    }
+    std::vector<std::exception_ptr> errors(groups.size());
     std::atomic<std::size_t> next{0};
     auto worker = [&] {
-      for (std::size_t k; (k = next++) < pursuits.size();) try {
-          compress(pursuits[k], u, training);
+      for (std::size_t k; (k = next++) < groups.size();) try {
+          compress(groups[k], u, training);
         } catch (...) {
           errors[k] = std::current_exception();
         }
     };
-    const int threads = std::max(1, std::min<int>(options.threads, int(pursuits.size())));
+    const int threads = std::max(1, std::min<int>(options.threads, int(groups.size())));
     std::vector<std::thread> pool;
     for (int t = 1; t < threads; ++t) pool.emplace_back(worker);
     worker();
@@ -350,8 +371,8 @@ poly::PolySystem select_sparse(const poly::PolySystem& model, const SampleSet& t
       if (pass == 1 || kept.size() == S.size()) {
         for (int t = 0; t < s; ++t)
           if (c[t] != 0.0) out.terms.push_back({p.basis.monomials[S[t]], c[t]});
-        rep.relative_rms[p.output] =
-            p.total > 0 ? std::sqrt((sub.residual_sum_of_squares() + p.rss_outside) / p.total) : 0.0;
+        rep.relative_rms[p.output] = p.total > 0 ? std::sqrt((sub.residual_sum_of_squares() + p.rss_outside) / p.total)
+                                                 : 0.0;
         break;
       }
       S = kept;

@@ -23,9 +23,9 @@ struct SparseOptions {
 };
 
 struct SparseReport {
-  std::size_t candidates = 0; // over all outputs
-  std::size_t flops = 0;      // cost_of the selected system
-  std::vector<std::size_t> terms; // kept per output
+  std::size_t candidates = 0;       // over all outputs
+  std::size_t flops = 0;            // cost_of the selected system
+  std::vector<std::size_t> terms;   // kept per output
   std::vector<double> relative_rms; // per output: least-squares RMS / RMS of the target, training rays
   double seconds = 0;
 };

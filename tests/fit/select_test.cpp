@@ -40,8 +40,9 @@ TEST_CASE("matching pursuit recovers a sparse high-degree polynomial exactly", "
   const poly::PolySystem model = synthetic_taylor(3);
   SampleSet s = synthetic_samples(6000, 21);
   // x_out = 2 x − 0.5 dx y² + 0.3 x⁵ dx² dy⁴ (degree 11); y_out = y + 0.2 y³ dx⁸ (degree 11).
-  const std::map<poly::Exponents, double> want_x = {
-      {mono(1, 0, 0, 0), 2.0}, {mono(0, 2, 1, 0), -0.5}, {mono(5, 0, 2, 4), 0.3}};
+  const std::map<poly::Exponents, double> want_x = {{mono(1, 0, 0, 0), 2.0},
+                                                    {mono(0, 2, 1, 0), -0.5},
+                                                    {mono(5, 0, 2, 4), 0.3}};
   const std::map<poly::Exponents, double> want_y = {{mono(0, 1, 0, 0), 1.0}, {mono(0, 3, 8, 0), 0.2}};
   for (std::size_t i = 0; i < s.size(); ++i) {
     const double* p = s.input(i);
@@ -139,7 +140,8 @@ TEST_CASE("the sparse selection is deterministic and refuses impossible budgets"
   CHECK_THROWS_AS(select_sparse(model, training, o, sp), std::invalid_argument);
 }
 
-TEST_CASE("a sparse minimax fit of the tessar is deterministic for a seed and keeps its budget", "[fit][sparse][path]") {
+TEST_CASE("a sparse minimax fit of the tessar is deterministic for a seed and keeps its budget",
+          "[fit][sparse][path]") {
   LensFile file = frontend::load_lens(std::string(POLYC_SOURCE_DIR) + "/lenses/brendel-tessar.lens");
   Scene scene = file.scene;
   scene.ghosts = false;

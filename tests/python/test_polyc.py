@@ -102,6 +102,24 @@ def test_compile_all_paths_and_accuracy(tessar):
     assert error.max() <= m_vertex.accuracy("image")["max_error"]
 
 
+def test_sparse_fit_keeps_its_budget_and_matches_the_cli(tessar, run_cli):
+    # As `polyc fit --fit-flops 200 --fit-degree 5`: terms chosen to 200 FLOPs per ray from degree 5,
+    # the same fit (deterministic for the seed) and the same measured error as the command line.
+    m = polyc.compile(tessar, degree=3, paths="image", precision="double", fit="minimax", fit_rays=2000,
+                      fit_flops=200, fit_degree=5, fit_seed=3)
+    a = m.accuracy("image")
+    assert a["method"] == "minimax" and a["rays"] == 2000
+    s = m.system("image")
+    assert s["exponents"].sum(axis=1).max() > 3  # beyond the Taylor degree
+    cli = run_cli("fit", LENSES / "brendel-tessar.lens", "--degree", "3", "--paths", "image", "--fit-rays", "2000",
+                  "--fit-flops", "200", "--fit-degree", "5", "--fit-seed", "3")
+    row = [line.split() for line in cli.splitlines() if line.startswith("image")][0]
+    assert int(row[5]) <= 200
+    assert float(row[2]) == pytest.approx(1e3 * a["max_error"], rel=1e-3)
+    with pytest.raises(ValueError, match="fit_degree"):
+        polyc.compile(tessar, degree=3, paths="image", fit="minimax", fit_flops=200, fit_degree=16)
+
+
 def test_system_evaluated_in_numpy_equals_eval(tessar):
     m = polyc.compile(tessar, degree=4, paths=["image", "ghost_2_5"], precision="double", measure="none")
     assert m.paths == ["image", "ghost_2_5"]

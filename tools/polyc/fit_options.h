@@ -19,8 +19,8 @@ struct FitCliOptions {
   std::string basis = "pattern";
   int degree = -1; // symmetric basis degree (default: the system's)
   std::size_t terms = 0;
-  std::size_t flops = 0; // > 0: sparse selection to this many FLOPs per ray (compiler/fit/select.h)
-  bool progress = false; // progress lines on stderr (on by default with --fit-flops)
+  std::size_t flops = 0;  // > 0: sparse selection to this many FLOPs per ray (compiler/fit/select.h)
+  bool progress = false;  // progress lines on stderr (on by default with --fit-flops)
   bool refit_all = false; // exchange rounds refit every output (as before; for comparing the cost)
   std::string field = "box";
   double margin = 1.25;
