@@ -5,7 +5,7 @@
 #   polyc fit LENS --degree 7 --paths image --fit-rays 20000
 # One output file per run (stdout: the accuracy table; stderr: the progress lines).
 #   bench/bench_fit/run_sparse.sh BUILD_DIR [OUT_DIR]     (e.g. build/release /tmp/fit-sparse)
-# LENSES, BUDGETS, DEGREE, RAYS override the defaults below; TIMING=D adds the exchange's cost
+# LENSES, BUDGETS, DEGREE, RAYS override the defaults below, DENSE=0 skips the dense fits; TIMING=D adds the exchange's cost
 # before/after (dense degree D, every output refitted each round vs only those over tolerance).
 set -eu
 build=${1:?usage: run_sparse.sh BUILD_DIR [OUT_DIR]}
@@ -29,7 +29,7 @@ for lens in $lenses; do
   for b in $budgets; do
     run "$lens-sparse$degree-$b" "$lens" 7 --fit-flops "$b" --fit-degree "$degree"
   done
-  run "$lens-dense7" "$lens" 7
+  [ "${DENSE:-1}" = 0 ] || run "$lens-dense7" "$lens" 7
 done
 if [ "${TIMING:-0}" != 0 ]; then
   for lens in $lenses; do
