@@ -13,7 +13,7 @@ out=${2:-fit-sparse}
 root=$(cd "$(dirname "$0")/../.." && pwd)
 polyc="$build/tools/polyc/polyc"
 lenses=${LENSES:-"wideangle double-gauss-angenieux brendel-tessar"}
-budgets=${BUDGETS:-"1211 1800 2422"}
+budgets=${BUDGETS-"1211 1800 2422"}
 degree=${DEGREE:-11}
 rays=${RAYS:-20000}
 mkdir -p "$out"
