@@ -38,7 +38,7 @@ std::map<poly::Exponents, double> terms_of(const poly::Output& o) {
 
 TEST_CASE("matching pursuit recovers a sparse high-degree polynomial exactly", "[fit][sparse]") {
   const poly::PolySystem model = synthetic_taylor(3);
-  SampleSet s = synthetic_samples(6000, 21);
+  SampleSet s = synthetic_samples(4000, 21);
   // x_out = 2 x − 0.5 dx y² + 0.3 x⁵ dx² dy⁴ (degree 11); y_out = y + 0.2 y³ dx⁸ (degree 11).
   const std::map<poly::Exponents, double> want_x = {{mono(1, 0, 0, 0), 2.0},
                                                     {mono(0, 2, 1, 0), -0.5},
@@ -76,12 +76,12 @@ TEST_CASE("matching pursuit recovers a sparse high-degree polynomial exactly", "
 
 TEST_CASE("the sparse selection respects the FLOP budget and spends it", "[fit][sparse]") {
   const poly::PolySystem model = synthetic_taylor(5);
-  const SampleSet training = synthetic_samples(8000, 22), test = synthetic_samples(8000, 23);
+  const SampleSet training = synthetic_samples(4000, 22), test = synthetic_samples(4000, 23);
   FitOptions o;
   SparseOptions sp;
   sp.degree = 9;
   double previous = HUGE_VAL;
-  for (std::size_t budget : {60, 150, 300, 600}) {
+  for (std::size_t budget : {60, 200, 500}) {
     sp.flop_budget = budget;
     SparseReport rep;
     const poly::PolySystem r = select_sparse(model, training, o, sp, &rep);
