@@ -146,6 +146,9 @@ struct Scene {
   double ghost_threshold = 0;             // cull ghosts whose estimated intensity is below this
   std::string parameterization = "pupil"; // where inputs live: "pupil" (entrance pupil)
                                           // or "vertex" (the first surface)
+  // The direction inputs: "cosines" (dx, dy) or a field-angle map for wide fields, "equidistant",
+  // "stereographic", "equisolid" (compiler/optics/field_map.h); no DSL item.
+  std::string field_map = "cosines";
   bool operator==(const Scene&) const = default;
 };
 

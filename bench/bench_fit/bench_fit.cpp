@@ -69,12 +69,13 @@ int main(int argc, char** argv) {
   std::string minimax = "lp";
   std::size_t pool_size = 0;
   int rounds = 4, pieces = 1;
-  std::string split_by = "pupil";
+  std::string split_by = "pupil", field_map = "cosines";
   app.add_option("--lens", lens_file, "lens file");
   app.add_option("--degrees", degrees, "comma-separated degrees");
   app.add_option("--norms", norms, "comma-separated: lsq, minimax");
   app.add_option("--parameterization", param, "pupil | vertex | stop");
   app.add_option("--field", field, "box (sensor frame) | disc (through the frame corners)");
+  app.add_option("--field-map", field_map, "direction inputs: cosines | equidistant | stereographic | equisolid");
   app.add_option("--outputs", outputs_arg, "outputs to fit and report");
   app.add_option("--basis", basis, "pattern (Taylor's monomials) | symmetric (all mirror-symmetric to the degree)");
   app.add_option("--extra-degree", extra_degree, "symmetric basis: degree above the Taylor degree");
@@ -104,11 +105,13 @@ int main(int argc, char** argv) {
     // samples, so rays are drawn at the entrance pupil and re-labelled by their exact stop position.
     const bool stop_plane = param == "stop";
     scene.parameterization = stop_plane ? "pupil" : param;
+    scene.field_map = field_map;
     scene.ghosts = false;
     scene.out_stop_passes = stop_plane;
     scene.out_transmittance = false;
     const std::string lens_name = file.lens.name.empty() ? lens_file : file.lens.name;
     const std::vector<std::string> outputs = frontend::split_list(outputs_arg);
+    std::printf("# field map %s\n", field_map.c_str());
     std::printf("# %s, path %s, parameterization %s, field %s, %zu training / %zu test rays, seed %llu\n",
                 lens_name.c_str(), path_name.c_str(), param.c_str(), field.c_str(), training, test,
                 (unsigned long long)seed);

@@ -2,6 +2,7 @@
 #include "compiler/driver/driver.h"
 
 #include "compiler/driver/report.h"
+#include "compiler/fit/field_choice.h"
 #include "compiler/poly/print.h"
 #include "frontend/load.h"
 #include "frontend/print.h"
@@ -38,8 +39,17 @@ int expansion_degree(const Scene& scene, const Options& o) {
 
 // Stage "setup".
 void resolve_setup(Compilation& c, const Options& o) {
-  const Scene scene = resolve_scene(*c.file, o.scene);
+  Scene scene = resolve_scene(*c.file, o.scene);
+  std::string choice;
+  if (scene.field_map == "auto") { // measured: a small fit of the image path in each map
+    const int degree = expansion_degree(scene, o);
+    const fit::PathFitOptions trial = o.fit ? o.fit->path : fit::PathFitOptions{};
+    const fit::FieldMapChoice chosen = fit::choose_field_map(c.lens(), scene, degree, trial);
+    scene.field_map = chosen.map;
+    choice = fit::describe(chosen, degree, 3000);
+  }
   c.setup = paths::make_setup(c.lens(), scene, expansion_degree(scene, o));
+  if (!choice.empty()) c.setup.plane.notes.push_back(choice);
   if (o.entrance_z) c.setup.plane.z = c.setup.path_options.entrance_z = *o.entrance_z;
 }
 
@@ -283,6 +293,10 @@ Scene resolve_scene(const LensFile& file, const SceneOverrides& o) {
   if (o.image_path) s.image_path = *o.image_path;
   if (o.ghosts) s.ghosts = *o.ghosts;
   if (o.parameterization) s.parameterization = *o.parameterization;
+  if (o.field_map) {
+    if (*o.field_map != "auto") optics::parse_field_map(*o.field_map); // throws naming the valid maps
+    s.field_map = *o.field_map;
+  }
   if (o.sensor_direction) s.out_sensor_direction = *o.sensor_direction;
   if (o.stop_passes) s.out_stop_passes = *o.stop_passes;
   if (o.transmittance) s.out_transmittance = *o.transmittance;

@@ -52,6 +52,10 @@ struct SceneOverrides {
   std::optional<bool> vary_zoom;
   std::optional<bool> image_path, ghosts;
   std::optional<std::string> parameterization; // "pupil" | "vertex"
+  // Direction inputs: "cosines" | "equidistant" | "stereographic" | "equisolid" (field-angle
+  // coordinates, compiler/optics/field_map.h), or "auto": the one whose small minimax fit of the
+  // image path measures best (compiler/fit/field_choice.h; the setup stage's notes say why).
+  std::optional<std::string> field_map;
   std::optional<bool> sensor_direction, stop_passes, transmittance, jacobian;
   std::optional<bool> reflections; // Scene::out_reflections
   std::optional<double> tolerance, ghost_threshold;

@@ -1,6 +1,7 @@
 // Monomial and Legendre-product bases for fitting.
 #include "compiler/fit/basis.h"
 
+#include "compiler/optics/field_map.h"
 #include "polyc/polyc.h"
 
 #include <algorithm>
@@ -65,9 +66,15 @@ bool Parity::admits(const poly::Exponents& e) const {
 Parity mirror_parity(const std::string& output, const std::vector<poly::Variable>& inputs) {
   Parity p;
   p.group.assign(inputs.size(), -1);
+  // The field coordinates of every map are odd in their direction component, like the cosines.
   for (std::size_t v = 0; v < inputs.size(); ++v) {
-    if (inputs[v].name == POLYC_INPUT_X || inputs[v].name == POLYC_INPUT_DX) p.group[v] = 0;
-    if (inputs[v].name == POLYC_INPUT_Y || inputs[v].name == POLYC_INPUT_DY) p.group[v] = 1;
+    for (optics::FieldMap m : {optics::FieldMap::Cosines, optics::FieldMap::Equidistant,
+                               optics::FieldMap::Stereographic, optics::FieldMap::Equisolid}) {
+      if (inputs[v].name == optics::field_input_name(m, 'x')) p.group[v] = 0;
+      if (inputs[v].name == optics::field_input_name(m, 'y')) p.group[v] = 1;
+    }
+    if (inputs[v].name == POLYC_INPUT_X) p.group[v] = 0;
+    if (inputs[v].name == POLYC_INPUT_Y) p.group[v] = 1;
   }
   if (is_x_like(output)) {
     p.parity[0] = 1;

@@ -36,7 +36,17 @@ Chunk trace_chunk(const paths::LightPath& path, const paths::ExpansionSetup& set
     u[L.x] *= m;
     u[L.y] *= m;
     bool inside = true;
-    if (d.field == FieldShape::Disc) {
+    const optics::FieldMap map = setup.plane.field_map;
+    if (map != optics::FieldMap::Cosines) {
+      // Field coordinates over the box that holds the field; the domain stays the box (or disc)
+      // of direction cosines, so every map samples the same rays (with another density).
+      double ddx = 0, ddy = 0;
+      const double a = u[L.dx] * setup.inputs[L.dx].scale, b = u[L.dy] * setup.inputs[L.dy].scale;
+      const double fx = setup.plane.max_dx * d.field_scale, fy = setup.plane.max_dy * d.field_scale;
+      inside = optics::direction_of_field_checked(map, a, b, ddx, ddy) &&
+               (d.field == FieldShape::Disc ? ddx * ddx + ddy * ddy <= fx * fx + fy * fy
+                                            : std::abs(ddx) <= fx && std::abs(ddy) <= fy);
+    } else if (d.field == FieldShape::Disc) {
       // The disc through the frame corners, in normalized units of the box half-sizes.
       const double ax = setup.inputs[L.dx].scale, ay = setup.inputs[L.dy].scale;
       const double r = std::hypot(ax, ay);
@@ -45,8 +55,10 @@ Chunk trace_chunk(const paths::LightPath& path, const paths::ExpansionSetup& set
       u[L.dx] = ddx / ax;
       u[L.dy] = ddy / ay;
     }
-    u[L.dx] *= d.field_scale;
-    u[L.dy] *= d.field_scale;
+    if (map == optics::FieldMap::Cosines) {
+      u[L.dx] *= d.field_scale;
+      u[L.dy] *= d.field_scale;
+    }
     if (!inside) {
       ++c.stats.outside;
       continue;

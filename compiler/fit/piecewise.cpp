@@ -2,6 +2,7 @@
 #include "compiler/fit/piecewise.h"
 
 #include "compiler/fit/cost.h"
+#include "compiler/optics/field_map.h"
 #include "polyc/polyc.h"
 
 #include <algorithm>
@@ -16,6 +17,15 @@ int input_index(const poly::PolySystem& model, const char* name) {
     if (model.inputs[v].name == name) return int(v);
   throw std::invalid_argument(std::string("fit: piecewise split needs an input '") + name + "' in '" + model.name +
                               "'");
+}
+
+// The direction inputs, in whichever field coordinates the system takes them.
+int field_input_index(const poly::PolySystem& model, char axis) {
+  for (optics::FieldMap m : {optics::FieldMap::Cosines, optics::FieldMap::Equidistant, optics::FieldMap::Stereographic,
+                             optics::FieldMap::Equisolid})
+    for (std::size_t v = 0; v < model.inputs.size(); ++v)
+      if (model.inputs[v].name == optics::field_input_name(m, axis)) return int(v);
+  return input_index(model, axis == 'x' ? POLYC_INPUT_DX : POLYC_INPUT_DY);
 }
 
 double radius(const std::vector<poly::Variable>& inputs, int a, int b, const double* physical) {
@@ -52,8 +62,9 @@ PiecewiseFit fit_piecewise(const poly::PolySystem& model, const SampleSet& train
   PiecewiseFit result;
   PiecewiseSystem& ps = result.system;
   ps.split = piecewise.split;
-  ps.u_input = input_index(model, piecewise.split == SplitBy::Pupil ? POLYC_INPUT_X : POLYC_INPUT_DX);
-  ps.v_input = input_index(model, piecewise.split == SplitBy::Pupil ? POLYC_INPUT_Y : POLYC_INPUT_DY);
+  const bool pupil = piecewise.split == SplitBy::Pupil;
+  ps.u_input = pupil ? input_index(model, POLYC_INPUT_X) : field_input_index(model, 'x');
+  ps.v_input = pupil ? input_index(model, POLYC_INPUT_Y) : field_input_index(model, 'y');
   std::vector<double> rho(training.size()), pool_rho(pool.size());
   for (std::size_t i = 0; i < training.size(); ++i)
     rho[i] = radius(model.inputs, ps.u_input, ps.v_input, training.input(i));

@@ -15,8 +15,8 @@ using poly::TpsSystem;
 std::vector<poly::Variable> ExpansionSpace::inputs() const {
   std::vector<poly::Variable> v{{POLYC_INPUT_X, centre.x, scale[0]},
                                 {POLYC_INPUT_Y, centre.y, scale[1]},
-                                {POLYC_INPUT_DX, centre.dx, scale[2]},
-                                {POLYC_INPUT_DY, centre.dy, scale[3]}};
+                                {field_input_name(field_map, 'x'), centre.dx, scale[2]},
+                                {field_input_name(field_map, 'y'), centre.dy, scale[3]}};
   if (lambda_scale > 0) v.push_back({POLYC_INPUT_LAMBDA, lambda_nm, lambda_scale});
   if (zoom_scale > 0) v.push_back({POLYC_INPUT_ZOOM, zoom, zoom_scale});
   return v;
@@ -30,6 +30,9 @@ void check_space(const ExpansionSpace& space) {
                          std::to_string(poly::kMaxDegree));
   if (!valid_direction(space.centre))
     throw ExpansionError("the expansion point is not a valid ray (needs dx² + dy² < 1)");
+  if (space.field_map != FieldMap::Cosines && (space.centre.dx != 0 || space.centre.dy != 0))
+    throw ExpansionError(std::string("the ") + field_map_name(space.field_map) +
+                         " field map needs the expansion point on the axis (dx = dy = 0)");
 }
 
 std::shared_ptr<const poly::MonomialTable> table_of(const ExpansionSpace& space) {
@@ -61,6 +64,10 @@ Ray<Tps> ray_variables(const ExpansionSpace& space) {
   r.y = var(1, space.centre.y);
   r.dx = var(2, space.centre.dx);
   r.dy = var(3, space.centre.dy);
+  if (space.field_map != FieldMap::Cosines) {
+    const Tps a = r.dx, b = r.dy; // field coordinates: the direction is a series in them
+    direction_of_field(space.field_map, a, b, r.dx, r.dy);
+  }
   r.direction = space.centre.direction;
   r.t_origin = space.centre.t_origin;
   return r;
@@ -95,6 +102,7 @@ TpsSystem element_system(const Event& event, const ExpansionSpace& space, const 
   ExpansionSpace local = space;
   local.centre = at;
   local.scale = {1, 1, 1, 1};
+  local.field_map = FieldMap::Cosines; // an element's deviation is in the ray's own components
   Ray<Tps> ray = ray_variables(local);
   const Tps lambda = lambda_variable(space), zoom = zoom_variable(space);
   const RayStatus status = apply_event(event, ray, lambda, zoom);

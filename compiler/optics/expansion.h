@@ -2,6 +2,7 @@
 // rounding — one Tps ray pushed through every event, or per-element polynomial systems composed
 // with truncation — over the reduced ray at the path's first plane, optionally λ and zoom.
 #pragma once
+#include "compiler/optics/field_map.h"
 #include "compiler/optics/path.h"
 #include "compiler/optics/ray.h"
 #include "compiler/poly/tps_system.h"
@@ -31,6 +32,9 @@ struct ExpansionSpace {
   double lambda_scale = 0.0;               // > 0: λ = lambda_nm + lambda_scale · u_λ is a variable
   double zoom = 0.0;                       // zoom parameter t ∈ [0, 1], or its centre
   double zoom_scale = 0.0;                 // > 0: t = zoom + zoom_scale · u_t is a variable
+  // The direction variables: the cosines (dx, dy), or field coordinates (a, b) = scale · u whose
+  // direction is composed into the series (field_map.h); those need the expansion on the axis.
+  FieldMap field_map = FieldMap::Cosines;
 
   int variables() const { return 4 + (lambda_scale > 0) + (zoom_scale > 0); }
   int lambda_variable() const { return lambda_scale > 0 ? 4 : -1; }

@@ -3,6 +3,7 @@
 
 #include "frontend/paraxial.h"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
@@ -59,6 +60,7 @@ double centre_wavelength(const Scene& scene) {
 EntrancePlane entrance_plane(const LensSystem& lens, const Scene& scene) {
   EntrancePlane e;
   e.parameterization = scene.parameterization;
+  e.field_map = optics::parse_field_map(scene.field_map);
   const double lambda = centre_wavelength(scene);
   // The mid zoom position stands for the range when the zoom varies (t = 0.5).
   const int zoom = scene.vary_zoom ? lens.zoom_count() / 2 : scene.zoom;
@@ -87,10 +89,17 @@ EntrancePlane entrance_plane(const LensSystem& lens, const Scene& scene) {
   return e;
 }
 
+double field_coordinate_scale(const EntrancePlane& plane, double max_d) {
+  const double s = std::min(1.0, std::hypot(plane.max_dx, plane.max_dy));
+  return max_d * optics::field_factor(plane.field_map, s, std::sqrt(1.0 - s * s));
+}
+
 optics::ExpansionSpace expansion_space(const EntrancePlane& plane, const Scene& scene, int degree) {
   optics::ExpansionSpace space;
   space.degree = degree;
-  space.scale = {plane.radius_x, plane.radius_y, plane.max_dx, plane.max_dy}; // about the axis
+  space.field_map = plane.field_map;
+  space.scale = {plane.radius_x, plane.radius_y, field_coordinate_scale(plane, plane.max_dx),
+                 field_coordinate_scale(plane, plane.max_dy)}; // about the axis
   space.lambda_nm = centre_wavelength(scene);
   if (scene.vary_wavelength) space.lambda_scale = 0.5 * (scene.lambda_max_nm - scene.lambda_min_nm);
   // A fixed zoom is in the path's distances already (PathOptions::zoom); a varying one is t ∈ [0, 1].

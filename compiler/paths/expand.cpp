@@ -101,6 +101,7 @@ PathState<Tps> start_state(const optics::ExpansionSpace& space) {
 optics::ExpansionSpace unit_space(optics::ExpansionSpace space) {
   space.centre = {};
   space.scale = {1, 1, 1, 1};
+  space.field_map = optics::FieldMap::Cosines; // the ray at a vertex, in its own components
   return space;
 }
 
@@ -265,6 +266,9 @@ std::string to_text(const ExpansionSetup& s) {
   o << "entrance plane: " << e.parameterization << " at z " << format_number(e.z) << " mm, radius "
     << format_number(e.radius_x) << " x " << format_number(e.radius_y)
     << " mm, field |dx| <= " << format_number(e.max_dx) << ", |dy| <= " << format_number(e.max_dy) << "\n";
+  if (e.field_map != optics::FieldMap::Cosines)
+    o << "  field map: " << optics::field_map_name(e.field_map) << " (inputs "
+      << optics::field_input_name(e.field_map, 'x') << ", " << optics::field_input_name(e.field_map, 'y') << ")\n";
   o << "  paraxial pupil z: x " << format_number(e.pupil_z_x) << " mm, y " << format_number(e.pupil_z_y) << " mm\n";
   for (const std::string& n : e.notes) o << "  note: " << n << "\n";
   o << "outputs: " << POLYC_OUTPUT_X << ", " << POLYC_OUTPUT_Y;
@@ -328,6 +332,7 @@ optics::ExpansionSpace expansion_space(const ExpansionSetup& s) {
   space.lambda_scale = L.lambda >= 0 ? in(L.lambda).scale : 0.0;
   space.zoom = L.zoom >= 0 ? in(L.zoom).offset : 0.0;
   space.zoom_scale = L.zoom >= 0 ? in(L.zoom).scale : 0.0;
+  space.field_map = s.plane.field_map;
   return space;
 }
 
@@ -444,8 +449,8 @@ ExactOutputs exact_outputs(const LightPath& path, const ExpansionSetup& s, const
   auto run = [&](const double* in, PathState<double>& st) {
     st.ray.x = in[s.layout.x];
     st.ray.y = in[s.layout.y];
-    st.ray.dx = in[s.layout.dx];
-    st.ray.dy = in[s.layout.dy];
+    // Field coordinates beyond 90° are no forward ray: NaN directions, which the walk rejects.
+    optics::direction_of_field_checked(s.plane.field_map, in[s.layout.dx], in[s.layout.dy], st.ray.dx, st.ray.dy);
     st.ray.direction = +1;
     st.transmittance = 1.0;
     st.reflections.clear();

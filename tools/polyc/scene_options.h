@@ -18,7 +18,7 @@ namespace polyc::cli {
 
 struct SceneOptions {
   LoadFlags load; // --repair, --focus
-  std::string lens, format, zoom, paths, band, parameterization;
+  std::string lens, format, zoom, paths, band, parameterization, field_map;
   int degree = -1, threads = 0;
   double lambda_nm = -1, tolerance = -1, ghost_threshold = -1, auto_degree = -1;
   bool vary_wavelength = false, vary_zoom = false, sensor_direction = false, jacobian = false, no_stop_passes = false,
@@ -46,6 +46,11 @@ inline void add_scene_options(CLI::App& sub, SceneOptions& o, bool with_lens = t
       ->check(CLI::IsMember({"all", "image", "ghosts"}));
   g->add_option("--parameterization", o.parameterization, "where inputs live: pupil (entrance pupil) | vertex")
       ->check(CLI::IsMember({"pupil", "vertex"}));
+  g->add_option("--field-map", o.field_map,
+                "direction inputs: cosines (dx, dy) | equidistant (theta_x, theta_y) | stereographic (stereo_x, "
+                "stereo_y) | equisolid (equisolid_x, equisolid_y): field-angle coordinates for wide-angle and "
+                "fisheye lenses | auto (the best of a small image-path fit of each)")
+      ->check(CLI::IsMember({"cosines", "equidistant", "stereographic", "equisolid", "auto"}));
   g->add_flag("--sensor-direction", o.sensor_direction, "also output the direction dx, dy at the sensor");
   g->add_flag("--jacobian", o.jacobian,
               "also output the Jacobian of the sensor position (jac_x_<input>, jac_y_<input>)");
@@ -89,6 +94,7 @@ inline driver::Options pipeline_options(const SceneOptions& o) {
   if (o.paths == "ghosts") s.image_path = false, s.ghosts = true;
   if (o.paths == "all") s.image_path = s.ghosts = true;
   if (!o.parameterization.empty()) s.parameterization = o.parameterization;
+  if (!o.field_map.empty()) s.field_map = o.field_map;
   if (o.sensor_direction) s.sensor_direction = true;
   if (o.jacobian) s.jacobian = true;
   if (o.no_stop_passes) s.stop_passes = false;

@@ -5,6 +5,7 @@
 #define POLYC_POLYC_H
 
 #include <stddef.h>
+#include <math.h>
 #include <stdint.h>
 #include <stdio.h>
 #include <string.h>
@@ -19,6 +20,15 @@ extern "C" {
 #define POLYC_INPUT_Y "y"
 #define POLYC_INPUT_DX "dx" /* direction cosines of the ray */
 #define POLYC_INPUT_DY "dy"
+/* Field-angle coordinates in place of (dx, dy) (--field-map; docs/fitting.md, "Field maps"): the
+ * incoming direction at angle theta off the axis and azimuth phi as g(theta) (cos phi, sin phi),
+ * theta in radians; polyc_field_coordinates below converts direction cosines to them. */
+#define POLYC_INPUT_THETA_X "theta_x" /* equidistant: g = theta */
+#define POLYC_INPUT_THETA_Y "theta_y"
+#define POLYC_INPUT_STEREO_X "stereo_x" /* stereographic: g = 2 tan(theta/2) */
+#define POLYC_INPUT_STEREO_Y "stereo_y"
+#define POLYC_INPUT_EQUISOLID_X "equisolid_x" /* equisolid: g = 2 sin(theta/2) */
+#define POLYC_INPUT_EQUISOLID_Y "equisolid_y"
 #define POLYC_INPUT_LAMBDA "lambda" /* wavelength, nm (when the wavelength varies) */
 #define POLYC_INPUT_ZOOM "zoom"     /* zoom parameter t in [0, 1] (when the zoom varies) */
 #define POLYC_OUTPUT_X "x"          /* sensor position, mm */
@@ -169,6 +179,22 @@ typedef struct polyc_module {
 typedef const polyc_module* (*polyc_module_fn)(void);
 
 /* Index of the path called `name`, or -1. */
+/* The field coordinates a path with inputs named `input_x` (its third input: "dx", "theta_x",
+ * "stereo_x" or "equisolid_x") takes for the forward direction cosines (dx, dy), dx^2 + dy^2 <= 1:
+ * (a, b) = g(theta) / sin(theta) * (dx, dy). Returns 0 for an unknown name (a, b untouched). */
+static inline int polyc_field_coordinates(const char* input_x, double dx, double dy, double* a, double* b) {
+  const double s2 = dx * dx + dy * dy, s = sqrt(s2), c = sqrt(s2 < 1.0 ? 1.0 - s2 : 0.0);
+  double k;
+  if (strcmp(input_x, POLYC_INPUT_DX) == 0) k = 1.0;
+  else if (strcmp(input_x, POLYC_INPUT_THETA_X) == 0) k = s < 1e-8 ? 1.0 + s2 / 6.0 : atan2(s, c) / s;
+  else if (strcmp(input_x, POLYC_INPUT_STEREO_X) == 0) k = 2.0 / (1.0 + c);
+  else if (strcmp(input_x, POLYC_INPUT_EQUISOLID_X) == 0) k = sqrt(2.0 / (1.0 + c));
+  else return 0;
+  *a = k * dx;
+  *b = k * dy;
+  return 1;
+}
+
 static inline int polyc_find_path(const polyc_module* m, const char* name) {
   for (uint32_t i = 0; i < m->num_paths; ++i)
     if (strcmp(m->paths[i].name, name) == 0) return (int)i;

@@ -1,0 +1,167 @@
+// Field-angle input coordinates (compiler/optics/field_map.h): the maps round trip, the Tps
+// composition agrees with the double map, a fisheye's polynomial in them matches the exact tracer,
+// every map samples the same rays, fits in them are deterministic, bad names are clear errors.
+#include "compiler/driver/driver.h"
+#include "compiler/fit/path_fit.h"
+#include "compiler/fit/piecewise.h"
+#include "compiler/fit/rng.h"
+#include "compiler/optics/field_map.h"
+#include "compiler/poly/tps.h"
+#include "frontend/load.h"
+
+#include <catch2/catch.hpp>
+#include <cmath>
+
+using namespace polyc;
+using optics::FieldMap;
+
+namespace {
+
+const FieldMap kMaps[] = {FieldMap::Cosines, FieldMap::Equidistant, FieldMap::Stereographic, FieldMap::Equisolid};
+
+struct Fisheye {
+  LensFile file;
+  paths::ExpansionSetup setup;
+  paths::LightPath path;
+  poly::PolySystem taylor;
+};
+
+Fisheye fisheye(int degree, const std::string& map) {
+  Fisheye f;
+  f.file = frontend::load_lens(std::string(POLYC_SOURCE_DIR) + "/lenses/fisheye-ii.lens");
+  Scene scene = f.file.scene;
+  scene.ghosts = false;
+  scene.out_stop_passes = false;
+  scene.out_transmittance = false;
+  scene.field_map = map;
+  f.setup = paths::make_setup(f.file.lens, scene, degree);
+  f.path = paths::image_path(f.file.lens, f.setup.path_options);
+  f.taylor = paths::expand_path(f.path, f.setup);
+  return f;
+}
+
+fit::PathFitOptions small_fit(std::size_t rays) {
+  fit::PathFitOptions o;
+  o.training = rays;
+  o.test = rays;
+  o.pool = 5 * rays;
+  o.seed = 3;
+  o.exchange.rounds = 3;
+  return o;
+}
+
+} // namespace
+
+TEST_CASE("field maps round trip direction -> coordinate -> direction", "[fit][field_map]") {
+  for (FieldMap m : kMaps) {
+    double worst = 0;
+    for (int i = 0; i <= 200; ++i)
+      for (int k = 0; k < 16; ++k) {
+        const double theta = 1.5706 * i / 200.0, phi = 2 * M_PI * k / 16.0 + 0.1;
+        const double dx = std::sin(theta) * std::cos(phi), dy = std::sin(theta) * std::sin(phi);
+        double a = 0, b = 0, rx = 0, ry = 0;
+        optics::field_of_direction(m, dx, dy, a, b);
+        REQUIRE(optics::direction_of_field_checked(m, a, b, rx, ry));
+        worst = std::max({worst, std::abs(rx - dx), std::abs(ry - dy)});
+        // The radial map itself: |(a, b)| = g(θ).
+        const double g = m == FieldMap::Cosines        ? std::sin(theta)
+                         : m == FieldMap::Equidistant   ? theta
+                         : m == FieldMap::Stereographic ? 2 * std::tan(theta / 2)
+                                                        : 2 * std::sin(theta / 2);
+        CHECK(std::hypot(a, b) == Approx(g).margin(1e-13));
+        // The host's conversion in polyc.h gives the same coordinates.
+        double ha = 0, hb = 0;
+        REQUIRE(polyc_field_coordinates(optics::field_input_name(m, 'x'), dx, dy, &ha, &hb) == 1);
+        CHECK(ha == Approx(a).margin(1e-15));
+        CHECK(hb == Approx(b).margin(1e-15));
+      }
+    INFO(optics::field_map_name(m));
+    CHECK(worst < 1e-12);
+  }
+  double a = 7, b = 7;
+  CHECK(polyc_field_coordinates("lambda", 0.1, 0.2, &a, &b) == 0);
+  CHECK(a == 7);
+  // Beyond 90° a field coordinate is no forward ray.
+  double dx = 0, dy = 0;
+  CHECK_FALSE(optics::direction_of_field_checked(FieldMap::Stereographic, 2.01, 0.0, dx, dy));
+  CHECK(std::isnan(dx));
+}
+
+TEST_CASE("the Tps composition of a field map is the Taylor series of the double map", "[fit][field_map]") {
+  for (FieldMap m : {FieldMap::Equidistant, FieldMap::Stereographic, FieldMap::Equisolid}) {
+    const auto table = poly::MonomialTable::get(2, 15);
+    const poly::Tps a = poly::Tps::variable(table, 0), b = poly::Tps::variable(table, 1);
+    poly::Tps dx, dy;
+    optics::direction_of_field(m, a, b, dx, dy);
+    for (double r : {0.05, 0.2}) {
+      const double pa = r * 0.6, pb = r * 0.8;
+      double ex = 0, ey = 0;
+      optics::direction_of_field(m, pa, pb, ex, ey);
+      // Degree 15 truncation of an analytic map at |(a, b)| = 0.2 (radius of convergence ≥ 2).
+      INFO(optics::field_map_name(m) << " at rho " << r);
+      const double point[2] = {pa, pb};
+      CHECK(dx.evaluate(point) == Approx(ex).margin(1e-13));
+      CHECK(dy.evaluate(point) == Approx(ey).margin(1e-13));
+    }
+  }
+}
+
+TEST_CASE("a fisheye's expansion in field coordinates matches the exact tracer near the axis", "[fit][field_map]") {
+  for (const char* map : {"cosines", "stereographic", "equisolid", "equidistant"}) {
+    const Fisheye f = fisheye(7, map);
+    REQUIRE(f.taylor.inputs[2].name == optics::field_input_name(optics::parse_field_map(map), 'x'));
+    // Rays over 15 % of the field and half the pupil: Taylor converges there.
+    fit::DomainOptions d;
+    d.field_scale = 0.15;
+    d.pupil_scale = 0.5;
+    const fit::SampleSet s = fit::sample_path(f.path, f.setup, 400, 11, d);
+    const fit::Accuracy acc = fit::measure(f.taylor, s);
+    INFO(map << ": max " << 1e3 * acc.position_max << " um");
+    CHECK(acc.position_max < 5e-4); // 0.5 µm
+  }
+}
+
+TEST_CASE("every field map samples the same domain of rays", "[fit][field_map]") {
+  const Fisheye f = fisheye(3, "stereographic");
+  const fit::SampleSet s = fit::sample_path(f.path, f.setup, 4000, 5, {});
+  REQUIRE(s.size() == 4000);
+  double widest = 0;
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    double dx = 0, dy = 0;
+    REQUIRE(optics::direction_of_field_checked(FieldMap::Stereographic, s.input(i)[2], s.input(i)[3], dx, dy));
+    CHECK(std::abs(dx) <= f.setup.plane.max_dx);
+    CHECK(std::abs(dy) <= f.setup.plane.max_dy);
+    widest = std::max(widest, std::hypot(dx, dy));
+  }
+  CHECK(widest > 0.99); // the fisheye's domain reaches (almost) 90° off axis
+}
+
+TEST_CASE("field-coordinate fits beat the cosines' on a fisheye and are deterministic", "[fit][field_map]") {
+  // Degree 5 minimax fits of fisheye-ii's image path on small sets (seconds).
+  const fit::PathFitOptions o = small_fit(3000);
+  const Fisheye cosines = fisheye(5, "cosines"), stereo = fisheye(5, "stereographic");
+  const fit::PathFit fc = fit::fit_path(cosines.path, cosines.setup, cosines.taylor, o);
+  const fit::PathFit fs = fit::fit_path(stereo.path, stereo.setup, stereo.taylor, o);
+  INFO("cosines " << 1e3 * fc.fitted.position_max << " um, stereographic " << 1e3 * fs.fitted.position_max << " um");
+  CHECK(fs.fitted.position_max < 0.5 * fc.fitted.position_max);
+  CHECK(fs.fitted.position_max < 0.05); // 50 µm at degree 5 over the whole 180° field
+  const fit::PathFit again = fit::fit_path(stereo.path, stereo.setup, stereo.taylor, o);
+  for (std::size_t k = 0; k < fs.fit.system.outputs.size(); ++k) {
+    REQUIRE(fs.fit.system.outputs[k].terms.size() == again.fit.system.outputs[k].terms.size());
+    for (std::size_t t = 0; t < fs.fit.system.outputs[k].terms.size(); ++t)
+      CHECK(fs.fit.system.outputs[k].terms[t].coefficient == again.fit.system.outputs[k].terms[t].coefficient);
+  }
+}
+
+TEST_CASE("bad field maps are clear errors", "[fit][field_map]") {
+  CHECK_THROWS_WITH(optics::parse_field_map("fishy"),
+                    Catch::Contains("unknown field map 'fishy'") && Catch::Contains("stereographic"));
+  LensFile file = frontend::load_lens(std::string(POLYC_SOURCE_DIR) + "/lenses/fisheye-ii.lens");
+  driver::SceneOverrides o;
+  o.field_map = "polar";
+  CHECK_THROWS_WITH(driver::resolve_scene(file, o), Catch::Contains("unknown field map 'polar'"));
+  optics::ExpansionSpace space;
+  space.field_map = FieldMap::Stereographic;
+  space.centre.dx = 0.1;
+  CHECK_THROWS_WITH(optics::ray_variables(space), Catch::Contains("on the axis"));
+}
