@@ -206,6 +206,10 @@ int main(int argc, char** argv) {
           pc.flops = fit::piecewise_flops(pw.system);
           row(lens_name.c_str(), param, degree, "pw" + std::to_string(pieces) + "-" + n, pc,
               fit::measure(pw.system, test_set), outputs, s2);
+          std::printf("#   ring boundaries (rho: max jump of |(x, y)| um over test rays within 0.01):");
+          for (const fit::BoundaryJump& j : fit::boundary_jumps(pw.system, test_set))
+            std::printf(" %.3f: %.3g (%zu rays)", j.rho, 1e3 * j.max_jump, j.samples);
+          std::printf("\n");
         }
         if (verbose && xr.rounds) {
           std::printf("#   exchange: %d rounds, %zu pool rays added, pool max / training max:", xr.rounds, xr.added);

@@ -73,8 +73,8 @@ Parity mirror_parity(const std::string& output, const std::vector<poly::Variable
       if (inputs[v].name == optics::field_input_name(m, 'x')) p.group[v] = 0;
       if (inputs[v].name == optics::field_input_name(m, 'y')) p.group[v] = 1;
     }
-    if (inputs[v].name == POLYC_INPUT_X) p.group[v] = 0;
-    if (inputs[v].name == POLYC_INPUT_Y) p.group[v] = 1;
+    if (inputs[v].name == POLYC_INPUT_X || inputs[v].name == POLYC_INPUT_STOP_X) p.group[v] = 0;
+    if (inputs[v].name == POLYC_INPUT_Y || inputs[v].name == POLYC_INPUT_STOP_Y) p.group[v] = 1;
   }
   if (is_x_like(output)) {
     p.parity[0] = 1;

@@ -2,8 +2,12 @@
 #include "compiler/fit/path_fit.h"
 
 #include "compiler/fit/rng.h"
+#include "compiler/fit/stop_plane.h"
+#include "polyc/polyc.h"
 
+#include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <stdexcept>
 
 namespace polyc::fit {
@@ -32,6 +36,35 @@ PathFit fit_path(const paths::LightPath& path, const paths::ExpansionSetup& setu
                        &r.pool_stats);
   r.sample_seconds = seconds_since(t0);
   t0 = std::chrono::steady_clock::now();
+  if (options.stop_plane) {
+    const SampleSet stop_training = at_stop_plane(training), stop_test = at_stop_plane(test);
+    const SampleSet stop_pool = pool.size() ? at_stop_plane(pool) : pool;
+    double radius = 0; // the stop's reach over the training rays: the inputs' scale
+    for (std::size_t i = 0; i < stop_training.size(); ++i)
+      radius = std::max(radius, std::hypot(stop_training.input(i)[0], stop_training.input(i)[1]));
+    poly::PolySystem model = stop_plane_model(taylor, radius > 0 ? radius : 1.0);
+    FitOptions fo = options.fit;
+    fo.basis = BasisChoice::Symmetric;
+    if (fo.degree < 0) fo.degree = taylor.degree;
+    fo.warm_start = false;
+    const std::string sx = names::stop_output(1, 'x'), sy = names::stop_output(1, 'y');
+    std::vector<std::string> fitted;
+    for (auto& o : model.outputs) {
+      poly::Exponents e{};
+      if (o.name == sx || o.name == sy) { // the first stop pass is the input itself
+        e[o.name == sx ? 0 : 1] = 1;
+        o.terms = {{e, model.inputs[o.name == sx ? 0 : 1].scale}};
+      } else if (fo.outputs.empty() || std::find(fo.outputs.begin(), fo.outputs.end(), o.name) != fo.outputs.end()) {
+        fitted.push_back(o.name);
+      }
+    }
+    fo.outputs = fitted;
+    r.fit = fit_exchange(model, stop_training, stop_pool, fo, options.exchange, &r.exchange);
+    r.fit_seconds = seconds_since(t0);
+    r.fitted = measure(r.fit.system, stop_test);
+    if (options.measure_taylor) r.taylor = measure(taylor, test);
+    return r;
+  }
   r.fit = fit_exchange(taylor, training, pool, options.fit, options.exchange, &r.exchange);
   r.fit_seconds = seconds_since(t0);
   r.fitted = measure(r.fit.system, test);

@@ -20,6 +20,10 @@ struct PathFitOptions {
   std::size_t pool = 0;
   ExchangeOptions exchange;
   bool measure_taylor = true; // also measure the Taylor system on the test rays
+  // Fit at the stop plane (stop_plane.h): inputs stop_x, stop_y in place of x, y, the symmetric
+  // basis to fit.degree (default: the Taylor system's), stop1_x, stop1_y the identity. The test
+  // rays are the same rays, relabelled; the Taylor system is measured at the entrance plane.
+  bool stop_plane = false;
 };
 
 struct PathFit {

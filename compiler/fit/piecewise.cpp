@@ -102,6 +102,33 @@ Accuracy measure(const PiecewiseSystem& system, const SampleSet& samples) {
   return measure([&](const double* in, double* out) { system.evaluate(in, out); }, inputs, outputs, samples);
 }
 
+std::vector<BoundaryJump> boundary_jumps(const PiecewiseSystem& system, const SampleSet& samples, double band) {
+  std::vector<BoundaryJump> jumps;
+  if (system.pieces.size() < 2) return jumps;
+  const poly::PolySystem& first = system.pieces.front();
+  int ox = -1, oy = -1;
+  for (std::size_t k = 0; k < first.outputs.size(); ++k) {
+    if (first.outputs[k].name == POLYC_OUTPUT_X) ox = int(k);
+    if (first.outputs[k].name == POLYC_OUTPUT_Y) oy = int(k);
+  }
+  if (ox < 0 || oy < 0) throw std::invalid_argument("fit: boundary jumps need outputs x and y");
+  std::vector<double> a(first.outputs.size()), b(first.outputs.size());
+  for (std::size_t k = 0; k < system.breaks.size(); ++k) {
+    BoundaryJump j;
+    j.rho = system.breaks[k];
+    for (std::size_t i = 0; i < samples.size(); ++i) {
+      const double rho = radius(first.inputs, system.u_input, system.v_input, samples.input(i));
+      if (std::abs(rho - j.rho) > band) continue;
+      poly::evaluate(system.pieces[k], samples.input(i), a.data());
+      poly::evaluate(system.pieces[k + 1], samples.input(i), b.data());
+      j.max_jump = std::max(j.max_jump, std::hypot(a[ox] - b[ox], a[oy] - b[oy]));
+      ++j.samples;
+    }
+    jumps.push_back(j);
+  }
+  return jumps;
+}
+
 std::size_t piecewise_flops(const PiecewiseSystem& system) {
   std::size_t worst = 0;
   for (const auto& p : system.pieces) worst = std::max(worst, cost_of(p).flops);

@@ -48,6 +48,16 @@ PiecewiseFit fit_piecewise(const poly::PolySystem& model, const SampleSet& train
 
 Accuracy measure(const PiecewiseSystem& system, const SampleSet& samples);
 
+// Continuity at the ring boundaries: for each boundary, the largest jump of the sensor position
+// |(Δx, Δy)| between the two pieces that meet there, both evaluated at each sample whose ρ lies
+// within `band` of the boundary (the jump a ray sees when it crosses it), in mm.
+struct BoundaryJump {
+  double rho = 0;      // the boundary
+  double max_jump = 0; // mm
+  std::size_t samples = 0;
+};
+std::vector<BoundaryJump> boundary_jumps(const PiecewiseSystem& system, const SampleSet& samples, double band = 0.01);
+
 // FLOPs per ray: the most expensive piece, plus the ring test.
 std::size_t piecewise_flops(const PiecewiseSystem& system);
 

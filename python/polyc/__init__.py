@@ -68,7 +68,7 @@ def trace(lens, x, y, dx, dy, lambda_nm=587.56, path="image", *, zoom=0, input_p
 
 def compile(lens, degree=3, paths="all", precision="float", fit=None, *, lambda_nm=None, band=None,
             parameterization=None, zoom=None, sensor_direction=None, measure="auto", measure_rays=2000,
-            fit_rays=20000, fit_paths="image", threads=2):
+            fit_rays=20000, fit_paths="image", threads=2, field_map=None, fit_plane="entrance"):
     """Run the pipeline on a lens and JIT-compile its light paths; returns a polyc.Module.
 
     paths: "all" (the image path and every two-bounce ghost), "image", "ghosts", one name, or a
@@ -78,7 +78,10 @@ def compile(lens, degree=3, paths="all", precision="float", fit=None, *, lambda_
     Every path carries its measured accuracy (measure: auto | all | image | none, as `polyc
     compile --measure`). The scene options override the lens file's: lambda_nm, band=(MIN, MAX)
     (the wavelength becomes the input "lambda"), parameterization ("pupil" or "vertex"), zoom
-    (position name or index), sensor_direction (also output dx, dy)."""
+    (position name or index), sensor_direction (also output dx, dy), field_map ("cosines",
+    "equidistant", "stereographic", "equisolid" or "auto": the direction inputs, field-angle
+    coordinates for fisheyes; polyc.field_coordinates converts directions to them). fit_plane:
+    "entrance" or "stop" (a fit's position inputs stop_x, stop_y on the aperture stop)."""
     if isinstance(paths, (list, tuple)):
         paths = [str(p) for p in paths]
     if zoom is not None:
@@ -87,7 +90,31 @@ def compile(lens, degree=3, paths="all", precision="float", fit=None, *, lambda_
         band = (float(band[0]), float(band[1]))
     return _polyc._compile(lens, int(degree), paths, str(precision), fit, lambda_nm, band, parameterization, zoom,
                            sensor_direction, str(measure), int(measure_rays), int(fit_rays), str(fit_paths),
-                           int(threads))
+                           int(threads), field_map, str(fit_plane))
+
+
+def field_coordinates(field_map, dx, dy):
+    """The field coordinates (a, b) = g(theta) / sin(theta) * (dx, dy) a module compiled with
+    `field_map` takes in place of the direction cosines dx, dy (forward rays, dx^2 + dy^2 <= 1):
+    g = sin (cosines), theta (equidistant: theta_x, theta_y), 2 tan(theta/2) (stereographic:
+    stereo_x, stereo_y), 2 sin(theta/2) (equisolid: equisolid_x, equisolid_y); as polyc.h's
+    polyc_field_coordinates."""
+    dx = _np.asarray(dx, dtype=float)
+    dy = _np.asarray(dy, dtype=float)
+    s2 = dx * dx + dy * dy
+    s = _np.sqrt(s2)
+    c = _np.sqrt(_np.clip(1.0 - s2, 0.0, None))
+    if field_map == "cosines":
+        k = _np.ones_like(s)
+    elif field_map == "equidistant":
+        k = _np.where(s < 1e-8, 1.0 + s2 / 6.0, _np.arctan2(s, c) / _np.where(s < 1e-8, 1.0, s))
+    elif field_map == "stereographic":
+        k = 2.0 / (1.0 + c)
+    elif field_map == "equisolid":
+        k = _np.sqrt(2.0 / (1.0 + c))
+    else:
+        raise ValueError(f"field_map '{field_map}': expected 'cosines', 'equidistant', 'stereographic' or 'equisolid'")
+    return k * dx, k * dy
 
 
 def _module_eval(self, path, *, threads=0, **inputs):

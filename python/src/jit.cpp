@@ -74,7 +74,8 @@ JitModule* compile(const Lens& lens, int degree, const PathsArg& paths, const st
                    std::optional<std::string> fit, std::optional<double> lambda_nm,
                    std::optional<std::pair<double, double>> band, std::optional<std::string> parameterization,
                    std::optional<std::string> zoom, std::optional<bool> sensor_direction, const std::string& measure,
-                   std::size_t measure_rays, std::size_t fit_rays, const std::string& fit_paths, unsigned threads) {
+                   std::size_t measure_rays, std::size_t fit_rays, const std::string& fit_paths, unsigned threads,
+                   std::optional<std::string> field_map, const std::string& fit_plane) {
   if (precision != "float" && precision != "double")
     throw nb::value_error(("precision '" + precision + "': expected 'float' or 'double'").c_str());
   if (degree < 1 || degree > 15)
@@ -84,6 +85,7 @@ JitModule* compile(const Lens& lens, int degree, const PathsArg& paths, const st
   o.scene.lambda_nm = lambda_nm;
   o.scene.band = band;
   o.scene.parameterization = parameterization;
+  o.scene.field_map = field_map; // checked by the pipeline (resolve_scene)
   o.scene.zoom = zoom;
   o.scene.sensor_direction = sensor_direction;
   select_paths(o, paths);
@@ -93,6 +95,9 @@ JitModule* compile(const Lens& lens, int degree, const PathsArg& paths, const st
   f.norm = fit.value_or("");
   if (!f.norm.empty() && f.norm != "taylor" && f.norm != "lsq" && f.norm != "minimax")
     throw nb::value_error(("fit '" + f.norm + "': expected None, 'taylor', 'lsq' or 'minimax'").c_str());
+  if (fit_plane != "entrance" && fit_plane != "stop")
+    throw nb::value_error(("fit_plane '" + fit_plane + "': expected 'entrance' or 'stop'").c_str());
+  f.plane = fit_plane;
   if (fit_paths != "image" && fit_paths != "all")
     throw nb::value_error(("fit_paths '" + fit_paths + "': expected 'image' or 'all'").c_str());
   if (measure != "auto" && measure != "all" && measure != "image" && measure != "none")
@@ -207,7 +212,8 @@ void bind_jit(nb::module_& m) {
 
   m.def("_compile", &compile, "lens"_a, "degree"_a, "paths"_a, "precision"_a, "fit"_a.none(), "lambda_nm"_a.none(),
         "band"_a.none(), "parameterization"_a.none(), "zoom"_a.none(), "sensor_direction"_a.none(), "measure"_a,
-        "measure_rays"_a, "fit_rays"_a, "fit_paths"_a, "threads"_a, nb::rv_policy::take_ownership);
+        "measure_rays"_a, "fit_rays"_a, "fit_paths"_a, "threads"_a, "field_map"_a.none(), "fit_plane"_a,
+        nb::rv_policy::take_ownership);
 }
 
 } // namespace polyc::python

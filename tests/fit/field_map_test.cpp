@@ -31,7 +31,7 @@ Fisheye fisheye(int degree, const std::string& map) {
   f.file = frontend::load_lens(std::string(POLYC_SOURCE_DIR) + "/lenses/fisheye-ii.lens");
   Scene scene = f.file.scene;
   scene.ghosts = false;
-  scene.out_stop_passes = false;
+  scene.out_stop_passes = true; // the stop plane relabels rays by their stop pass
   scene.out_transmittance = false;
   scene.field_map = map;
   f.setup = paths::make_setup(f.file.lens, scene, degree);
@@ -107,45 +107,60 @@ TEST_CASE("the Tps composition of a field map is the Taylor series of the double
 }
 
 TEST_CASE("a fisheye's expansion in field coordinates matches the exact tracer near the axis", "[fit][field_map]") {
+  // Rays within a tenth of the field and a fifth of the pupil, where Taylor converges: the
+  // composed series must be as good as the cosines' expansion there.
+  double cosines = 0;
   for (const char* map : {"cosines", "stereographic", "equisolid", "equidistant"}) {
     const Fisheye f = fisheye(7, map);
     REQUIRE(f.taylor.inputs[2].name == optics::field_input_name(optics::parse_field_map(map), 'x'));
-    // Rays over 15 % of the field and half the pupil: Taylor converges there.
     fit::DomainOptions d;
-    d.field_scale = 0.15;
-    d.pupil_scale = 0.5;
+    d.field_scale = 0.1;
+    d.pupil_scale = 0.2;
     const fit::SampleSet s = fit::sample_path(f.path, f.setup, 400, 11, d);
     const fit::Accuracy acc = fit::measure(f.taylor, s);
     INFO(map << ": max " << 1e3 * acc.position_max << " um");
-    CHECK(acc.position_max < 5e-4); // 0.5 µm
+    CHECK(acc.position_max < 1e-4); // 0.1 µm
+    if (std::string(map) == "cosines") cosines = acc.position_max;
+    else CHECK(acc.position_max < 3 * cosines + 1e-6);
   }
 }
 
 TEST_CASE("every field map samples the same domain of rays", "[fit][field_map]") {
-  const Fisheye f = fisheye(3, "stereographic");
+  const Fisheye f = fisheye(3, "stereographic"), c = fisheye(3, "cosines");
   const fit::SampleSet s = fit::sample_path(f.path, f.setup, 4000, 5, {});
+  const fit::SampleSet sc = fit::sample_path(c.path, c.setup, 4000, 5, {});
   REQUIRE(s.size() == 4000);
-  double widest = 0;
+  double widest = 0, widest_cosines = 0;
   for (std::size_t i = 0; i < s.size(); ++i) {
     double dx = 0, dy = 0;
     REQUIRE(optics::direction_of_field_checked(FieldMap::Stereographic, s.input(i)[2], s.input(i)[3], dx, dy));
     CHECK(std::abs(dx) <= f.setup.plane.max_dx);
     CHECK(std::abs(dy) <= f.setup.plane.max_dy);
     widest = std::max(widest, std::hypot(dx, dy));
+    widest_cosines = std::max(widest_cosines, std::hypot(sc.input(i)[2], sc.input(i)[3]));
   }
-  CHECK(widest > 0.99); // the fisheye's domain reaches (almost) 90° off axis
+  // The plausible field of fisheye-ii on its 36 x 24 frame reaches about 60° off axis in both.
+  CHECK(widest == Approx(widest_cosines).epsilon(0.02));
+  CHECK(widest > 0.85);
 }
 
-TEST_CASE("field-coordinate fits beat the cosines' on a fisheye and are deterministic", "[fit][field_map]") {
-  // Degree 5 minimax fits of fisheye-ii's image path on small sets (seconds).
-  const fit::PathFitOptions o = small_fit(3000);
-  const Fisheye cosines = fisheye(5, "cosines"), stereo = fisheye(5, "stereographic");
-  const fit::PathFit fc = fit::fit_path(cosines.path, cosines.setup, cosines.taylor, o);
-  const fit::PathFit fs = fit::fit_path(stereo.path, stereo.setup, stereo.taylor, o);
-  INFO("cosines " << 1e3 * fc.fitted.position_max << " um, stereographic " << 1e3 * fs.fitted.position_max << " um");
-  CHECK(fs.fitted.position_max < 0.5 * fc.fitted.position_max);
-  CHECK(fs.fitted.position_max < 0.05); // 50 µm at degree 5 over the whole 180° field
-  const fit::PathFit again = fit::fit_path(stereo.path, stereo.setup, stereo.taylor, o);
+TEST_CASE("stop-plane fits in field coordinates beat the entrance pupil's on a fisheye, deterministically",
+          "[fit][field_map]") {
+  // Degree 5 minimax fits of fisheye-ii's image path on small sets (seconds): today's inputs
+  // (entrance pupil, cosines) against the stop plane with equisolid field coordinates.
+  fit::PathFitOptions o = small_fit(3000);
+  const Fisheye pupil = fisheye(5, "cosines"), equisolid = fisheye(5, "equisolid");
+  const fit::PathFit fp = fit::fit_path(pupil.path, pupil.setup, pupil.taylor, o);
+  o.stop_plane = true;
+  const fit::PathFit fs = fit::fit_path(equisolid.path, equisolid.setup, equisolid.taylor, o);
+  INFO("pupil, cosines " << 1e3 * fp.fitted.position_max << " um; stop, equisolid " << 1e3 * fs.fitted.position_max
+                         << " um");
+  CHECK(fs.fit.system.inputs[0].name == POLYC_INPUT_STOP_X);
+  CHECK(fs.fit.system.inputs[2].name == POLYC_INPUT_EQUISOLID_X);
+  CHECK(fs.fitted.samples == fp.fitted.samples);
+  CHECK(fs.fitted.position_max < 0.25 * fp.fitted.position_max);
+  CHECK(fs.fitted.position_max < 0.010); // 10 µm at degree 5 over the whole plausible domain
+  const fit::PathFit again = fit::fit_path(equisolid.path, equisolid.setup, equisolid.taylor, o);
   for (std::size_t k = 0; k < fs.fit.system.outputs.size(); ++k) {
     REQUIRE(fs.fit.system.outputs[k].terms.size() == again.fit.system.outputs[k].terms.size());
     for (std::size_t t = 0; t < fs.fit.system.outputs[k].terms.size(); ++t)

@@ -22,6 +22,7 @@ struct FitCliOptions {
   double margin = 1.25;
   int threads = 2;
   std::string paths = "image"; // which paths are fitted (the others are measured): image | all
+  std::string plane = "entrance"; // where the fitted polynomial's position inputs live: entrance | stop
 };
 
 // `norm_flag`: the name of the option that chooses the norm ("--fit").
@@ -56,6 +57,12 @@ inline void add_fit_options(CLI::App& sub, FitCliOptions& o, const std::string& 
                 "(compile, stats: as --measure says)")
       ->capture_default_str()
       ->check(CLI::IsMember({"image", "all"}));
+  g->add_option("--fit-plane", o.plane,
+                "position inputs of the fitted polynomial: entrance (the scene's pupil or vertex plane, x, y) | stop "
+                "(the aperture stop, inputs stop_x, stop_y: rays drawn at the entrance plane, relabelled by their "
+                "exact stop position; symmetric basis to --fit-degree; fisheyes converge far better there)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"entrance", "stop"}));
   g->add_option("--fit-threads", o.threads, "threads for tracing and fitting")
       ->capture_default_str()
       ->check(CLI::Range(1, 64));
@@ -78,6 +85,7 @@ inline fit::LensFitOptions lens_fit_options(const FitCliOptions& o) {
   l.path.domain.threads = o.threads;
   l.path.exchange.rounds = 8;
   l.ghosts = o.paths == "all";
+  l.path.stop_plane = o.plane == "stop";
   return l;
 }
 

@@ -29,6 +29,10 @@ extern "C" {
 #define POLYC_INPUT_STEREO_Y "stereo_y"
 #define POLYC_INPUT_EQUISOLID_X "equisolid_x" /* equisolid: g = 2 sin(theta/2) */
 #define POLYC_INPUT_EQUISOLID_Y "equisolid_y"
+/* Fits at the stop plane (polyc fit --fit-plane stop): the ray's position on the aperture stop, mm,
+ * in place of x, y at the entrance plane. */
+#define POLYC_INPUT_STOP_X "stop_x"
+#define POLYC_INPUT_STOP_Y "stop_y"
 #define POLYC_INPUT_LAMBDA "lambda" /* wavelength, nm (when the wavelength varies) */
 #define POLYC_INPUT_ZOOM "zoom"     /* zoom parameter t in [0, 1] (when the zoom varies) */
 #define POLYC_OUTPUT_X "x"          /* sensor position, mm */
