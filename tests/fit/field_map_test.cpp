@@ -5,6 +5,7 @@
 #include "compiler/fit/path_fit.h"
 #include "compiler/fit/piecewise.h"
 #include "compiler/fit/rng.h"
+#include "compiler/fit/stop_plane.h"
 #include "compiler/optics/field_map.h"
 #include "compiler/poly/tps.h"
 #include "frontend/load.h"
@@ -179,4 +180,34 @@ TEST_CASE("bad field maps are clear errors", "[fit][field_map]") {
   space.field_map = FieldMap::Stereographic;
   space.centre.dx = 0.1;
   CHECK_THROWS_WITH(optics::ray_variables(space), Catch::Contains("on the axis"));
+}
+
+TEST_CASE("field rings on a fisheye: the pieces agree at their boundaries", "[fit][field_map][piecewise]") {
+  // fisheye-ii, stop plane and equisolid coordinates, degree 3, three rings of the field radius.
+  const Fisheye f = fisheye(3, "equisolid");
+  const fit::SampleSet training = fit::at_stop_plane(fit::sample_path(f.path, f.setup, 4000, 21, {}));
+  const fit::SampleSet test = fit::at_stop_plane(fit::sample_path(f.path, f.setup, 8000, 22, {}));
+  const poly::PolySystem model = fit::stop_plane_model(f.taylor, 9.0);
+  fit::FitOptions o;
+  o.basis = fit::BasisChoice::Symmetric;
+  o.degree = 3;
+  o.warm_start = false;
+  o.outputs = {POLYC_OUTPUT_X, POLYC_OUTPUT_Y};
+  fit::PiecewiseOptions po;
+  po.pieces = 3;
+  po.split = fit::SplitBy::Field;
+  const fit::PiecewiseFit pw = fit::fit_piecewise(model, training, {}, o, po);
+  REQUIRE(pw.system.u_input == 2);
+  const fit::Accuracy acc = fit::measure(pw.system, test);
+  const std::vector<fit::BoundaryJump> jumps = fit::boundary_jumps(pw.system, test);
+  REQUIRE(jumps.size() == 2);
+  for (const fit::BoundaryJump& j : jumps) {
+    INFO("boundary " << j.rho << ": jump " << 1e3 * j.max_jump << " um on " << j.samples << " rays, max error "
+                     << 1e3 * acc.position_max << " um");
+    CHECK(j.samples > 50);
+    // Both pieces are within the fit's error of the exact map there, so they differ by at most
+    // twice it; the overlap keeps them closer.
+    CHECK(j.max_jump < 2 * acc.position_max);
+    CHECK(j.max_jump > 0);
+  }
 }

@@ -30,7 +30,7 @@ using namespace polyc;
 struct CompileArgs {
   std::string lens, from_poly, output, emit = "so", target = "native", precision = "float", shape = "tables",
                                        cpu = "native", features, name, linker = "cc", jacobian_of, jacobian_wrt,
-                                       max_error;
+                                       max_error, field_map;
   int opt = 2, ir_passes = 0, degree = -1, jacobian_order = 0, max_error_rays = 256;
   unsigned width = 0, threads = 2, max_ops = 2500;
   double union_slack = 0.25, max_error_domain = 1.0, camera_focus_shift = 0.0, camera_focus_range = 0.0;
@@ -74,6 +74,10 @@ void add_compile_options(CLI::App& sub, CompileArgs& a) {
                  ".spv or .cl, --emit=llvm the SPIR module; --vector-width is rays per work-item)")
       ->capture_default_str();
   sub.add_option("--degree", a.degree, "truncation degree (default: the scene's)")->check(CLI::Range(1, 15));
+  sub.add_option("--field-map", a.field_map,
+                 "direction inputs: cosines (dx, dy) | equidistant | stereographic | equisolid (field-angle "
+                 "coordinates theta_x, stereo_x, equisolid_x, ...: polyc_field_coordinates converts) | auto")
+      ->check(CLI::IsMember({"cosines", "equidistant", "stereographic", "equisolid", "auto"}));
   cli::add_load_options(sub, a.load);
   sub.add_option("--precision", a.precision, "float | double")
       ->capture_default_str()
@@ -141,6 +145,7 @@ std::optional<std::vector<poly::PolySystem>> front_end(CompileArgs& a, driver::I
   if (!file) return std::nullopt;
   driver::Options options;
   if (a.degree > 0) options.scene.degree = a.degree;
+  if (!a.field_map.empty()) options.scene.field_map = a.field_map;
   if (!a.max_error.empty()) {
     options.degree.chooser = driver::DegreeOptions::Chooser::error_bound;
     options.degree.criterion.tolerance_mm = cli::parse_length_mm(a.max_error);
