@@ -18,8 +18,8 @@ FieldMapChoice choose_field_map(const LensSystem& lens, const Scene& scene, int 
   options.fit.outputs = {POLYC_OUTPUT_X, POLYC_OUTPUT_Y};
   FieldMapChoice choice;
   double best = HUGE_VAL;
-  for (optics::FieldMap m : {optics::FieldMap::Cosines, optics::FieldMap::Equidistant,
-                             optics::FieldMap::Stereographic, optics::FieldMap::Equisolid}) {
+  for (optics::FieldMap m : {optics::FieldMap::Cosines, optics::FieldMap::Equidistant, optics::FieldMap::Stereographic,
+                             optics::FieldMap::Equisolid}) {
     FieldMapTrial t;
     t.map = optics::field_map_name(m);
     Scene s = scene;

@@ -65,7 +65,7 @@ TEST_CASE("field maps round trip direction -> coordinate -> direction", "[fit][f
         REQUIRE(optics::direction_of_field_checked(m, a, b, rx, ry));
         worst = std::max({worst, std::abs(rx - dx), std::abs(ry - dy)});
         // The radial map itself: |(a, b)| = g(θ).
-        const double g = m == FieldMap::Cosines        ? std::sin(theta)
+        const double g = m == FieldMap::Cosines         ? std::sin(theta)
                          : m == FieldMap::Equidistant   ? theta
                          : m == FieldMap::Stereographic ? 2 * std::tan(theta / 2)
                                                         : 2 * std::sin(theta / 2);

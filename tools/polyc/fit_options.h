@@ -21,7 +21,7 @@ struct FitCliOptions {
   std::string field = "box";
   double margin = 1.25;
   int threads = 2;
-  std::string paths = "image"; // which paths are fitted (the others are measured): image | all
+  std::string paths = "image";    // which paths are fitted (the others are measured): image | all
   std::string plane = "entrance"; // where the fitted polynomial's position inputs live: entrance | stop
 };
 

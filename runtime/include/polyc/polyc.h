@@ -4,8 +4,8 @@
 #ifndef POLYC_POLYC_H
 #define POLYC_POLYC_H
 
-#include <stddef.h>
 #include <math.h>
+#include <stddef.h>
 #include <stdint.h>
 #include <stdio.h>
 #include <string.h>
