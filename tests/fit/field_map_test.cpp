@@ -1,6 +1,7 @@
 // Field-angle input coordinates (compiler/optics/field_map.h): the maps round trip, the Tps
 // composition agrees with the double map, a fisheye's polynomial in them matches the exact tracer,
 // every map samples the same rays, fits in them are deterministic, bad names are clear errors.
+#include "compiler/codegen/codegen.h"
 #include "compiler/driver/driver.h"
 #include "compiler/fit/path_fit.h"
 #include "compiler/fit/piecewise.h"
@@ -210,4 +211,47 @@ TEST_CASE("field rings on a fisheye: the pieces agree at their boundaries", "[fi
     CHECK(j.max_jump < 2 * acc.position_max);
     CHECK(j.max_jump > 0);
   }
+}
+
+TEST_CASE("a JIT-compiled stop-plane, equisolid fit takes the host's coordinates", "[fit][field_map][jit]") {
+  // The fitted system through the code generator (double): a host converts each ray's direction
+  // cosines with polyc_field_coordinates (the descriptor's input name says which map) and feeds
+  // its stop position; the module lands within the fit's measured error of the exact tracer.
+  fit::PathFitOptions o = small_fit(3000);
+  o.stop_plane = true;
+  const Fisheye f = fisheye(5, "equisolid");
+  const fit::PathFit fs = fit::fit_path(f.path, f.setup, f.taylor, o);
+  codegen::Options co;
+  co.precision = codegen::Precision::f64;
+  const std::vector<poly::PolySystem> systems{fs.fit.system};
+  const runtime::Module m = codegen::compile_jit(systems, co);
+  const polyc_path& p = m.paths()[0];
+  REQUIRE(std::string(p.inputs[0].name) == POLYC_INPUT_STOP_X);
+  REQUIRE(std::string(p.inputs[2].name) == POLYC_INPUT_EQUISOLID_X);
+  // Rays at the entrance pupil, as a renderer has them: direction cosines and the stop position.
+  fit::DomainOptions d;
+  const fit::SampleSet s = fit::sample_path(f.path, f.setup, 500, 77, d);
+  const int sx = s.output_index("stop1_x"), sy = s.output_index("stop1_y");
+  const std::size_t n = s.size();
+  std::vector<double> in0(n), in1(n), in2(n), in3(n), ex(n), ey(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    double dx = 0, dy = 0;
+    optics::direction_of_field(FieldMap::Equisolid, s.input(i)[2], s.input(i)[3], dx, dy); // sampled as equisolid
+    in0[i] = s.value(i)[sx];
+    in1[i] = s.value(i)[sy];
+    REQUIRE(polyc_field_coordinates(p.inputs[2].name, dx, dy, &in2[i], &in3[i]) == 1);
+    CHECK(in2[i] == Approx(s.input(i)[2]).margin(1e-12));
+  }
+  std::vector<std::vector<double>> out(p.num_outputs, std::vector<double>(n));
+  std::vector<const void*> inputs{in0.data(), in1.data(), in2.data(), in3.data()};
+  std::vector<void*> outputs;
+  for (auto& v : out) outputs.push_back(v.data());
+  polyc_eval(&p, inputs.data(), outputs.data(), n);
+  const int ox = polyc_find_output(&p, POLYC_OUTPUT_X), oy = polyc_find_output(&p, POLYC_OUTPUT_Y);
+  double worst = 0;
+  for (std::size_t i = 0; i < n; ++i)
+    worst = std::max(worst, std::hypot(out[ox][i] - s.value(i)[0], out[oy][i] - s.value(i)[1]));
+  INFO("JIT worst " << 1e3 * worst << " um, fit's measured max " << 1e3 * fs.fitted.position_max << " um");
+  CHECK(worst < 1.5 * fs.fitted.position_max);
+  CHECK(worst < 0.010);
 }
