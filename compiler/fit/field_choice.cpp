@@ -26,7 +26,8 @@ FieldMapChoice choose_field_map(const LensSystem& lens, const Scene& scene, int 
     s.field_map = t.map;
     s.ghosts = false;
     s.image_path = true;
-    s.out_stop_passes = s.out_transmittance = s.out_sensor_direction = s.out_jacobian = false;
+    s.out_transmittance = s.out_sensor_direction = s.out_jacobian = false;
+    s.out_stop_passes = options.stop_plane; // the stop plane relabels rays by their stop pass
     try {
       const paths::ExpansionSetup setup = paths::make_setup(lens, s, degree);
       const paths::LightPath path = paths::image_path(lens, setup.path_options);

@@ -3,6 +3,7 @@
 // every map samples the same rays, fits in them are deterministic, bad names are clear errors.
 #include "compiler/codegen/codegen.h"
 #include "compiler/driver/driver.h"
+#include "compiler/fit/field_choice.h"
 #include "compiler/fit/path_fit.h"
 #include "compiler/fit/piecewise.h"
 #include "compiler/fit/rng.h"
@@ -254,4 +255,27 @@ TEST_CASE("a JIT-compiled stop-plane, equisolid fit takes the host's coordinates
   INFO("JIT worst " << 1e3 * worst << " um, fit's measured max " << 1e3 * fs.fitted.position_max << " um");
   CHECK(worst < 1.5 * fs.fitted.position_max);
   CHECK(worst < 0.010);
+}
+
+TEST_CASE("--field-map auto keeps the map whose small fit measures best, deterministically", "[fit][field_map]") {
+  LensFile file = frontend::load_lens(std::string(POLYC_SOURCE_DIR) + "/lenses/fisheye-ii.lens");
+  Scene scene = file.scene;
+  fit::PathFitOptions o;
+  o.seed = 4;
+  o.stop_plane = true;
+  const fit::FieldMapChoice a = fit::choose_field_map(file.lens, scene, 5, o, 1500);
+  const fit::FieldMapChoice b = fit::choose_field_map(file.lens, scene, 5, o, 1500);
+  REQUIRE(a.trials.size() == 4);
+  double best = HUGE_VAL;
+  for (std::size_t k = 0; k < 4; ++k) {
+    REQUIRE(a.trials[k].ok);
+    CHECK(a.trials[k].max_error == b.trials[k].max_error);
+    best = std::min(best, a.trials[k].max_error);
+  }
+  CHECK(a.map == b.map);
+  // On the stop plane every field map beats the cosines on this fisheye (docs/fitting.md).
+  CHECK(a.map != "cosines");
+  for (const fit::FieldMapTrial& t : a.trials)
+    if (t.map == a.map) CHECK(t.max_error == best);
+  CHECK_THAT(fit::describe(a, 5, 1500), Catch::Contains("field map auto") && Catch::Contains("equisolid"));
 }
