@@ -252,3 +252,22 @@ def test_imported_formats_load(tessar, name):
     # precision those files give the prescription in.
     assert imported.info()["efl"] == pytest.approx(tessar.info()["efl"], rel=2e-3)
     assert len(imported.info()["surfaces"]) == len(tessar.info()["surfaces"])
+
+
+def test_field_map_inputs_and_host_conversion():
+    # A fisheye compiled with stereographic field coordinates (docs/fitting.md): the inputs are named
+    # for the map, and fed by polyc.field_coordinates the module follows the exact tracer near the axis.
+    fisheye = polyc.load_lens(LENSES / "fisheye-ii.lens")
+    m = polyc.compile(fisheye, degree=7, paths="image", precision="double", parameterization="vertex",
+                      field_map="stereographic", measure="none")
+    assert m.inputs("image")[:4] == ["x", "y", "stereo_x", "stereo_y"]
+    x, y, dx, dy = rays(64, radius=1.0, field=0.02)
+    a, b = polyc.field_coordinates("stereographic", dx, dy)
+    np.testing.assert_allclose(np.hypot(a, b), 2 * np.tan(np.arcsin(np.hypot(dx, dy)) / 2), rtol=1e-12)
+    out = m.eval("image", x=x, y=y, stereo_x=a, stereo_y=b)
+    exact = polyc.trace(fisheye, x, y, dx, dy)
+    assert np.hypot(out["x"] - exact["x"], out["y"] - exact["y"]).max() < 1e-3  # mm, near the axis
+    with pytest.raises(ValueError, match="field_map 'polar'"):
+        polyc.field_coordinates("polar", dx, dy)
+    with pytest.raises(Exception, match="unknown field map 'polar'"):
+        polyc.compile(fisheye, degree=3, paths="image", field_map="polar")
