@@ -257,7 +257,7 @@ TEST_CASE("a JIT-compiled stop-plane, equisolid fit takes the host's coordinates
   CHECK(worst < 0.010);
 }
 
-TEST_CASE("--field-map auto keeps the map whose small fit measures best, deterministically", "[fit][field_map]") {
+TEST_CASE("field map auto keeps the map whose small fit measures best, deterministically", "[fit][field_map]") {
   LensFile file = frontend::load_lens(std::string(POLYC_SOURCE_DIR) + "/lenses/fisheye-ii.lens");
   Scene scene = file.scene;
   fit::PathFitOptions o;
