@@ -2,6 +2,7 @@
 #include "compiler/fit/piecewise.h"
 
 #include "compiler/fit/cost.h"
+#include "compiler/optics/field_map.h"
 #include "polyc/polyc.h"
 
 #include <algorithm>
@@ -16,6 +17,15 @@ int input_index(const poly::PolySystem& model, const char* name) {
     if (model.inputs[v].name == name) return int(v);
   throw std::invalid_argument(std::string("fit: piecewise split needs an input '") + name + "' in '" + model.name +
                               "'");
+}
+
+// The direction inputs, in whichever field coordinates the system takes them.
+int field_input_index(const poly::PolySystem& model, char axis) {
+  for (optics::FieldMap m : {optics::FieldMap::Cosines, optics::FieldMap::Equidistant, optics::FieldMap::Stereographic,
+                             optics::FieldMap::Equisolid})
+    for (std::size_t v = 0; v < model.inputs.size(); ++v)
+      if (model.inputs[v].name == optics::field_input_name(m, axis)) return int(v);
+  return input_index(model, axis == 'x' ? POLYC_INPUT_DX : POLYC_INPUT_DY);
 }
 
 double radius(const std::vector<poly::Variable>& inputs, int a, int b, const double* physical) {
@@ -52,8 +62,9 @@ PiecewiseFit fit_piecewise(const poly::PolySystem& model, const SampleSet& train
   PiecewiseFit result;
   PiecewiseSystem& ps = result.system;
   ps.split = piecewise.split;
-  ps.u_input = input_index(model, piecewise.split == SplitBy::Pupil ? POLYC_INPUT_X : POLYC_INPUT_DX);
-  ps.v_input = input_index(model, piecewise.split == SplitBy::Pupil ? POLYC_INPUT_Y : POLYC_INPUT_DY);
+  const bool pupil = piecewise.split == SplitBy::Pupil;
+  ps.u_input = pupil ? input_index(model, POLYC_INPUT_X) : field_input_index(model, 'x');
+  ps.v_input = pupil ? input_index(model, POLYC_INPUT_Y) : field_input_index(model, 'y');
   std::vector<double> rho(training.size()), pool_rho(pool.size());
   for (std::size_t i = 0; i < training.size(); ++i)
     rho[i] = radius(model.inputs, ps.u_input, ps.v_input, training.input(i));
@@ -89,6 +100,33 @@ Accuracy measure(const PiecewiseSystem& system, const SampleSet& samples) {
   for (const auto& v : system.pieces.front().inputs) inputs.push_back(v.name);
   for (const auto& o : system.pieces.front().outputs) outputs.push_back(o.name);
   return measure([&](const double* in, double* out) { system.evaluate(in, out); }, inputs, outputs, samples);
+}
+
+std::vector<BoundaryJump> boundary_jumps(const PiecewiseSystem& system, const SampleSet& samples, double band) {
+  std::vector<BoundaryJump> jumps;
+  if (system.pieces.size() < 2) return jumps;
+  const poly::PolySystem& first = system.pieces.front();
+  int ox = -1, oy = -1;
+  for (std::size_t k = 0; k < first.outputs.size(); ++k) {
+    if (first.outputs[k].name == POLYC_OUTPUT_X) ox = int(k);
+    if (first.outputs[k].name == POLYC_OUTPUT_Y) oy = int(k);
+  }
+  if (ox < 0 || oy < 0) throw std::invalid_argument("fit: boundary jumps need outputs x and y");
+  std::vector<double> a(first.outputs.size()), b(first.outputs.size());
+  for (std::size_t k = 0; k < system.breaks.size(); ++k) {
+    BoundaryJump j;
+    j.rho = system.breaks[k];
+    for (std::size_t i = 0; i < samples.size(); ++i) {
+      const double rho = radius(first.inputs, system.u_input, system.v_input, samples.input(i));
+      if (std::abs(rho - j.rho) > band) continue;
+      poly::evaluate(system.pieces[k], samples.input(i), a.data());
+      poly::evaluate(system.pieces[k + 1], samples.input(i), b.data());
+      j.max_jump = std::max(j.max_jump, std::hypot(a[ox] - b[ox], a[oy] - b[oy]));
+      ++j.samples;
+    }
+    jumps.push_back(j);
+  }
+  return jumps;
 }
 
 std::size_t piecewise_flops(const PiecewiseSystem& system) {
