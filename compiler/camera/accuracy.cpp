@@ -29,8 +29,9 @@ double measure_accuracy(CameraPolynomial& camera, const LensSystem& lens, int co
   std::vector<CameraSample> s;
   while (int(s.size()) < count) {
     const double u = unit(rng), v = unit(rng);
-    if (u * u + v * v <= 1.0)
-      s.push_back({g.sensor_half_x * unit(rng), g.sensor_half_y * unit(rng), u, v, g.lambda_nm, g.focus_mm});
+    if (u * u + v * v > 1.0) continue;
+    const double x = g.sensor_half_x * unit(rng), y = g.sensor_half_y * unit(rng);
+    if (circle_value(g, x, y, u, v) <= 1.0) s.push_back({x, y, u, v, g.lambda_nm, g.focus_mm}); // the domain
   }
   std::vector<CameraRay> exact(s.size()), poly(s.size());
   evaluate_exact(camera, s, exact);
@@ -51,6 +52,30 @@ double measure_accuracy(CameraPolynomial& camera, const LensSystem& lens, int co
   camera.system.accuracy.max_error = n ? worst : -1.0;
   camera.system.accuracy.rms_error = n ? std::sqrt(sum / double(n)) : -1.0;
   return worst_stop;
+}
+
+RayClassification classify_rays(const CameraPolynomial& camera, int count, unsigned seed) {
+  const CameraGeometry& g = camera.geometry;
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  std::vector<CameraSample> s;
+  while (int(s.size()) < count) {
+    const double u = unit(rng), v = unit(rng);
+    if (u * u + v * v <= 1.0)
+      s.push_back({g.sensor_half_x * unit(rng), g.sensor_half_y * unit(rng), u, v, g.lambda_nm, g.focus_mm});
+  }
+  std::vector<CameraRay> exact(s.size()), poly(s.size());
+  evaluate_exact(camera, s, exact);
+  evaluate_polynomial(camera, s, poly);
+  RayClassification c;
+  c.samples = s.size();
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    const bool has = exact[i].status == CameraStatus::Ok, says = poly[i].status == CameraStatus::Ok;
+    c.exact_rays += has;
+    c.false_rays += says && !has;
+    c.missed_rays += has && !says;
+  }
+  return c;
 }
 
 } // namespace polyc::camera

@@ -12,6 +12,7 @@
 
 #include <cmath>
 #include <numbers>
+#include <optional>
 #include <stdexcept>
 
 namespace polyc::camera {
@@ -96,12 +97,30 @@ CameraGeometry camera_geometry(const LensSystem& lens, const CameraOptions& opti
   if (!s.ok() || !(std::abs(b) > 1e-9))
     throw std::invalid_argument("the axial ray from the sensor does not reach the stop (" + optics::describe(s) + ")");
   g.direction_scale = std::min(0.9, g.stop_radius / std::abs(b));
+  g.front = options.front == FrontReference::Surface ? FrontReference::Surface : FrontReference::Vertex;
   return g;
 }
 
 CameraPolynomial build_camera(const LensSystem& lens, const CameraOptions& options) {
   CameraPolynomial cam;
   cam.geometry = camera_geometry(lens, options);
+  CameraGeometry& geometry = cam.geometry;
+  const bool automatic = options.front == FrontReference::Auto || options.domain == CameraDomain::Auto;
+  std::optional<ImageCircle> circle;
+  if (automatic || options.domain == CameraDomain::ImageCircle) circle = image_circle(geometry);
+  const bool wide = circle && circle->inside_frame; // the frame's corners have no ray: a fisheye
+  if (options.front == FrontReference::Surface || (options.front == FrontReference::Auto && wide))
+    geometry.front = FrontReference::Surface;
+  std::size_t next_output = kOutFirstAperture + geometry.aperture_surfaces.size();
+  if (geometry.surface_front()) geometry.z_output = int(next_output++);
+  if (options.domain == CameraDomain::ImageCircle || (options.domain == CameraDomain::Auto && wide)) {
+    if (options.degree < 2) throw std::invalid_argument("a camera with an image circle needs degree 2 or more");
+    if (circle->inside_frame) {
+      geometry.circle_radius = circle->radius_mm;
+      geometry.circle_slope = circle->slope;
+      geometry.circle_output = int(next_output++);
+    }
+  }
   const CameraGeometry& g = cam.geometry;
   const int N = options.degree, D = N + 1;
   const bool lambda_var = options.vary_lambda();
@@ -119,7 +138,13 @@ CameraPolynomial build_camera(const LensSystem& lens, const CameraOptions& optio
                                 : Tps(g.lambda_nm) + Tps(table);
   const Tps zoom = g.focus_input >= 0 ? g.focus_half_range * var(g.focus_input) : Tps(table);
   StopWalk<CameraGeometry, Tps> walk{g, lambda, 0.0, 0.0, 1.0, {}};
-  const optics::TraceStatus s = optics::transfer(g.path.path, ray, lambda, zoom, walk);
+  Tps hit_x, hit_y, hit_z; // the hit on the first surface (FrontReference::Surface)
+  auto observer =
+      [&](const optics::Event& e, std::size_t i, const optics::Ray<Tps>& r, const optics::InterfaceHit<Tps>* hit) {
+    walk(e, i, r, hit);
+    if (hit && e.surface == 0) hit_x = hit->surface.x, hit_y = hit->surface.y, hit_z = hit->surface.z;
+  };
+  const optics::TraceStatus s = optics::transfer(g.path.path, ray, lambda, zoom, observer);
   if (!s.ok())
     throw std::invalid_argument("the camera path cannot be expanded about the axis: the axial ray " +
                                 optics::describe(s));
@@ -131,8 +156,17 @@ CameraPolynomial build_camera(const LensSystem& lens, const CameraOptions& optio
   cam.inverse = poly::inverse(cam.forward);
   const TpsSystem& inv = cam.inverse;
 
-  std::vector<Tps> ends = {lifted(ray.x), lifted(ray.y), lifted(ray.dx), lifted(ray.dy), lifted(walk.transmittance)};
+  std::vector<Tps> ends;
+  if (g.surface_front()) {
+    // Stereographic direction: (dx, dy) / (1 − dz) with dz = −sqrt(1 − dx² − dy²) towards the scene.
+    const Tps dx = lifted(ray.dx), dy = lifted(ray.dy);
+    const Tps denominator = 1.0 + sqrt(1.0 - dx * dx - dy * dy);
+    ends = {lifted(hit_x), lifted(hit_y), dx / denominator, dy / denominator, lifted(walk.transmittance)};
+  } else {
+    ends = {lifted(ray.x), lifted(ray.y), lifted(ray.dx), lifted(ray.dy), lifted(walk.transmittance)};
+  }
   for (const Tps& a : walk.apertures) ends.push_back(lifted(a));
+  if (g.surface_front()) ends.push_back(lifted(hit_z));
   const TpsSystem composed = TpsSystem(ends).compose(inv);
 
   // weight = π T |det ∂(dx_s, dy_s)/∂(u, v)|: the projected solid angle at the sensor per unit
@@ -146,6 +180,13 @@ CameraPolynomial build_camera(const LensSystem& lens, const CameraOptions& optio
   for (std::size_t k = 0; k < 5; ++k) outs.push_back(composed[k].with_degree(N));
   outs.push_back(weight.with_degree(N));
   for (std::size_t k = 5; k < composed.size(); ++k) outs.push_back(composed[k].with_degree(N));
+  if (g.circle_radius > 0.0) {
+    // (x² + y² − slope (x u + y v)) / R² in the normalized inputs (x = half_x x̃): exact, degree 2.
+    const Tps x = g.sensor_half_x * var(0), y = g.sensor_half_y * var(1);
+    outs.push_back(
+        ((x * x + y * y - g.circle_slope * (x * var(2) + y * var(3))) * (1.0 / (g.circle_radius * g.circle_radius)))
+            .with_degree(N));
+  }
 
   std::vector<poly::Variable> inputs = {{POLYC_INPUT_X_SENSOR, 0.0, g.sensor_half_x},
                                         {POLYC_INPUT_Y_SENSOR, 0.0, g.sensor_half_y},
@@ -155,7 +196,10 @@ CameraPolynomial build_camera(const LensSystem& lens, const CameraOptions& optio
   if (g.focus_input >= 0) inputs.push_back({POLYC_INPUT_FOCUS, g.focus_mm, g.focus_half_range});
   std::vector<std::string> names = {POLYC_OUTPUT_X,  POLYC_OUTPUT_Y, POLYC_OUTPUT_DX,
                                     POLYC_OUTPUT_DY, POLYC_OUTPUT_T, POLYC_OUTPUT_WEIGHT};
+  if (g.surface_front()) names[kOutDx] = POLYC_OUTPUT_SX, names[kOutDy] = POLYC_OUTPUT_SY;
   for (int surface : g.aperture_surfaces) names.push_back(names::aperture_output(surface + 1));
+  if (g.surface_front()) names.push_back(POLYC_OUTPUT_Z);
+  if (g.circle_radius > 0.0) names.push_back(POLYC_OUTPUT_CIRCLE);
   cam.system = poly::to_poly_system(TpsSystem(outs), POLYC_PATH_CAMERA, inputs, names);
   cam.system.degree = N;
   cam.sensor_direction = poly::to_poly_system(
@@ -163,6 +207,24 @@ CameraPolynomial build_camera(const LensSystem& lens, const CameraOptions& optio
       "camera_sensor_direction", inputs, {"dx_sensor", "dy_sensor"});
   cam.sensor_direction.degree = N;
   return cam;
+}
+
+FrontReference parse_front(const std::string& t) {
+  if (t == "vertex") return FrontReference::Vertex;
+  if (t == "surface") return FrontReference::Surface;
+  if (t == "auto") return FrontReference::Auto;
+  throw std::invalid_argument("front reference '" + t + "': expected vertex, surface or auto");
+}
+
+CameraDomain parse_domain(const std::string& t) {
+  if (t == "frame") return CameraDomain::Frame;
+  if (t == "circle") return CameraDomain::ImageCircle;
+  if (t == "auto") return CameraDomain::Auto;
+  throw std::invalid_argument("camera domain '" + t + "': expected frame, circle or auto");
+}
+
+const char* to_string(FrontReference f) {
+  return f == FrontReference::Surface ? "surface" : f == FrontReference::Vertex ? "vertex" : "auto";
 }
 
 paths::LightPath image_path_to_sensor(const LensSystem& lens, int zoom, double focus_mm) {
@@ -190,13 +252,28 @@ std::string to_string(const CameraRay& r) {
   case CameraStatus::OutsideAperture: return "outside-aperture";
   case CameraStatus::NoSolution: return r.blocked.ok() ? "no-solution" : "no-solution:" + optics::to_string(r.blocked);
   case CameraStatus::BadInput: return "bad-input";
+  case CameraStatus::OutsideCircle: return "outside-image-circle";
   }
   return "unknown";
 }
 
+optics::Ray<double> CameraRay::at_vertex_plane() const {
+  if (z == 0.0) return ray;
+  // Along the line from (x, y, z) to z = 0: s = −z / dz (dz < 0 towards the scene).
+  const double dz = -std::sqrt(std::max(0.0, 1.0 - ray.dx * ray.dx - ray.dy * ray.dy));
+  const double s = -z / dz;
+  return {ray.x + s * ray.dx, ray.y + s * ray.dy, ray.dx, ray.dy, -1};
+}
+
 CameraRay ray_from_outputs(const CameraPolynomial& camera, const CameraSample& sample, const double* out) {
+  const CameraGeometry& g = camera.geometry;
   CameraRay r;
   r.ray = {out[kOutX], out[kOutY], out[kOutDx], out[kOutDy], -1};
+  if (g.surface_front()) {
+    double dz;
+    from_stereographic(out[kOutDx], out[kOutDy], r.ray.dx, r.ray.dy, dz);
+    r.z = out[g.z_output];
+  }
   r.transmittance = out[kOutT];
   r.weight = out[kOutWeight];
   const double rho2 = sample.u * sample.u + sample.v * sample.v;
@@ -204,6 +281,8 @@ CameraRay ray_from_outputs(const CameraPolynomial& camera, const CameraSample& s
     r.status = CameraStatus::BadInput;
   } else if (rho2 > 1.0) {
     r.status = CameraStatus::OutsideAperture;
+  } else if (g.circle_output >= 0 && out[g.circle_output] > 1.0) {
+    r.status = CameraStatus::OutsideCircle;
   } else {
     const auto& apertures = camera.geometry.aperture_surfaces;
     for (std::size_t k = 0; k < apertures.size(); ++k)

@@ -12,11 +12,10 @@ CameraFitReport fit_camera(CameraPolynomial& camera, const CameraFitOptions& opt
   poly::PolySystem& sys = camera.system;
   std::size_t largest = 0;
   for (std::size_t k = 0; k <= kOutWeight; ++k) largest = std::max(largest, sys.outputs[k].terms.size());
+  if (g.z_output >= 0) largest = std::max(largest, sys.outputs[std::size_t(g.z_output)].terms.size());
   const int wanted = options.samples > 0 ? options.samples : int(4 * largest + 200);
 
-  const bool lambda = g.lambda_input >= 0, focus = g.focus_input >= 0;
   std::mt19937 rng(options.seed);
-  std::uniform_real_distribution<double> unit(-1.0, 1.0);
   fit::SampleSet training;
   for (const auto& v : sys.inputs) training.input_names.push_back(v.name);
   for (const auto& o : sys.outputs) training.output_names.push_back(o.name);
@@ -24,21 +23,20 @@ CameraFitReport fit_camera(CameraPolynomial& camera, const CameraFitOptions& opt
   // Draw in batches until enough samples are solved (vignetted corners are not in the domain).
   for (int attempt = 0; attempt < 20 && int(training.size()) < wanted; ++attempt) {
     std::vector<CameraSample> s;
-    while (int(s.size()) < wanted) {
-      const double u = unit(rng), v = unit(rng);
-      if (u * u + v * v > 1.0) continue;
-      const double l = lambda ? g.lambda_nm + g.lambda_half_band * unit(rng) : g.lambda_nm;
-      const double f = focus ? g.focus_mm + g.focus_half_range * unit(rng) : g.focus_mm;
-      s.push_back({g.sensor_half_x * unit(rng), g.sensor_half_y * unit(rng), u, v, l, f});
-    }
+    while (int(s.size()) < wanted) s.push_back(draw_sample(g, rng));
     std::vector<CameraRay> exact(s.size());
     evaluate_exact(camera, s, exact);
     for (std::size_t i = 0; i < s.size() && int(training.size()) < wanted; ++i) {
       if (exact[i].status != CameraStatus::Ok) continue;
       physical_inputs(g, s[i], in.data());
       poly::evaluate(sys, in.data(), model.data()); // the aperture outputs keep the model's values
-      model[kOutX] = exact[i].ray.x, model[kOutY] = exact[i].ray.y;
-      model[kOutDx] = exact[i].ray.dx, model[kOutDy] = exact[i].ray.dy;
+      const CameraRay& e = exact[i];
+      model[kOutX] = e.ray.x, model[kOutY] = e.ray.y;
+      model[kOutDx] = e.ray.dx, model[kOutDy] = e.ray.dy;
+      if (g.surface_front()) {
+        to_stereographic(e.ray.dx, e.ray.dy, optics::direction_z(e.ray), model[kOutDx], model[kOutDy]);
+        model[std::size_t(g.z_output)] = e.z;
+      }
       model[kOutT] = exact[i].transmittance, model[kOutWeight] = exact[i].weight;
       training.append(in.data(), model.data());
     }
@@ -47,6 +45,7 @@ CameraFitReport fit_camera(CameraPolynomial& camera, const CameraFitOptions& opt
   fo.norm = options.norm;
   fo.basis = fit::BasisChoice::Pattern;
   for (std::size_t k = 0; k <= kOutWeight; ++k) fo.outputs.push_back(sys.outputs[k].name);
+  if (g.z_output >= 0) fo.outputs.push_back(sys.outputs[std::size_t(g.z_output)].name);
   fo.threads = 2;
   fit::FitResult r = fit::fit_system(sys, training, fo);
   const poly::Accuracy kept = sys.accuracy;

@@ -4,6 +4,7 @@
 #include "compiler/camera/exact_inverse.h"
 
 #include "compiler/camera/stop_newton.h"
+#include "compiler/optics/ray.h"
 #include "compiler/paths/walk.h"
 
 #include <cmath>
@@ -54,6 +55,15 @@ CameraRay exact_inverse(const CameraGeometry& g, const CameraSample& s, const do
     return out;
   }
   out.ray = st.ray;
+  if (g.surface_front()) {
+    // The walk leaves the ray at the first vertex plane with the light at its hit, t_origin
+    // along it (optics::apply_interface): the hit on the first surface.
+    const double t = st.ray.t_origin, dz = optics::direction_z(st.ray);
+    out.ray.x = st.ray.x + t * st.ray.dx;
+    out.ray.y = st.ray.y + t * st.ray.dy;
+    out.z = t * dz;
+  }
+  out.ray.t_origin = -INFINITY;
   out.transmittance = st.transmittance;
   const double det = m.jacobian[0][0] * m.jacobian[1][1] - m.jacobian[0][1] * m.jacobian[1][0];
   out.weight = std::numbers::pi * st.transmittance * g.stop_radius * g.stop_radius / std::abs(det);
@@ -64,6 +74,62 @@ CameraRay exact_inverse(const CameraGeometry& g, const CameraSample& s, const do
     out.weight = 0.0;
   }
   return out;
+}
+
+namespace {
+
+// The chief-ray-like sample (r, 0) on the sensor through (u, 0) on the stop, exactly, started from
+// `direction` (the continuation's last solution), which it updates when solved.
+bool solves(const CameraGeometry& g, double r, double u, double direction[2]) {
+  const StopSolve solve = solve_stop_direction(g.path.path, g.stop_event, r, 0.0, -1, u * g.stop_radius, 0.0,
+                                               g.lambda_nm, 0.0, direction, {});
+  if (!solve.converged) return false;
+  const CameraRay ray = exact_inverse(g, {r, 0.0, u, 0.0, g.lambda_nm, g.focus_mm}, solve.direction);
+  if (ray.status != CameraStatus::Ok) return false;
+  direction[0] = solve.direction[0], direction[1] = solve.direction[1];
+  return true;
+}
+
+// The largest sensor radius along +x with a ray through (u, 0): continuation outwards in steps of
+// 1/64 of the half diagonal, then bisection to 1e-6 of it between the last solved radius and the
+// first that is not.
+double edge_radius(const CameraGeometry& g, double u) {
+  const double outer = g.half_diagonal();
+  double direction[2] = {0.0, 0.0};
+  double inside = 0.0;
+  if (!solves(g, 0.0, u, direction)) return 0.0;
+  const int steps = 64;
+  for (int k = 1; k <= steps; ++k) {
+    const double r = outer * k / steps;
+    double d[2] = {direction[0], direction[1]};
+    if (!solves(g, r, u, d)) {
+      double outside = r;
+      while (outside - inside > 1e-6 * outer) {
+        const double mid = 0.5 * (inside + outside);
+        double m[2] = {direction[0], direction[1]};
+        if (solves(g, mid, u, m)) inside = mid, direction[0] = m[0], direction[1] = m[1];
+        else outside = mid;
+      }
+      return inside;
+    }
+    inside = r, direction[0] = d[0], direction[1] = d[1];
+  }
+  return outer;
+}
+
+} // namespace
+
+ImageCircle image_circle(const CameraGeometry& g) {
+  ImageCircle c;
+  c.radius_mm = edge_radius(g, 0.0);
+  c.inside_frame = c.radius_mm < g.half_diagonal() * (1.0 - 1e-9);
+  if (c.inside_frame && c.radius_mm > 0.0) {
+    // The edge's radius R(u') ≈ R + k u' in the radial aperture coordinate u'; near r ≈ R,
+    // r ≤ R + k u'  ⇔  r² − 2k (r u') ≤ R², and r u' = x u + y v.
+    const double k = (edge_radius(g, 0.8) - edge_radius(g, -0.8)) / 1.6;
+    c.slope = 2.0 * k;
+  }
+  return c;
 }
 
 void evaluate_exact(const CameraPolynomial& camera, std::span<const CameraSample> samples, std::span<CameraRay> rays,

@@ -62,7 +62,7 @@ struct StatusColumns {
 Camera* make_camera(const Lens& lens, int degree, std::optional<std::string> fit, const std::string& precision,
                     double focus_shift, std::optional<double> focus_range, double lambda_nm,
                     std::optional<std::pair<double, double>> band, std::optional<std::string> zoom, bool exact,
-                    int fit_samples) {
+                    int fit_samples, const std::string& front, const std::string& domain) {
   if (precision != "float" && precision != "double")
     throw nb::value_error(("precision '" + precision + "': expected 'float' or 'double'").c_str());
   if (exact && precision != "double")
@@ -87,6 +87,8 @@ Camera* make_camera(const Lens& lens, int degree, std::optional<std::string> fit
   o.focus_mm = focus_shift;
   o.focus_range_mm = focus_range.value_or(0.0);
   try {
+    o.front = camera::parse_front(front);
+    o.domain = camera::parse_domain(domain);
     o.zoom = zoom ? driver::zoom_position(lens.lens(), *zoom) : 0;
   } catch (const std::invalid_argument& e) {
     throw nb::value_error(e.what());
@@ -131,26 +133,19 @@ template <class T> nb::dict sample_polynomial(const Camera& c, const std::vector
     nb::gil_scoped_release release;
     jit.module().eval_parallel(path, reinterpret_cast<const void* const*>(in.data()),
                                reinterpret_cast<void* const*>(op.data()), n, unsigned(std::max(threads, 0)));
-    const auto& apertures = c.geometry().aperture_surfaces;
+    // Each row through ray_from_outputs: statuses (aperture, vignetting, image circle) and, for a
+    // surface front, the hit and stereographic direction turned into the vertex-plane ray.
+    std::vector<double> row(out.size());
     for (std::size_t i = 0; i < n; ++i) {
-      camera::CameraRay r;
-      const double u = in[2][i], v = in[3][i], rho2 = u * u + v * v;
-      if (!std::isfinite(rho2) || !std::isfinite(double(in[0][i])) || !std::isfinite(double(in[1][i]))) {
-        r.status = camera::CameraStatus::BadInput;
-      } else if (rho2 > 1.0) {
-        r.status = camera::CameraStatus::OutsideAperture;
-      } else {
-        for (std::size_t k = 0; k < apertures.size(); ++k)
-          if (out[camera::kOutFirstAperture + k][i] > T(1)) {
-            r.status = camera::CameraStatus::Vignetted;
-            r.blocked = {optics::RayStatus::Vignetted, apertures[k], -1};
-            break;
-          }
-      }
-      if (r.status != camera::CameraStatus::Ok) out[camera::kOutWeight][i] = T(0);
-      // Towards the scene → into the lens (CameraRay::incoming).
-      out[camera::kOutDx][i] = -out[camera::kOutDx][i];
-      out[camera::kOutDy][i] = -out[camera::kOutDy][i];
+      for (std::size_t k = 0; k < out.size(); ++k) row[k] = double(out[k][i]);
+      camera::CameraSample sample;
+      sample.x_sensor = double(in[0][i]), sample.y_sensor = double(in[1][i]);
+      sample.u = double(in[2][i]), sample.v = double(in[3][i]);
+      const camera::CameraRay r = camera::ray_from_outputs(c.poly, sample, row.data());
+      const optics::Ray<double> incoming = r.incoming(); // towards the scene → into the lens
+      out[camera::kOutX][i] = T(incoming.x), out[camera::kOutY][i] = T(incoming.y);
+      out[camera::kOutDx][i] = T(incoming.dx), out[camera::kOutDy][i] = T(incoming.dy);
+      out[camera::kOutWeight][i] = T(r.weight);
       s.set(i, r);
     }
   }
@@ -274,16 +269,21 @@ nb::dict camera_system(const Camera& c) {
   sensor["height"] = 2 * g.sensor_half_y;
   d["sensor"] = sensor;
   std::vector<std::string> apertures;
-  for (std::size_t k = camera::kOutFirstAperture; k < c.poly.system.outputs.size(); ++k)
-    apertures.push_back(c.poly.system.outputs[k].name);
+  for (std::size_t k = 0; k < g.aperture_surfaces.size(); ++k)
+    apertures.push_back(c.poly.system.outputs[camera::kOutFirstAperture + k].name);
   d["aperture_outputs"] = apertures;
+  // Surface front: x, y, z at the hit on the first surface, sx, sy stereographic; the circle
+  // output (> 1: no ray) when the camera has an image circle.
+  d["front"] = g.surface_front() ? "surface" : "vertex";
+  d["image_circle_radius"] = g.circle_radius > 0.0 ? nb::cast(g.circle_radius) : nb::none();
+  d["image_circle_slope"] = g.circle_slope;
   d["lambda_nm"] = g.lambda_nm;
   d["focus_shift"] = g.focus_mm;
   return d;
 }
 
 std::string status_text(int status, int surface, int reason) {
-  if (status < 0 || status > int(camera::CameraStatus::BadInput))
+  if (status < 0 || status > int(camera::CameraStatus::OutsideCircle))
     throw nb::value_error(("unknown camera status code " + std::to_string(status)).c_str());
   if (reason < 0 || reason > int(optics::RayStatus::Backwards))
     throw nb::value_error(("unknown ray status code " + std::to_string(reason)).c_str());
@@ -358,8 +358,8 @@ void bind_camera(nb::module_& m) {
                ">";
       });
   m.def("_camera", &make_camera, "lens"_a, "degree"_a, "fit"_a.none(), "precision"_a, "focus_shift"_a,
-        "focus_range"_a.none(), "lambda_nm"_a, "band"_a.none(), "zoom"_a.none(), "exact"_a, "fit_samples"_a,
-        nb::rv_policy::take_ownership);
+        "focus_range"_a.none(), "lambda_nm"_a, "band"_a.none(), "zoom"_a.none(), "exact"_a, "fit_samples"_a, "front"_a,
+        "domain"_a, nb::rv_policy::take_ownership);
   m.def("_camera_status_text", &status_text, "status"_a, "surface"_a, "reason"_a);
 }
 

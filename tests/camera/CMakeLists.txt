@@ -12,3 +12,7 @@ target_compile_definitions(caustic_test PRIVATE POLYC_LENS_DIR="${PROJECT_SOURCE
 # noise floor of two seeds, the scene plane, targets, RGB spectra, pictures.
 polyc_add_test(lens_image_test SOURCES lens_image_test.cpp LIBS polyc_lens_image polyc_frontend)
 target_compile_definitions(lens_image_test PRIVATE POLYC_LENS_DIR="${PROJECT_SOURCE_DIR}/lenses")
+
+# The fisheye camera: the ray at the first surface, the image circle, the fit against the exact inverse.
+polyc_add_test(camera_wide_test SOURCES camera_wide_test.cpp LIBS polyc_camera polyc_frontend)
+target_compile_definitions(camera_wide_test PRIVATE POLYC_LENS_DIR="${PROJECT_SOURCE_DIR}/lenses")

@@ -134,7 +134,8 @@ flare::Image render(const camera::CameraPolynomial& cam, const camera::JitCamera
       const camera::CameraRay& r = rays[i];
       if (r.status != camera::CameraStatus::Ok || !(r.weight > 0) || !std::isfinite(r.weight)) continue;
       ++st.passed;
-      const auto hit = intersect(scene.plane, r.ray.x, r.ray.y, r.ray.dx, r.ray.dy);
+      const optics::Ray<double> front = r.at_vertex_plane(); // the same line from the first vertex plane
+      const auto hit = intersect(scene.plane, front.x, front.y, front.dx, front.dy);
       if (!hit || (!hit->on_picture() && !unbounded)) continue;
       ++st.on_scene;
       const double radiance = scene.content.radiance(*hit, shades[i].nm, aspect);

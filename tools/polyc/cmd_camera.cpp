@@ -19,7 +19,7 @@ namespace {
 using namespace polyc;
 
 struct CameraCommandOptions {
-  std::string lens, format, rays, output = "-", zoom, fit;
+  std::string lens, format, rays, output = "-", zoom, fit, front = "auto", domain = "auto";
   int degree = 7;
   double lambda_nm = 587.56, focus_shift_mm = 0.0;
   bool exact = false;
@@ -54,15 +54,27 @@ POLYC_COMMAND("camera", "Camera rays: sensor point and aperture point to the ray
                  "refit the polynomial over the whole sensor x aperture to the exact inverse: minimax (the "
                  "maximum error) | lsq (least squares); docs/camera.md")
       ->check(CLI::IsMember({"minimax", "lsq"}));
+  sub.add_option("--front", o->front,
+                 "where the polynomial gives the ray: vertex (the first vertex plane, unit direction) | surface "
+                 "(its hit on the first surface, stereographic direction: finite for a fisheye) | auto (surface "
+                 "when the image circle is smaller than the frame); the CSV is the vertex-plane ray either way")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"vertex", "surface", "auto"}));
+  sub.add_option("--domain", o->domain,
+                 "the polynomial's domain: frame (the whole sensor) | circle (inside the lens's image circle; "
+                 "outside, status outside-image-circle) | auto (circle when it is smaller than the frame)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"frame", "circle", "auto"}));
   sub.add_flag("--exact", o->exact,
                "solve each sample exactly (safeguarded Newton on the exact tracer, to 1e-10 mm at the "
                "stop, started from the polynomial)");
-  sub.footer("Output: the ray at the first vertex plane travelling into the lens; weight: sensor "
-             "irradiance per scene radiance contributed by the sample when sensor and aperture points "
-             "are sampled uniformly (its mean over the aperture disk is E/L, sr; 0 unless ok). Status: "
-             "ok | vignetted:K (a clear semi-aperture of surface K blocks it) | outside-aperture "
-             "(u^2+v^2 > 1) | no-solution[:REASON] (--exact: no ray from that sensor point reaches that "
-             "stop point; REASON as polyc trace's status) | bad-input. docs/camera.md.");
+  sub.footer(
+      "Output: the ray at the first vertex plane travelling into the lens; weight: sensor "
+      "irradiance per scene radiance contributed by the sample when sensor and aperture points "
+      "are sampled uniformly (its mean over the aperture disk is E/L, sr; 0 unless ok). Status: "
+      "ok | vignetted:K (a clear semi-aperture of surface K blocks it) | outside-aperture "
+      "(u^2+v^2 > 1) | outside-image-circle (the polynomial's domain ends there) | no-solution[:REASON] (--exact: no ray from that sensor point reaches that "
+      "stop point; REASON as polyc trace's status) | bad-input. docs/camera.md.");
   return [o]() -> int {
     const auto file = cli::load_lens_file(o->lens, o->format, nullptr, o->load);
     if (!file) return cli::kError;
@@ -77,6 +89,8 @@ POLYC_COMMAND("camera", "Camera rays: sensor point and aperture point to the ray
     co.degree = o->degree;
     co.lambda_nm = o->lambda_nm;
     co.focus_mm = o->focus_shift_mm;
+    co.front = camera::parse_front(o->front);
+    co.domain = camera::parse_domain(o->domain);
     try {
       co.zoom = o->zoom.empty() ? 0 : driver::zoom_position(file->lens, o->zoom);
     } catch (const std::invalid_argument& e) {

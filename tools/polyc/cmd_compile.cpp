@@ -35,6 +35,7 @@ struct CompileArgs {
   unsigned width = 0, threads = 2, max_ops = 2500;
   double union_slack = 0.25, max_error_domain = 1.0, camera_focus_shift = 0.0, camera_focus_range = 0.0;
   bool header = false, quiet = false, fast_isel = false, camera = false;
+  std::string camera_front = "auto", camera_domain = "auto";
   cli::FitCliOptions fit;
   cli::MeasureCliOptions measure;
   CLI::Option_group* measure_group = nullptr;
@@ -121,6 +122,16 @@ void add_compile_options(CLI::App& sub, CompileArgs& a) {
                  "make the sensor shift an input of the camera path ('focus', mm) over --camera-focus-shift +- "
                  "this, so a renderer refocuses without recompiling")
       ->check(CLI::NonNegativeNumber);
+  sub.add_option("--camera-front", a.camera_front,
+                 "the camera path's ray: vertex (at the first vertex plane) | surface (at its hit on the first "
+                 "surface, outputs x, y, sx, sy (stereographic), z) | auto (surface for a lens whose image circle "
+                 "is smaller than the frame); docs/abi.md")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"vertex", "surface", "auto"}));
+  sub.add_option("--camera-domain", a.camera_domain,
+                 "the camera path's domain: frame | circle (the image circle, output 'circle' > 1: no ray) | auto")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"frame", "circle", "auto"}));
   cli::add_fit_options(sub, a.fit);
   a.measure_group = cli::add_measure_options(sub, a.measure);
 }
@@ -163,6 +174,8 @@ std::optional<std::vector<poly::PolySystem>> front_end(CompileArgs& a, driver::I
     co.degree = a.degree > 0 ? std::min(a.degree, 13) : 7;
     co.focus_mm = a.camera_focus_shift;
     co.focus_range_mm = a.camera_focus_range;
+    co.front = camera::parse_front(a.camera_front);
+    co.domain = camera::parse_domain(a.camera_domain);
     camera::CameraPolynomial cam = camera::build_camera(file->lens, co);
     if (a.fit.norm == "lsq" || a.fit.norm == "minimax") {
       camera::CameraFitOptions fo;

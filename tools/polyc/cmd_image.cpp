@@ -28,7 +28,7 @@ using namespace polyc;
 
 struct ImageCommandOptions {
   std::string lens, format, scene = "checkerboard", output, png, zoom, fit, light = "table:400=1,700=1";
-  std::string distance = "2m", scene_width, sensor, compare, crop;
+  std::string distance = "2m", scene_width, sensor, compare, crop, front = "auto", domain = "auto";
   int degree = 7, width = 480, height = 0, samples = 16, threads = 0, blades = -1, bin = 8;
   double tilt_deg = 0, focus_shift_mm = 0, stop_scale = 0, f_number = 0, blade_rotation_deg = 0, exposure_ev = 0;
   std::uint64_t seed = 1;
@@ -74,7 +74,8 @@ double frame_width_at(const camera::CameraPolynomial& cam, const LensSystem& len
     lens_image::PlaneGeometry plane;
     plane.distance_mm = distance;
     plane.width_mm = plane.height_mm = 1.0;
-    if (const auto hit = lens_image::intersect(plane, r.ray.x, r.ray.y, r.ray.dx, r.ray.dy)) {
+    const optics::Ray<double> front = r.at_vertex_plane();
+    if (const auto hit = lens_image::intersect(plane, front.x, front.y, front.dx, front.dy)) {
       *exact = true;
       return 2 * std::abs(0.5 - hit->s);
     }
@@ -132,6 +133,14 @@ POLYC_COMMAND("image", "Render what the sensor records of a planar scene (a pict
   sub.add_option("--fit", o->fit,
                  "refit the camera over the whole sensor x aperture (x wavelength) to the exact inverse: minimax | lsq")
       ->check(CLI::IsMember({"minimax", "lsq"}));
+  sub.add_option("--front", o->front,
+                 "the camera polynomial's ray: vertex | surface (at the first surface, for a fisheye) | auto "
+                 "(polyc camera --front)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"vertex", "surface", "auto"}));
+  sub.add_option("--domain", o->domain, "the camera polynomial's domain: frame | circle | auto (polyc camera --domain)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"frame", "circle", "auto"}));
   sub.add_flag("--reference", o->reference,
                "trace every sample with the exact inverse (Newton on the exact tracer) instead of the polynomial");
   sub.add_option("--light", o->light,
@@ -175,6 +184,8 @@ POLYC_COMMAND("image", "Render what the sensor records of a planar scene (a pict
     camera::CameraOptions co;
     co.degree = o->degree;
     co.focus_mm = o->focus_shift_mm;
+    co.front = camera::parse_front(o->front);
+    co.domain = camera::parse_domain(o->domain);
     double distance = 0, scene_width = 0;
     flare::Spectrum light;
     try {

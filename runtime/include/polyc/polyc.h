@@ -43,7 +43,11 @@ extern "C" {
 #define POLYC_INPUT_FOCUS \
   "focus" /* camera path: sensor shift from the lens's sensor plane, mm (> 0: away from the lens) */
 #define POLYC_OUTPUT_WEIGHT \
-  "weight" /* camera path: T x projected solid angle per unit aperture area (sr), see abi.md */
+  "weight"                   /* camera path: T x projected solid angle per unit aperture area (sr), see abi.md */
+#define POLYC_OUTPUT_SX "sx" /* camera path, surface front: stereographic direction (dx, dy) / (1 - dz) */
+#define POLYC_OUTPUT_SY "sy"
+#define POLYC_OUTPUT_Z "z"           /* camera path, surface front: the hit's sag on the first surface, mm */
+#define POLYC_OUTPUT_CIRCLE "circle" /* camera path with an image circle: > 1, no ray from this sensor point */
 #define POLYC_APERTURE_OUTPUT_FORMAT "aperture%d" /* camera path: (x^2+y^2)/r^2 at the hit of surface K (1-based) */
 #define POLYC_GHOST_PATH_FORMAT "ghost_%d_%d"     /* reflects at surface J, then at I < J (1-based) */
 
