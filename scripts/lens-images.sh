@@ -22,7 +22,10 @@ run image-dgauss-corner $L/double-gauss.lens --focus 2m --scene checkerboard:48 
 run image-dgauss-bokeh $L/double-gauss.lens --focus 1m --distance 6m --scene points:6x4:0.004 --blades 6 --width 240 --spp 1024 --auto-exposure
 # The anamorphic's oval bokeh (round iris): the tessar behind a cylindrical converter.
 run image-anamorphic-bokeh $L/tessar-anamorphic.lens --focus 1m --distance 6m --scene points:6x4:0.006 --width 240 --spp 400 --auto-exposure
-# The fisheye by the exact inverse (its polynomial does not cover the frame): a 13 mm window
+# The fisheye by its polynomial: the ray at the front surface, the image circle as the domain
+# (auto), degree 7 least squares; the whole frame.
+run image-fisheye-ii-polynomial $L/fisheye-ii.lens --fit lsq --distance 1m --scene-width 8m --scene checkerboard:32 --width 288 --spp 16
+# The fisheye by the exact inverse: a 13 mm window
 # around its image circle, a checkerboard 8 m wide 1 m away (barrel distortion).
 run image-fisheye-reference $L/fisheye.lens --reference --distance 1m --scene-width 8m --scene checkerboard:32 --crop 0,0,13 --width 96 --height 96 --spp 9
 # Focus breathing (unit focusing: the sensor moves) at the long end of the Canon 70-200: a Siemens

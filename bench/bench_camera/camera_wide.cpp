@@ -1,13 +1,14 @@
 // The camera polynomial on wide-angle and fisheye lenses: one row per (lens, degree, front
 // reference, image circle, fit) — the domain's exact-ok fraction, the no-ray answer against the
 // exact inverse over the whole frame, the landing error over the domain, FLOPs per ray.
-// Usage: bench_camera_wide LENS DEGREE vertex|surface|auto frame|circle|auto taylor|lsq|minimax [SAMPLES]
+// Usage: bench_camera_wide LENS DEGREE vertex|surface|auto frame|circle|auto taylor|lsq|minimax
+// [SAMPLES [APERTURE_DEGREE]]
 // (docs/camera.md, "Wide-angle and fisheye lenses").
 #include "compiler/camera/camera_fit.h"
 #include "compiler/camera/exact_inverse.h"
 #include "compiler/fit/cost.h"
-#include "compiler/paths/light_paths.h"
 #include "compiler/optics/trace.h"
+#include "compiler/paths/light_paths.h"
 #include "frontend/load.h"
 
 #include <chrono>
@@ -21,8 +22,9 @@ using namespace polyc::camera;
 
 int main(int argc, char** argv) {
   if (argc < 6) {
-    std::fprintf(stderr, "usage: bench_camera_wide LENS DEGREE vertex|surface|auto frame|circle|auto taylor|lsq|minimax "
-                         "[SAMPLES]\n");
+    std::fprintf(stderr,
+                 "usage: bench_camera_wide LENS DEGREE vertex|surface|auto frame|circle|auto taylor|lsq|minimax "
+                 "[SAMPLES [APERTURE_DEGREE]]\n");
     return 2;
   }
   const LensSystem lens = frontend::load_lens(argv[1]).lens;
@@ -32,6 +34,7 @@ int main(int argc, char** argv) {
   o.domain = parse_domain(argv[4]);
   const std::string fit = argv[5];
   const int n = argc > 6 ? std::atoi(argv[6]) : 20000;
+  o.aperture_degree = argc > 7 ? std::atoi(argv[7]) : 0;
   const auto t0 = std::chrono::steady_clock::now();
   CameraPolynomial cam = build_camera(lens, o);
   const CameraGeometry& g = cam.geometry;
@@ -54,36 +57,40 @@ int main(int argc, char** argv) {
     evaluate_polynomial(cam, s, poly);
     const paths::LightPath image = image_path_to_sensor(lens, g.zoom, g.focus_mm);
     int misses = 0;
-    double worst = 0;
-    std::size_t at = 0;
+    double worst = 0, sum = 0;
+    std::size_t at = 0, hits = 0;
     for (std::size_t i = 0; i < s.size(); ++i) {
       if (exact[i].status != CameraStatus::Ok) continue;
       const double e = landing_error(image, g, s[i], poly[i]).sensor_mm;
       if (e >= 1e3) {
         ++misses;
         if (misses <= 3)
-          std::printf("  miss (%s): r %.3f u %.3f v %.3f poly status %s x %.4f y %.4f z %.4f dx %.5f dy %.5f exact x %.4f "
-                      "y %.4f z %.4f dx %.5f dy %.5f\n",
-                      optics::to_string(optics::trace(image.path, poly[i].incoming(), g.lambda_nm).status).c_str(),
-                      std::hypot(s[i].x_sensor, s[i].y_sensor), s[i].u, s[i].v, to_string(poly[i]).c_str(),
-                      poly[i].ray.x, poly[i].ray.y, poly[i].z, poly[i].ray.dx, poly[i].ray.dy, exact[i].ray.x,
-                      exact[i].ray.y, exact[i].z, exact[i].ray.dx, exact[i].ray.dy);
-      } else if (e > worst) {
-        worst = e, at = i;
+          std::printf(
+              "  miss (%s): r %.3f u %.3f v %.3f poly status %s x %.4f y %.4f z %.4f dx %.5f dy %.5f exact x %.4f "
+              "y %.4f z %.4f dx %.5f dy %.5f\n",
+              optics::to_string(optics::trace(image.path, poly[i].incoming(), g.lambda_nm).status).c_str(),
+              std::hypot(s[i].x_sensor, s[i].y_sensor), s[i].u, s[i].v, to_string(poly[i]).c_str(), poly[i].ray.x,
+              poly[i].ray.y, poly[i].z, poly[i].ray.dx, poly[i].ray.dy, exact[i].ray.x, exact[i].ray.y, exact[i].z,
+              exact[i].ray.dx, exact[i].ray.dy);
+      } else {
+        sum += e * e, ++hits;
+        if (e > worst) worst = e, at = i;
       }
     }
     if (!s.empty())
-      std::printf("  misses %d; worst hit %.2f um at r %.3f (u %.2f v %.2f)\n", misses, 1e3 * worst,
-                  std::hypot(s[at].x_sensor, s[at].y_sensor), s[at].u, s[at].v);
+      std::printf("  misses %d; over the rest: landing max %.2f um at r %.3f (u %.2f v %.2f), rms %.2f um\n", misses,
+                  1e3 * worst, std::hypot(s[at].x_sensor, s[at].y_sensor), s[at].u, s[at].v,
+                  1e3 * std::sqrt(sum / double(std::max<std::size_t>(1, hits))));
   }
   const RayClassification c = classify_rays(cam, n, 3);
   const double build_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  std::printf("%s degree %d %s %s %s: circle R %.3f mm slope %.4f mm; domain rays %llu; landing max %.2f um "
-              "rms %.2f um; stop max %.4f %%r; frame %zu samples, exact rays %zu, false rays %zu (%.3f %%), "
-              "missed rays %zu (%.3f %%); %zu FLOPs/ray; fit %.0f s, total %.0f s\n",
-              argv[1], o.degree, argv[3], argv[4], fit.c_str(), g.circle_radius, g.circle_slope,
-              (unsigned long long)cam.system.accuracy.rays, 1e3 * cam.system.accuracy.max_error,
-              1e3 * cam.system.accuracy.rms_error, 100 * stop, c.samples, c.exact_rays, c.false_rays,
-              100.0 * double(c.false_rays) / double(c.samples), c.missed_rays,
-              100.0 * double(c.missed_rays) / double(c.samples), fit::cost_of(cam.system).flops, fit_s, build_s);
+  std::printf(
+      "%s degree %d (apertures %d) %s %s %s: circle R %.3f mm slope %.4f mm; domain rays %llu; landing max %.2f um "
+      "rms %.2f um; stop max %.4f %%r; frame %zu samples, exact rays %zu, false rays %zu (%.3f %%), "
+      "missed rays %zu (%.3f %%); %zu FLOPs/ray; fit %.0f s, total %.0f s\n",
+      argv[1], o.degree, o.aperture_degree, argv[3], argv[4], fit.c_str(), g.circle_radius, g.circle_slope,
+      (unsigned long long)cam.system.accuracy.rays, 1e3 * cam.system.accuracy.max_error,
+      1e3 * cam.system.accuracy.rms_error, 100 * stop, c.samples, c.exact_rays, c.false_rays,
+      100.0 * double(c.false_rays) / double(c.samples), c.missed_rays,
+      100.0 * double(c.missed_rays) / double(c.samples), fit::cost_of(cam.system).flops, fit_s, build_s);
 }

@@ -179,7 +179,9 @@ CameraPolynomial build_camera(const LensSystem& lens, const CameraOptions& optio
   std::vector<Tps> outs;
   for (std::size_t k = 0; k < 5; ++k) outs.push_back(composed[k].with_degree(N));
   outs.push_back(weight.with_degree(N));
-  for (std::size_t k = 5; k < composed.size(); ++k) outs.push_back(composed[k].with_degree(N));
+  const int aperture_degree = options.aperture_degree > 0 ? std::min(N, options.aperture_degree) : N;
+  for (std::size_t k = 5; k < 5 + walk.apertures.size(); ++k) outs.push_back(composed[k].with_degree(aperture_degree));
+  for (std::size_t k = 5 + walk.apertures.size(); k < composed.size(); ++k) outs.push_back(composed[k].with_degree(N));
   if (g.circle_radius > 0.0) {
     // (x² + y² − slope (x u + y v)) / R² in the normalized inputs (x = half_x x̃): exact, degree 2.
     const Tps x = g.sensor_half_x * var(0), y = g.sensor_half_y * var(1);

@@ -38,6 +38,7 @@ struct CameraOptions {
   double lambda_min_nm = 0.0, lambda_max_nm = 0; // max > min: lambda is an input over the band
   int zoom = 0;                                  // zoom position (index)
   bool apertures = true;                         // aperture outputs: vignetting by every clear semi-aperture
+  int aperture_degree = 0; // their degree (0: the camera's): a vignetting test needs fewer terms than the ray
   // Focus: the sensor moved by focus_mm along the axis from the lens's sensor plane (> 0: away
   // from the lens); focus_range_mm > 0 makes it an input over focus_mm ± focus_range_mm.
   double focus_mm = 0.0, focus_range_mm = 0.0;

@@ -198,7 +198,7 @@ def _camera_sample(self, x_sensor, y_sensor, u, v, lambda_nm=None, *, focus_shif
 
 def _camera_status_text(self, rays):
     """The command line's status texts of sample()'s result (ok, vignetted:K, outside-aperture,
-    no-solution[:REASON], bad-input): a NumPy array of str of the rays' shape."""
+    no-solution[:REASON], bad-input, outside-image-circle): a NumPy array of str of the rays' shape."""
     status, surface, reason = (_np.asarray(rays[k]) for k in ("status", "status_surface", "status_reason"))
     text = [_polyc._camera_status_text(int(s), int(k), int(r))
             for s, k, r in zip(status.ravel(), surface.ravel(), reason.ravel())]

@@ -203,7 +203,8 @@ def _sensor_class():
                                  f"(f/{lens_f_number:.3g}): give f_number >= {lens_f_number:.3g}")
             # Stopping down scales the stop disk (the f-number goes as 1 / the pupil's radius).
             self.aperture_scale = lens_f_number / self.f_number
-            kwargs = dict(degree=self.degree)
+            # The kernel below reads the vertex-plane outputs (x, y, dx, dy): no surface front here.
+            kwargs = dict(degree=self.degree, front="vertex", domain="frame")
             if self.dispersion:
                 kwargs["band"] = (360.0, 830.0)  # Mitsuba's spectral range
             else:

@@ -116,7 +116,7 @@ TEST_CASE("fisheye: the exact ray at the first surface traces back onto its sens
     CHECK(e.stop_fraction < 1e-8);
     steepest = std::max(steepest, std::acos(-optics::direction_z(r.ray)));
   }
-  CHECK(ok > 45); // half the disk × circle samples are vignetted by a clear semi-aperture
+  CHECK(ok > 45);        // half the disk × circle samples are vignetted by a clear semi-aperture
   CHECK(steepest > 1.2); // the samples reach ~70° and more off axis at the front
 }
 
@@ -141,8 +141,8 @@ TEST_CASE("fisheye: the fitted surface-front polynomial against the exact invers
     ++n;
     CHECK(std::abs(jit_rays[i].ray.dx - poly[i].ray.dx) < 1e-9);
     CHECK(std::abs(jit_rays[i].z - poly[i].z) < 1e-9);
-    worst_direction = std::max(worst_direction, std::hypot(poly[i].ray.dx - exact[i].ray.dx,
-                                                           poly[i].ray.dy - exact[i].ray.dy));
+    worst_direction = std::max(worst_direction,
+                               std::hypot(poly[i].ray.dx - exact[i].ray.dx, poly[i].ray.dy - exact[i].ray.dy));
     const double e = landing_error(image, g, s[i], poly[i]).sensor_mm;
     if (e >= 1e3) {
       ++misses; // the ray crosses the edge where a thin element's two surfaces meet (docs/camera.md)

@@ -217,3 +217,26 @@ def test_system_in_numpy_reproduces_sample(tessar, mixed_samples, precision, tol
     again = evaluator(xs, ys, u, v)
     for k in s["outputs"]:
         np.testing.assert_allclose(again[k], out[k], rtol=1e-12, atol=1e-12, err_msg=k)
+
+
+def test_fisheye_camera_surface_front_and_image_circle():
+    # front="auto" takes the surface front and the image circle for the fisheye (docs/camera.md):
+    # sample() still returns the vertex-plane ray into the lens, which polyc.trace lands on its
+    # sensor point; the frame's corner has no ray.
+    lens = polyc.load_lens(str(LENSES / "fisheye-ii.lens"))
+    cam = polyc.camera(lens, degree=7, fit="lsq", precision="double")
+    s = cam.system()
+    assert s["front"] == "surface" and s["image_circle_radius"] > 10
+    assert "sx" in s["outputs"] and "z" in s["outputs"] and "circle" in s["outputs"]
+    xs, ys, u, v = samples(300, seed=13, width=2 * 13.0, height=2 * 12.0)
+    exact = polyc.camera(lens, exact=True, front="surface", domain="circle").sample(xs, ys, u, v)
+    rays = cam.sample(xs, ys, u, v)
+    ok = (exact["status"] == 0) & (rays["status"] == 0)
+    assert ok.sum() > 80
+    t = polyc.trace(lens, rays["x"][ok], rays["y"][ok], rays["dx"][ok], rays["dy"][ok], lambda_nm=cam.lambda_nm)
+    hit = t["status"] == 0
+    assert hit.mean() > 0.97  # the rest cross the edge of a thin element (docs/camera.md)
+    err = np.hypot(t["x"][hit] - xs[ok][hit], t["y"][hit] - ys[ok][hit])
+    assert err.max() < 0.09 and np.sqrt(np.mean(err ** 2)) < 0.02
+    corner = cam.sample(17.0, 11.0, 0.0, 0.0)
+    assert str(cam.status_text(corner)[()]) == "outside-image-circle"
