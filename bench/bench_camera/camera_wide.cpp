@@ -2,7 +2,7 @@
 // reference, image circle, fit) — the domain's exact-ok fraction, the no-ray answer against the
 // exact inverse over the whole frame, the landing error over the domain, FLOPs per ray.
 // Usage: bench_camera_wide LENS DEGREE vertex|surface|auto frame|circle|auto taylor|lsq|minimax
-// [SAMPLES [APERTURE_DEGREE]]
+// [SAMPLES [APERTURE_DEGREE [fit-apertures]]]
 // (docs/camera.md, "Wide-angle and fisheye lenses").
 #include "compiler/camera/camera_fit.h"
 #include "compiler/camera/exact_inverse.h"
@@ -24,7 +24,7 @@ int main(int argc, char** argv) {
   if (argc < 6) {
     std::fprintf(stderr,
                  "usage: bench_camera_wide LENS DEGREE vertex|surface|auto frame|circle|auto taylor|lsq|minimax "
-                 "[SAMPLES [APERTURE_DEGREE]]\n");
+                 "[SAMPLES [APERTURE_DEGREE [fit-apertures]]]\n");
     return 2;
   }
   const LensSystem lens = frontend::load_lens(argv[1]).lens;
@@ -42,6 +42,7 @@ int main(int argc, char** argv) {
   if (fit != "taylor") {
     CameraFitOptions fo;
     fo.norm = fit == "lsq" ? fit::Norm::LeastSquares : fit::Norm::Minimax;
+    fo.apertures = argc > 8 && std::strcmp(argv[8], "fit-apertures") == 0;
     const auto t = std::chrono::steady_clock::now();
     fit_camera(cam, fo);
     fit_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();

@@ -168,9 +168,10 @@ struct CameraRay {
   // uniformly: the mean of `weight` over the unit aperture disk is E/L (docs/camera.md).
   double weight = 0.0;
   CameraStatus status = CameraStatus::Ok;
-  optics::TraceStatus blocked; // the surface that vignettes, or what stops the exact ray
-  int iterations = 0;          // Newton iterations (exact inverse)
-  double residual_mm = 0.0;    // |stop position − target| at the end (exact inverse)
+  optics::TraceStatus blocked;             // the surface that vignettes, or what stops the exact ray
+  double sensor_direction[2] = {NAN, NAN}; // (exact inverse) the solved sensor-side direction
+  int iterations = 0;                      // Newton iterations (exact inverse)
+  double residual_mm = 0.0;                // |stop position − target| at the end (exact inverse)
   // The ray at the first vertex plane, towards the scene (z = 0; moved along its line from z).
   optics::Ray<double> at_vertex_plane() const;
   // The ray at the first vertex plane written as the light travels into the lens (what `polyc

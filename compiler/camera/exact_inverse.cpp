@@ -44,6 +44,7 @@ CameraRay exact_inverse(const CameraGeometry& g, const CameraSample& s, const do
   }
   const double* d = solve.direction;
   const StopMap& m = solve.map;
+  out.sensor_direction[0] = d[0], out.sensor_direction[1] = d[1];
 
   // The whole camera path exactly: the ray at the front, T, the first vignetting.
   paths::PathState<double> st;

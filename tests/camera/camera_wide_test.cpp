@@ -178,6 +178,24 @@ TEST_CASE("fisheye: no ray outside the image circle", "[camera][fisheye]") {
   CHECK(r[0].weight == 0.0);
 }
 
+TEST_CASE("fisheye: refitted aperture outputs at a lower degree answer no-ray as well", "[camera][fisheye]") {
+  const LensSystem lens = lens_named("fisheye-ii.lens");
+  CameraOptions o = fisheye_options(5);
+  o.aperture_degree = 4;
+  CameraPolynomial cam = build_camera(lens, o);
+  CameraFitOptions fo;
+  fo.norm = fit::Norm::LeastSquares;
+  fo.apertures = true;
+  const CameraFitReport report = fit_camera(cam, fo);
+  REQUIRE(report.outputs.size() == cam.system.outputs.size());
+  CHECK(report.outputs[kOutFirstAperture].fitted);
+  CHECK(cam.system.outputs[kOutFirstAperture].terms.size() < cam.system.outputs[kOutX].terms.size());
+  const RayClassification c = classify_rays(cam, 1500, 3);
+  INFO("exact rays " << c.exact_rays << ", false " << c.false_rays << ", missed " << c.missed_rays);
+  CHECK(c.false_rays <= c.samples / 100);
+  CHECK(c.missed_rays <= c.samples / 60);
+}
+
 TEST_CASE("fisheye: the camera fit is deterministic for a seed", "[camera][fisheye]") {
   const LensSystem lens = lens_named("fisheye-ii.lens");
   auto fitted = [&](unsigned seed) {
