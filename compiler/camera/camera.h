@@ -191,10 +191,11 @@ inline void from_stereographic(double sx, double sy, double& dx, double& dy, dou
   dx = 2.0 * sx / (1.0 + s2), dy = 2.0 * sy / (1.0 + s2), dz = (s2 - 1.0) / (1.0 + s2);
 }
 
-// The image circle: the largest sensor radius (mm, along +x) at which the chief ray (u = v = 0)
-// has an exact solution, found by continuation of the exact inverse and bisection; the lens's
-// half diagonal when the chief ray reaches the sensor's corner. `slope`: how the domain's edge
-// moves with the radial aperture coordinate (its radius at u = ±0.8 on the ray's side, over R).
+// The image circle: the largest sensor radius (mm, along the frame's diagonal) at which the chief
+// ray (u = v = 0) has an exact solution (ok or vignetted: a ray that reaches the front), found by
+// continuation of the exact inverse and bisection; the half diagonal when the chief ray reaches the
+// sensor's corner. `slope`: how the edge of the unvignetted rays moves with the radial aperture
+// coordinate (its radius at u = ±0.8 on the ray's side, over R).
 struct ImageCircle {
   double radius_mm = 0.0, slope = 0.0;
   bool inside_frame = false; // smaller than the half diagonal: the frame's corners have no ray

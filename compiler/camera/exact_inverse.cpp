@@ -79,36 +79,39 @@ CameraRay exact_inverse(const CameraGeometry& g, const CameraSample& s, const do
 
 namespace {
 
-// The chief-ray-like sample (r, 0) on the sensor through (u, 0) on the stop, exactly, started from
-// `direction` (the continuation's last solution), which it updates when solved.
-bool solves(const CameraGeometry& g, double r, double u, double direction[2]) {
-  const StopSolve solve = solve_stop_direction(g.path.path, g.stop_event, r, 0.0, -1, u * g.stop_radius, 0.0,
-                                               g.lambda_nm, 0.0, direction, {});
+// Is there a ray from the sensor point at radius r along the frame's diagonal (a rotationally
+// symmetric lens: any direction; the diagonal reaches the frame's corner) through the stop point
+// at u along the same direction? `vignetted_counts`: a ray cut by a housing still exists.
+// Started from `direction` (the continuation's last solution), which it updates when solved.
+bool solves(const CameraGeometry& g, double r, double u, double direction[2], bool vignetted_counts) {
+  const double c = g.sensor_half_x / g.half_diagonal(), s = g.sensor_half_y / g.half_diagonal();
+  const StopSolve solve = solve_stop_direction(g.path.path, g.stop_event, r * c, r * s, -1, u * g.stop_radius * c,
+                                               u * g.stop_radius * s, g.lambda_nm, 0.0, direction, {});
   if (!solve.converged) return false;
-  const CameraRay ray = exact_inverse(g, {r, 0.0, u, 0.0, g.lambda_nm, g.focus_mm}, solve.direction);
-  if (ray.status != CameraStatus::Ok) return false;
+  const CameraRay ray = exact_inverse(g, {r * c, r * s, u * c, u * s, g.lambda_nm, g.focus_mm}, solve.direction);
+  if (ray.status != CameraStatus::Ok && !(vignetted_counts && ray.status == CameraStatus::Vignetted)) return false;
   direction[0] = solve.direction[0], direction[1] = solve.direction[1];
   return true;
 }
 
-// The largest sensor radius along +x with a ray through (u, 0): continuation outwards in steps of
-// 1/64 of the half diagonal, then bisection to 1e-6 of it between the last solved radius and the
-// first that is not.
-double edge_radius(const CameraGeometry& g, double u) {
+// The largest sensor radius along the diagonal with a ray through u: continuation outwards in
+// steps of 1/64 of the half diagonal, then bisection to 1e-6 of it between the last solved radius
+// and the first that is not.
+double edge_radius(const CameraGeometry& g, double u, bool vignetted_counts) {
   const double outer = g.half_diagonal();
   double direction[2] = {0.0, 0.0};
   double inside = 0.0;
-  if (!solves(g, 0.0, u, direction)) return 0.0;
+  if (!solves(g, 0.0, u, direction, vignetted_counts)) return 0.0;
   const int steps = 64;
   for (int k = 1; k <= steps; ++k) {
     const double r = outer * k / steps;
     double d[2] = {direction[0], direction[1]};
-    if (!solves(g, r, u, d)) {
+    if (!solves(g, r, u, d, vignetted_counts)) {
       double outside = r;
       while (outside - inside > 1e-6 * outer) {
         const double mid = 0.5 * (inside + outside);
         double m[2] = {direction[0], direction[1]};
-        if (solves(g, mid, u, m)) inside = mid, direction[0] = m[0], direction[1] = m[1];
+        if (solves(g, mid, u, m, vignetted_counts)) inside = mid, direction[0] = m[0], direction[1] = m[1];
         else outside = mid;
       }
       return inside;
@@ -122,12 +125,14 @@ double edge_radius(const CameraGeometry& g, double u) {
 
 ImageCircle image_circle(const CameraGeometry& g) {
   ImageCircle c;
-  c.radius_mm = edge_radius(g, 0.0);
+  // The circle: where rays end (a fisheye's rim), not where a housing starts to cut them (a
+  // wide-angle's corners); its slope: how the edge of the unvignetted rays moves with u.
+  c.radius_mm = edge_radius(g, 0.0, true);
   c.inside_frame = c.radius_mm < g.half_diagonal() * (1.0 - 1e-9);
   if (c.inside_frame && c.radius_mm > 0.0) {
     // The edge's radius R(u') ≈ R + k u' in the radial aperture coordinate u'; near r ≈ R,
     // r ≤ R + k u'  ⇔  r² − 2k (r u') ≤ R², and r u' = x u + y v.
-    const double k = (edge_radius(g, 0.8) - edge_radius(g, -0.8)) / 1.6;
+    const double k = (edge_radius(g, 0.8, false) - edge_radius(g, -0.8, false)) / 1.6;
     c.slope = 2.0 * k;
   }
   return c;

@@ -62,7 +62,8 @@ struct StatusColumns {
 Camera* make_camera(const Lens& lens, int degree, std::optional<std::string> fit, const std::string& precision,
                     double focus_shift, std::optional<double> focus_range, double lambda_nm,
                     std::optional<std::pair<double, double>> band, std::optional<std::string> zoom, bool exact,
-                    int fit_samples, const std::string& front, const std::string& domain) {
+                    int fit_samples, const std::string& front, const std::string& domain, int aperture_degree,
+                    bool fit_apertures) {
   if (precision != "float" && precision != "double")
     throw nb::value_error(("precision '" + precision + "': expected 'float' or 'double'").c_str());
   if (exact && precision != "double")
@@ -75,6 +76,8 @@ Camera* make_camera(const Lens& lens, int degree, std::optional<std::string> fit
   if (focus_range && !(*focus_range > 0.0 && std::isfinite(*focus_range)))
     throw nb::value_error("focus_range must be a positive number of mm (or None: a fixed sensor)");
   if (fit_samples < 0) throw nb::value_error("fit_samples must be >= 0 (0: 4 per coefficient + 200)");
+  if (aperture_degree < 0) throw nb::value_error("aperture_degree must be >= 0 (0: the camera's degree)");
+  if (fit_apertures && !fit) throw nb::value_error("fit_apertures refits the aperture outputs: give fit too");
   camera::CameraOptions o;
   o.degree = degree;
   o.lambda_nm = lambda_nm;
@@ -86,6 +89,7 @@ Camera* make_camera(const Lens& lens, int degree, std::optional<std::string> fit
   }
   o.focus_mm = focus_shift;
   o.focus_range_mm = focus_range.value_or(0.0);
+  o.aperture_degree = aperture_degree;
   try {
     o.front = camera::parse_front(front);
     o.domain = camera::parse_domain(domain);
@@ -107,6 +111,7 @@ Camera* make_camera(const Lens& lens, int degree, std::optional<std::string> fit
     camera::CameraFitOptions fo;
     fo.norm = *fit == "lsq" ? fit::Norm::LeastSquares : fit::Norm::Minimax;
     fo.samples = fit_samples;
+    fo.apertures = fit_apertures;
     camera::fit_camera(cam->poly, fo); // fit::FitError (too few solved samples): RuntimeError
   }
   if (!exact) cam->jit = std::make_unique<camera::JitCamera>(cam->poly, cam->precision);
@@ -359,7 +364,7 @@ void bind_camera(nb::module_& m) {
       });
   m.def("_camera", &make_camera, "lens"_a, "degree"_a, "fit"_a.none(), "precision"_a, "focus_shift"_a,
         "focus_range"_a.none(), "lambda_nm"_a, "band"_a.none(), "zoom"_a.none(), "exact"_a, "fit_samples"_a, "front"_a,
-        "domain"_a, nb::rv_policy::take_ownership);
+        "domain"_a, "aperture_degree"_a, "fit_apertures"_a, nb::rv_policy::take_ownership);
   m.def("_camera_status_text", &status_text, "status"_a, "surface"_a, "reason"_a);
 }
 

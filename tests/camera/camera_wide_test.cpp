@@ -59,8 +59,8 @@ TEST_CASE("fisheye: the image circle is where the chief ray ends", "[camera][fis
       s.push_back({f * g.circle_radius * std::cos(phi), f * g.circle_radius * std::sin(phi), 0.0, 0.0, g.lambda_nm});
     std::vector<CameraRay> r(s.size());
     evaluate_exact(cam, s, r);
-    CHECK(r[0].status == CameraStatus::Ok);
-    CHECK(r[1].status != CameraStatus::Ok);
+    CHECK((r[0].status == CameraStatus::Ok || r[0].status == CameraStatus::Vignetted));
+    CHECK(r[1].status == CameraStatus::NoSolution);
   }
   // Auto picks the surface front and the circle for the fisheye, and leaves a rectilinear lens
   // as it was: vertex plane, whole frame, the same outputs.
@@ -78,6 +78,11 @@ TEST_CASE("fisheye: the image circle is where the chief ray ends", "[camera][fis
   CHECK_FALSE(automatic.geometry.surface_front());
   CHECK(automatic.geometry.circle_output == -1);
   CHECK(automatic.system.outputs.size() == plain.system.outputs.size());
+  // The wide-angle's chief ray is vignetted towards the corners, and at the very corner it has no
+  // ray at all: an image circle just inside the half diagonal (where vignetting is not the edge).
+  const CameraPolynomial wide = build_camera(lens_named("wideangle.lens"), a);
+  CHECK(wide.geometry.surface_front());
+  CHECK(wide.geometry.circle_radius > 0.95 * wide.geometry.half_diagonal());
 }
 
 TEST_CASE("fisheye: the exact ray at the first surface traces back onto its sensor point", "[camera][fisheye]") {

@@ -240,3 +240,19 @@ def test_fisheye_camera_surface_front_and_image_circle():
     assert err.max() < 0.09 and np.sqrt(np.mean(err ** 2)) < 0.02
     corner = cam.sample(17.0, 11.0, 0.0, 0.0)
     assert str(cam.status_text(corner)[()]) == "outside-image-circle"
+
+
+def test_camera_aperture_degree_and_refit(tessar):
+    # Aperture outputs at degree 3, refitted: fewer terms than the ray's, a camera that still
+    # answers vignetting (docs/camera.md, "The FLOPs are the aperture outputs'").
+    cam = polyc.camera(tessar, degree=5, fit="lsq", aperture_degree=3, fit_apertures=True, precision="double")
+    s = cam.system()
+    counts = np.bincount(s["output"], minlength=len(s["outputs"]))
+    first = s["outputs"].index(s["aperture_outputs"][0])
+    assert counts[first] < counts[s["outputs"].index("x")]
+    xs, ys, u, v = samples(400, seed=14)
+    exact = polyc.camera(tessar, exact=True).sample(xs, ys, u, v)
+    rays = cam.sample(xs, ys, u, v)
+    assert np.mean((rays["status"] == 0) != (exact["status"] == 0)) < 0.03
+    with pytest.raises(ValueError, match="fit_apertures"):
+        polyc.camera(tessar, fit_apertures=True)

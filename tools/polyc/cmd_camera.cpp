@@ -20,9 +20,9 @@ using namespace polyc;
 
 struct CameraCommandOptions {
   std::string lens, format, rays, output = "-", zoom, fit, front = "auto", domain = "auto";
-  int degree = 7;
+  int degree = 7, aperture_degree = 0;
   double lambda_nm = 587.56, focus_shift_mm = 0.0;
-  bool exact = false;
+  bool exact = false, fit_apertures = false;
   cli::LoadFlags load; // --repair, --focus (the object distance: the sensor placed for it)
 };
 
@@ -65,6 +65,13 @@ POLYC_COMMAND("camera", "Camera rays: sensor point and aperture point to the ray
                  "outside, status outside-image-circle) | auto (circle when it is smaller than the frame)")
       ->capture_default_str()
       ->check(CLI::IsMember({"frame", "circle", "auto"}));
+  sub.add_option("--aperture-degree", o->aperture_degree,
+                 "degree of the aperture outputs (the vignetting test; 0: the camera's degree)")
+      ->capture_default_str()
+      ->check(CLI::Range(0, 13));
+  sub.add_flag("--fit-apertures", o->fit_apertures,
+               "with --fit: refit the aperture outputs too, over the solved samples that are ok or vignetted "
+               "(a lower --aperture-degree needs it)");
   sub.add_flag("--exact", o->exact,
                "solve each sample exactly (safeguarded Newton on the exact tracer, to 1e-10 mm at the "
                "stop, started from the polynomial)");
@@ -90,6 +97,7 @@ POLYC_COMMAND("camera", "Camera rays: sensor point and aperture point to the ray
     co.lambda_nm = o->lambda_nm;
     co.focus_mm = o->focus_shift_mm;
     co.front = camera::parse_front(o->front);
+    co.aperture_degree = o->aperture_degree;
     co.domain = camera::parse_domain(o->domain);
     try {
       co.zoom = o->zoom.empty() ? 0 : driver::zoom_position(file->lens, o->zoom);
@@ -112,6 +120,7 @@ POLYC_COMMAND("camera", "Camera rays: sensor point and aperture point to the ray
       if (!o->fit.empty() && !o->exact) {
         camera::CameraFitOptions fo;
         fo.norm = o->fit == "lsq" ? fit::Norm::LeastSquares : fit::Norm::Minimax;
+        fo.apertures = o->fit_apertures;
         const camera::CameraFitReport report = camera::fit_camera(cam, fo);
         std::cerr << "camera: " << o->fit << " fit of degree " << co.degree << " on " << report.training
                   << " exact samples\n";

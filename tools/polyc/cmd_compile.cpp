@@ -36,6 +36,8 @@ struct CompileArgs {
   double union_slack = 0.25, max_error_domain = 1.0, camera_focus_shift = 0.0, camera_focus_range = 0.0;
   bool header = false, quiet = false, fast_isel = false, camera = false;
   std::string camera_front = "auto", camera_domain = "auto";
+  int camera_aperture_degree = 0;
+  bool camera_fit_apertures = false;
   cli::FitCliOptions fit;
   cli::MeasureCliOptions measure;
   CLI::Option_group* measure_group = nullptr;
@@ -132,6 +134,12 @@ void add_compile_options(CLI::App& sub, CompileArgs& a) {
                  "the camera path's domain: frame | circle (the image circle, output 'circle' > 1: no ray) | auto")
       ->capture_default_str()
       ->check(CLI::IsMember({"frame", "circle", "auto"}));
+  sub.add_option("--camera-aperture-degree", a.camera_aperture_degree,
+                 "degree of the camera path's aperture outputs (0: the camera's), as polyc camera --aperture-degree")
+      ->capture_default_str()
+      ->check(CLI::Range(0, 13));
+  sub.add_flag("--camera-fit-apertures", a.camera_fit_apertures,
+               "with --fit: refit the camera path's aperture outputs too, as polyc camera --fit-apertures");
   cli::add_fit_options(sub, a.fit);
   a.measure_group = cli::add_measure_options(sub, a.measure);
 }
@@ -176,10 +184,12 @@ std::optional<std::vector<poly::PolySystem>> front_end(CompileArgs& a, driver::I
     co.focus_range_mm = a.camera_focus_range;
     co.front = camera::parse_front(a.camera_front);
     co.domain = camera::parse_domain(a.camera_domain);
+    co.aperture_degree = a.camera_aperture_degree;
     camera::CameraPolynomial cam = camera::build_camera(file->lens, co);
     if (a.fit.norm == "lsq" || a.fit.norm == "minimax") {
       camera::CameraFitOptions fo;
       fo.norm = a.fit.norm == "lsq" ? fit::Norm::LeastSquares : fit::Norm::Minimax;
+      fo.apertures = a.camera_fit_apertures;
       const camera::CameraFitReport report = camera::fit_camera(cam, fo);
       std::cerr << "camera: " << a.fit.norm << " fit on " << report.training << " exact samples\n";
     }
