@@ -41,6 +41,15 @@ void resolve_setup(Compilation& c, const Options& o) {
   const Scene scene = resolve_scene(*c.file, o.scene);
   c.setup = paths::make_setup(c.lens(), scene, expansion_degree(scene, o));
   if (o.entrance_z) c.setup.plane.z = c.setup.path_options.entrance_z = *o.entrance_z;
+  if (o.validity_surfaces) {
+    if (o.fit) throw std::invalid_argument("validity outputs cannot be fitted: use them with Taylor systems");
+    for (int k : *o.validity_surfaces)
+      if (k < 0 || k >= int(c.lens().surfaces.size()))
+        throw std::invalid_argument("validity surface " + std::to_string(k + 1) + " out of range 1.." +
+                                    std::to_string(c.lens().surfaces.size()));
+    c.setup.validity = true;
+    c.setup.validity_surfaces = *o.validity_surfaces;
+  }
 }
 
 // Stage "paths": every path the scene needs, one named path, or a list of ghosts.

@@ -92,7 +92,10 @@ struct Options {
   std::string path;
   std::vector<std::pair<int, int>> ghosts;
   std::optional<double> entrance_z; // rays given at this plane (mm from the first vertex)
-  bool expand = true;               // false: stop after "paths" (the exact tracer needs no more)
+  // Validity outputs (paths::ExpansionSetup::validity) at these 0-based surfaces; an empty list:
+  // every surface; unset: none. Not with `fit` (the fit does not model them).
+  std::optional<std::vector<int>> validity_surfaces;
+  bool expand = true; // false: stop after "paths" (the exact tracer needs no more)
   DegreeOptions degree;
   std::optional<fit::LensFitOptions> fit; // the "fit" stage: fit and/or measure
 };

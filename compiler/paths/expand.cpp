@@ -104,7 +104,12 @@ optics::ExpansionSpace unit_space(optics::ExpansionSpace space) {
   return space;
 }
 
-WalkOptions walk_options(const ExpansionSetup& s) { return {s.transmittance, s.stop_passes, s.reflections}; }
+WalkOptions walk_options(const ExpansionSetup& s) {
+  WalkOptions w{s.transmittance, s.stop_passes, s.reflections};
+  w.validity = s.validity;
+  w.validity_surfaces = s.validity_surfaces.empty() ? nullptr : &s.validity_surfaces;
+  return w;
+}
 
 void require(const WalkStatus& w, const std::string& path) {
   if (!w.ok())
@@ -118,6 +123,7 @@ struct Outcome {
   std::vector<StopPass<Tps>> stops;
   Tps transmittance;
   std::vector<Tps> reflections; // cos of incidence at each reflection (ExpansionSetup::reflections)
+  std::vector<ValidityValue<Tps>> validity;
 };
 
 TpsSystem assemble(const Outcome& o, const ExpansionSetup& s) {
@@ -134,6 +140,7 @@ TpsSystem assemble(const Outcome& o, const ExpansionSetup& s) {
   if (s.transmittance) out.push_back(o.transmittance);
   if (s.transmittance && s.reflections)
     for (const Tps& c : o.reflections) out.push_back(c);
+  for (const ValidityValue<Tps>& v : o.validity) out.push_back(v.value);
   if (s.jacobian)
     for (const Tps* f : {&o.x, &o.y})
       for (int v = 0; v < s.layout.count; ++v) out.push_back(f->derivative(v) * (1.0 / s.inputs[size_t(v)].scale));
@@ -144,18 +151,21 @@ TpsSystem assemble(const Outcome& o, const ExpansionSetup& s) {
 }
 
 Outcome outcome_of(const PathState<Tps>& st) {
-  return {st.ray.x, st.ray.y, st.ray.dx, st.ray.dy, st.stops, st.transmittance, st.reflections};
+  return {st.ray.x, st.ray.y, st.ray.dx, st.ray.dy, st.stops, st.transmittance, st.reflections, st.validity};
 }
 
 poly::PolySystem to_system(const Outcome& o, const ExpansionSetup& s, const std::string& name) {
-  return poly::to_poly_system(assemble(o, s), name, s.inputs,
-                              output_names(s, int(o.stops.size()), int(o.reflections.size())));
+  return poly::to_poly_system(
+      assemble(o, s), name, s.inputs,
+      output_names(s, int(o.stops.size()), int(o.reflections.size()), validity_names(o.validity)));
 }
 
-// The suffix from vertex I as a map of the ray there: outputs [x, y, (dx, dy), stop x/y..., (T)].
+// The suffix from vertex I as a map of the ray there: outputs [x, y, (dx, dy), stop x/y..., (T),
+// validity...].
 struct SuffixMap {
   TpsSystem map;
   int stops = 0;
+  std::vector<ValidityValue<Tps>> validity; // kinds and surfaces; the values are in the map
 };
 
 SuffixMap to_suffix(const Outcome& o, const ExpansionSetup& s,
@@ -172,6 +182,10 @@ SuffixMap to_suffix(const Outcome& o, const ExpansionSetup& s,
   }
   m.stops = int(o.stops.size());
   if (s.transmittance) out.push_back(o.transmittance);
+  for (const ValidityValue<Tps>& v : o.validity) {
+    out.push_back(v.value);
+    m.validity.push_back({v.kind, v.surface, Tps()});
+  }
   for (Tps& t : out)
     if (!t.has_table()) t = t + Tps(table);
   m.map = TpsSystem(std::move(out));
@@ -203,8 +217,10 @@ Outcome compose_suffix(const PathState<Tps>& st, const SuffixMap& suffix, const 
     k += 2;
     o.stops.push_back(sp);
   }
-  o.transmittance = s.transmittance ? st.transmittance * r[k] : Tps(1.0);
+  o.transmittance = s.transmittance ? st.transmittance * r[k++] : Tps(1.0);
   o.reflections = st.reflections; // the suffix has none
+  o.validity = st.validity;
+  for (const ValidityValue<Tps>& v : suffix.validity) o.validity.push_back({v.kind, v.surface, r[k++]});
   return o;
 }
 
@@ -285,7 +301,8 @@ std::string to_text(const ExpansionSetup& s) {
   return o.str();
 }
 
-std::vector<std::string> output_names(const ExpansionSetup& s, int stop_passes, int reflections) {
+std::vector<std::string> output_names(const ExpansionSetup& s, int stop_passes, int reflections,
+                                      const std::vector<std::string>& validity) {
   std::vector<std::string> n = {POLYC_OUTPUT_X, POLYC_OUTPUT_Y};
   if (s.sensor_direction) {
     n.push_back(POLYC_OUTPUT_DX);
@@ -306,6 +323,7 @@ std::vector<std::string> output_names(const ExpansionSetup& s, int stop_passes, 
   } else if (s.transmittance) {
     n.push_back(POLYC_OUTPUT_T);
   }
+  n.insert(n.end(), validity.begin(), validity.end());
   if (s.jacobian)
     for (const char* o : {POLYC_OUTPUT_X, POLYC_OUTPUT_Y})
       for (const poly::Variable& v : s.inputs) n.push_back(names::jacobian_output(o, v.name));
@@ -449,6 +467,7 @@ ExactOutputs exact_outputs(const LightPath& path, const ExpansionSetup& s, const
     st.ray.direction = +1;
     st.transmittance = 1.0;
     st.reflections.clear();
+    st.validity.clear();
     const double l = s.layout.lambda >= 0 ? in[s.layout.lambda] : lambda;
     const double z = s.layout.zoom >= 0 ? in[s.layout.zoom] : zoom;
     return walk(path, st, l, z, walk_options(s));
@@ -470,6 +489,7 @@ ExactOutputs exact_outputs(const LightPath& path, const ExpansionSetup& s, const
   if (s.transmittance) r.values.push_back(st.transmittance);
   if (s.transmittance && s.reflections)
     for (double c : st.reflections) r.values.push_back(c);
+  for (const ValidityValue<double>& v : st.validity) r.values.push_back(v.value);
   if (s.jacobian) {
     std::vector<double> jx, jy;
     for (int v = 0; v < s.layout.count; ++v) {

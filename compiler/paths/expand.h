@@ -24,6 +24,10 @@ struct ExpansionSetup {
   int degree = 3;
   bool sensor_direction = false, stop_passes = true, transmittance = true, jacobian = false;
   bool reflections = false; // ghosts: T_refract and cos_r1, cos_r2 instead of T (Scene::out_reflections)
+  // Validity outputs (walk.h ValidityValue: aperture<K>_<n>, radicand<K>_<n>) after T, at the
+  // surfaces listed (0-based; empty: every surface).
+  bool validity = false;
+  std::vector<int> validity_surfaces;
 };
 
 // From the scene; degree < 0 keeps the scene's. Throws std::invalid_argument on a scene that
@@ -46,7 +50,9 @@ std::string to_text(const ExpansionSetup& setup);
 // Positions in mm at the sensor plane / stop plane; T is the transmittance (0..1); jac_o_i is
 // ∂o/∂i per physical unit of input i. With setup.reflections a path with `reflections` reflections
 // (a ghost: 2) has T_refract, cos_r1, cos_r2 in the place of T.
-std::vector<std::string> output_names(const ExpansionSetup& setup, int stop_passes, int reflections = 0);
+// `validity`: the path's validity output names (walk.h validity_names), placed after T.
+std::vector<std::string> output_names(const ExpansionSetup& setup, int stop_passes, int reflections = 0,
+                                      const std::vector<std::string>& validity = {});
 
 // The expansion of one path by walking all its events with series arithmetic (the same walk as
 // optics::expand_path, plus the stop passes and T).

@@ -8,6 +8,7 @@
 #include "compiler/paths/fresnel.h"
 #include "compiler/paths/light_paths.h"
 
+#include <string>
 #include <type_traits>
 #include <utility>
 #include <vector>
@@ -16,13 +17,40 @@ namespace polyc::paths {
 
 template <class S> struct StopPass { S x, y; };
 
+// A test of whether the ray is lost at one surface (WalkOptions::validity). The series of a path
+// do not know where the exact ray ends; these outputs let the renderer clip where it would.
+//  Aperture: (x² + y²)/r² at the hit of a surface with a clear semi-aperture r; > 1: outside it.
+//  Radicand: 1 − (n1/n2)²(1 − cos²θ) of a refraction into a lower index; < 0: total internal
+//            reflection (the refracted direction's square root has no real value).
+enum class ValidityKind { Aperture, Radicand };
+template <class S> struct ValidityValue {
+  ValidityKind kind;
+  int surface; // 0-based
+  S value;
+};
+
+// The output names of validity values in path order: "aperture<K>_<n>" / "radicand<K>_<n>", K the
+// 1-based surface, n counting that surface's passes of the kind (a ghost meets a surface up to 3
+// times).
+template <class S> std::vector<std::string> validity_names(const std::vector<ValidityValue<S>>& values) {
+  std::vector<std::string> names;
+  for (std::size_t k = 0; k < values.size(); ++k) {
+    int n = 1;
+    for (std::size_t q = 0; q < k; ++q) n += values[q].kind == values[k].kind && values[q].surface == values[k].surface;
+    names.push_back(std::string(values[k].kind == ValidityKind::Aperture ? "aperture" : "radicand") +
+                    std::to_string(values[k].surface + 1) + "_" + std::to_string(n));
+  }
+  return names;
+}
+
 // The ray plus what was accumulated on the way. The sensor outputs are the final ray itself
 // (every path ends at the sensor plane).
 template <class S> struct PathState {
   optics::Ray<S> ray;
   S transmittance = 1.0;
-  std::vector<StopPass<S>> stops; // in the order they are passed
-  std::vector<S> reflections;     // WalkOptions::split_reflections: cos of incidence at each reflection
+  std::vector<StopPass<S>> stops;         // in the order they are passed
+  std::vector<S> reflections;             // WalkOptions::split_reflections: cos of incidence at each reflection
+  std::vector<ValidityValue<S>> validity; // WalkOptions::validity, in path order
 };
 
 // The coating of an interface event, for the Fresnel code.
@@ -73,6 +101,11 @@ struct WalkOptions {
   // Reflections do not enter the product; their cosines of incidence are recorded instead (the
   // host evaluates the reflectance, e.g. of a multi-layer coating, from them).
   bool split_reflections = false;
+  // Record the ValidityValues at the surfaces listed (0-based; nullptr: every surface): an
+  // aperture value at each hit with a clear semi-aperture, a radicand at each refraction into a
+  // lower index (at 550 nm: that is where TIR can happen).
+  bool validity = false;
+  const std::vector<int>* validity_surfaces = nullptr;
 };
 
 // What went wrong on the way, plus (S = double) the first semi-aperture the ray passed outside.
@@ -99,6 +132,7 @@ public:
         vignetted_ = {optics::RayStatus::Vignetted, e.surface, int(i)};
     }
     if (options_.stops && optics::is_stop_pass(e)) state_.stops.push_back({ray.x, ray.y});
+    if (hit && options_.validity && tested(e.surface)) add_validity(e, i, *hit);
     if (hit && options_.transmittance) {
       if (options_.split_reflections && e.kind == optics::EventKind::Reflect)
         state_.reflections.push_back(hit->cos_incidence);
@@ -108,6 +142,28 @@ public:
   }
 
 private:
+  bool tested(int surface) const {
+    if (!options_.validity_surfaces) return true;
+    for (int k : *options_.validity_surfaces)
+      if (k == surface) return true;
+    return false;
+  }
+
+  void add_validity(const optics::Event& e, std::size_t i, const optics::InterfaceHit<S>& hit) {
+    (void)i;
+    if (e.semi_aperture > 0.0) {
+      const double r2 = e.semi_aperture * e.semi_aperture;
+      state_.validity.push_back(
+          {ValidityKind::Aperture, e.surface, (hit.surface.x * hit.surface.x + hit.surface.y * hit.surface.y) / r2});
+    }
+    if (e.kind == optics::EventKind::Refract && e.before != e.after &&
+        optics::index_of(e.before, 550.0) > optics::index_of(e.after, 550.0)) {
+      const S eta = index_for(e.before, lambda_nm_, indices_) / index_for(e.after, lambda_nm_, indices_);
+      const S c = hit.cos_incidence;
+      state_.validity.push_back({ValidityKind::Radicand, e.surface, 1.0 - eta * eta * (1.0 - c * c)});
+    }
+  }
+
   const LightPath& segment_;
   PathState<S>& state_;
   const S& lambda_nm_;

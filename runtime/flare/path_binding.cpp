@@ -53,7 +53,13 @@ PathBinding PathBinding::bind(const std::string& path, const std::vector<Input>&
     else if (n == POLYC_OUTPUT_T || n == POLYC_OUTPUT_T_REFRACT) b.out_t = i;
     else if (n == POLYC_OUTPUT_COS_REFLECT1) b.out_cos[0] = i;
     else if (n == POLYC_OUTPUT_COS_REFLECT2) b.out_cos[1] = i;
-    else if (polyc_parse_stop_output(n.c_str(), &pass, &axis) && pass <= kMaxStopPasses) {
+    else if (n.rfind("aperture", 0) == 0 || n.rfind("radicand", 0) == 0) {
+      if (b.info.margins == kMaxMargins)
+        throw std::invalid_argument("path " + path + ": more than " + std::to_string(kMaxMargins) +
+                                    " validity outputs (aperture/radicand); clip fewer surfaces");
+      b.margin_aperture[b.info.margins] = n[0] == 'a';
+      b.out_margin[b.info.margins++] = i;
+    } else if (polyc_parse_stop_output(n.c_str(), &pass, &axis) && pass <= kMaxStopPasses) {
       (axis == 'x' ? b.out_stop_x : b.out_stop_y)[pass - 1] = i;
       b.info.stop_passes = std::max(b.info.stop_passes, pass);
     }
@@ -81,6 +87,8 @@ std::vector<float*> PathBinding::route(const PathOutputs& out, float* scratch, s
   }
   for (int r = 0; r < 2; ++r)
     if (out_cos[r] >= 0 && out.reflection_cos[r]) o[std::size_t(out_cos[r])] = out.reflection_cos[r];
+  for (int m = 0; m < info.margins; ++m)
+    if (out.margin[m]) o[std::size_t(out_margin[m])] = out.margin[m];
   for (std::size_t k = 0; k < o.size(); ++k)
     if (!o[k]) o[k] = scratch + k * n;
   return o;
@@ -88,11 +96,15 @@ std::vector<float*> PathBinding::route(const PathOutputs& out, float* scratch, s
 
 void PathBinding::finish(const PathOutputs& out, std::size_t n) const {
   if (out_t < 0) std::fill(out.transmittance, out.transmittance + n, 1.0f);
+  for (int m = 0; m < info.margins; ++m)
+    if (out.margin[m] && margin_aperture[m])
+      for (std::size_t r = 0; r < n; ++r) out.margin[m][r] = 1.0f - out.margin[m][r];
   for (std::size_t r = 0; r < n; ++r) {
     bool finite = std::isfinite(out.sensor_x[r]) && std::isfinite(out.sensor_y[r]) &&
                   std::isfinite(out.transmittance[r]);
     for (int s = 0; s < info.stop_passes; ++s)
       finite = finite && std::isfinite(out.stop_x[s][r]) && std::isfinite(out.stop_y[s][r]);
+    for (int m = 0; m < info.margins; ++m) finite = finite && (!out.margin[m] || std::isfinite(out.margin[m][r]));
     out.valid[r] = finite ? 1 : 0;
   }
 }
@@ -128,6 +140,9 @@ std::string to_text(const PathBinding& b) {
            : "  transmittance 1 (no T output)\n";
   for (int r = 0; r < 2; ++r)
     output(b.out_cos[r], std::string("cos of incidence at the ") + (r == 0 ? "first" : "second") + " reflection");
+  for (int m = 0; m < b.info.margins; ++m)
+    output(b.out_margin[m], b.margin_aperture[m] ? "validity margin 1 - v (semi-aperture clip)"
+                                                 : "validity margin v (total internal reflection clip)");
   std::snprintf(line, sizeof line, "  entrance disc: centre (%g, %g) mm, radius %g mm\n", b.disc.center_x,
                 b.disc.center_y, b.disc.radius);
   return s + line;

@@ -23,9 +23,12 @@ struct PathBinding {
   std::size_t outputs = 0;
   int out_x = -1, out_y = -1, out_t = -1, out_cos[2] = {-1, -1};
   int out_stop_x[kMaxStopPasses] = {-1, -1, -1}, out_stop_y[kMaxStopPasses] = {-1, -1, -1};
+  int out_margin[kMaxMargins] = {};       // info.margins of them: the validity outputs
+  bool margin_aperture[kMaxMargins] = {}; // aperture<K>_<n> (margin 1 − v) or radicand<K>_<n> (v)
 
   // Inputs x, y, dx, dy, optionally lambda (nm), others from `fixed`; outputs x, y (sensor),
-  // stopK_x / stopK_y (K = 1..3) and optionally T, or T_refract with cos_r1 and cos_r2 (the path is
+  // stopK_x / stopK_y (K = 1..3), validity outputs aperture<K>_<n> / radicand<K>_<n> (at most
+  // kMaxMargins) and optionally T, or T_refract with cos_r1 and cos_r2 (the path is
   // then split_reflectance). Throws std::invalid_argument naming the path
   // and what it cannot map.
   static PathBinding bind(const std::string& path, const std::vector<Input>& inputs,
@@ -34,7 +37,8 @@ struct PathBinding {
   // One pointer per output: the renderer's arrays for what it reads, `scratch` (n floats per
   // output) for the rest.
   std::vector<float*> route(const PathOutputs& out, float* scratch, std::size_t n) const;
-  // After an evaluation: T = 1 where the path has none; valid = every output read is finite.
+  // After an evaluation: T = 1 where the path has none; the validity outputs read turned into
+  // margins; valid = every output read is finite.
   void finish(const PathOutputs& out, std::size_t n) const;
 };
 

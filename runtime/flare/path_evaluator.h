@@ -9,6 +9,9 @@
 namespace polyc::flare {
 
 constexpr int kMaxStopPasses = 3; // a two-bounce ghost meets the stop once or three times
+// Validity margins a path may report (its aperture<K>_<n> / radicand<K>_<n> outputs, polyflare
+// --clip-surfaces): the rasterizer clips each like the iris.
+constexpr int kMaxMargins = 48;
 
 struct PathInfo {
   std::string name; // "image", "ghost_3_7"
@@ -22,6 +25,10 @@ struct PathInfo {
   // renderer refuses such a path: an evaluator that multiplies them in (polyflare's
   // ReflectanceEvaluator, from the coatings) must wrap it.
   bool split_reflectance = false;
+  // Validity margins per ray (PathOutputs::margin), where the series put light along paths the
+  // exact ray cannot take: at surfaces where it passes outside a semi-aperture or totally
+  // internally reflects.
+  int margins = 0;
 };
 
 // Where entrance rays are sampled: a disc in the entrance plane (mm), usually the region the
@@ -52,6 +59,9 @@ struct PathOutputs {
   float* stop_y[kMaxStopPasses] = {};
   std::uint8_t* valid = nullptr;
   float* reflection_cos[2] = {}; // split_reflectance paths: cos of incidence at the 1st, 2nd reflection
+  // k < PathInfo::margins (where not null): >= 0 the ray survives that test, < 0 it is lost there
+  // (1 − (x² + y²)/r² of a semi-aperture, the refraction radicand of a TIR test).
+  float* margin[kMaxMargins] = {};
 };
 
 class PathEvaluator {

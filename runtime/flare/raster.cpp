@@ -112,10 +112,12 @@ PlaneSet candidate_planes(const Region& r, const std::vector<float>& px, const s
 struct VertexGrid {
   int nx = 0, ny = 0; // vertices a side
   std::vector<float> ex, ey, fx, fy, w, sx[kMaxStopPasses], sy[kMaxStopPasses];
+  std::vector<float> margin[kMaxMargins]; // PathOutputs::margin: >= 0 the ray survives
   std::vector<std::uint8_t> valid;
-  void resize(std::size_t n) {
+  void resize(std::size_t n, int margins) {
     for (auto* v : {&ex, &ey, &fx, &fy, &w}) v->resize(n);
     for (int p = 0; p < kMaxStopPasses; ++p) sx[p].resize(n), sy[p].resize(n);
+    for (int m = 0; m < margins; ++m) margin[m].resize(n);
     valid.resize(n);
   }
 };
@@ -128,6 +130,8 @@ struct Buffers {
     valid.resize(kBatch);
   }
   std::vector<float> x, y, dx, dy, lambda, sx, sy, t, s0x, s0y, s1x, s1y, s2x, s2y;
+  std::vector<float> margin[kMaxMargins]; // sized on first use
+
   std::vector<std::uint8_t> valid;
   std::vector<double> poly;
   std::vector<float> irr;
@@ -169,10 +173,10 @@ int full_grid(const RenderSettings& rs, const PathStats& st) {
 class ItemRasterizer {
 public:
   ItemRasterizer(const PathEvaluator& lens, const RenderSettings& rs, const Light& light, const PathStats& st,
-                 const Region& disc, const Region& iris, int passes, double nm, std::array<double, 3> rgb, double y,
-                 Buffers& buf, ItemResult& out)
-      : lens_(lens), rs_(rs), light_(light), st_(st), disc_(disc), iris_(iris), passes_(passes), nm_(float(nm)),
-        rgb_(rgb), y_(y), buf_(buf), out_(out) {}
+                 const Region& disc, const Region& iris, int passes, int margins, double nm, std::array<double, 3> rgb,
+                 double y, Buffers& buf, ItemResult& out)
+      : lens_(lens), rs_(rs), light_(light), st_(st), disc_(disc), iris_(iris), passes_(passes), margins_(margins),
+        nm_(float(nm)), rgb_(rgb), y_(y), buf_(buf), out_(out) {}
 
   void run() {
     const int g = std::max(1, st_.raster_grid);
@@ -221,7 +225,7 @@ private:
   void evaluate(VertexGrid& grid, double x0, double y0, double x1, double y1, int cx, int cy) {
     grid.nx = cx + 1, grid.ny = cy + 1;
     const std::size_t total = std::size_t(grid.nx) * grid.ny;
-    grid.resize(total);
+    grid.resize(total, margins_);
     const FilmGeometry& film = rs_.film;
     PathOutputs o;
     o.sensor_x = buf_.sx.data(), o.sensor_y = buf_.sy.data(), o.transmittance = buf_.t.data();
@@ -229,6 +233,10 @@ private:
     o.stop_x[1] = buf_.s1x.data(), o.stop_y[1] = buf_.s1y.data();
     o.stop_x[2] = buf_.s2x.data(), o.stop_y[2] = buf_.s2y.data();
     o.valid = buf_.valid.data();
+    for (int m = 0; m < margins_; ++m) {
+      buf_.margin[m].resize(kBatch);
+      o.margin[m] = buf_.margin[m].data();
+    }
     for (std::size_t begin = 0; begin < total; begin += kBatch) {
       const std::size_t n = std::min(kBatch, total - begin);
       std::vector<float>& irr = buf_.irr;
@@ -253,6 +261,7 @@ private:
           grid.sx[p][v] = o.stop_x[p][k], grid.sy[p][v] = o.stop_y[p][k];
           ok = ok && std::isfinite(o.stop_x[p][k]) && std::isfinite(o.stop_y[p][k]);
         }
+        for (int m = 0; m < margins_; ++m) grid.margin[m][v] = o.margin[m][k];
         grid.valid[v] = ok;
       }
     }
@@ -286,6 +295,11 @@ private:
     if (!check(disc_, g.ex, g.ey)) return false;
     for (int p = 0; p < passes_; ++p)
       if (!check(iris_, g.sx[p], g.sy[p])) return false;
+    for (int m = 0; m < margins_; ++m) {
+      bool lost = true;
+      for (int k : v) lost = lost && g.margin[m][k] < 0;
+      if (lost) return false;
+    }
     return true;
   }
 
@@ -301,6 +315,9 @@ private:
     if (!in(disc_, g.ex, g.ey)) return false;
     for (int p = 0; p < passes_; ++p)
       if (!in(iris_, g.sx[p], g.sy[p])) return false;
+    for (int m = 0; m < margins_; ++m)
+      for (int k : v)
+        if (g.margin[m][k] < 0) return false;
     return true;
   }
 
@@ -391,6 +408,17 @@ private:
     if (!clip(disc_, g.ex, g.ey, a, b, c)) return;
     for (int p = 0; p < passes_; ++p)
       if (!clip(iris_, g.sx[p], g.sy[p], a, b, c)) return;
+    // Validity margins: linear across the triangle between its vertices' values, clipped at the
+    // zero crossing (the margin itself is a polynomial of the entrance point; over a cell it is
+    // taken as affine, like the film position).
+    for (int m = 0; m < margins_; ++m) {
+      const std::vector<float>& mg = g.margin[std::size_t(m)];
+      const double fa = -double(mg[a]), fb = -double(mg[b]), fc = -double(mg[c]); // > 0: lost
+      if (fa <= 0 && fb <= 0 && fc <= 0) continue;
+      if (fa > 0 && fb > 0 && fc > 0) return;
+      clip_half_plane(buf_.poly, fb - fa, fc - fa, fa);
+      if (buf_.poly.size() < 6) return;
+    }
     const std::vector<double>& q = buf_.poly;
     const int n = int(q.size() / 2);
     // Parameter-space area and centroid of what passes.
@@ -425,7 +453,7 @@ private:
   const Light& light_;
   const PathStats& st_;
   const Region &disc_, &iris_;
-  int passes_;
+  int passes_, margins_;
   float nm_;
   std::array<double, 3> rgb_;
   double y_;
@@ -502,7 +530,7 @@ RenderResult render_raster(const PathEvaluator& lens, const RenderSettings& rs, 
       k = lambdas;
     }
     for (double& c : rgb) c /= k * pixel_area;
-    ItemRasterizer(lens, rs, light, st, disc, iris, info.stop_passes, nm, rgb, y / k, buf, res).run();
+    ItemRasterizer(lens, rs, light, st, disc, iris, info.stop_passes, info.margins, nm, rgb, y / k, buf, res).run();
   };
 
   for (std::size_t begin = 0; begin < items.size(); begin += round) {
