@@ -48,6 +48,7 @@ void resolve_setup(Compilation& c, const Options& o) {
         throw std::invalid_argument("validity surface " + std::to_string(k + 1) + " out of range 1.." +
                                     std::to_string(c.lens().surfaces.size()));
     c.setup.validity = true;
+    c.setup.validity_apertures = o.validity_apertures;
     c.setup.validity_surfaces = *o.validity_surfaces;
   }
 }

@@ -95,7 +95,8 @@ struct Options {
   // Validity outputs (paths::ExpansionSetup::validity) at these 0-based surfaces; an empty list:
   // every surface; unset: none. Not with `fit` (the fit does not model them).
   std::optional<std::vector<int>> validity_surfaces;
-  bool expand = true; // false: stop after "paths" (the exact tracer needs no more)
+  bool validity_apertures = true; // with them: the semi-aperture ratios too
+  bool expand = true;             // false: stop after "paths" (the exact tracer needs no more)
   DegreeOptions degree;
   std::optional<fit::LensFitOptions> fit; // the "fit" stage: fit and/or measure
 };

@@ -106,7 +106,7 @@ optics::ExpansionSpace unit_space(optics::ExpansionSpace space) {
 
 WalkOptions walk_options(const ExpansionSetup& s) {
   WalkOptions w{s.transmittance, s.stop_passes, s.reflections};
-  w.validity = s.validity;
+  w.validity = s.validity, w.validity_apertures = s.validity_apertures;
   w.validity_surfaces = s.validity_surfaces.empty() ? nullptr : &s.validity_surfaces;
   return w;
 }

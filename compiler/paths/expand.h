@@ -26,7 +26,7 @@ struct ExpansionSetup {
   bool reflections = false; // ghosts: T_refract and cos_r1, cos_r2 instead of T (Scene::out_reflections)
   // Validity outputs (walk.h ValidityValue: aperture<K>_<n>, radicand<K>_<n>) after T, at the
   // surfaces listed (0-based; empty: every surface).
-  bool validity = false;
+  bool validity = false, validity_apertures = true; // WalkOptions
   std::vector<int> validity_surfaces;
 };
 

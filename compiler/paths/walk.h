@@ -20,16 +20,20 @@ template <class S> struct StopPass { S x, y; };
 // A test of whether the ray is lost at one surface (WalkOptions::validity). The series of a path
 // do not know where the exact ray ends; these outputs let the renderer clip where it would.
 //  Aperture: (x² + y²)/r² at the hit of a surface with a clear semi-aperture r; > 1: outside it.
+//  Domain:   c² ρ² at the hit of a curved surface (c = 1/R, ρ² = x² + y² over its curved
+//            directions); > 1: past the rim of the surface's sheet, where the exact ray misses it
+//            (optics::intersect_quadric: no root, or the hit on the far half).
 //  Radicand: 1 − (n1/n2)²(1 − cos²θ) of a refraction into a lower index; < 0: total internal
 //            reflection (the refracted direction's square root has no real value).
-enum class ValidityKind { Aperture, Radicand };
+enum class ValidityKind { Aperture, Domain, Radicand };
 template <class S> struct ValidityValue {
   ValidityKind kind;
   int surface; // 0-based
   S value;
 };
 
-// The output names of validity values in path order: "aperture<K>_<n>" / "radicand<K>_<n>", K the
+// The output names of validity values in path order: "aperture<K>_<n>", "domain<K>_<n>",
+// "radicand<K>_<n>", K the
 // 1-based surface, n counting that surface's passes of the kind (a ghost meets a surface up to 3
 // times).
 template <class S> std::vector<std::string> validity_names(const std::vector<ValidityValue<S>>& values) {
@@ -37,7 +41,10 @@ template <class S> std::vector<std::string> validity_names(const std::vector<Val
   for (std::size_t k = 0; k < values.size(); ++k) {
     int n = 1;
     for (std::size_t q = 0; q < k; ++q) n += values[q].kind == values[k].kind && values[q].surface == values[k].surface;
-    names.push_back(std::string(values[k].kind == ValidityKind::Aperture ? "aperture" : "radicand") +
+    const ValidityKind kind = values[k].kind;
+    names.push_back(std::string(kind == ValidityKind::Aperture ? "aperture"
+                                : kind == ValidityKind::Domain ? "domain"
+                                                               : "radicand") +
                     std::to_string(values[k].surface + 1) + "_" + std::to_string(n));
   }
   return names;
@@ -104,7 +111,9 @@ struct WalkOptions {
   // Record the ValidityValues at the surfaces listed (0-based; nullptr: every surface): an
   // aperture value at each hit with a clear semi-aperture, a radicand at each refraction into a
   // lower index (at 550 nm: that is where TIR can happen).
-  bool validity = false;
+  // A domain value at each curved hit (spheres, cylinders) too; the semi-aperture values only
+  // with validity_apertures.
+  bool validity = false, validity_apertures = true;
   const std::vector<int>* validity_surfaces = nullptr;
 };
 
@@ -151,10 +160,17 @@ private:
 
   void add_validity(const optics::Event& e, std::size_t i, const optics::InterfaceHit<S>& hit) {
     (void)i;
-    if (e.semi_aperture > 0.0) {
+    if (e.semi_aperture > 0.0 && options_.validity_apertures) {
       const double r2 = e.semi_aperture * e.semi_aperture;
       state_.validity.push_back(
           {ValidityKind::Aperture, e.surface, (hit.surface.x * hit.surface.x + hit.surface.y * hit.surface.y) / r2});
+    }
+    const optics::SurfaceGeometry g = optics::geometry_of(e);
+    if (g.curvature != 0.0 && g.kappa == 1.0 && e.kind != optics::EventKind::Record) {
+      const S rho2 = g.curved_x && g.curved_y ? hit.surface.x * hit.surface.x + hit.surface.y * hit.surface.y
+                     : g.curved_x             ? hit.surface.x * hit.surface.x
+                                              : hit.surface.y * hit.surface.y;
+      state_.validity.push_back({ValidityKind::Domain, e.surface, (g.curvature * g.curvature) * rho2});
     }
     if (e.kind == optics::EventKind::Refract && e.before != e.after &&
         optics::index_of(e.before, 550.0) > optics::index_of(e.after, 550.0)) {

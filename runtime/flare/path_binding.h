@@ -27,7 +27,7 @@ struct PathBinding {
   bool margin_aperture[kMaxMargins] = {}; // aperture<K>_<n> (margin 1 − v) or radicand<K>_<n> (v)
 
   // Inputs x, y, dx, dy, optionally lambda (nm), others from `fixed`; outputs x, y (sensor),
-  // stopK_x / stopK_y (K = 1..3), validity outputs aperture<K>_<n> / radicand<K>_<n> (at most
+  // stopK_x / stopK_y (K = 1..3), validity outputs aperture / domain / radicand<K>_<n> (at most
   // kMaxMargins) and optionally T, or T_refract with cos_r1 and cos_r2 (the path is
   // then split_reflectance). Throws std::invalid_argument naming the path
   // and what it cannot map.

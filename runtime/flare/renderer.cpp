@@ -41,9 +41,12 @@ struct PathPlan {
 // a sample is the same whatever the tile size, thread count or back end.
 constexpr std::uint32_t kStreamBlock = 256;
 
-bool passes_iris(const Iris& iris, const PathOutputs& o, int passes, std::size_t r) {
-  for (int p = 0; p < passes; ++p)
+// Through the iris at every stop pass, and no validity margin negative (PathInfo::margins).
+bool passes_iris(const Iris& iris, const PathOutputs& o, const PathInfo& info, std::size_t r) {
+  for (int p = 0; p < info.stop_passes; ++p)
     if (!iris.contains(o.stop_x[p][r], o.stop_y[p][r])) return false;
+  for (int m = 0; m < info.margins; ++m)
+    if (o.margin[m] && o.margin[m][r] < 0) return false;
   return true;
 }
 
@@ -68,6 +71,7 @@ struct FlareRenderer::Scratch {
                     &sy1, &sx2, &sy2, &irradiance, &pdf,    &ratio, &red, &green, &blue, &luma})
       v->assign(n, 0.0f);
     valid.assign(n, 0);
+    for (auto& m : margin) m.assign(n, 0.0f);
   }
   PathOutputs outputs() {
     PathOutputs o;
@@ -76,6 +80,7 @@ struct FlareRenderer::Scratch {
     o.stop_x[1] = sx1.data(), o.stop_y[1] = sy1.data();
     o.stop_x[2] = sx2.data(), o.stop_y[2] = sy2.data();
     o.valid = valid.data();
+    for (int m = 0; m < kMaxMargins; ++m) o.margin[m] = margin[m].data();
     return o;
   }
   RayBatch batch(std::size_t n) const { return {n, x.data(), y.data(), dx.data(), dy.data(), lambda.data()}; }
@@ -89,6 +94,7 @@ struct FlareRenderer::Scratch {
   std::vector<float> x, y, dx, dy, lambda, sx, sy, t, sx0, sy0, sx1, sy1, sx2, sy2, irradiance, pdf, ratio, red, green,
       blue, luma;
   std::vector<std::uint8_t> valid;
+  std::vector<float> margin[kMaxMargins];
 };
 
 double RenderResult::total_flux() const {
@@ -156,7 +162,7 @@ PathStats FlareRenderer::pilot(std::size_t path, const Light& light, Scratch& s)
       s.set_ray(k, light, left + (cells[k].first + 0.5) * cell, bottom + (cells[k].second + 0.5) * cell, nm);
     lens_.evaluate(path, s.batch(cells.size()), out);
     for (std::size_t k = 0; k < cells.size(); ++k) {
-      if (!out.valid[k] || !passes_iris(settings_.iris, out, info.stop_passes, k)) continue;
+      if (!out.valid[k] || !passes_iris(settings_.iris, out, info, k)) continue;
       through.add(cells[k].first, cells[k].second);
       if (on_film(near, out.sensor_x[k], out.sensor_y[k])) {
         landing.add(cells[k].first, cells[k].second);
@@ -214,7 +220,7 @@ PupilDensity FlareRenderer::pupil_density(std::size_t path, const PathStats& st,
   for (std::size_t r = 0; r < k; ++r) {
     sx[r] = out.valid[r] ? out.sensor_x[r] : NAN;
     sy[r] = out.valid[r] ? out.sensor_y[r] : NAN;
-    live[r] = out.valid[r] && passes_iris(settings_.iris, out, info.stop_passes, r) &&
+    live[r] = out.valid[r] && passes_iris(settings_.iris, out, info, r) &&
               on_film(near, out.sensor_x[r], out.sensor_y[r]);
   }
   return PupilDensity(st.rect_x0, st.rect_y0, st.rect_x1, st.rect_y1, sx, sy, live, settings_.importance);
@@ -331,7 +337,7 @@ RenderResult FlareRenderer::render(const std::vector<std::size_t>& paths, const 
     const PathOutputs out = s.outputs();
     lens_.evaluate(p.path, s.batch(n), out);
     for (std::size_t r = 0; r < n; ++r) {
-      if (!out.valid[r] || !passes_iris(settings_.iris, out, info.stop_passes, r)) continue;
+      if (!out.valid[r] || !passes_iris(settings_.iris, out, info, r)) continue;
       ++res.through;
       // Density correction: the sample stands for 1 / (pdf · strata) mm² of entrance plane,
       // shared by its `lambdas` wavelengths; dividing by the pixel area gives illuminance.

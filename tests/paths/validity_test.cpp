@@ -28,12 +28,13 @@ int surface_of(const std::string& n) { // 0-based, from "aperture<K>_<n>"
 }
 
 struct Tally {
-  int rays = 0;                // exact ray reaches the sensor (maybe vignetted)
-  int aperture_agree = 0;      // of those: poly and exact agree whether some aperture ratio exceeds 1
-  int exact_vignetted = 0;     // of those: the exact ray passes outside some semi-aperture
-  int tir = 0, tir_agree = 0;  // exact TIR; poly radicand < 0 at that surface
-  int clear = 0, clear_ok = 0; // exact ok (no TIR); no poly radicand < 0
+  int rays = 0;                       // exact ray reaches the sensor (maybe vignetted)
+  int aperture_agree = 0;             // of those: poly and exact agree whether some aperture ratio exceeds 1
+  int exact_vignetted = 0;            // of those: the exact ray passes outside some semi-aperture
+  int tir = 0, tir_agree = 0;         // exact TIR; poly radicand < 0 at that surface
+  int clear = 0, clear_ok = 0;        // exact ok (no TIR); no poly radicand < 0
   int missed = 0, missed_flagged = 0; // exact misses a surface; poly flags the ray as lost
+  int missed_domain = 0;              // ... by a domain value > 1 at that surface
 };
 
 } // namespace
@@ -74,6 +75,11 @@ TEST_CASE("validity outputs reproduce the exact tracer's vignetting and TIR on t
       if (f.status == optics::RayStatus::Missed) {
         ++t.missed;
         t.missed_flagged += poly_vignetted || poly_tir;
+        bool at = false;
+        for (std::size_t k = 0; k < sys.outputs.size(); ++k)
+          at = at || (sys.outputs[k].name.rfind("domain", 0) == 0 && surface_of(sys.outputs[k].name) == f.surface &&
+                      out[k] > 1.0);
+        t.missed_domain += at;
         continue;
       }
       if (!e.status.ok()) continue;
@@ -89,7 +95,10 @@ TEST_CASE("validity outputs reproduce the exact tracer's vignetting and TIR on t
   }
   INFO("rays " << t.rays << " (exact vignetted " << t.exact_vignetted << "), aperture agree " << t.aperture_agree
                << "; tir " << t.tir << " agree " << t.tir_agree << "; clear " << t.clear << " ok " << t.clear_ok
-               << "; missed " << t.missed << " flagged " << t.missed_flagged);
+               << "; missed " << t.missed << " flagged " << t.missed_flagged << " domain " << t.missed_domain);
+  WARN("rays " << t.rays << " (exact vignetted " << t.exact_vignetted << "), aperture agree " << t.aperture_agree
+               << "; tir " << t.tir << " agree " << t.tir_agree << "; clear " << t.clear << " ok " << t.clear_ok
+               << "; missed " << t.missed << " flagged " << t.missed_flagged << " domain " << t.missed_domain);
   REQUIRE(t.rays > 1000);
   CHECK(t.exact_vignetted > t.rays / 10); // the test means something: many rays are vignetted
   // Measured (degree 3, 20 ghosts × 600 rays at 0.3 of the domain): aperture 98.0 % of 3422,

@@ -4,6 +4,7 @@
 #include "compiler/driver/lower.h"
 #include "frontend/coatings.h"
 #include "runtime/flare/module_evaluator.h"
+#include "tools/polyflare/clip_surfaces.h"
 #include "tools/polyflare/exact_evaluator.h"
 #include "tools/polyflare/ghost_degree.h"
 #include "tools/polyflare/opencl_evaluator.h"
@@ -242,6 +243,29 @@ std::unique_ptr<FlareLens> load_flare_lens(LensFile file, const std::string& len
   const bool choose = o.max_degree > o.degree && p.expand;
   if (choose) p.degree = flux_degrees(o, lens_path);
   if (!o.fit.empty() && p.expand) p.fit = flare_fit(o);
+  if (o.clip != FlareLensOptions::Clip::none && p.expand) {
+    if (p.fit) throw std::invalid_argument("--clip-surfaces needs Taylor systems: it does not go with --fit");
+    p.validity_apertures = o.clip_apertures;
+    if (o.clip == FlareLensOptions::Clip::all) p.validity_surfaces = std::vector<int>{};
+    if (o.clip == FlareLensOptions::Clip::list) {
+      std::vector<int> zero_based;
+      for (int k : o.clip_list) zero_based.push_back(k - 1);
+      p.validity_surfaces = zero_based;
+    }
+    if (o.clip == FlareLensOptions::Clip::automatic) {
+      driver::Options q = p; // the paths and the setup only
+      q.expand = false, q.degree = {}, q.validity_surfaces.reset();
+      driver::Instrumentation quiet;
+      const driver::Compilation pre = driver::compile(LensFile(file), q, &quiet);
+      const auto t0 = std::chrono::steady_clock::now();
+      ClipSurfaceOptions co;
+      co.apertures = o.clip_apertures;
+      const ClipSurfaceChoice choice = choose_clip_surfaces(pre.paths, pre.setup, pre.lens().stop_index, o.light, co);
+      f->clip_report = choice.describe();
+      log("--clip-surfaces auto: " + f->clip_report + " (" + std::to_string(seconds_since(t0)) + " s)");
+      if (!choice.surfaces.empty()) p.validity_surfaces = choice.surfaces;
+    }
+  }
   driver::Instrumentation local;
   driver::Instrumentation& in = hook ? *hook : local;
   f->compilation = driver::compile(std::move(file), p, &in);

@@ -58,6 +58,12 @@ struct FlareLensOptions {
   // when some surface has a multi-layer stack. Exact tracing always evaluates them exactly.
   enum class Reflectance { automatic, polynomial, render };
   Reflectance reflectance = Reflectance::automatic;
+  // Validity outputs (--clip-surfaces): none; every surface; the surfaces where exact traces of
+  // the ghosts lose rays (clip_surfaces.h); or the 1-based surfaces in clip_list. Taylor only.
+  enum class Clip { none, all, automatic, list };
+  Clip clip = Clip::none;
+  std::vector<int> clip_list;
+  bool clip_apertures = false;                 // the semi-aperture ratios too (vignetting --reference does not model)
   std::string opencl_device;                   // executor device spec for Backend::opencl ("" the first device)
   std::function<void(const std::string&)> log; // progress notes (may be empty)
 };
@@ -73,6 +79,7 @@ struct FlareLens {
   std::string degree_report;          // the ghosts that needed more than `degree` (with max_degree)
   int min_degree = 0, max_degree = 0; // of the compiled paths
   bool render_reflectance = false;    // the ghosts' reflectances come from the coatings at render time
+  std::string clip_report;            // --clip-surfaces auto: the surfaces chosen and why
   codegen::CompileReport compile_report;
 
   const LensFile& file() const { return *compilation.file; }

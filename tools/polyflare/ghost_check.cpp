@@ -32,6 +32,9 @@ Landing land(const PathEvaluator& e, std::size_t index, const GridRays& g, const
     stops[2 * s].resize(n), stops[2 * s + 1].resize(n);
     out.stop_x[s] = stops[2 * s].data(), out.stop_y[s] = stops[2 * s + 1].data();
   }
+  const int margins = e.path(index).margins; // validity clipping (--clip-surfaces), as the raster does
+  std::vector<float> margin[kMaxMargins];
+  for (int m = 0; m < margins; ++m) margin[m].resize(n), out.margin[m] = margin[m].data();
   e.evaluate(index, g.batch(), out);
   const double r2 = o.iris_radius * o.iris_radius;
   for (std::size_t r = 0; r < n; ++r) {
@@ -39,6 +42,7 @@ Landing land(const PathEvaluator& e, std::size_t index, const GridRays& g, const
     bool through = true;
     for (int s = 0; s < passes && through; ++s)
       through = double(out.stop_x[s][r]) * out.stop_x[s][r] + double(out.stop_y[s][r]) * out.stop_y[s][r] <= r2;
+    for (int m = 0; m < margins && through; ++m) through = margin[m][r] >= 0;
     l.through[r] = through;
     if (!through || !(std::abs(sx[r]) <= o.film_half_width && std::abs(sy[r]) <= o.film_half_height)) continue;
     l.flux += (c.transmittance ? std::max(0.0f, t[r]) : 1.0f) * g.irradiance[r];

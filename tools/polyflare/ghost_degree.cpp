@@ -55,6 +55,9 @@ double film_flux(const PathEvaluator& e, std::size_t index, const GridRays& g, c
     stops[2 * s].resize(n), stops[2 * s + 1].resize(n);
     out.stop_x[s] = stops[2 * s].data(), out.stop_y[s] = stops[2 * s + 1].data();
   }
+  const int margins = e.path(index).margins; // validity clipping (--clip-surfaces), as the raster does
+  std::vector<float> margin[kMaxMargins];
+  for (int m = 0; m < margins; ++m) margin[m].resize(n), out.margin[m] = margin[m].data();
   e.evaluate(index, g.batch(), out);
   const double r2 = o.iris_radius * o.iris_radius;
   double flux = 0;
@@ -63,6 +66,7 @@ double film_flux(const PathEvaluator& e, std::size_t index, const GridRays& g, c
     bool through = true;
     for (int s = 0; s < passes && through; ++s)
       through = double(out.stop_x[s][r]) * out.stop_x[s][r] + double(out.stop_y[s][r]) * out.stop_y[s][r] <= r2;
+    for (int m = 0; m < margins && through; ++m) through = margin[m][r] >= 0;
     if (through) flux += std::max(0.0f, t[r]) * g.irradiance[r];
   }
   return flux;

@@ -70,6 +70,8 @@ struct Args {
   int lambdas = 4;
   std::uint64_t samples = 1u << 18, seed = 1;
   std::size_t fit_rays = 20000;
+  std::string clip_surfaces = "none";
+  bool clip_apertures = false;
   bool reference = false, direct = false, no_ghosts = false, no_png = false, half = false, quiet = false;
   bool progress = false, no_fit = false, front = false, fit_report = false, no_importance = false;
   bool no_check = false;
@@ -193,6 +195,13 @@ void add_options(CLI::App& app, Args& a) {
   app.add_option("--fit", a.fit,
                  "fit each path's polynomial to exact traces over its domain: lsq | minimax "
                  "(default: the Taylor expansion)");
+  app.add_option("--clip-surfaces", a.clip_surfaces,
+                 "validity clipping of the ghosts beyond the iris: none | all | auto (the surfaces where exact "
+                 "traces lose rays) | K,K,... (1-based surfaces)")
+      ->capture_default_str();
+  app.add_flag("--clip-apertures", a.clip_apertures,
+               "with --clip-surfaces: clip at the clear semi-apertures too (vignetting, which --reference does not "
+               "model); otherwise only where the ray misses a surface or is totally reflected");
   app.add_option("--fit-rays", a.fit_rays, "training (and test) rays per path for --fit")->capture_default_str();
   app.add_flag("--fit-report", a.fit_report, "print the per-path accuracy of Taylor and the fit");
   app.add_option("--backend", a.backend, "jit | interpreted | reference | opencl")->capture_default_str();
@@ -332,6 +341,29 @@ FlareLensOptions lens_options(Args& a, const Light& light, const GhostSelection&
   lo.degree_tolerance = a.degree_tolerance;
   if (!a.quiet) lo.log = [](const std::string& s) { std::cerr << "polyflare: " << s << "\n"; };
   lo.coat_all = coat_all;
+  lo.clip_apertures = a.clip_apertures;
+  if (a.clip_surfaces == "all") lo.clip = FlareLensOptions::Clip::all;
+  else if (a.clip_surfaces == "auto") lo.clip = FlareLensOptions::Clip::automatic;
+  else if (a.clip_surfaces != "none") {
+    lo.clip = FlareLensOptions::Clip::list;
+    std::size_t at = 0;
+    while (at <= a.clip_surfaces.size()) {
+      const std::size_t comma = std::min(a.clip_surfaces.find(',', at), a.clip_surfaces.size());
+      const std::string item = a.clip_surfaces.substr(at, comma - at);
+      std::size_t used = 0;
+      int k = 0;
+      try {
+        k = std::stoi(item, &used);
+      } catch (const std::exception&) {
+        used = 0;
+      }
+      if (item.empty() || used != item.size() || k < 1)
+        throw std::invalid_argument("--clip-surfaces: '" + item +
+                                    "' is not a surface number; expected none, all, auto or 1-based surfaces K,K,...");
+      lo.clip_list.push_back(k);
+      at = comma + 1;
+    }
+  }
   lo.reflectance = a.reflectance == "render"       ? FlareLensOptions::Reflectance::render
                    : a.reflectance == "polynomial" ? FlareLensOptions::Reflectance::polynomial
                                                    : FlareLensOptions::Reflectance::automatic;
