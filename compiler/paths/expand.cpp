@@ -224,6 +224,32 @@ Outcome compose_suffix(const PathState<Tps>& st, const SuffixMap& suffix, const 
   return o;
 }
 
+// Where the light is for a suffix's input ray (at vertex plane i, having left surface i): at its
+// hit on surface i, found again from the ray's line (walk.h PathState::light_t), so that the
+// suffix's first order value is the direct walk's.
+void light_at_vertex(const SharedSegments& seg, int i, PathState<Tps>& st) {
+  const std::vector<optics::Event>& ev = seg.image.path.events;
+  double back = 0; // mm from the plane of the last interface to vertex plane i (a stop between)
+  for (size_t k = seg.leave[size_t(i)]; k-- > 0;) {
+    const optics::Event& e = ev[k];
+    if (e.kind == optics::EventKind::Propagate) {
+      if (e.distance_t1 != 0.0 || e.distance_t2 != 0.0) return; // a zoom series: not followed
+      back += e.distance;
+      continue;
+    }
+    if (e.kind != optics::EventKind::Refract && e.kind != optics::EventKind::Reflect) continue;
+    const optics::SurfaceGeometry g = optics::geometry_of(e);
+    const Tps dz = optics::direction_z(st.ray), step = back / dz;
+    optics::Ray<Tps> at = st.ray; // the line at that interface's plane
+    at.x = at.x - at.dx * step, at.y = at.y - at.dy * step;
+    optics::SurfaceHit<Tps> h;
+    if (g.flat()) st.light_t = Tps(0.0) - step, st.light_known = true;
+    else if (optics::intersect_surface(g, at, dz, h) == optics::HitStatus::Ok)
+      st.light_t = h.z / dz - step, st.light_known = true;
+    return;
+  }
+}
+
 // The suffix from vertex I, built from the one from vertex I+1 (`next`; nullptr for the last
 // surface): walk the ray at vertex I, as series variables, to vertex I+1 and through surface
 // I+1, then compose with `next` — one step and one composition per surface instead of a walk
@@ -232,6 +258,7 @@ SuffixMap suffix_map(const SharedSegments& seg, int i, const SuffixMap* next, co
                      const optics::ExpansionSpace& at_vertex, const std::shared_ptr<const poly::MonomialTable>& table,
                      const Parameters& p) {
   PathState<Tps> st = start_state(at_vertex);
+  if (s.validity) light_at_vertex(seg, i, st);
   const size_t end = next ? seg.leave[size_t(i) + 1] : seg.image.path.events.size();
   const WalkStatus w = walk(seg.image, seg.leave[size_t(i)], end, st, p.lambda, p.zoom, walk_options(s), &p.indices);
   require(w, "the path suffix after surface " + std::to_string(i + 1));
@@ -291,6 +318,12 @@ std::string to_text(const ExpansionSetup& s) {
     o << ", " << POLYC_OUTPUT_T << " (ghosts: " << POLYC_OUTPUT_T_REFRACT << ", " << POLYC_OUTPUT_COS_REFLECT1 << ", "
       << POLYC_OUTPUT_COS_REFLECT2 << ")";
   else if (s.transmittance) o << ", " << POLYC_OUTPUT_T;
+  if (s.validity) {
+    o << ", validity (" << (s.validity_apertures ? "aperture, " : "") << "domain, order, radicand<K>_<n>) at ";
+    if (s.validity_surfaces.empty()) o << "every surface";
+    for (std::size_t k = 0; k < s.validity_surfaces.size(); ++k)
+      o << (k ? "," : "surfaces ") << s.validity_surfaces[k] + 1;
+  }
   if (s.jacobian)
     o << ", " << names::jacobian_output(POLYC_OUTPUT_X, "<input>") << ", "
       << names::jacobian_output(POLYC_OUTPUT_Y, "<input>");

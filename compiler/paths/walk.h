@@ -25,7 +25,10 @@ template <class S> struct StopPass { S x, y; };
 //            (optics::intersect_quadric: no root, or the hit on the far half).
 //  Radicand: 1 − (n1/n2)²(1 − cos²θ) of a refraction into a lower index; < 0: total internal
 //            reflection (the refracted direction's square root has no real value).
-enum class ValidityKind { Aperture, Domain, Radicand };
+//  Order:    t_hit − t_light (mm along the ray from the plane point): the hit lies behind where
+//            the light is (< 0) where surfaces overlap at the ray's height; the exact tracer misses
+//            the surface there (optics::forward_of).
+enum class ValidityKind { Aperture, Domain, Radicand, Order };
 template <class S> struct ValidityValue {
   ValidityKind kind;
   int surface; // 0-based
@@ -44,6 +47,7 @@ template <class S> std::vector<std::string> validity_names(const std::vector<Val
     const ValidityKind kind = values[k].kind;
     names.push_back(std::string(kind == ValidityKind::Aperture ? "aperture"
                                 : kind == ValidityKind::Domain ? "domain"
+                                : kind == ValidityKind::Order  ? "order"
                                                                : "radicand") +
                     std::to_string(values[k].surface + 1) + "_" + std::to_string(n));
   }
@@ -58,6 +62,11 @@ template <class S> struct PathState {
   std::vector<StopPass<S>> stops;         // in the order they are passed
   std::vector<S> reflections;             // WalkOptions::split_reflections: cos of incidence at each reflection
   std::vector<ValidityValue<S>> validity; // WalkOptions::validity, in path order
+  // Where the light is on the ray's line (WalkOptions::validity): the signed path length from the
+  // plane point, as a series (the optics core keeps only its value, Ray::t_origin); unknown at
+  // the entrance plane, where the ray is a given line.
+  S light_t = 0.0;
+  bool light_known = false;
 };
 
 // The coating of an interface event, for the Fresnel code.
@@ -136,6 +145,7 @@ public:
 
   void operator()(const optics::Event& e, std::size_t i, const optics::Ray<S>& ray,
                   const optics::InterfaceHit<S>* hit) {
+    if (options_.validity) follow_light(e, ray, hit);
     if constexpr (std::is_same_v<S, double>) {
       if (vignetted_.ok() && optics::outside_semi_aperture(segment_.path, i, ray, hit))
         vignetted_ = {optics::RayStatus::Vignetted, e.surface, int(i)};
@@ -156,6 +166,22 @@ private:
     for (int k : *options_.validity_surfaces)
       if (k == surface) return true;
     return false;
+  }
+
+  // Before an interface event's other validity values: its order value, then the light moves to
+  // the hit; a flight moves the plane point.
+  void follow_light(const optics::Event& e, const optics::Ray<S>& ray, const optics::InterfaceHit<S>* hit) {
+    if (e.kind == optics::EventKind::Propagate) {
+      if (e.distance_t1 != 0.0 || e.distance_t2 != 0.0) state_.light_known = false; // a zoom series: not followed
+      else if (state_.light_known) state_.light_t = state_.light_t - e.distance / optics::direction_z(ray);
+      return;
+    }
+    if (!hit) return;
+    if (state_.light_known && tested(e.surface))
+      state_.validity.push_back({ValidityKind::Order, e.surface, hit->surface.t - state_.light_t});
+    const optics::SurfaceGeometry g = optics::geometry_of(e);
+    state_.light_t = g.flat() ? S(0.0) : hit->surface.z / optics::direction_z(ray);
+    state_.light_known = true;
   }
 
   void add_validity(const optics::Event& e, std::size_t i, const optics::InterfaceHit<S>& hit) {

@@ -53,11 +53,12 @@ PathBinding PathBinding::bind(const std::string& path, const std::vector<Input>&
     else if (n == POLYC_OUTPUT_T || n == POLYC_OUTPUT_T_REFRACT) b.out_t = i;
     else if (n == POLYC_OUTPUT_COS_REFLECT1) b.out_cos[0] = i;
     else if (n == POLYC_OUTPUT_COS_REFLECT2) b.out_cos[1] = i;
-    else if (n.rfind("aperture", 0) == 0 || n.rfind("domain", 0) == 0 || n.rfind("radicand", 0) == 0) {
+    else if (n.rfind("aperture", 0) == 0 || n.rfind("domain", 0) == 0 || n.rfind("radicand", 0) == 0 ||
+             n.rfind("order", 0) == 0) {
       if (b.info.margins == kMaxMargins)
         throw std::invalid_argument("path " + path + ": more than " + std::to_string(kMaxMargins) +
-                                    " validity outputs (aperture/domain/radicand); clip fewer surfaces");
-      b.margin_aperture[b.info.margins] = n[0] != 'r'; // ratios: lost above 1
+                                    " validity outputs (aperture/domain/radicand/order); clip fewer surfaces");
+      b.margin_aperture[b.info.margins] = n[0] == 'a' || n[0] == 'd'; // ratios: lost above 1
       b.out_margin[b.info.margins++] = i;
     } else if (polyc_parse_stop_output(n.c_str(), &pass, &axis) && pass <= kMaxStopPasses) {
       (axis == 'x' ? b.out_stop_x : b.out_stop_y)[pass - 1] = i;
@@ -142,7 +143,7 @@ std::string to_text(const PathBinding& b) {
     output(b.out_cos[r], std::string("cos of incidence at the ") + (r == 0 ? "first" : "second") + " reflection");
   for (int m = 0; m < b.info.margins; ++m)
     output(b.out_margin[m], b.margin_aperture[m] ? "validity margin 1 - v (semi-aperture / surface rim clip)"
-                                                 : "validity margin v (total internal reflection clip)");
+                                                 : "validity margin v (TIR / surface order clip)");
   std::snprintf(line, sizeof line, "  entrance disc: centre (%g, %g) mm, radius %g mm\n", b.disc.center_x,
                 b.disc.center_y, b.disc.radius);
   return s + line;

@@ -1,5 +1,6 @@
 // Validity outputs (walk.h ValidityValue): the series of a ghost path carry, per surface where a
-// ray can be lost, the semi-aperture ratio (x² + y²)/r² and the refraction radicand. Checked
+// ray can be lost, the semi-aperture ratio (x² + y²)/r², the surface's own domain c²ρ², the order
+// of hit and light along the ray, and the refraction radicand. Checked
 // against the exact tracer on the Canon anamorphic, whose ghosts lose most of their rays: the
 // polynomial's aperture ratio makes the exact vignetting decision, and the radicand's sign its
 // total internal reflection decision, on most sample rays; the shared expansion builds the same
@@ -34,7 +35,7 @@ struct Tally {
   int tir = 0, tir_agree = 0;         // exact TIR; poly radicand < 0 at that surface
   int clear = 0, clear_ok = 0;        // exact ok (no TIR); no poly radicand < 0
   int missed = 0, missed_flagged = 0; // exact misses a surface; poly flags the ray as lost
-  int missed_domain = 0;              // ... by a domain value > 1 at that surface
+  int missed_domain = 0;              // ... by a domain value > 1 or an order value < 0 at that surface
 };
 
 } // namespace
@@ -79,6 +80,9 @@ TEST_CASE("validity outputs reproduce the exact tracer's vignetting and TIR on t
         for (std::size_t k = 0; k < sys.outputs.size(); ++k)
           at = at || (sys.outputs[k].name.rfind("domain", 0) == 0 && surface_of(sys.outputs[k].name) == f.surface &&
                       out[k] > 1.0);
+        for (std::size_t k = 0; k < sys.outputs.size(); ++k)
+          at = at || (sys.outputs[k].name.rfind("order", 0) == 0 && surface_of(sys.outputs[k].name) == f.surface &&
+                      out[k] < 0.0);
         t.missed_domain += at;
         continue;
       }
@@ -96,19 +100,19 @@ TEST_CASE("validity outputs reproduce the exact tracer's vignetting and TIR on t
   INFO("rays " << t.rays << " (exact vignetted " << t.exact_vignetted << "), aperture agree " << t.aperture_agree
                << "; tir " << t.tir << " agree " << t.tir_agree << "; clear " << t.clear << " ok " << t.clear_ok
                << "; missed " << t.missed << " flagged " << t.missed_flagged << " domain " << t.missed_domain);
-  WARN("rays " << t.rays << " (exact vignetted " << t.exact_vignetted << "), aperture agree " << t.aperture_agree
-               << "; tir " << t.tir << " agree " << t.tir_agree << "; clear " << t.clear << " ok " << t.clear_ok
-               << "; missed " << t.missed << " flagged " << t.missed_flagged << " domain " << t.missed_domain);
   REQUIRE(t.rays > 1000);
   CHECK(t.exact_vignetted > t.rays / 10); // the test means something: many rays are vignetted
   // Measured (degree 3, 20 ghosts × 600 rays at 0.3 of the domain): aperture 98.0 % of 3422,
-  // TIR 89.7 % of 584, no false TIR on 99.8 % of 3422, missed rays flagged lost 99.99 % of 7981.
+  // TIR 89.7 % of 584, no false TIR on 99.8 % of 3422, missed rays flagged lost 99.99 % of 7981
+  // (by a domain or order value at the surface the exact ray misses: 65.8 %; the rest are flagged
+  // at an earlier surface or by a semi-aperture).
   CHECK(t.aperture_agree >= 0.96 * t.rays);
   REQUIRE(t.tir > 100);
   CHECK(t.tir_agree >= 0.85 * t.tir);
   CHECK(t.clear_ok >= 0.98 * t.clear);
   REQUIRE(t.missed > 1000);
   CHECK(t.missed_flagged >= 0.95 * t.missed);
+  CHECK(t.missed_domain >= 0.6 * t.missed);
 }
 
 TEST_CASE("the shared expansion builds the direct walk's validity outputs", "[paths][validity]") {

@@ -33,15 +33,14 @@ ClipSurfaceChoice choose_clip_surfaces(const std::vector<paths::LightPath>& path
         ++c.traced;
         const paths::ExactOutputs e = paths::exact_outputs(p, s, in.data());
         const optics::TraceStatus& f = e.status.fatal;
-        const int at = !f.ok()                                     ? f.surface
-                       : o.apertures && !e.status.vignetted.ok() ? e.status.vignetted.surface
-                                                                 : -1;
+        const int at = !f.ok() ? f.surface : o.apertures && !e.status.vignetted.ok() ? e.status.vignetted.surface : -1;
         if (at >= 0 && at != stop_surface && std::size_t(at) < n) ++c.lost[std::size_t(at)];
       }
   }
   std::vector<int> order(n);
   std::iota(order.begin(), order.end(), 0);
-  std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return c.lost[std::size_t(a)] > c.lost[std::size_t(b)]; });
+  std::stable_sort(order.begin(), order.end(),
+                   [&](int a, int b) { return c.lost[std::size_t(a)] > c.lost[std::size_t(b)]; });
   for (int k : order)
     if (int(c.surfaces.size()) < o.max_surfaces && c.traced > 0 &&
         double(c.lost[std::size_t(k)]) >= o.min_share * double(c.traced))

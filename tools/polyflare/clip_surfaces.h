@@ -23,9 +23,9 @@ struct ClipSurfaceOptions {
 };
 
 struct ClipSurfaceChoice {
-  std::vector<int> surfaces;         // 0-based, lossiest first
-  std::vector<long> lost;            // per surface of the lens: rays lost there (first loss)
-  long traced = 0;                   // rays traced over all ghosts
+  std::vector<int> surfaces;                 // 0-based, lossiest first
+  std::vector<long> lost;                    // per surface of the lens: rays lost there (first loss)
+  long traced = 0;                           // rays traced over all ghosts
   std::string describe(int shown = 8) const; // one line: the surfaces chosen and their shares
 };
 
