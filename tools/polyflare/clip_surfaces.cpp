@@ -41,10 +41,29 @@ ClipSurfaceChoice choose_clip_surfaces(const std::vector<paths::LightPath>& path
   std::iota(order.begin(), order.end(), 0);
   std::stable_sort(order.begin(), order.end(),
                    [&](int a, int b) { return c.lost[std::size_t(a)] > c.lost[std::size_t(b)]; });
-  for (int k : order)
-    if (int(c.surfaces.size()) < o.max_surfaces && c.traced > 0 &&
-        double(c.lost[std::size_t(k)]) >= o.min_share * double(c.traced))
-      c.surfaces.push_back(k);
+  // Interface passes per ghost and surface, for the bound on the outputs.
+  std::vector<std::vector<int>> passes;
+  for (const paths::LightPath& p : paths) {
+    if (!p.ghost) continue;
+    std::vector<int> count(n, 0);
+    for (const optics::Event& e : p.path.events)
+      if (e.surface >= 0 && (e.kind == optics::EventKind::Refract || e.kind == optics::EventKind::Reflect))
+        ++count[std::size_t(e.surface)];
+    passes.push_back(std::move(count));
+  }
+  std::vector<int> outputs(passes.size(), 0);
+  const int per_pass = o.apertures ? 4 : 3;
+  for (int k : order) {
+    if (int(c.surfaces.size()) >= o.max_surfaces || c.traced == 0 ||
+        double(c.lost[std::size_t(k)]) < o.min_share * double(c.traced))
+      break;
+    bool fits = true;
+    for (std::size_t g = 0; g < passes.size(); ++g)
+      fits = fits && outputs[g] + per_pass * passes[g][std::size_t(k)] <= o.max_outputs;
+    if (!fits) continue;
+    for (std::size_t g = 0; g < passes.size(); ++g) outputs[g] += per_pass * passes[g][std::size_t(k)];
+    c.surfaces.push_back(k);
+  }
   return c;
 }
 

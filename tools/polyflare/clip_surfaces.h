@@ -7,6 +7,7 @@
 #pragma once
 #include "compiler/paths/expand.h"
 #include "runtime/flare/light.h"
+#include "runtime/flare/path_evaluator.h"
 
 #include <string>
 #include <vector>
@@ -17,6 +18,9 @@ struct ClipSurfaceOptions {
   int grid = 16;           // rays a side over the entrance disc, per ghost
   double min_share = 0.01; // a surface's lost rays over all traced rays (all ghosts) to clip there
   int max_surfaces = 6;    // the lossiest ones (each ghost meets a surface up to 3 times)
+  // ... and no more than keep every ghost within this many validity outputs (at most 3 per pass:
+  // order, domain, radicand; 4 with apertures).
+  int max_outputs = kMaxMargins;
   // Count the rays that pass outside a clear semi-aperture as lost too (off: only those exact
   // tracing drops, a surface missed or TIR: --reference does not vignette at semi-apertures).
   bool apertures = false;
