@@ -105,7 +105,12 @@ optics::ExpansionSpace unit_space(optics::ExpansionSpace space) {
   return space;
 }
 
-WalkOptions walk_options(const ExpansionSetup& s) { return {s.transmittance, s.stop_passes, s.reflections}; }
+WalkOptions walk_options(const ExpansionSetup& s) {
+  WalkOptions w{s.transmittance, s.stop_passes, s.reflections};
+  w.validity = s.validity, w.validity_apertures = s.validity_apertures;
+  w.validity_surfaces = s.validity_surfaces.empty() ? nullptr : &s.validity_surfaces;
+  return w;
+}
 
 void require(const WalkStatus& w, const std::string& path) {
   if (!w.ok())
@@ -119,6 +124,7 @@ struct Outcome {
   std::vector<StopPass<Tps>> stops;
   Tps transmittance;
   std::vector<Tps> reflections; // cos of incidence at each reflection (ExpansionSetup::reflections)
+  std::vector<ValidityValue<Tps>> validity;
 };
 
 TpsSystem assemble(const Outcome& o, const ExpansionSetup& s) {
@@ -135,6 +141,7 @@ TpsSystem assemble(const Outcome& o, const ExpansionSetup& s) {
   if (s.transmittance) out.push_back(o.transmittance);
   if (s.transmittance && s.reflections)
     for (const Tps& c : o.reflections) out.push_back(c);
+  for (const ValidityValue<Tps>& v : o.validity) out.push_back(v.value);
   if (s.jacobian)
     for (const Tps* f : {&o.x, &o.y})
       for (int v = 0; v < s.layout.count; ++v) out.push_back(f->derivative(v) * (1.0 / s.inputs[size_t(v)].scale));
@@ -145,18 +152,21 @@ TpsSystem assemble(const Outcome& o, const ExpansionSetup& s) {
 }
 
 Outcome outcome_of(const PathState<Tps>& st) {
-  return {st.ray.x, st.ray.y, st.ray.dx, st.ray.dy, st.stops, st.transmittance, st.reflections};
+  return {st.ray.x, st.ray.y, st.ray.dx, st.ray.dy, st.stops, st.transmittance, st.reflections, st.validity};
 }
 
 poly::PolySystem to_system(const Outcome& o, const ExpansionSetup& s, const std::string& name) {
-  return poly::to_poly_system(assemble(o, s), name, s.inputs,
-                              output_names(s, int(o.stops.size()), int(o.reflections.size())));
+  return poly::to_poly_system(
+      assemble(o, s), name, s.inputs,
+      output_names(s, int(o.stops.size()), int(o.reflections.size()), validity_names(o.validity)));
 }
 
-// The suffix from vertex I as a map of the ray there: outputs [x, y, (dx, dy), stop x/y..., (T)].
+// The suffix from vertex I as a map of the ray there: outputs [x, y, (dx, dy), stop x/y..., (T),
+// validity...].
 struct SuffixMap {
   TpsSystem map;
   int stops = 0;
+  std::vector<ValidityValue<Tps>> validity; // kinds and surfaces; the values are in the map
 };
 
 SuffixMap to_suffix(const Outcome& o, const ExpansionSetup& s,
@@ -173,6 +183,10 @@ SuffixMap to_suffix(const Outcome& o, const ExpansionSetup& s,
   }
   m.stops = int(o.stops.size());
   if (s.transmittance) out.push_back(o.transmittance);
+  for (const ValidityValue<Tps>& v : o.validity) {
+    out.push_back(v.value);
+    m.validity.push_back({v.kind, v.surface, Tps()});
+  }
   for (Tps& t : out)
     if (!t.has_table()) t = t + Tps(table);
   m.map = TpsSystem(std::move(out));
@@ -204,9 +218,37 @@ Outcome compose_suffix(const PathState<Tps>& st, const SuffixMap& suffix, const 
     k += 2;
     o.stops.push_back(sp);
   }
-  o.transmittance = s.transmittance ? st.transmittance * r[k] : Tps(1.0);
+  o.transmittance = s.transmittance ? st.transmittance * r[k++] : Tps(1.0);
   o.reflections = st.reflections; // the suffix has none
+  o.validity = st.validity;
+  for (const ValidityValue<Tps>& v : suffix.validity) o.validity.push_back({v.kind, v.surface, r[k++]});
   return o;
+}
+
+// Where the light is for a suffix's input ray (at vertex plane i, having left surface i): at its
+// hit on surface i, found again from the ray's line (walk.h PathState::light_t), so that the
+// suffix's first order value is the direct walk's.
+void light_at_vertex(const SharedSegments& seg, int i, PathState<Tps>& st) {
+  const std::vector<optics::Event>& ev = seg.image.path.events;
+  double back = 0; // mm from the plane of the last interface to vertex plane i (a stop between)
+  for (size_t k = seg.leave[size_t(i)]; k-- > 0;) {
+    const optics::Event& e = ev[k];
+    if (e.kind == optics::EventKind::Propagate) {
+      if (e.distance_t1 != 0.0 || e.distance_t2 != 0.0) return; // a zoom series: not followed
+      back += e.distance;
+      continue;
+    }
+    if (e.kind != optics::EventKind::Refract && e.kind != optics::EventKind::Reflect) continue;
+    const optics::SurfaceGeometry g = optics::geometry_of(e);
+    const Tps dz = optics::direction_z(st.ray), step = back / dz;
+    optics::Ray<Tps> at = st.ray; // the line at that interface's plane
+    at.x = at.x - at.dx * step, at.y = at.y - at.dy * step;
+    optics::SurfaceHit<Tps> h;
+    if (g.flat()) st.light_t = Tps(0.0) - step, st.light_known = true;
+    else if (optics::intersect_surface(g, at, dz, h) == optics::HitStatus::Ok)
+      st.light_t = h.z / dz - step, st.light_known = true;
+    return;
+  }
 }
 
 // The suffix from vertex I, built from the one from vertex I+1 (`next`; nullptr for the last
@@ -217,6 +259,7 @@ SuffixMap suffix_map(const SharedSegments& seg, int i, const SuffixMap* next, co
                      const optics::ExpansionSpace& at_vertex, const std::shared_ptr<const poly::MonomialTable>& table,
                      const Parameters& p) {
   PathState<Tps> st = start_state(at_vertex);
+  if (s.validity) light_at_vertex(seg, i, st);
   const size_t end = next ? seg.leave[size_t(i) + 1] : seg.image.path.events.size();
   const WalkStatus w = walk(seg.image, seg.leave[size_t(i)], end, st, p.lambda, p.zoom, walk_options(s), &p.indices);
   require(w, "the path suffix after surface " + std::to_string(i + 1));
@@ -279,6 +322,12 @@ std::string to_text(const ExpansionSetup& s) {
     o << ", " << POLYC_OUTPUT_T << " (ghosts: " << POLYC_OUTPUT_T_REFRACT << ", " << POLYC_OUTPUT_COS_REFLECT1 << ", "
       << POLYC_OUTPUT_COS_REFLECT2 << ")";
   else if (s.transmittance) o << ", " << POLYC_OUTPUT_T;
+  if (s.validity) {
+    o << ", validity (" << (s.validity_apertures ? "aperture, " : "") << "domain, order, radicand<K>_<n>) at ";
+    if (s.validity_surfaces.empty()) o << "every surface";
+    for (std::size_t k = 0; k < s.validity_surfaces.size(); ++k)
+      o << (k ? "," : "surfaces ") << s.validity_surfaces[k] + 1;
+  }
   if (s.jacobian)
     o << ", " << names::jacobian_output(POLYC_OUTPUT_X, "<input>") << ", "
       << names::jacobian_output(POLYC_OUTPUT_Y, "<input>");
@@ -289,7 +338,8 @@ std::string to_text(const ExpansionSetup& s) {
   return o.str();
 }
 
-std::vector<std::string> output_names(const ExpansionSetup& s, int stop_passes, int reflections) {
+std::vector<std::string> output_names(const ExpansionSetup& s, int stop_passes, int reflections,
+                                      const std::vector<std::string>& validity) {
   std::vector<std::string> n = {POLYC_OUTPUT_X, POLYC_OUTPUT_Y};
   if (s.sensor_direction) {
     n.push_back(POLYC_OUTPUT_DX);
@@ -310,6 +360,7 @@ std::vector<std::string> output_names(const ExpansionSetup& s, int stop_passes, 
   } else if (s.transmittance) {
     n.push_back(POLYC_OUTPUT_T);
   }
+  n.insert(n.end(), validity.begin(), validity.end());
   if (s.jacobian)
     for (const char* o : {POLYC_OUTPUT_X, POLYC_OUTPUT_Y})
       for (const poly::Variable& v : s.inputs) n.push_back(names::jacobian_output(o, v.name));
@@ -454,6 +505,7 @@ ExactOutputs exact_outputs(const LightPath& path, const ExpansionSetup& s, const
     st.ray.direction = +1;
     st.transmittance = 1.0;
     st.reflections.clear();
+    st.validity.clear();
     const double l = s.layout.lambda >= 0 ? in[s.layout.lambda] : lambda;
     const double z = s.layout.zoom >= 0 ? in[s.layout.zoom] : zoom;
     return walk(path, st, l, z, walk_options(s));
@@ -475,6 +527,7 @@ ExactOutputs exact_outputs(const LightPath& path, const ExpansionSetup& s, const
   if (s.transmittance) r.values.push_back(st.transmittance);
   if (s.transmittance && s.reflections)
     for (double c : st.reflections) r.values.push_back(c);
+  for (const ValidityValue<double>& v : st.validity) r.values.push_back(v.value);
   if (s.jacobian) {
     std::vector<double> jx, jy;
     for (int v = 0; v < s.layout.count; ++v) {
