@@ -2,57 +2,14 @@
 // brightest traced exactly on the same rays (the costly part: tens of ghosts, a few hundred rays).
 #include "tools/polyflare/ghost_check.h"
 
+#include "runtime/flare/worker_pool.h"
+
 #include <algorithm>
-#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <exception>
-#include <mutex>
-#include <thread>
 
 namespace polyc::flare::tool {
-namespace {
-
-struct Landing {
-  double flux = 0;
-  int landed = 0;
-  std::vector<std::uint8_t> through, valid; // per ray: through the iris at every pass; valid
-};
-
-Landing land(const PathEvaluator& e, std::size_t index, const GridRays& g, const GhostCheckOptions& c) {
-  const FluxDegreeOptions& o = c.flux;
-  const std::size_t n = g.x.size();
-  std::vector<float> sx(n), sy(n), t(n), stops[2 * kMaxStopPasses];
-  Landing l;
-  l.valid.resize(n), l.through.resize(n);
-  PathOutputs out{sx.data(), sy.data(), t.data(), {}, {}, l.valid.data()};
-  const int passes = e.path(index).stop_passes;
-  for (int s = 0; s < passes; ++s) {
-    stops[2 * s].resize(n), stops[2 * s + 1].resize(n);
-    out.stop_x[s] = stops[2 * s].data(), out.stop_y[s] = stops[2 * s + 1].data();
-  }
-  const int margins = e.path(index).margins; // validity clipping (--clip-surfaces), as the raster does
-  std::vector<float> margin[kMaxMargins];
-  for (int m = 0; m < margins; ++m) margin[m].resize(n), out.margin[m] = margin[m].data();
-  e.evaluate(index, g.batch(), out);
-  const double r2 = o.iris_radius * o.iris_radius;
-  for (std::size_t r = 0; r < n; ++r) {
-    if (!l.valid[r]) continue;
-    bool through = true;
-    for (int s = 0; s < passes && through; ++s)
-      through = double(out.stop_x[s][r]) * out.stop_x[s][r] + double(out.stop_y[s][r]) * out.stop_y[s][r] <= r2;
-    for (int m = 0; m < margins && through; ++m) through = margin[m][r] >= 0;
-    l.through[r] = through;
-    if (!through || !(std::abs(sx[r]) <= o.film_half_width && std::abs(sy[r]) <= o.film_half_height)) continue;
-    l.flux += (c.transmittance ? std::max(0.0f, t[r]) : 1.0f) * g.irradiance[r];
-    ++l.landed;
-  }
-  return l;
-}
-
-} // namespace
-
 int GhostCheckReport::poor(double tolerance) const {
   return int(std::count_if(checked.begin(), checked.end(),
                            [&](const GhostCheck& c) { return c.judged && std::abs(c.error()) > tolerance; }));
@@ -67,27 +24,13 @@ GhostCheckReport check_ghosts(const PathEvaluator& rendered, const PathEvaluator
   const GridRays rays = grid_rays(rendered.entrance(ghosts.front()), setup, o.flux);
   report.rays = rays.x.size();
   // Items in parallel (o.flux.threads); each writes its own slot, so the result does not depend
-  // on the thread count. The first exception of any worker is rethrown here.
-  auto parallel = [&](std::size_t count, auto&& body) {
-    std::atomic<std::size_t> next{0};
-    std::exception_ptr failure;
-    std::mutex failure_mutex;
-    std::vector<std::thread> pool;
-    for (int t = 0; t < std::max(1, o.flux.threads); ++t)
-      pool.emplace_back([&] {
-        try {
-          for (std::size_t k; (k = next++) < count;) body(k);
-        } catch (...) {
-          std::lock_guard lock(failure_mutex);
-          if (!failure) failure = std::current_exception();
-          next = count;
-        }
-      });
-    for (std::thread& t : pool) t.join();
-    if (failure) std::rethrow_exception(failure);
-  };
+  // on the thread count. The first exception of any item is rethrown here.
+  WorkerPool pool(std::max(1, o.flux.threads));
+  const auto parallel = [&](std::size_t count, auto&& body) { pool.run(count, [&](std::size_t k, int) { body(k); }); };
   std::vector<std::pair<double, std::size_t>> ranked(ghosts.size()); // polynomial flux, ghost
-  parallel(ghosts.size(), [&](std::size_t k) { ranked[k] = {land(rendered, ghosts[k], rays, o).flux, ghosts[k]}; });
+  parallel(ghosts.size(), [&](std::size_t k) {
+    ranked[k] = {land_grid(rendered, ghosts[k], rays, o.flux, o.transmittance).flux, ghosts[k]};
+  });
   double total = 0;
   for (const auto& r : ranked) total += r.first;
   std::stable_sort(ranked.begin(), ranked.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
@@ -102,7 +45,8 @@ GhostCheckReport check_ghosts(const PathEvaluator& rendered, const PathEvaluator
   }
   parallel(report.checked.size(), [&](std::size_t k) {
     GhostCheck& c = report.checked[k];
-    const Landing p = land(rendered, c.path, rays, o), e = land(exact, c.path, rays, o);
+    const GridLanding p = land_grid(rendered, c.path, rays, o.flux, o.transmittance),
+                      e = land_grid(exact, c.path, rays, o.flux, o.transmittance);
     c.poly_flux = p.flux, c.exact_flux = e.flux, c.poly_rays = p.landed, c.exact_rays = e.landed;
     for (std::size_t r = 0; r < rays.x.size(); ++r) c.through += p.through[r], c.lost += p.through[r] && !e.valid[r];
     c.judged = std::max(c.poly_rays, c.exact_rays) >= o.min_rays;

@@ -3,20 +3,15 @@
 #include "tools/polyflare/ghost_degree.h"
 
 #include "compiler/passes/prune.h"
+#include "runtime/flare/worker_pool.h"
 #include "tools/polyflare/exact_evaluator.h"
 #include "tools/polyflare/poly_system_evaluator.h"
 
 #include <algorithm>
-#include <atomic>
 #include <cmath>
 #include <cstdio>
-#include <exception>
-#include <mutex>
-#include <thread>
 
 namespace polyc::flare::tool {
-namespace {} // namespace
-
 GridRays grid_rays(const EntranceDisc& disc, const paths::ExpansionSetup& setup, const FluxDegreeOptions& o) {
   GridRays g;
   std::vector<double> nm;
@@ -41,15 +36,13 @@ GridRays grid_rays(const EntranceDisc& disc, const paths::ExpansionSetup& setup,
   return g;
 }
 
-namespace {
-
-// Σ T · irradiance over the rays that are valid, pass every stop pass inside the iris circle and
-// land on the film.
-double film_flux(const PathEvaluator& e, std::size_t index, const GridRays& g, const FluxDegreeOptions& o) {
+GridLanding land_grid(const PathEvaluator& e, std::size_t index, const GridRays& g, const FluxDegreeOptions& o,
+                      bool transmittance) {
   const std::size_t n = g.x.size();
   std::vector<float> sx(n), sy(n), t(n), stops[2 * kMaxStopPasses];
-  std::vector<std::uint8_t> valid(n);
-  PathOutputs out{sx.data(), sy.data(), t.data(), {}, {}, valid.data()};
+  GridLanding l;
+  l.valid.resize(n), l.through.resize(n);
+  PathOutputs out{sx.data(), sy.data(), t.data(), {}, {}, l.valid.data()};
   const int passes = e.path(index).stop_passes;
   for (int s = 0; s < passes; ++s) {
     stops[2 * s].resize(n), stops[2 * s + 1].resize(n);
@@ -60,19 +53,19 @@ double film_flux(const PathEvaluator& e, std::size_t index, const GridRays& g, c
   for (int m = 0; m < margins; ++m) margin[m].resize(n), out.margin[m] = margin[m].data();
   e.evaluate(index, g.batch(), out);
   const double r2 = o.iris_radius * o.iris_radius;
-  double flux = 0;
   for (std::size_t r = 0; r < n; ++r) {
-    if (!valid[r] || !(std::abs(sx[r]) <= o.film_half_width && std::abs(sy[r]) <= o.film_half_height)) continue;
+    if (!l.valid[r]) continue;
     bool through = true;
     for (int s = 0; s < passes && through; ++s)
       through = double(out.stop_x[s][r]) * out.stop_x[s][r] + double(out.stop_y[s][r]) * out.stop_y[s][r] <= r2;
     for (int m = 0; m < margins && through; ++m) through = margin[m][r] >= 0;
-    if (through) flux += std::max(0.0f, t[r]) * g.irradiance[r];
+    l.through[r] = through;
+    if (!through || !(std::abs(sx[r]) <= o.film_half_width && std::abs(sy[r]) <= o.film_half_height)) continue;
+    l.flux += (transmittance ? std::max(0.0f, t[r]) : 1.0f) * g.irradiance[r];
+    ++l.landed;
   }
-  return flux;
+  return l;
 }
-
-} // namespace
 
 std::vector<passes::DegreeChoice> choose_ghost_degrees(const std::vector<paths::LightPath>& paths,
                                                        const paths::ExpansionSetup& setup,
@@ -82,30 +75,14 @@ std::vector<passes::DegreeChoice> choose_ghost_degrees(const std::vector<paths::
   const GridRays rays = grid_rays(exact.entrance(0), setup, o);
   std::vector<passes::DegreeChoice> choices(paths.size());
   std::vector<double> exact_flux(paths.size(), 0.0); // film flux of the grid rays (ghosts only)
-  // Paths in parallel; the first exception of any worker is rethrown here.
-  auto parallel = [&](auto&& body) {
-    std::atomic<std::size_t> next{0};
-    std::exception_ptr failure;
-    std::mutex failure_mutex;
-    std::vector<std::thread> pool;
-    for (int t = 0; t < std::max(1, o.threads); ++t)
-      pool.emplace_back([&] {
-        try {
-          for (std::size_t k; (k = next++) < paths.size();) body(k);
-        } catch (...) {
-          std::lock_guard lock(failure_mutex);
-          if (!failure) failure = std::current_exception();
-          next = paths.size();
-        }
-      });
-    for (std::thread& t : pool) t.join();
-    if (failure) std::rethrow_exception(failure);
-  };
+  // Paths in parallel; each writes its own slot. The first exception of any item is rethrown here.
+  WorkerPool pool(std::max(1, o.threads));
+  const auto parallel = [&](auto&& body) { pool.run(paths.size(), [&](std::size_t k, int) { body(k); }); };
   parallel([&](std::size_t k) {
     choices[k].path = systems[k].name;
     choices[k].degree = choices[k].first_degree = o.min_degree;
     choices[k].rays = int(rays.x.size());
-    if (paths[k].ghost) exact_flux[k] = film_flux(exact, k, rays, o); // the image path keeps its degree
+    if (paths[k].ghost) exact_flux[k] = land_grid(exact, k, rays, o).flux; // the image path keeps its degree
   });
   double brightest = 0;
   for (double f : exact_flux) brightest = std::max(brightest, f);
@@ -123,7 +100,7 @@ std::vector<passes::DegreeChoice> choose_ghost_degrees(const std::vector<paths::
     double best_error = 0;
     for (int d = o.min_degree; d <= o.max_degree && !c.met; ++d) {
       poly::PolySystem candidate = passes::truncate_degree(systems[k], d);
-      const double f = film_flux(PolySystemEvaluator({candidate}), 0, rays, o);
+      const double f = land_grid(PolySystemEvaluator({candidate}), 0, rays, o).flux;
       if (d == o.min_degree && std::max(f, exact_flux[k]) <= faint) {
         c.met = true;
         best = std::move(candidate);

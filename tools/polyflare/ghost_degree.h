@@ -8,6 +8,7 @@
 #include "runtime/flare/light.h"
 #include "runtime/flare/path_evaluator.h"
 
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -32,6 +33,17 @@ struct GridRays {
   RayBatch batch() const { return {x.size(), x.data(), y.data(), dx.data(), dy.data(), lambda.data()}; }
 };
 GridRays grid_rays(const EntranceDisc& disc, const paths::ExpansionSetup& setup, const FluxDegreeOptions& o);
+
+// The grid rays through one path: per ray `valid` (the evaluator's) and `through` (inside the
+// iris circle at every stop pass and on the valid side of every validity margin), and the flux
+// Σ T · irradiance (Σ irradiance without `transmittance`) of those that land on the film.
+struct GridLanding {
+  double flux = 0;
+  int landed = 0;
+  std::vector<std::uint8_t> through, valid;
+};
+GridLanding land_grid(const PathEvaluator& e, std::size_t index, const GridRays& g, const FluxDegreeOptions& o,
+                      bool transmittance = true);
 
 // The pipeline's "degree" stage for a flare: passes::DegreeChoice per path, with error[i] the
 // relative film-flux error (polynomial − exact) / exact flux (at least 1e-3 of the brightest
