@@ -3,6 +3,7 @@
 // every map samples the same rays, fits in them are deterministic, bad names are clear errors.
 #include "compiler/codegen/codegen.h"
 #include "compiler/driver/driver.h"
+#include "compiler/fit/cost.h"
 #include "compiler/fit/field_choice.h"
 #include "compiler/fit/path_fit.h"
 #include "compiler/fit/piecewise.h"
@@ -169,6 +170,29 @@ TEST_CASE("stop-plane fits in field coordinates beat the entrance pupil's on a f
     for (std::size_t t = 0; t < fs.fit.system.outputs[k].terms.size(); ++t)
       CHECK(fs.fit.system.outputs[k].terms[t].coefficient == again.fit.system.outputs[k].terms[t].coefficient);
   }
+}
+
+TEST_CASE("a sparse fit on the stop plane keeps the stop inputs and its FLOP budget", "[fit][field_map][sparse]") {
+  // fit_path selects terms, then refits them, on either plane: fisheye-ii, equisolid, 600 FLOPs
+  // per ray chosen from degree 9, against the dense degree-5 stop-plane fit on the same rays.
+  fit::PathFitOptions o = small_fit(3000);
+  o.stop_plane = true;
+  const Fisheye f = fisheye(5, "equisolid");
+  const fit::PathFit dense = fit::fit_path(f.path, f.setup, f.taylor, o);
+  o.sparse.flop_budget = 600;
+  o.sparse.degree = 9;
+  const fit::PathFit sparse = fit::fit_path(f.path, f.setup, f.taylor, o);
+  INFO("dense degree 5 " << 1e3 * dense.fitted.position_max << " um at " << fit::cost_of(dense.fit.system).flops
+                         << " FLOPs; sparse " << 1e3 * sparse.fitted.position_max << " um at "
+                         << fit::cost_of(sparse.fit.system).flops << " FLOPs");
+  CHECK(sparse.fit.system.inputs[0].name == POLYC_INPUT_STOP_X);
+  CHECK(fit::cost_of(sparse.fit.system).flops <= 600);
+  for (const poly::Output& out : sparse.fit.system.outputs)
+    if (out.name == names::stop_output(1, 'x') || out.name == names::stop_output(1, 'y'))
+      CHECK(out.terms.size() == 1); // the first stop pass is the input itself
+  CHECK(sparse.fitted.samples == dense.fitted.samples);
+  CHECK(sparse.fitted.position_max < 0.25 * dense.fitted.position_max); // measured 0.46 vs 4.1 µm
+  CHECK(sparse.fitted.position_max < 0.002);
 }
 
 TEST_CASE("bad field maps are clear errors", "[fit][field_map]") {
