@@ -14,6 +14,7 @@
 #include "compiler/driver/driver.h"
 #include "frontend/coatings.h"
 #include "frontend/focus.h"
+#include "frontend/text_util.h"
 
 #include <CLI/CLI.hpp>
 #include <algorithm>
@@ -24,6 +25,7 @@
 #include <fstream>
 #include <iostream>
 #include <map>
+#include <optional>
 #include <sstream>
 
 using namespace polyc::flare;
@@ -358,21 +360,14 @@ FlareLensOptions lens_options(Args& a, const Light& light, const GhostSelection&
   else if (a.clip_surfaces == "auto") lo.clip = FlareLensOptions::Clip::automatic;
   else if (a.clip_surfaces != "none") {
     lo.clip = FlareLensOptions::Clip::list;
-    std::size_t at = 0;
-    while (at <= a.clip_surfaces.size()) {
+    for (std::size_t at = 0; at <= a.clip_surfaces.size();) {
       const std::size_t comma = std::min(a.clip_surfaces.find(',', at), a.clip_surfaces.size());
       const std::string item = a.clip_surfaces.substr(at, comma - at);
-      std::size_t used = 0;
-      int k = 0;
-      try {
-        k = std::stoi(item, &used);
-      } catch (const std::exception&) {
-        used = 0;
-      }
-      if (item.empty() || used != item.size() || k < 1)
+      const std::optional<long> k = polyc::frontend::parse_integer(item);
+      if (!k || *k < 1 || *k > 1000000)
         throw std::invalid_argument("--clip-surfaces: '" + item +
                                     "' is not a surface number; expected none, all, auto or 1-based surfaces K,K,...");
-      lo.clip_list.push_back(k);
+      lo.clip_list.push_back(int(*k));
       at = comma + 1;
     }
   }
