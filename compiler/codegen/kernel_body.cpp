@@ -108,8 +108,10 @@ void KernelBody::accumulate(llvm::IRBuilder<>& b, std::span<llvm::Value* const> 
   // Round robin over each output's partial sums, so consecutive multiply-adds of one output are
   // independent (a single chain per output is bound by the FMA latency).
   std::vector<unsigned> next(kernel_.pattern.outputs.size(), 0);
+  const std::size_t ahead = static_cast<std::size_t>(ab_knob("ahead"));
   for (std::size_t k = range.first; k < range.second; ++k) {
     int id = order[k];
+    if (ahead && k + ahead < range.second && order[k + ahead] != 0) monomial(monomial, order[k + ahead]);
     if (id == 0) continue; // constant terms are in start()
     llvm::Value* m = monomial(monomial, id);
     for (const MonomialNode::Use& use : nodes[id].uses) {
