@@ -17,7 +17,7 @@ int main(int argc, char** argv) {
   int degree = std::atoi(argv[1]);
   int rounds = std::atoi(argv[2]);
   std::vector<poly::PolySystem> one{testing::optics_system({6, degree, 9}, 99, "image")};
-  const std::size_t n = 1024;
+  const std::size_t n = std::getenv("AB_N") ? std::strtoul(std::getenv("AB_N"), nullptr, 10) : 1024;
   auto rays = testing::random_rays(one[0], n, 5);
   std::vector<std::vector<float>> in;
   std::vector<const void*> ip;

@@ -64,7 +64,8 @@ std::size_t table_entries(const KernelSpec& k) {
 
 unsigned function_ops(const TargetDescription& t, unsigned max_function_ops) {
   // A multiply-add costs 2 operations: 1000 operations hold at most 500 terms, 16 KiB of vectors.
-  return !t.broadcast_operands && t.vector_width > 1 ? std::min(max_function_ops, 1000u) : max_function_ops;
+  const unsigned ops = ab_knob("ops") ? static_cast<unsigned>(ab_knob("ops")) : 1000u;
+  return !t.broadcast_operands && t.vector_width > 1 ? std::min(max_function_ops, ops) : max_function_ops;
 }
 
 bool tiles_chunks(const TargetDescription& t, const KernelSpec& k, std::size_t num_chunks) {

@@ -302,6 +302,10 @@ public:
     for (std::size_t j = 0; j < terms.size(); ++j) position_.emplace(terms[j], j);
   }
   llvm::Value* get(llvm::IRBuilder<>& b, std::size_t index) override {
+    if (ab_knob("onecoef")) { // timing only: every multiply-add on one register coefficient
+      if (!one_) one_ = b.CreateAlignedLoad(lane_, vectors_, align_);
+      return one_;
+    }
     return b.CreateAlignedLoad(lane_, b.CreateConstInBoundsGEP1_64(lane_, vectors_, position_.at(index)), align_);
   }
 
@@ -310,6 +314,7 @@ private:
   llvm::Value* vectors_;
   llvm::Align align_;
   std::unordered_map<std::size_t, std::size_t> position_;
+  llvm::Value* one_ = nullptr;
 };
 } // namespace
 
