@@ -3,7 +3,7 @@
 add_library(polyc_bench_codegen_support STATIC bench_codegen_peak.cpp)
 target_link_libraries(polyc_bench_codegen_support PUBLIC polyc_warnings)
 
-foreach(bench bench_eval bench_codegen bench_ab)
+foreach(bench bench_eval bench_codegen)
   add_executable(${bench} ${bench}.cpp)
   target_include_directories(${bench} PRIVATE ${PROJECT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/tests/codegen)
   target_link_libraries(${bench} PRIVATE polyc_bench_codegen_support polyc_driver polyc_codegen polyc_runtime

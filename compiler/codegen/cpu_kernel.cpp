@@ -64,8 +64,7 @@ std::size_t table_entries(const KernelSpec& k) {
 
 unsigned function_ops(const TargetDescription& t, unsigned max_function_ops) {
   // A multiply-add costs 2 operations: 1000 operations hold at most 500 terms, 16 KiB of vectors.
-  const unsigned ops = ab_knob("ops") ? static_cast<unsigned>(ab_knob("ops")) : 1000u;
-  return !t.broadcast_operands && t.vector_width > 1 ? std::min(max_function_ops, ops) : max_function_ops;
+  return !t.broadcast_operands && t.vector_width > 1 ? std::min(max_function_ops, 1000u) : max_function_ops;
 }
 
 bool tiles_chunks(const TargetDescription& t, const KernelSpec& k, std::size_t num_chunks) {
@@ -73,7 +72,6 @@ bool tiles_chunks(const TargetDescription& t, const KernelSpec& k, std::size_t n
 }
 
 namespace {
-unsigned tile_vectors() { return ab_knob("tile") ? ab_knob("tile") : kTileVectors; }
 
 // A loop `index` = 0 .. bound - 1 (bound >= 1) from the builder's block, `emit` filling its body
 // (which may add blocks); the builder ends in the block after it.
@@ -94,10 +92,14 @@ void counted_loop(llvm::IRBuilder<>& b, llvm::Function* f, const std::string& na
   b.SetInsertPoint(done);
 }
 
-// The tiled form of a chunked kernel: per tile of tile_vectors() full vectors, normalize all, then
-// each chunk's coefficients broadcast once into `vectors` and the chunk run on every vector of the
-// tile (its code and coefficients stay hot in the op cache and L1), then the sums stored. The last
-// partial vector goes through the kernel itself on zero-padded staging buffers.
+// The tiled form of a chunked kernel: per tile of kTileVectors full vectors, each chunk run on
+// every vector of the tile with its coefficients broadcast once into a buffer of vectors (its code
+// and coefficients stay hot in the op cache and L1). Two buffers: while chunk c runs on one, its
+// vector loop broadcasts the next chunk's coefficients into the other, a slice per ray vector, so
+// that those loads and stores overlap the multiply-adds instead of idling the FMA pipes between
+// the chunks; the normalization runs in the first chunk's loop, the stores of the sums in the last
+// (Zen 3, interleaved against separate loops: 2-3 % faster at image degree 5, 6 % at degree 7).
+// The last partial vector goes through the kernel itself on zero-padded staging buffers.
 void emit_tiled_kernel(llvm::Function* f, const TargetDescription& t, const KernelSpec& k, const KernelBody& body,
                        const std::vector<NodeRange>& chunks) {
   llvm::Module& m = *f->getParent();
@@ -136,31 +138,27 @@ void emit_tiled_kernel(llvm::Function* f, const TargetDescription& t, const Kern
     terms.push_back(body.chunk_terms(r));
     most = std::max(most, terms.back().size());
   }
-  llvm::Value* u_mem = stack(lane, tile_vectors() * n_in, "u.tile", lane_align);
-  llvm::Value* slot_mem = stack(lane, tile_vectors() * n_slots, "acc.tile", lane_align);
-  llvm::Value* vectors = stack(lane, most, "chunk.vectors", lane_align);
-  llvm::Value* vectors_b = ab_knob("overlap") ? stack(lane, most, "chunk.vectors.b", lane_align) : nullptr;
+  llvm::Value* u_mem = stack(lane, kTileVectors * n_in, "u.tile", lane_align);
+  llvm::Value* slot_mem = stack(lane, kTileVectors * n_slots, "acc.tile", lane_align);
+  llvm::Value* vectors = stack(lane, most, "chunk.vectors.a", lane_align);
+  llvm::Value* vectors_b = stack(lane, most, "chunk.vectors.b", lane_align);
   TableCoefficients table(t, table_arg);
   std::vector<llvm::Value*> header;
   for (int i = 0; i < 2 * n_in; ++i) header.push_back(table.get(b, i));
   PrefetchedHeader source(header, table);
   llvm::Value* full = b.CreateAnd(count, b.getInt64(~static_cast<std::uint64_t>(W - 1)), "full");
   llvm::BasicBlock* entry = b.GetInsertBlock();
+  llvm::BasicBlock* prologue = block("prologue");
   llvm::BasicBlock* tile = block("tile");
   llvm::BasicBlock* after = block("tiles.done");
-  b.CreateCondBr(b.CreateICmpEQ(full, b.getInt64(0)), after, tile);
+  b.CreateCondBr(b.CreateICmpEQ(full, b.getInt64(0)), after, prologue);
 
   // A loop v = 0 .. nv over the vectors of the tile; `emit` fills its body.
   llvm::Value* nv = nullptr;
-  llvm::Value* base_value = nullptr;
   auto vector_loop = [&](const std::string& name, const std::function<void(llvm::Value*)>& emit) {
-    llvm::Value* bound = nv;
-    if ((name == "normalize" && ab_knob("skipnorm")) || (name == "finish" && ab_knob("skipfinish")))
-      bound = b.CreateSelect(b.CreateICmpEQ(base_value, b.getInt64(0)), nv, b.getInt64(1));
-    counted_loop(b, f, name, "v", bound, emit);
+    counted_loop(b, f, name, "v", nv, emit);
   };
 
-  const bool overlap = ab_knob("overlap") != 0;
   // The chunks' term indices as constant arrays (what the broadcast loops read).
   std::vector<llvm::GlobalVariable*> index_arrays;
   for (std::size_t c = 0; c < chunks.size(); ++c) {
@@ -187,13 +185,8 @@ void emit_tiled_kernel(llvm::Function* f, const TargetDescription& t, const Kern
     b.CreateCondBr(b.CreateICmpULT(j1, hi), loop, done);
     b.SetInsertPoint(done);
   };
-  if (overlap) {
-    // Two coefficient buffers: chunk c runs on one while its vector loop broadcasts the next
-    // chunk's coefficients into the other, a slice per ray vector, so that the broadcasts' loads
-    // and stores overlap the multiply-adds instead of idling the FMA pipes between chunks; the
-    // normalization runs inside the first chunk's loop and the stores of the sums inside the last.
-    llvm::BasicBlock* prologue = block("prologue");
-    entry->getTerminator()->replaceSuccessorWith(tile, prologue);
+  {
+    // prologue: the first chunk's coefficients for the first tile.
     b.SetInsertPoint(prologue);
     broadcast(0, vectors, b.getInt64(0), b.getInt64(terms[0].size()), "expand.first");
     llvm::BasicBlock* ready = b.GetInsertBlock();
@@ -204,7 +197,7 @@ void emit_tiled_kernel(llvm::Function* f, const TargetDescription& t, const Kern
     llvm::PHINode* parity = b.CreatePHI(b.getInt1Ty(), 2, "parity");
     parity->addIncoming(b.getFalse(), ready);
     llvm::Value* left = b.CreateUDiv(b.CreateSub(full, base), b.getInt64(W));
-    nv = b.CreateSelect(b.CreateICmpULT(left, b.getInt64(tile_vectors())), left, b.getInt64(tile_vectors()), "nv");
+    nv = b.CreateSelect(b.CreateICmpULT(left, b.getInt64(kTileVectors)), left, b.getInt64(kTileVectors), "nv");
     auto ray = [&](llvm::Value* v) { return b.CreateAdd(base, b.CreateMul(v, b.getInt64(W))); };
     llvm::Value* p = parity;
     const std::size_t n_chunks = chunks.size();
@@ -249,66 +242,9 @@ void emit_tiled_kernel(llvm::Function* f, const TargetDescription& t, const Kern
       });
       p = b.CreateNot(p);
     }
-    llvm::Value* next = b.CreateAdd(base, b.getInt64(static_cast<std::uint64_t>(tile_vectors()) * W));
+    llvm::Value* next = b.CreateAdd(base, b.getInt64(static_cast<std::uint64_t>(kTileVectors) * W));
     base->addIncoming(next, b.GetInsertBlock());
     parity->addIncoming(p, b.GetInsertBlock());
-    b.CreateCondBr(b.CreateICmpULT(next, full), tile, after);
-  } else {
-    b.SetInsertPoint(tile);
-    llvm::PHINode* base = b.CreatePHI(i64, 2, "base");
-    base->addIncoming(b.getInt64(0), entry);
-    base_value = base;
-    llvm::Value* left = b.CreateUDiv(b.CreateSub(full, base), b.getInt64(W));
-    nv = b.CreateSelect(b.CreateICmpULT(left, b.getInt64(tile_vectors())), left, b.getInt64(tile_vectors()), "nv");
-    auto ray = [&](llvm::Value* v) { return b.CreateAdd(base, b.CreateMul(v, b.getInt64(W))); };
-    vector_loop("normalize", [&](llvm::Value* v) {
-      llvm::Value* r = ray(v);
-      std::vector<llvm::Value*> physical;
-      for (int i = 0; i < n_in; ++i)
-        physical.push_back(b.CreateAlignedLoad(lane, b.CreateInBoundsGEP(T, in_ptr[i], r), elem_align));
-      std::vector<llvm::Value*> u = body.normalize(b, physical, source);
-      llvm::Value* u_v = b.CreateInBoundsGEP(lane, u_mem, b.CreateMul(v, b.getInt64(n_in)));
-      for (int i = 0; i < n_in; ++i) b.CreateAlignedStore(u[i], b.CreateConstInBoundsGEP1_64(lane, u_v, i), lane_align);
-      std::vector<llvm::Value*> slots = body.start(b, table);
-      llvm::Value* s_v = b.CreateInBoundsGEP(lane, slot_mem, b.CreateMul(v, b.getInt64(n_slots)));
-      for (std::size_t s = 0; s < n_slots; ++s)
-        b.CreateAlignedStore(slots[s], b.CreateConstInBoundsGEP1_64(lane, s_v, s), lane_align);
-    });
-    for (std::size_t c = 0; c < chunks.size(); ++c) {
-      // The chunk's coefficients, broadcast once for the tile (indices from a constant array).
-      std::vector<std::uint32_t> idx(terms[c].begin(), terms[c].end());
-      auto* data = llvm::ConstantDataArray::get(ctx, idx);
-      auto* index = new llvm::GlobalVariable(m, data->getType(), true, llvm::GlobalValue::PrivateLinkage, data,
-                                             chunk_symbol(k, c) + ".terms");
-      llvm::Value* expand_count = b.getInt64(idx.size());
-      if (ab_knob("noexpand"))
-        expand_count = b.CreateSelect(b.CreateICmpEQ(base, b.getInt64(0)), expand_count, b.getInt64(1));
-      counted_loop(b, f, "expand." + std::to_string(c), "j", expand_count, [&](llvm::Value* j) {
-        llvm::Value* at = b.CreateZExt(b.CreateAlignedLoad(i32, b.CreateInBoundsGEP(i32, index, j), llvm::Align(4)),
-                                       i64);
-        llvm::Value* coefficient = b.CreateAlignedLoad(T, b.CreateInBoundsGEP(T, table_arg, at), elem_align);
-        b.CreateAlignedStore(b.CreateVectorSplat(W, coefficient), b.CreateInBoundsGEP(lane, vectors, j), lane_align);
-      });
-      llvm::Function* fn = body.declare_chunk_function(m, chunk_symbol(k, c));
-      vector_loop("chunk." + std::to_string(c), [&](llvm::Value* v) {
-        llvm::Value* u_v = b.CreateInBoundsGEP(lane, u_mem, b.CreateMul(v, b.getInt64(n_in)));
-        llvm::Value* s_v = b.CreateInBoundsGEP(lane, slot_mem, b.CreateMul(v, b.getInt64(n_slots)));
-        llvm::CallInst* call = b.CreateCall(fn, {u_v, s_v, vectors});
-        call->setCallingConv(fn->getCallingConv());
-      });
-    }
-    vector_loop("finish", [&](llvm::Value* v) {
-      llvm::Value* r = ray(v);
-      llvm::Value* s_v = b.CreateInBoundsGEP(lane, slot_mem, b.CreateMul(v, b.getInt64(n_slots)));
-      std::vector<llvm::Value*> slots;
-      for (std::size_t s = 0; s < n_slots; ++s)
-        slots.push_back(b.CreateAlignedLoad(lane, b.CreateConstInBoundsGEP1_64(lane, s_v, s), lane_align));
-      std::vector<llvm::Value*> results = body.finish(b, slots);
-      for (int o = 0; o < n_out; ++o)
-        b.CreateAlignedStore(results[o], b.CreateInBoundsGEP(T, out_ptr[o], r), elem_align);
-    });
-    llvm::Value* next = b.CreateAdd(base, b.getInt64(static_cast<std::uint64_t>(tile_vectors()) * W));
-    base->addIncoming(next, b.GetInsertBlock());
     b.CreateCondBr(b.CreateICmpULT(next, full), tile, after);
   }
   // tiles.done: the count % W last rays, zero-padded, through this kernel with count = W.

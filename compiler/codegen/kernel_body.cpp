@@ -108,10 +108,8 @@ void KernelBody::accumulate(llvm::IRBuilder<>& b, std::span<llvm::Value* const> 
   // Round robin over each output's partial sums, so consecutive multiply-adds of one output are
   // independent (a single chain per output is bound by the FMA latency).
   std::vector<unsigned> next(kernel_.pattern.outputs.size(), 0);
-  const std::size_t ahead = static_cast<std::size_t>(ab_knob("ahead"));
   for (std::size_t k = range.first; k < range.second; ++k) {
     int id = order[k];
-    if (ahead && k + ahead < range.second && order[k + ahead] != 0) monomial(monomial, order[k + ahead]);
     if (id == 0) continue; // constant terms are in start()
     llvm::Value* m = monomial(monomial, id);
     for (const MonomialNode::Use& use : nodes[id].uses) {
@@ -302,10 +300,6 @@ public:
     for (std::size_t j = 0; j < terms.size(); ++j) position_.emplace(terms[j], j);
   }
   llvm::Value* get(llvm::IRBuilder<>& b, std::size_t index) override {
-    if (ab_knob("onecoef")) { // timing only: every multiply-add on one register coefficient
-      if (!one_) one_ = b.CreateAlignedLoad(lane_, vectors_, align_);
-      return one_;
-    }
     return b.CreateAlignedLoad(lane_, b.CreateConstInBoundsGEP1_64(lane_, vectors_, position_.at(index)), align_);
   }
 
@@ -314,7 +308,6 @@ private:
   llvm::Value* vectors_;
   llvm::Align align_;
   std::unordered_map<std::size_t, std::size_t> position_;
-  llvm::Value* one_ = nullptr;
 };
 } // namespace
 

@@ -8,27 +8,12 @@
 #include <llvm/IR/IRBuilder.h>
 #include <llvm/IR/Module.h>
 
-#include <cstdlib>
 #include <span>
 #include <string>
 #include <utility>
 #include <vector>
 
 namespace polyc::codegen {
-
-// EXPERIMENT (A/B): integer knob `key` from POLYC_AB="key=value,..." (0 when absent).
-inline int ab_knob(const char* key) {
-  const char* env = std::getenv("POLYC_AB");
-  if (!env) return 0;
-  std::string s = env, k = std::string(key) + "=";
-  std::size_t p = 0;
-  while (p < s.size()) {
-    std::size_t e = std::min(s.find(',', p), s.size());
-    if (s.compare(p, k.size(), k) == 0) return std::atoi(s.c_str() + p + k.size());
-    p = e + 1;
-  }
-  return 0;
-}
 
 llvm::Type* scalar_type(llvm::LLVMContext& ctx, Precision p);
 // <W x T>, or T when the width is 1.

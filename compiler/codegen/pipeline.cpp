@@ -251,7 +251,7 @@ void set_function_attributes(llvm::Module& m, const ResolvedTarget& t, const Opt
   for (llvm::Function& f : m) {
     if (f.isDeclaration()) continue;
     f.addFnAttr("target-cpu", t.cpu);
-    if (!t.features.empty()) f.addFnAttr("target-features", t.features + (ab_knob("novzu") ? ",-vzeroupper" : ""));
+    if (!t.features.empty()) f.addFnAttr("target-features", t.features);
     f.addFnAttr("min-legal-vector-width", std::to_string(bits));
     f.addFnAttr("prefer-vector-width", std::to_string(std::max(bits, 128u)));
   }
