@@ -25,12 +25,13 @@ std::size_t table_entries(const KernelSpec& k);
 bool expands_table(const TargetDescription& t, const KernelSpec& k, std::size_t num_chunks);
 
 // Whether a chunked kernel runs tiled (targets without broadcast memory operands): each chunk
-// over a tile of ray vectors with its coefficients broadcast once per tile.
+// over a tile of ray vectors with its coefficients broadcast once per tile, the next chunk's
+// broadcast spread over the current chunk's loop (two coefficient buffers).
 bool tiles_chunks(const TargetDescription& t, const KernelSpec& k, std::size_t num_chunks);
-// Ray vectors per tile: their u and slots (~30 KiB of float) next to a chunk's coefficients (<=
-// 16 KiB); the per-tile broadcast of the coefficients is spread over more vectors than at 32. Zen 3,
-// the same path compiled both ways and timed interleaved in one process: 64 vectors 3-10 % faster
-// than 32 at image degrees 5 and 7, 128 vectors no better than 64.
+// Ray vectors per tile: their u and slots (~30 KiB of float) next to two chunks' coefficient
+// buffers (<= 16 KiB each). Zen 3, the same path compiled both ways and timed interleaved in one
+// process: 64 vectors 3-10 % faster than 32 at image degrees 5 and 7; 128 vectors as fast as 64
+// at 4096 rays per call (1.5-4 % faster at 1024, where they make one tile per call).
 constexpr unsigned kTileVectors = 64;
 // Operations per chunk function on a target: tiled chunks keep their broadcast coefficients
 // within 16 KiB (about 500 terms); elsewhere `max_function_ops` as asked.
