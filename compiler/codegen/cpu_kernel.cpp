@@ -98,7 +98,7 @@ void counted_loop(llvm::IRBuilder<>& b, llvm::Function* f, const std::string& na
 // vector loop broadcasts the next chunk's coefficients into the other, a slice per ray vector, so
 // that those loads and stores overlap the multiply-adds instead of idling the FMA pipes between
 // the chunks; the normalization runs in the first chunk's loop, the stores of the sums in the last
-// (Zen 3, interleaved against separate loops: 2-3 % faster at image degree 5, 6 % at degree 7).
+// (Zen 3, both shapes timed interleaved in one process: about 2 % faster at image degrees 5, 7).
 // The last partial vector goes through the kernel itself on zero-padded staging buffers.
 void emit_tiled_kernel(llvm::Function* f, const TargetDescription& t, const KernelSpec& k, const KernelBody& body,
                        const std::vector<NodeRange>& chunks) {
@@ -185,68 +185,67 @@ void emit_tiled_kernel(llvm::Function* f, const TargetDescription& t, const Kern
     b.CreateCondBr(b.CreateICmpULT(j1, hi), loop, done);
     b.SetInsertPoint(done);
   };
-  {
-    // prologue: the first chunk's coefficients for the first tile.
-    b.SetInsertPoint(prologue);
-    broadcast(0, vectors, b.getInt64(0), b.getInt64(terms[0].size()), "expand.first");
-    llvm::BasicBlock* ready = b.GetInsertBlock();
-    b.CreateBr(tile);
-    b.SetInsertPoint(tile);
-    llvm::PHINode* base = b.CreatePHI(i64, 2, "base");
-    base->addIncoming(b.getInt64(0), ready);
-    llvm::PHINode* parity = b.CreatePHI(b.getInt1Ty(), 2, "parity");
-    parity->addIncoming(b.getFalse(), ready);
-    llvm::Value* left = b.CreateUDiv(b.CreateSub(full, base), b.getInt64(W));
-    nv = b.CreateSelect(b.CreateICmpULT(left, b.getInt64(kTileVectors)), left, b.getInt64(kTileVectors), "nv");
-    auto ray = [&](llvm::Value* v) { return b.CreateAdd(base, b.CreateMul(v, b.getInt64(W))); };
-    llvm::Value* p = parity;
-    const std::size_t n_chunks = chunks.size();
-    for (std::size_t c = 0; c < n_chunks; ++c) {
-      llvm::Value* cur = b.CreateSelect(p, vectors_b, vectors);
-      llvm::Value* other = b.CreateSelect(p, vectors, vectors_b);
-      const std::size_t following = (c + 1) % n_chunks; // chunk 0 again for the next tile
-      const std::size_t n_next = terms[following].size();
-      // Entries per vector: the next chunk's broadcast spread evenly over this tile's vectors.
-      llvm::Value* per = b.CreateUDiv(b.CreateAdd(b.getInt64(n_next), b.CreateSub(nv, b.getInt64(1))), nv);
-      llvm::Function* fn = body.declare_chunk_function(m, chunk_symbol(k, c));
-      vector_loop("chunk." + std::to_string(c), [&](llvm::Value* v) {
-        llvm::Value* u_v = b.CreateInBoundsGEP(lane, u_mem, b.CreateMul(v, b.getInt64(n_in)));
-        llvm::Value* s_v = b.CreateInBoundsGEP(lane, slot_mem, b.CreateMul(v, b.getInt64(n_slots)));
-        if (c == 0) {
-          llvm::Value* r = ray(v);
-          std::vector<llvm::Value*> physical;
-          for (int i = 0; i < n_in; ++i)
-            physical.push_back(b.CreateAlignedLoad(lane, b.CreateInBoundsGEP(T, in_ptr[i], r), elem_align));
-          std::vector<llvm::Value*> u = body.normalize(b, physical, source);
-          for (int i = 0; i < n_in; ++i)
-            b.CreateAlignedStore(u[i], b.CreateConstInBoundsGEP1_64(lane, u_v, i), lane_align);
-          std::vector<llvm::Value*> slots = body.start(b, table);
-          for (std::size_t s = 0; s < n_slots; ++s)
-            b.CreateAlignedStore(slots[s], b.CreateConstInBoundsGEP1_64(lane, s_v, s), lane_align);
-        }
-        llvm::CallInst* call = b.CreateCall(fn, {u_v, s_v, cur});
-        call->setCallingConv(fn->getCallingConv());
-        if (c + 1 == n_chunks) {
-          llvm::Value* r = ray(v);
-          std::vector<llvm::Value*> slots;
-          for (std::size_t s = 0; s < n_slots; ++s)
-            slots.push_back(b.CreateAlignedLoad(lane, b.CreateConstInBoundsGEP1_64(lane, s_v, s), lane_align));
-          std::vector<llvm::Value*> results = body.finish(b, slots);
-          for (int o = 0; o < n_out; ++o)
-            b.CreateAlignedStore(results[o], b.CreateInBoundsGEP(T, out_ptr[o], r), elem_align);
-        }
-        llvm::Value* lo = b.CreateMul(v, per);
-        llvm::Value* hi = b.CreateAdd(lo, per);
-        hi = b.CreateSelect(b.CreateICmpULT(hi, b.getInt64(n_next)), hi, b.getInt64(n_next));
-        broadcast(following, other, lo, hi, "expand." + std::to_string(following));
-      });
-      p = b.CreateNot(p);
-    }
-    llvm::Value* next = b.CreateAdd(base, b.getInt64(static_cast<std::uint64_t>(kTileVectors) * W));
-    base->addIncoming(next, b.GetInsertBlock());
-    parity->addIncoming(p, b.GetInsertBlock());
-    b.CreateCondBr(b.CreateICmpULT(next, full), tile, after);
+  // prologue: the first chunk's coefficients for the first tile.
+  b.SetInsertPoint(prologue);
+  broadcast(0, vectors, b.getInt64(0), b.getInt64(terms[0].size()), "expand.first");
+  llvm::BasicBlock* ready = b.GetInsertBlock();
+  b.CreateBr(tile);
+  b.SetInsertPoint(tile);
+  llvm::PHINode* base = b.CreatePHI(i64, 2, "base");
+  base->addIncoming(b.getInt64(0), ready);
+  llvm::PHINode* parity = b.CreatePHI(b.getInt1Ty(), 2, "parity");
+  parity->addIncoming(b.getFalse(), ready);
+  llvm::Value* left = b.CreateUDiv(b.CreateSub(full, base), b.getInt64(W));
+  nv = b.CreateSelect(b.CreateICmpULT(left, b.getInt64(kTileVectors)), left, b.getInt64(kTileVectors), "nv");
+  auto ray = [&](llvm::Value* v) { return b.CreateAdd(base, b.CreateMul(v, b.getInt64(W))); };
+  llvm::Value* p = parity;
+  const std::size_t n_chunks = chunks.size();
+  for (std::size_t c = 0; c < n_chunks; ++c) {
+    llvm::Value* cur = b.CreateSelect(p, vectors_b, vectors);
+    llvm::Value* other = b.CreateSelect(p, vectors, vectors_b);
+    const std::size_t following = (c + 1) % n_chunks; // chunk 0 again for the next tile
+    const std::size_t n_next = terms[following].size();
+    // Entries per vector: the next chunk's broadcast spread evenly over this tile's vectors.
+    llvm::Value* per = b.CreateUDiv(b.CreateAdd(b.getInt64(n_next), b.CreateSub(nv, b.getInt64(1))), nv);
+    llvm::Function* fn = body.declare_chunk_function(m, chunk_symbol(k, c));
+    vector_loop("chunk." + std::to_string(c), [&](llvm::Value* v) {
+      llvm::Value* u_v = b.CreateInBoundsGEP(lane, u_mem, b.CreateMul(v, b.getInt64(n_in)));
+      llvm::Value* s_v = b.CreateInBoundsGEP(lane, slot_mem, b.CreateMul(v, b.getInt64(n_slots)));
+      if (c == 0) {
+        llvm::Value* r = ray(v);
+        std::vector<llvm::Value*> physical;
+        for (int i = 0; i < n_in; ++i)
+          physical.push_back(b.CreateAlignedLoad(lane, b.CreateInBoundsGEP(T, in_ptr[i], r), elem_align));
+        std::vector<llvm::Value*> u = body.normalize(b, physical, source);
+        for (int i = 0; i < n_in; ++i)
+          b.CreateAlignedStore(u[i], b.CreateConstInBoundsGEP1_64(lane, u_v, i), lane_align);
+        std::vector<llvm::Value*> slots = body.start(b, table);
+        for (std::size_t s = 0; s < n_slots; ++s)
+          b.CreateAlignedStore(slots[s], b.CreateConstInBoundsGEP1_64(lane, s_v, s), lane_align);
+      }
+      llvm::CallInst* call = b.CreateCall(fn, {u_v, s_v, cur});
+      call->setCallingConv(fn->getCallingConv());
+      if (c + 1 == n_chunks) {
+        llvm::Value* r = ray(v);
+        std::vector<llvm::Value*> slots;
+        for (std::size_t s = 0; s < n_slots; ++s)
+          slots.push_back(b.CreateAlignedLoad(lane, b.CreateConstInBoundsGEP1_64(lane, s_v, s), lane_align));
+        std::vector<llvm::Value*> results = body.finish(b, slots);
+        for (int o = 0; o < n_out; ++o)
+          b.CreateAlignedStore(results[o], b.CreateInBoundsGEP(T, out_ptr[o], r), elem_align);
+      }
+      llvm::Value* lo = b.CreateMul(v, per);
+      llvm::Value* hi = b.CreateAdd(lo, per);
+      hi = b.CreateSelect(b.CreateICmpULT(hi, b.getInt64(n_next)), hi, b.getInt64(n_next));
+      broadcast(following, other, lo, hi, "expand." + std::to_string(following));
+    });
+    p = b.CreateNot(p);
   }
+  llvm::Value* next = b.CreateAdd(base, b.getInt64(static_cast<std::uint64_t>(kTileVectors) * W));
+  base->addIncoming(next, b.GetInsertBlock());
+  parity->addIncoming(p, b.GetInsertBlock());
+  b.CreateCondBr(b.CreateICmpULT(next, full), tile, after);
+
   // tiles.done: the count % W last rays, zero-padded, through this kernel with count = W.
   b.SetInsertPoint(after);
   llvm::Value* rem = b.CreateSub(count, full, "rem");
