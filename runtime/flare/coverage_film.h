@@ -22,6 +22,14 @@ public:
   // threads owning disjoint bands may add the same polygons concurrently. A polygon of
   // (near-)zero area deposits its value at the pixel of its first vertex.
   void add_polygon(const float* xy, int n, const std::array<double, 3>& value, int row_begin, int row_end);
+  // One directed edge of a region boundary: adds density × coverage of the region on its left
+  // (the inside of a polygon with positive shoelace area). The edges of a closed polygon with
+  // its density `density` / area give add_polygon's result; an edge shared by two regions is
+  // drawn once with the difference of their densities (what each would add, summed).
+  void add_boundary(double x0, double y0, double x1, double y1, const std::array<double, 3>& density, int row_begin,
+                    int row_end) {
+    add_edge(x0, y0, x1, y1, {-density[0], -density[1], -density[2]}, row_begin, row_end);
+  }
   // The whole value at the pixel containing (px, py), if that pixel is in the band.
   void add_point(double px, double py, const std::array<double, 3>& value, int row_begin, int row_end);
 

@@ -144,9 +144,19 @@ struct Poly {
   std::array<double, 3> value;
 };
 
+// A directed edge of a grid's quads (ItemRasterizer::grid_edges): the boundary density (energy /
+// signed film area, per pixel²) of the cell on its left minus that of the cell on its right.
+struct Edge {
+  float x0, y0, x1, y1;
+  double density;
+};
+
 struct ItemResult {
   std::vector<float> xy;
   std::vector<Poly> polys;
+  std::vector<Edge> edges;
+  std::array<double, 3> rgb{}; // colour per unit of Edge::density
+  std::uint64_t shapes = 0;    // polygons and quads drawn (for their mean area)
   std::uint64_t rays = 0, cells = 0, lit = 0, landed = 0;
   double flux = 0;      // lux · mm²
   double film_area = 0; // Σ |area| of the polygons drawn, pixels²
@@ -186,6 +196,9 @@ public:
       int i, j, s;
     };
     std::vector<Refine> refine;
+    out_.rgb = rgb_;
+    const bool shared = rs_.raster_shared_edges;
+    std::vector<double> rho(shared ? 2 * std::size_t(g) * g : 0, 0.0), sub_rho;
     // A path the budget made coarser refines only cells that would be large at its full grid
     // too: refinement must not undo the budget.
     const double coarse = double(full_grid(rs_, st_)) / g;
@@ -205,18 +218,22 @@ public:
             continue;
           }
         }
-        cell(grid, v00, v10, v11, v01);
+        cell(grid, v00, v10, v11, v01, shared ? &rho[2 * (std::size_t(j) * g + i)] : nullptr);
       }
+    if (shared) grid_edges(grid, g, g, rho);
     const double cw = (st_.rect_x1 - st_.rect_x0) / g, ch = (st_.rect_y1 - st_.rect_y0) / g;
     VertexGrid sub; // reused: its buffers are allocated once per item
     for (const Refine& r : refine) {
       const double x0 = st_.rect_x0 + r.i * cw, y0 = st_.rect_y0 + r.j * ch;
       evaluate(sub, x0, y0, x0 + cw, y0 + ch, r.s, r.s);
+      if (shared) sub_rho.assign(2 * std::size_t(r.s) * r.s, 0.0);
       for (int j = 0; j < r.s; ++j)
         for (int i = 0; i < r.s; ++i) {
           const int v00 = j * (r.s + 1) + i, v10 = v00 + 1, v01 = v00 + r.s + 1, v11 = v01 + 1;
-          if (sub.valid[v00] && sub.valid[v10] && sub.valid[v01] && sub.valid[v11]) cell(sub, v00, v10, v11, v01);
+          if (sub.valid[v00] && sub.valid[v10] && sub.valid[v01] && sub.valid[v11])
+            cell(sub, v00, v10, v11, v01, shared ? &sub_rho[2 * (std::size_t(j) * r.s + i)] : nullptr);
         }
+      if (shared) grid_edges(sub, r.s, r.s, sub_rho);
     }
   }
 
@@ -321,9 +338,33 @@ private:
     return true;
   }
 
+  // The edges of a grid of cx × cy cells, each edge once. Cell (i, j) has two triangles,
+  // (v00, v10, v11) with boundary density rho[2 (j cx + i)] and (v00, v11, v01) with the next
+  // (energy / signed film area in that vertex order; 0: drawn otherwise, or not at all; a quad
+  // has both at its density, so its diagonal cancels). An edge carries the difference of the
+  // densities on its two sides (equal ones cancel exactly), so an unclipped region costs its
+  // grid lines: about half the edges of one polygon per cell, a third of two triangles.
+  void grid_edges(const VertexGrid& g, int cx, int cy, const std::vector<double>& rho) {
+    auto r = [&](int i, int j, int t) {
+      return i < 0 || j < 0 || i >= cx || j >= cy ? 0.0 : rho[2 * (std::size_t(j) * cx + i) + t];
+    };
+    auto edge = [&](int a, int b, double d) {
+      if (d != 0) out_.edges.push_back({g.fx[a], g.fy[a], g.fx[b], g.fy[b], d});
+    };
+    const int n = cx + 1;
+    for (int j = 0; j <= cy; ++j) // along a row of vertices: (i, j)'s first triangle, (i, j - 1)'s second
+      for (int i = 0; i < cx; ++i) edge(j * n + i, j * n + i + 1, r(i, j, 0) - r(i, j - 1, 1));
+    for (int j = 0; j < cy; ++j) // along a column: (i - 1, j)'s first triangle, (i, j)'s second
+      for (int i = 0; i <= cx; ++i) edge(j * n + i, (j + 1) * n + i, r(i - 1, j, 0) - r(i, j, 1));
+    for (int j = 0; j < cy; ++j) // the diagonals v00 -> v11
+      for (int i = 0; i < cx; ++i) edge(j * n + i, (j + 1) * n + i + 1, r(i, j, 1) - r(i, j, 0));
+  }
+
   // A cell: one quad carrying both triangles' flux where nothing clips it and it does not
-  // fold; otherwise its two triangles, each clipped exactly.
-  void cell(const VertexGrid& g, int v00, int v10, int v11, int v01) {
+  // fold; otherwise its two triangles, each clipped exactly. With `rho` (two slots), such a quad
+  // wider than a pixel, or a triangle nothing clips, leaves its boundary density there for
+  // grid_edges instead of a polygon.
+  void cell(const VertexGrid& g, int v00, int v10, int v11, int v01, double* rho) {
     const double a1 = signed_area(g, v00, v10, v11), a2 = signed_area(g, v00, v11, v01);
     if ((a1 > 0) == (a2 > 0) && inside_all(g, {v00, v10, v11, v01})) {
       auto ent = [&](int a, int b, int c) {
@@ -336,15 +377,18 @@ private:
       if (!(energy > 0)) return;
       const float xy[8] = {g.fx[v00], g.fy[v00], g.fx[v10], g.fy[v10], g.fx[v11], g.fy[v11], g.fx[v01], g.fy[v01]};
       emit(xy, 4, energy, 0.25 * (double(xy[0]) + xy[2] + xy[4] + xy[6]),
-           0.25 * (double(xy[1]) + xy[3] + xy[5] + xy[7]));
+           0.25 * (double(xy[1]) + xy[3] + xy[5] + xy[7]), rho);
+      if (rho) rho[1] = rho[0];
       return;
     }
-    triangle(g, v00, v10, v11);
-    triangle(g, v00, v11, v01);
+    triangle(g, v00, v10, v11, rho);
+    triangle(g, v00, v11, v01, rho ? rho + 1 : nullptr);
   }
 
   // A film polygon carrying `energy` (mm² · T · irradiance); (cx, cy) decides whether it lands.
-  void emit(const float* xy, int n, double energy, double cx, double cy) {
+  // With `rho` (a grid quad or an unclipped triangle), one that spans more than a pixel sets
+  // *rho to its boundary density instead (add_polygon deposits one within a pixel as a point).
+  void emit(const float* xy, int n, double energy, double cx, double cy, double* rho = nullptr) {
     ++out_.lit;
     if (cx >= 0 && cx < rs_.film.width && cy >= 0 && cy < rs_.film.height) {
       ++out_.landed;
@@ -360,10 +404,15 @@ private:
       poly.y0 = std::min(poly.y0, xy[2 * k + 1]), poly.y1 = std::max(poly.y1, xy[2 * k + 1]);
     }
     if (xhi < 0 || xlo >= rs_.film.width || poly.y1 < 0 || poly.y0 >= rs_.film.height) return; // off the frame
-    out_.xy.insert(out_.xy.end(), xy, xy + 2 * n);
-    const double area = std::abs(polygon_area(xy, n));
+    const double signed_area = polygon_area(xy, n), area = std::abs(signed_area);
     out_.film_area += area;
     out_.peak = std::max(out_.peak, energy * y_ / (std::max(area, 1.0) * rs_.film.pixel_area_mm2()));
+    ++out_.shapes;
+    if (rho && area > 1e-9 && (std::floor(xlo) != std::floor(xhi) || std::floor(poly.y0) != std::floor(poly.y1))) {
+      *rho = energy / signed_area;
+      return;
+    }
+    out_.xy.insert(out_.xy.end(), xy, xy + 2 * n);
     for (int k = 0; k < 3; ++k) poly.value[k] = energy * rgb_[k];
     out_.polys.push_back(poly);
   }
@@ -398,13 +447,16 @@ private:
       }
       // Affine in the parameters (s, t): f = fa + s (fb - fa) + t (fc - fa).
       clip_half_plane(buf_.poly, fb - fa, fc - fa, fa);
+      clipped_ = true;
       if (buf_.poly.size() < 6) alive = false;
     });
     return alive;
   }
 
-  void triangle(const VertexGrid& g, int a, int b, int c) {
+  // With `rho`, a triangle nothing clips (drawn whole) leaves its boundary density there.
+  void triangle(const VertexGrid& g, int a, int b, int c, double* rho) {
     buf_.poly.assign({0.0, 0.0, 1.0, 0.0, 0.0, 1.0});
+    clipped_ = false;
     if (!clip(disc_, g.ex, g.ey, a, b, c)) return;
     for (int p = 0; p < passes_; ++p)
       if (!clip(iris_, g.sx[p], g.sy[p], a, b, c)) return;
@@ -417,6 +469,7 @@ private:
       if (fa <= 0 && fb <= 0 && fc <= 0) continue;
       if (fa > 0 && fb > 0 && fc > 0) return;
       clip_half_plane(buf_.poly, fb - fa, fc - fa, fa);
+      clipped_ = true;
       if (buf_.poly.size() < 6) return;
     }
     const std::vector<double>& q = buf_.poly;
@@ -445,7 +498,7 @@ private:
       out[2 * k] = float(fx + q[2 * k] * ux + q[2 * k + 1] * vx);
       out[2 * k + 1] = float(fy + q[2 * k] * uy + q[2 * k + 1] * vy);
     }
-    emit(out, n, energy, fx + cs * ux + ct * vx, fy + cs * uy + ct * vy);
+    emit(out, n, energy, fx + cs * ux + ct * vx, fy + cs * uy + ct * vy, clipped_ ? nullptr : rho);
   }
 
   const PathEvaluator& lens_;
@@ -459,6 +512,7 @@ private:
   double y_;
   Buffers& buf_;
   ItemResult& out_;
+  bool clipped_ = false; // the current triangle lost a part
 };
 
 } // namespace
@@ -498,13 +552,15 @@ RenderResult render_raster(const PathEvaluator& lens, const RenderSettings& rs, 
     cover.emplace_back((film.width + (1 << l) - 1) >> l, (film.height + (1 << l) - 1) >> l);
   // The level of an item: by its polygons' mean area on the film; its vertices in that level's pixels.
   auto place = [&](ItemResult& res) {
-    if (!coarse || res.polys.empty()) return;
-    const double side = std::sqrt(res.film_area / double(res.polys.size()));
+    if (!coarse || res.shapes == 0) return;
+    const double side = std::sqrt(res.film_area / double(res.shapes));
     res.level = side >= 2 * rs.raster_coarse_px ? 2 : side >= rs.raster_coarse_px ? 1 : 0;
     if (res.level == 0) return;
     const float s = 1.0f / float(1 << res.level);
     for (float& v : res.xy) v *= s;
     for (Poly& p : res.polys) p.y0 *= s, p.y1 *= s;
+    // A boundary density is per pixel²: the coarse pixel holds (1 / s)² of them.
+    for (Edge& e : res.edges) e.x0 *= s, e.y0 *= s, e.x1 *= s, e.y1 *= s, e.density /= double(s) * s;
   };
   const double pixel_area = film.pixel_area_mm2();
   const int bands = 4 * pool.size();
@@ -535,6 +591,7 @@ RenderResult render_raster(const PathEvaluator& lens, const RenderSettings& rs, 
 
   for (std::size_t begin = 0; begin < items.size(); begin += round) {
     const std::size_t count = std::min(round, items.size() - begin);
+    const double cpu0 = process_cpu_seconds();
     pool.run(count, [&](std::size_t k, int worker) {
       run_item(items[begin + k], slots[k], buffers[worker]);
       // Invisible: its brightest pixel, with every wavelength of the path as bright, below the
@@ -543,9 +600,12 @@ RenderResult render_raster(const PathEvaluator& lens, const RenderSettings& rs, 
       if (slots[k].peak * double(item_lambdas(it.plan)) < cull) {
         slots[k].culled = true;
         slots[k].polys.clear();
+        slots[k].edges.clear();
       }
       place(slots[k]);
     });
+    const double cpu1 = process_cpu_seconds();
+    result.raster_cpu.grids += cpu1 - cpu0;
     pool.run(std::size_t(bands), [&](std::size_t b, int) {
       for (std::size_t l = 0; l < cover.size(); ++l) {
         CoverageFilm& c = cover[l];
@@ -555,9 +615,15 @@ RenderResult render_raster(const PathEvaluator& lens, const RenderSettings& rs, 
           if (std::size_t(slots[k].level) != l) continue;
           for (const Poly& p : slots[k].polys)
             if (p.y1 >= row0 && p.y0 < row1) c.add_polygon(&slots[k].xy[2 * p.first], int(p.n), p.value, row0, row1);
+          const std::array<double, 3>& rgb = slots[k].rgb;
+          for (const Edge& e : slots[k].edges)
+            if (std::max(e.y0, e.y1) >= row0 && std::min(e.y0, e.y1) < row1 && std::min(e.x0, e.x1) < c.width())
+              c.add_boundary(e.x0, e.y0, e.x1, e.y1, {e.density * rgb[0], e.density * rgb[1], e.density * rgb[2]}, row0,
+                             row1);
         }
       }
     });
+    result.raster_cpu.draw += process_cpu_seconds() - cpu1;
     for (std::size_t k = 0; k < count; ++k) {
       PathStats& st = result.paths[items[begin + k].plan];
       st.samples += slots[k].rays;
@@ -569,8 +635,10 @@ RenderResult render_raster(const PathEvaluator& lens, const RenderSettings& rs, 
       result.rays += slots[k].rays;
     }
   }
+  const double cpu2 = process_cpu_seconds();
   result.image = cover[0].resolve();
   for (std::size_t l = 1; l < cover.size(); ++l) add_upsampled(result.image, cover[l].resolve(), 1 << l);
+  result.raster_cpu.resolve = process_cpu_seconds() - cpu2;
   result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return result;
 }

@@ -246,7 +246,11 @@ std::vector<PathStats> FlareRenderer::survey(const std::vector<std::size_t>& pat
 RenderResult FlareRenderer::render(const std::vector<std::size_t>& paths, const Light& light) {
   const auto start = std::chrono::steady_clock::now();
   if (settings_.method == RenderSettings::Method::Raster) {
-    RenderResult r = render_raster(lens_, settings_, *pool_, survey(paths, light), light);
+    const double cpu0 = process_cpu_seconds();
+    std::vector<PathStats> pilots = survey(paths, light);
+    const double pilot = process_cpu_seconds() - cpu0;
+    RenderResult r = render_raster(lens_, settings_, *pool_, std::move(pilots), light);
+    r.raster_cpu.pilot = pilot;
     r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     return r;
   }

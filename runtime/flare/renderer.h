@@ -49,6 +49,10 @@ struct RenderSettings {
   // count) stays below this fraction of the light's illuminance is not drawn (its flux still
   // counts in PathStats). 0: every item is drawn.
   double raster_cull = 0;
+  // Shared edges: the unclipped, unfolded quads of a grid are drawn as their grid's edges, each
+  // once with the difference of its two cells' densities (half the edges of one polygon per
+  // cell; the same image up to rounding). false: every cell is its own polygon.
+  bool raster_shared_edges = true;
   FilmGeometry film;
   Filter filter;
   Iris iris{10.0};
@@ -104,6 +108,11 @@ struct RenderResult {
   std::vector<PathStats> paths;
   std::uint64_t rays = 0; // entrance samples evaluated (inside the disc), all paths
   double seconds = 0.0;
+  // Raster: process CPU seconds (all threads) of its stages: the pilot, the grids (evaluation,
+  // clipping), the drawing into the coverage film, and its resolve (with the coarse films).
+  struct RasterCpu {
+    double pilot = 0, grids = 0, draw = 0, resolve = 0;
+  } raster_cpu;
   double total_flux() const;
 };
 

@@ -2,7 +2,15 @@
 // are coarse — a tile of rays — so the lock is not contended).
 #include "runtime/flare/worker_pool.h"
 
+#include <ctime>
+
 namespace polyc::flare {
+
+double process_cpu_seconds() {
+  timespec t{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+  return double(t.tv_sec) + 1e-9 * double(t.tv_nsec);
+}
 
 WorkerPool::WorkerPool(int threads) {
   if (threads <= 0) threads = static_cast<int>(std::thread::hardware_concurrency());

@@ -11,6 +11,9 @@
 
 namespace polyc::flare {
 
+// CPU time of the whole process (every thread) so far, seconds: the stage timers of a render.
+double process_cpu_seconds();
+
 class WorkerPool {
 public:
   // threads <= 0: one per hardware thread. The calling thread works too.

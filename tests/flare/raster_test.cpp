@@ -390,3 +390,102 @@ TEST_CASE("Raster: --cull leaves out the invisible ghost only, and keeps its flu
   const RenderResult none = FlareRenderer(lens, s).render({0, 1}, white_light());
   CHECK(none.image.sum()[1] == 0.0);
 }
+
+TEST_CASE("Coverage film: a grid drawn by its shared edges is its cells drawn as polygons", "[raster]") {
+  // A warped 6 × 4 grid of quads with different densities and two holes (density 0), and a
+  // regular grid of one density: drawn edge by edge (each edge once, with the difference of the
+  // densities on its two sides) and cell by cell.
+  const int cx = 6, cy = 4;
+  auto vertex = [&](int i, int j, bool warp) {
+    const double x = 1.3 + 2.1 * i, y = 0.7 + 1.9 * j;
+    if (!warp) return std::array<float, 2>{float(x), float(y)};
+    return std::array<float, 2>{float(x + 0.4 * std::sin(1.7 * i + 0.9 * j)), float(y + 0.3 * std::cos(1.1 * i - j))};
+  };
+  for (bool warp : {true, false}) {
+    std::vector<double> density(cx * cy);
+    for (int k = 0; k < cx * cy; ++k) density[std::size_t(k)] = warp ? 1.0 + 0.37 * (k % 5) : 2.5;
+    if (warp) density[7] = density[16] = 0.0;
+    CoverageFilm cells(16, 10), edges(16, 10);
+    double total = 0;
+    std::vector<double> rho(cx * cy, 0.0); // boundary density: density × sign of the area
+    for (int j = 0; j < cy; ++j)
+      for (int i = 0; i < cx; ++i) {
+        const auto a = vertex(i, j, warp), b = vertex(i + 1, j, warp), c = vertex(i + 1, j + 1, warp),
+                   d = vertex(i, j + 1, warp);
+        const float xy[8] = {a[0], a[1], b[0], b[1], c[0], c[1], d[0], d[1]};
+        const double area = polygon_area(xy, 4), value = density[std::size_t(j * cx + i)] * std::abs(area);
+        if (value == 0) continue;
+        cells.add_polygon(xy, 4, {value, 2 * value, 0}, 0, 10);
+        rho[std::size_t(j * cx + i)] = value / area;
+        total += value;
+      }
+    auto r = [&](int i, int j) { return i < 0 || j < 0 || i >= cx || j >= cy ? 0.0 : rho[std::size_t(j * cx + i)]; };
+    auto edge = [&](std::array<float, 2> p, std::array<float, 2> q, double d) {
+      edges.add_boundary(p[0], p[1], q[0], q[1], {d, 2 * d, 0}, 0, 10);
+    };
+    for (int j = 0; j <= cy; ++j)
+      for (int i = 0; i < cx; ++i) edge(vertex(i, j, warp), vertex(i + 1, j, warp), r(i, j) - r(i, j - 1));
+    for (int j = 0; j < cy; ++j)
+      for (int i = 0; i <= cx; ++i) edge(vertex(i, j, warp), vertex(i, j + 1, warp), r(i - 1, j) - r(i, j));
+    const Image a = cells.resolve(), b = edges.resolve();
+    double sum = 0, worst = 0;
+    for (std::size_t k = 0; k < a.data().size(); ++k)
+      sum += b.data()[k] * (k % 3 == 0), worst = std::max(worst, std::abs(a.data()[k] - b.data()[k]));
+    CHECK(sum == Approx(total).epsilon(1e-12));
+    CHECK(worst < 1e-12);
+    if (!warp) {
+      // One density over the rectangle [1.3, 13.9] × [0.7, 8.3]: only its outline is left, and each
+      // pixel holds 2.5 × its overlap with the rectangle.
+      auto overlap = [](double lo, double hi, int p) { return std::max(0.0, std::min(hi, p + 1.0) - std::max(lo, 1.0 * p)); };
+      for (int j = 0; j < 10; ++j)
+        for (int i = 0; i < 16; ++i)
+          CHECK(b.pixel(i, j)[0] == Approx(2.5 * overlap(1.3, 13.9, i) * overlap(0.7, 8.3, j)).margin(1e-6));
+    }
+  }
+}
+
+TEST_CASE("Raster: shared edges draw the image of one polygon per cell, within rounding", "[raster]") {
+  // Wavelengths, an iris that clips, three stop passes, a fold with refinement, and the coarse
+  // film: the shared-edge drawing against every cell as its own polygon.
+  LinearPath p = simple_ghost("ghost_1_2");
+  p.s[0] = 2.0, p.m = -1.3, p.f = 25.0;
+  p.t1 = 0.004;
+  p.info.uses_wavelength = true;
+  p.chroma = 0.02;
+  LinearPath q = simple_ghost("ghost_2_3", 3);
+  q.m = 0.9, q.s[1] = 1.5;
+  SyntheticLens lens({p, q});
+  FoldedLens folded;
+  for (double coarse_px : {0.0, 1.0}) {
+    for (int which : {0, 1}) {
+      RenderSettings s = raster_settings(40);
+      s.iris = Iris(10.0, 7, 3.0);
+      s.raster_coarse_px = coarse_px;
+      s.raster_refine_px = 4; // refine the fold's cells (and the large ones)
+      const PathEvaluator& ev = which == 0 ? static_cast<const PathEvaluator&>(lens) : folded;
+      const std::vector<std::size_t> paths = which == 0 ? std::vector<std::size_t>{0, 1} : std::vector<std::size_t>{0};
+      s.raster_shared_edges = false;
+      const RenderResult old_way = FlareRenderer(ev, s).render(paths, white_light(0.03, -0.02));
+      s.raster_shared_edges = true;
+      const RenderResult shared = FlareRenderer(ev, s).render(paths, white_light(0.03, -0.02));
+      INFO("coarse film " << coarse_px << ", lens " << which);
+      const double flux = luminance_flux(old_way.image, s.film);
+      REQUIRE(flux > 0);
+      CHECK(luminance_flux(shared.image, s.film) == Approx(flux).epsilon(1e-9));
+      CHECK(shared.total_flux() == Approx(old_way.total_flux()).epsilon(1e-12));
+      double peak = 0, worst = 0;
+      for (std::size_t k = 0; k < old_way.image.data().size(); ++k)
+        peak = std::max(peak, old_way.image.data()[k]),
+        worst = std::max(worst, std::abs(old_way.image.data()[k] - shared.image.data()[k]));
+      // Full resolution: the same coverage summed in another order. The coarse film draws a quad
+      // that falls inside one coarse pixel exactly rather than as a point: the same in 8 px bins.
+      if (coarse_px == 0) CHECK(worst < 1e-9 * peak);
+      else CHECK(relative_l1(binned(shared.image, 8), binned(old_way.image, 8)) < 1e-6);
+      CHECK(relative_l1(shared.image, old_way.image) < (coarse_px == 0 ? 1e-9 : 2e-2));
+      if (coarse_px > 0) { // it did draw into the coarse films
+        s.raster_coarse_px = 0;
+        CHECK(relative_l1(FlareRenderer(ev, s).render(paths, white_light(0.03, -0.02)).image, shared.image) > 1e-3);
+      }
+    }
+  }
+}

@@ -502,7 +502,9 @@ std::string raster_summary(const RenderSettings& rs, const RenderResult& result)
          " cells a side (median " + std::to_string(grids[grids.size() / 2]) + "), " + std::to_string(coarser) + " of " +
          std::to_string(grids.size()) + " paths below --grid " + std::to_string(rs.raster_grid) +
          (rs.raster_budget > 0 ? " (--raster-budget " + fmt("%.4g", rs.raster_budget) + " cells)" : std::string()) +
-         culled_summary(rs, result);
+         culled_summary(rs, result) + "\npolyflare: raster CPU s: pilot " + fmt("%.2f", result.raster_cpu.pilot) +
+         ", grids " + fmt("%.2f", result.raster_cpu.grids) + ", drawing " + fmt("%.2f", result.raster_cpu.draw) +
+         ", resolve " + fmt("%.2f", result.raster_cpu.resolve);
 }
 
 // The ghosts and the light's direct image. With the starburst, the direct image (a point at
