@@ -81,8 +81,29 @@ struct PlaneSet {
   }
 };
 
-PlaneSet candidate_planes(const Region& r, const std::vector<float>& px, const std::vector<float>& py, const int* v,
-                          int nv) {
+// A vertex against one Region, found once per vertex (a vertex serves up to six triangles): inside
+// the inner circle (nothing to test), or the planes it may be outside of, lo..hi (unwrapped
+// indices), and the plane nearest its angle.
+struct VertexSide {
+  bool inside = false;
+  int lo = 0, hi = 0, nearest = 0;
+};
+
+VertexSide side_of(const Region& r, double x, double y) {
+  VertexSide v;
+  const double dx = x - r.cx, dy = y - r.cy, d2 = dx * dx + dy * dy;
+  v.inside = d2 <= r.inner2;
+  const int n = int(r.planes.size());
+  if (v.inside || !r.regular || n > PlaneSet::kMax) return v;
+  const double phi = std::atan2(dy, dx), alpha = std::acos(std::min(1.0, r.inner / std::sqrt(d2)));
+  const double t = (phi - r.theta0) / r.step;
+  v.nearest = ((int(std::lround(t)) % n) + n) % n;
+  // Half a step of margin on each side against rounding; extra planes cost only a test.
+  v.lo = int(std::ceil(t - alpha / r.step - 0.5)), v.hi = int(std::floor(t + alpha / r.step + 0.5));
+  return v;
+}
+
+PlaneSet candidate_planes(const Region& r, const std::vector<VertexSide>& side, const int* v, int nv) {
   PlaneSet set;
   const int n = int(r.planes.size());
   if (!r.regular || n > PlaneSet::kMax) {
@@ -90,18 +111,14 @@ PlaneSet candidate_planes(const Region& r, const std::vector<float>& px, const s
     return set;
   }
   for (int i = 0; i < nv; ++i) {
-    const double dx = px[v[i]] - r.cx, dy = py[v[i]] - r.cy, d2 = dx * dx + dy * dy;
-    if (d2 <= r.inner2) continue;
-    const double phi = std::atan2(dy, dx), alpha = std::acos(std::min(1.0, r.inner / std::sqrt(d2)));
-    const double t = (phi - r.theta0) / r.step;
-    set.nearest[set.outside++] = ((int(std::lround(t)) % n) + n) % n;
-    // Half a step of margin on each side against rounding; extra planes cost only a test.
-    const int lo = int(std::ceil(t - alpha / r.step - 0.5)), hi = int(std::floor(t + alpha / r.step + 0.5));
-    if (hi - lo + 1 >= n) {
+    const VertexSide& s = side[std::size_t(v[i])];
+    if (s.inside) continue;
+    set.nearest[set.outside++] = s.nearest;
+    if (s.hi - s.lo + 1 >= n) {
       set.set_range(0, n - 1);
       continue;
     }
-    const int l = ((lo % n) + n) % n, h = l + (hi - lo);
+    const int l = ((s.lo % n) + n) % n, h = l + (s.hi - s.lo);
     if (h < n) set.set_range(l, h);
     else set.set_range(l, n - 1), set.set_range(0, h - n);
   }
@@ -114,9 +131,11 @@ struct VertexGrid {
   std::vector<float> ex, ey, fx, fy, w, sx[kMaxStopPasses], sy[kMaxStopPasses];
   std::vector<float> margin[kMaxMargins]; // PathOutputs::margin: >= 0 the ray survives
   std::vector<std::uint8_t> valid;
+  std::vector<VertexSide> disc, iris[kMaxStopPasses]; // against the entrance disc, the iris at each pass
   void resize(std::size_t n, int margins) {
     for (auto* v : {&ex, &ey, &fx, &fy, &w}) v->resize(n);
-    for (int p = 0; p < kMaxStopPasses; ++p) sx[p].resize(n), sy[p].resize(n);
+    disc.resize(n);
+    for (int p = 0; p < kMaxStopPasses; ++p) sx[p].resize(n), sy[p].resize(n), iris[p].resize(n);
     for (int m = 0; m < margins; ++m) margin[m].resize(n);
     valid.resize(n);
   }
@@ -208,7 +227,9 @@ public:
         const int v00 = j * (g + 1) + i, v10 = v00 + 1, v01 = v00 + g + 1, v11 = v01 + 1;
         if (!(grid.valid[v00] && grid.valid[v10] && grid.valid[v01] && grid.valid[v11])) continue;
         ++out_.cells;
-        if (rs_.raster_max_refine > 1 && may_pass(grid, {v00, v10, v11, v01})) {
+        // Every vertex outside one half-plane: the clipping of its triangles would leave nothing.
+        if (!may_pass(grid, {v00, v10, v11, v01})) continue;
+        if (rs_.raster_max_refine > 1) {
           const double a1 = signed_area(grid, v00, v10, v11), a2 = signed_area(grid, v00, v11, v01);
           const double area = std::abs(a1) + std::abs(a2);
           const bool fold = (a1 > 0) != (a2 > 0) && std::min(std::abs(a1), std::abs(a2)) > 1e-3;
@@ -230,7 +251,8 @@ public:
       for (int j = 0; j < r.s; ++j)
         for (int i = 0; i < r.s; ++i) {
           const int v00 = j * (r.s + 1) + i, v10 = v00 + 1, v01 = v00 + r.s + 1, v11 = v01 + 1;
-          if (sub.valid[v00] && sub.valid[v10] && sub.valid[v01] && sub.valid[v11])
+          if (sub.valid[v00] && sub.valid[v10] && sub.valid[v01] && sub.valid[v11] &&
+              may_pass(sub, {v00, v10, v11, v01}))
             cell(sub, v00, v10, v11, v01, shared ? &sub_rho[2 * (std::size_t(j) * r.s + i)] : nullptr);
         }
       if (shared) grid_edges(sub, r.s, r.s, sub_rho);
@@ -280,6 +302,9 @@ private:
         }
         for (int m = 0; m < margins_; ++m) grid.margin[m][v] = o.margin[m][k];
         grid.valid[v] = ok;
+        if (!ok) continue;
+        grid.disc[v] = side_of(disc_, grid.ex[v], grid.ey[v]);
+        for (int p = 0; p < passes_; ++p) grid.iris[p][v] = side_of(iris_, grid.sx[p][v], grid.sy[p][v]);
       }
     }
     out_.rays += total;
@@ -292,14 +317,12 @@ private:
 
   // False when some region's half-plane has every vertex of the cell outside it.
   bool may_pass(const VertexGrid& g, std::array<int, 4> v) const {
-    auto check = [&](const Region& r, const std::vector<float>& px, const std::vector<float>& py) {
+    auto check = [&](const Region& r, const std::vector<float>& px, const std::vector<float>& py,
+                     const std::vector<VertexSide>& side) {
       bool inside = true;
-      for (int k : v) {
-        const double dx = px[k] - r.cx, dy = py[k] - r.cy;
-        inside = inside && dx * dx + dy * dy <= r.inner2;
-      }
+      for (int k : v) inside = inside && side[std::size_t(k)].inside;
       if (inside) return true;
-      const PlaneSet set = candidate_planes(r, px, py, v.data(), int(v.size()));
+      const PlaneSet set = candidate_planes(r, side, v.data(), int(v.size()));
       bool out = false;
       set.for_each(int(r.planes.size()), [&](int c) {
         const Iris::HalfPlane& h = r.planes[std::size_t(c)];
@@ -309,9 +332,9 @@ private:
       });
       return !out;
     };
-    if (!check(disc_, g.ex, g.ey)) return false;
+    if (!check(disc_, g.ex, g.ey, g.disc)) return false;
     for (int p = 0; p < passes_; ++p)
-      if (!check(iris_, g.sx[p], g.sy[p])) return false;
+      if (!check(iris_, g.sx[p], g.sy[p], g.iris[p])) return false;
     for (int m = 0; m < margins_; ++m) {
       bool lost = true;
       for (int k : v) lost = lost && g.margin[m][k] < 0;
@@ -322,16 +345,14 @@ private:
 
   // True when every vertex lies inside every region's inner circle: nothing to clip.
   bool inside_all(const VertexGrid& g, std::array<int, 4> v) const {
-    auto in = [&](const Region& r, const std::vector<float>& px, const std::vector<float>& py) {
-      for (int k : v) {
-        const double dx = px[k] - r.cx, dy = py[k] - r.cy;
-        if (dx * dx + dy * dy > r.inner2) return false;
-      }
+    auto in = [&](const std::vector<VertexSide>& side) {
+      for (int k : v)
+        if (!side[std::size_t(k)].inside) return false;
       return true;
     };
-    if (!in(disc_, g.ex, g.ey)) return false;
+    if (!in(g.disc)) return false;
     for (int p = 0; p < passes_; ++p)
-      if (!in(iris_, g.sx[p], g.sy[p])) return false;
+      if (!in(g.iris[p])) return false;
     for (int m = 0; m < margins_; ++m)
       for (int k : v)
         if (g.margin[m][k] < 0) return false;
@@ -419,15 +440,11 @@ private:
 
   // Clips the parameter triangle (0,0), (1,0), (0,1) by `r` for positions at vertices a, b, c.
   // False when nothing is left.
-  bool clip(const Region& r, const std::vector<float>& px, const std::vector<float>& py, int a, int b, int c) {
-    bool inside = true;
-    for (int k : {a, b, c}) {
-      const double dx = px[k] - r.cx, dy = py[k] - r.cy;
-      inside = inside && dx * dx + dy * dy <= r.inner2;
-    }
-    if (inside) return true;
+  bool clip(const Region& r, const std::vector<float>& px, const std::vector<float>& py,
+            const std::vector<VertexSide>& side, int a, int b, int c) {
+    if (side[std::size_t(a)].inside && side[std::size_t(b)].inside && side[std::size_t(c)].inside) return true;
     const int v[3] = {a, b, c};
-    const PlaneSet set = candidate_planes(r, px, py, v, 3);
+    const PlaneSet set = candidate_planes(r, side, v, 3);
     auto f = [&](const Iris::HalfPlane& h, int k) { return h.nx * px[k] + h.ny * py[k] - h.offset; };
     // All three points outside one plane (try the ones each is furthest outside of first):
     // nothing passes, as the full pass below would find.
@@ -457,9 +474,9 @@ private:
   void triangle(const VertexGrid& g, int a, int b, int c, double* rho) {
     buf_.poly.assign({0.0, 0.0, 1.0, 0.0, 0.0, 1.0});
     clipped_ = false;
-    if (!clip(disc_, g.ex, g.ey, a, b, c)) return;
+    if (!clip(disc_, g.ex, g.ey, g.disc, a, b, c)) return;
     for (int p = 0; p < passes_; ++p)
-      if (!clip(iris_, g.sx[p], g.sy[p], a, b, c)) return;
+      if (!clip(iris_, g.sx[p], g.sy[p], g.iris[p], a, b, c)) return;
     // Validity margins: linear across the triangle between its vertices' values, clipped at the
     // zero crossing (the margin itself is a polynomial of the entrance point; over a cell it is
     // taken as affine, like the film position).

@@ -436,7 +436,9 @@ TEST_CASE("Coverage film: a grid drawn by its shared edges is its cells drawn as
     if (!warp) {
       // One density over the rectangle [1.3, 13.9] × [0.7, 8.3]: only its outline is left, and each
       // pixel holds 2.5 × its overlap with the rectangle.
-      auto overlap = [](double lo, double hi, int p) { return std::max(0.0, std::min(hi, p + 1.0) - std::max(lo, 1.0 * p)); };
+      auto overlap = [](double lo, double hi, int p) {
+        return std::max(0.0, std::min(hi, p + 1.0) - std::max(lo, 1.0 * p));
+      };
       for (int j = 0; j < 10; ++j)
         for (int i = 0; i < 16; ++i)
           CHECK(b.pixel(i, j)[0] == Approx(2.5 * overlap(1.3, 13.9, i) * overlap(0.7, 8.3, j)).margin(1e-6));
