@@ -233,7 +233,7 @@ public:
           const double a1 = signed_area(grid, v00, v10, v11), a2 = signed_area(grid, v00, v11, v01);
           const double area = std::abs(a1) + std::abs(a2);
           const bool fold = (a1 > 0) != (a2 > 0) && std::min(std::abs(a1), std::abs(a2)) > 1e-3;
-          if (area > limit || fold) {
+          if ((area > limit || fold) && near_frame(grid, {v00, v10, v11, v01})) {
             const int s = std::clamp(static_cast<int>(std::ceil(std::sqrt(area / limit))), 2, rs_.raster_max_refine);
             refine.push_back({i, j, s});
             continue;
@@ -308,6 +308,18 @@ private:
       }
     }
     out_.rays += total;
+  }
+
+  // False when the cell's film quad, widened by its own extent on every side, misses the frame:
+  // its sub-cells would be drawn off the frame too (the map is smooth across a cell), so such a
+  // cell is not refined (it is drawn as is: off the frame, nothing).
+  bool near_frame(const VertexGrid& g, std::array<int, 4> v) const {
+    float xlo = g.fx[v[0]], xhi = xlo, ylo = g.fy[v[0]], yhi = ylo;
+    for (int k : v)
+      xlo = std::min(xlo, g.fx[k]), xhi = std::max(xhi, g.fx[k]), ylo = std::min(ylo, g.fy[k]),
+      yhi = std::max(yhi, g.fy[k]);
+    const float w = xhi - xlo, h = yhi - ylo;
+    return xhi + w >= 0 && xlo - w < rs_.film.width && yhi + h >= 0 && ylo - h < rs_.film.height;
   }
 
   static double signed_area(const VertexGrid& g, int a, int b, int c) {

@@ -4,7 +4,9 @@
 #include "frontend/coatings.h"
 #include "runtime/flare/coverage_film.h"
 #include "runtime/flare/path_binding.h"
+#include "runtime/flare/raster.h"
 #include "runtime/flare/renderer.h"
+#include "runtime/flare/worker_pool.h"
 #include "synthetic_lens.h"
 #include "tools/polyflare/flare_lens.h"
 
@@ -66,6 +68,33 @@ public:
       o.sensor_y[k] = float(-0.5 * r.y[k]);
       o.stop_x[0][k] = r.x[k], o.stop_y[0][k] = r.y[k];
       o.transmittance[k] = 0.01f;
+      o.valid[k] = 1;
+    }
+  }
+
+private:
+  PathInfo info_;
+};
+
+// A ghost ten times the frame, curved (so refinement changes its cells): sensor = 5 × entrance
+// + cubic terms, the stop at the entrance position.
+class HugeCurvedGhost : public PathEvaluator {
+public:
+  HugeCurvedGhost() {
+    info_.name = "ghost_1_2";
+    info_.stop_passes = 1;
+  }
+  std::size_t path_count() const override { return 1; }
+  const PathInfo& path(std::size_t) const override { return info_; }
+  EntranceDisc entrance(std::size_t) const override { return {0, 0, 12}; }
+  std::string describe() const override { return "huge curved"; }
+  void evaluate(std::size_t, const RayBatch& r, const PathOutputs& o) const override {
+    for (std::size_t k = 0; k < r.count; ++k) {
+      const double x = r.x[k], y = r.y[k];
+      o.sensor_x[k] = float(5 * x + 0.03 * x * x * x + 0.02 * x * y * y);
+      o.sensor_y[k] = float(5 * y + 0.04 * x * x * y);
+      o.stop_x[0][k] = r.x[k], o.stop_y[0][k] = r.y[k];
+      o.transmittance[k] = float(0.01 * (1 + 0.002 * (x * x + y * y)));
       o.valid[k] = 1;
     }
   }
@@ -490,4 +519,36 @@ TEST_CASE("Raster: shared edges draw the image of one polygon per cell, within r
       }
     }
   }
+}
+
+TEST_CASE("Raster: cells far off the frame are not refined, and the image is that of refining them", "[raster]") {
+  // The same grid (one sampling rectangle, the whole disc) drawn on the frame and on a frame three
+  // times as large around it, where every cell is near the frame and refined: the middle of the
+  // large image is the small one, with fewer evaluations.
+  HugeCurvedGhost lens;
+  PathStats st;
+  st.path = 0, st.name = "ghost_1_2";
+  st.rect_x0 = st.rect_y0 = -12, st.rect_x1 = st.rect_y1 = 12;
+  st.pilot_flux = 1;
+  RenderSettings s = raster_settings(16);
+  s.iris = Iris(10.0, 6, 0.0);
+  s.raster_refine_px = 64; // every cell (~ 40 px a side) is refined
+  WorkerPool pool(2);
+  const RenderResult small = render_raster(lens, s, pool, {st}, white_light());
+  RenderSettings big = s;
+  big.film.width = 3 * s.film.width, big.film.height = 3 * s.film.height;
+  big.film.sensor_width_mm = 3 * s.film.sensor_width_mm;
+  const RenderResult large = render_raster(lens, big, pool, {st}, white_light());
+  CHECK(small.rays < large.rays / 2);
+  Image middle(s.film.width, s.film.height);
+  for (int j = 0; j < s.film.height; ++j)
+    for (int i = 0; i < s.film.width; ++i)
+      for (int c = 0; c < 3; ++c) middle.pixel(i, j)[c] = large.image.pixel(i + s.film.width, j + s.film.height)[c];
+  const double flux = luminance_flux(small.image, s.film);
+  REQUIRE(flux > 0);
+  CHECK(luminance_flux(middle, s.film) == Approx(flux).epsilon(1e-5));
+  CHECK(relative_l1(middle, small.image) < 2e-5); // float film positions, offset by the frame
+  // And refinement matters here: without it the image is another.
+  s.raster_max_refine = 1;
+  CHECK(relative_l1(render_raster(lens, s, pool, {st}, white_light()).image, small.image) > 1e-3);
 }
