@@ -140,17 +140,20 @@ void clip_half_plane(std::vector<double>& xy, double a, double b, double c) {
   const std::size_t n = xy.size() / 2;
   if (n == 0) return;
   thread_local std::vector<double> out; // swapped with xy: no allocation once warm
-  out.clear();
+  out.resize(4 * n);                    // each vertex gives at most itself and one crossing
+  double* o = out.data();
+  std::size_t len = 0;
   for (std::size_t k = 0; k < n; ++k) {
     const std::size_t m = k + 1 == n ? 0 : k + 1;
     const double px = xy[2 * k], py = xy[2 * k + 1], qx = xy[2 * m], qy = xy[2 * m + 1];
     const double fp = a * px + b * py + c, fq = a * qx + b * qy + c;
-    if (fp <= 0) out.push_back(px), out.push_back(py);
+    if (fp <= 0) o[len++] = px, o[len++] = py;
     if ((fp <= 0) != (fq <= 0)) {
       const double t = fp / (fp - fq);
-      out.push_back(px + t * (qx - px)), out.push_back(py + t * (qy - py));
+      o[len++] = px + t * (qx - px), o[len++] = py + t * (qy - py);
     }
   }
+  out.resize(len);
   xy.swap(out);
 }
 
