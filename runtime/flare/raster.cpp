@@ -163,8 +163,9 @@ struct Poly {
   std::array<double, 3> value;
 };
 
-// A directed edge of a grid's quads (ItemRasterizer::grid_edges): the boundary density (energy /
-// signed film area, per pixel²) of the cell on its left minus that of the cell on its right.
+// A directed edge of a grid's unclipped quads and triangles (ItemRasterizer::grid_edges): the
+// boundary density (energy / signed film area, per pixel²) of the shape on its left minus that of
+// the shape on its right.
 struct Edge {
   float x0, y0, x1, y1;
   double density;
@@ -175,7 +176,7 @@ struct ItemResult {
   std::vector<Poly> polys;
   std::vector<Edge> edges;
   std::array<double, 3> rgb{}; // colour per unit of Edge::density
-  std::uint64_t shapes = 0;    // polygons and quads drawn (for their mean area)
+  std::uint64_t shapes = 0;    // polygons and shared-edge shapes drawn (for their mean area)
   std::uint64_t rays = 0, cells = 0, lit = 0, landed = 0;
   double flux = 0;      // lux · mm²
   double film_area = 0; // Σ |area| of the polygons drawn, pixels²
@@ -310,9 +311,11 @@ private:
     out_.rays += total;
   }
 
-  // False when the cell's film quad, widened by its own extent on every side, misses the frame:
-  // its sub-cells would be drawn off the frame too (the map is smooth across a cell), so such a
-  // cell is not refined (it is drawn as is: off the frame, nothing).
+  // False when the cell's film quad, widened by its own extent on every side, misses the frame.
+  // Such a cell is not refined (drawn as is: off the frame, nothing), on the assumption that the
+  // map bends a cell's image by less than the cell's own extent, so its sub-cells would land off
+  // the frame too. Not exact: a cell whose true image reaches that far would lose its part on
+  // the frame (none did on the anamorphic, the tessar and the Canon zoom: docs/BENCHMARKS.md).
   bool near_frame(const VertexGrid& g, std::array<int, 4> v) const {
     float xlo = g.fx[v[0]], xhi = xlo, ylo = g.fy[v[0]], yhi = ylo;
     for (int k : v)
