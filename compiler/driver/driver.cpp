@@ -60,6 +60,13 @@ void resolve_setup(Compilation& c, const Options& o) {
     c.setup.validity = true;
     c.setup.validity_apertures = o.validity_apertures;
     c.setup.validity_surfaces = *o.validity_surfaces;
+    for (const auto& [path, kept] : o.validity_by_path)
+      for (int k : kept)
+        if (std::find(o.validity_surfaces->begin(), o.validity_surfaces->end(), k) == o.validity_surfaces->end() &&
+            !o.validity_surfaces->empty())
+          throw std::invalid_argument("validity surface " + std::to_string(k + 1) + " of " + path +
+                                      " is not among the surfaces the walk records");
+    c.setup.validity_by_path = o.validity_by_path;
   }
 }
 

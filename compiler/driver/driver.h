@@ -16,6 +16,7 @@
 
 #include <functional>
 #include <iosfwd>
+#include <map>
 #include <memory>
 #include <optional>
 #include <string>
@@ -100,7 +101,10 @@ struct Options {
   // every surface; unset: none. Not with `fit` (the fit does not model them).
   std::optional<std::vector<int>> validity_surfaces;
   bool validity_apertures = true; // with them: the semi-aperture ratios too
-  bool expand = true;             // false: stop after "paths" (the exact tracer needs no more)
+  // With validity_surfaces: per path (by name) the subset of them it keeps (the rest keep all;
+  // paths::ExpansionSetup::validity_by_path).
+  std::map<std::string, std::vector<int>> validity_by_path;
+  bool expand = true; // false: stop after "paths" (the exact tracer needs no more)
   DegreeOptions degree;
   std::optional<fit::LensFitOptions> fit; // the "fit" stage: fit and/or measure
 };

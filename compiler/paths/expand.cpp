@@ -155,7 +155,8 @@ Outcome outcome_of(const PathState<Tps>& st) {
   return {st.ray.x, st.ray.y, st.ray.dx, st.ray.dy, st.stops, st.transmittance, st.reflections, st.validity};
 }
 
-poly::PolySystem to_system(const Outcome& o, const ExpansionSetup& s, const std::string& name) {
+poly::PolySystem to_system(Outcome o, const ExpansionSetup& s, const std::string& name) {
+  o.validity = s.kept_validity(name, o.validity);
   return poly::to_poly_system(
       assemble(o, s), name, s.inputs,
       output_names(s, int(o.stops.size()), int(o.reflections.size()), validity_names(o.validity)));
@@ -189,6 +190,24 @@ SuffixMap to_suffix(const Outcome& o, const ExpansionSetup& s,
   }
   for (Tps& t : out)
     if (!t.has_table()) t = t + Tps(table);
+  m.map = TpsSystem(std::move(out));
+  return m;
+}
+
+// The suffix with only the validity values `name` keeps (ExpansionSetup::validity_by_path), so
+// that a ghost composes no outputs it drops.
+SuffixMap kept_suffix(const SuffixMap& suffix, const ExpansionSetup& s, const std::string& name) {
+  const auto it = s.validity_by_path.find(name);
+  if (it == s.validity_by_path.end()) return suffix;
+  SuffixMap m;
+  m.stops = suffix.stops;
+  const std::size_t first = suffix.map.size() - suffix.validity.size();
+  std::vector<Tps> out(suffix.map.outputs().begin(), suffix.map.outputs().begin() + std::ptrdiff_t(first));
+  for (std::size_t k = 0; k < suffix.validity.size(); ++k)
+    if (std::find(it->second.begin(), it->second.end(), suffix.validity[k].surface) != it->second.end()) {
+      out.push_back(suffix.map[first + k]);
+      m.validity.push_back(suffix.validity[k]);
+    }
   m.map = TpsSystem(std::move(out));
   return m;
 }
@@ -327,6 +346,7 @@ std::string to_text(const ExpansionSetup& s) {
     if (s.validity_surfaces.empty()) o << "every surface";
     for (std::size_t k = 0; k < s.validity_surfaces.size(); ++k)
       o << (k ? "," : "surfaces ") << s.validity_surfaces[k] + 1;
+    if (!s.validity_by_path.empty()) o << " (" << s.validity_by_path.size() << " paths keep their own subsets)";
   }
   if (s.jacobian)
     o << ", " << names::jacobian_output(POLYC_OUTPUT_X, "<input>") << ", "
@@ -477,7 +497,9 @@ std::vector<poly::PolySystem> expand_all(const LensSystem& lens, const Expansion
       require(walk(seg.turn[size_t(i)], turned, p.lambda, p.zoom, walk_options(s), &p.indices), ghost_name(i, j));
       if (turned.ray.direction != +1)
         throw std::logic_error("ghost ray does not travel forwards after two reflections");
-      systems[size_t(ord)] = to_system(compose_suffix(turned, suffix[size_t(i)], s, table), s, ghost_name(i, j));
+      const std::string name = ghost_name(i, j);
+      systems[size_t(ord)] = to_system(compose_suffix(turned, kept_suffix(suffix[size_t(i)], s, name), s, table), s,
+                                       name);
       compositions.fetch_add(1);
     }
   });
@@ -527,7 +549,7 @@ ExactOutputs exact_outputs(const LightPath& path, const ExpansionSetup& s, const
   if (s.transmittance) r.values.push_back(st.transmittance);
   if (s.transmittance && s.reflections)
     for (double c : st.reflections) r.values.push_back(c);
-  for (const ValidityValue<double>& v : st.validity) r.values.push_back(v.value);
+  for (const ValidityValue<double>& v : s.kept_validity(path.path.name, st.validity)) r.values.push_back(v.value);
   if (s.jacobian) {
     std::vector<double> jx, jy;
     for (int v = 0; v < s.layout.count; ++v) {

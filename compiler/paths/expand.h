@@ -8,6 +8,8 @@
 #include "compiler/paths/walk.h"
 #include "compiler/poly/poly_system.h"
 
+#include <algorithm>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -28,6 +30,21 @@ struct ExpansionSetup {
   // surfaces listed (0-based; empty: every surface).
   bool validity = false, validity_apertures = true; // WalkOptions
   std::vector<int> validity_surfaces;
+  // Per path (by name): the surfaces whose validity values that path keeps (0-based; an empty
+  // list: none). The walks record validity_surfaces (which must then hold them all) and each path
+  // listed keeps only its own; a path not listed keeps them all. Each ghost is clipped where its
+  // own rays are lost, without the outputs of every other ghost's surfaces.
+  std::map<std::string, std::vector<int>> validity_by_path;
+  // The validity values of `path` this setup keeps, in path order.
+  template <class S>
+  std::vector<ValidityValue<S>> kept_validity(const std::string& path, const std::vector<ValidityValue<S>>& v) const {
+    const auto it = validity_by_path.find(path);
+    if (it == validity_by_path.end()) return v;
+    std::vector<ValidityValue<S>> kept;
+    for (const ValidityValue<S>& x : v)
+      if (std::find(it->second.begin(), it->second.end(), x.surface) != it->second.end()) kept.push_back(x);
+    return kept;
+  }
 };
 
 // From the scene; degree < 0 keeps the scene's. Throws std::invalid_argument on a scene that

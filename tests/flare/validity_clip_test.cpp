@@ -2,12 +2,15 @@
 // light along rays the exact tracer loses (surfaces missed, total internal reflection); with the
 // domain, order and radicand outputs at the lossy surfaces clipped in the rasterizer like the
 // iris, its energy comes close to exact tracing's.
+#include "compiler/paths/expand.h"
 #include "runtime/flare/renderer.h"
 #include "tools/polyflare/flare_lens.h"
 
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
+#include <map>
 #include <numbers>
 
 using namespace polyc::flare;
@@ -91,9 +94,140 @@ TEST_CASE("Anamorphic: validity clipping brings a phantom-lit ghost's energy to 
   const double p = raster_flux(*plain, light), c = raster_flux(*clipped, light), e = raster_flux(*exact, light);
   INFO("flux: plain " << p << ", clipped " << c << ", exact " << e);
   REQUIRE(e > 0);
-  // Measured (48² grid, 2 wavelengths): 2.60× exact without clipping, 1.10× with it (16 margins).
+  // Measured (48² grid, 2 wavelengths): 2.60× exact without clipping, 1.09× with it (its own five
+  // surfaces, margins at degree 5; 1.10× at degree 3).
   CHECK(p / e > 2.0);
   CHECK(std::abs(c / e - 1) < 0.2);
+}
+
+namespace {
+
+// A ghost's first exact losses per surface on the chooser's grid (16² over its entrance disc),
+// counted here apart from clip_surfaces.cpp: the surface of optics' first fatal status.
+std::map<int, int> first_losses(const FlareLens& f, std::size_t path, const Light& light, int& traced) {
+  polyc::paths::ExpansionSetup s = f.compilation.setup;
+  s.validity = false, s.validity_by_path.clear();
+  const polyc::paths::VariableLayout& L = s.layout;
+  std::vector<double> in(s.inputs.size());
+  for (std::size_t v = 0; v < in.size(); ++v) in[v] = s.inputs[v].offset;
+  std::map<int, int> lost;
+  traced = 0;
+  for (int j = 0; j < 16; ++j)
+    for (int i = 0; i < 16; ++i) {
+      const double u = (i + 0.5) / 8 - 1, w = (j + 0.5) / 8 - 1;
+      if (u * u + w * w > 1) continue;
+      in[std::size_t(L.x)] = s.inputs[std::size_t(L.x)].offset + s.inputs[std::size_t(L.x)].scale * u;
+      in[std::size_t(L.y)] = s.inputs[std::size_t(L.y)].offset + s.inputs[std::size_t(L.y)].scale * w;
+      const Light::EntranceRay r = light.ray_at(in[std::size_t(L.x)], in[std::size_t(L.y)]);
+      in[std::size_t(L.dx)] = r.dx, in[std::size_t(L.dy)] = r.dy;
+      ++traced;
+      const polyc::paths::ExactOutputs e = polyc::paths::exact_outputs(f.compilation.paths[path], s, in.data());
+      if (!e.status.ok() && e.status.fatal.surface != f.lens().stop_index) ++lost[e.status.fatal.surface];
+    }
+  return lost;
+}
+
+int surface_of_output(const std::string& n) { return std::stoi(n.substr(n.find_first_of("0123456789"))) - 1; }
+bool is_validity(const std::string& n) {
+  return n.rfind("domain", 0) == 0 || n.rfind("order", 0) == 0 || n.rfind("radicand", 0) == 0 ||
+         n.rfind("aperture", 0) == 0;
+}
+
+} // namespace
+
+TEST_CASE("Anamorphic: --clip-surfaces auto clips each ghost where its own exact rays are lost",
+          "[polyflare][validity]") {
+  Light light;
+  light.dx = 0.05, light.dy = 0.03;
+  FlareLensOptions o;
+  o.degree = 3;
+  o.ghost_list = {{3, 5}, {27, 28}};
+  o.light = light;
+  o.clip = FlareLensOptions::Clip::automatic;
+  o.clip_prune = false; // every chosen surface's outputs, to check them
+  const auto f = load_flare_lens(kAnamorphic, o);
+  const ClipSurfaceChoice& c = f->clip_choice;
+  REQUIRE(c.paths.size() == 2);
+  std::vector<std::vector<int>> chosen;
+  for (std::size_t k = 0; k < 2; ++k) {
+    const PathClip& p = c.paths[k];
+    REQUIRE(p.name == f->compilation.paths[k].path.name);
+    int traced = 0;
+    const std::map<int, int> lost = first_losses(*f, k, light, traced);
+    CHECK(p.traced == traced);
+    // Every surface with at least 1 % of the ghost's rays lost is chosen, lossiest first, unless
+    // it would take the ghost past 48 validity outputs; no other surface is.
+    std::vector<std::pair<int, int>> by(lost.size()); // (-lost, surface)
+    std::transform(lost.begin(), lost.end(), by.begin(), [](const auto& q) { return std::pair{-q.second, q.first}; });
+    std::sort(by.begin(), by.end());
+    std::vector<int> expected;
+    int outputs = 0;
+    for (const auto& [minus, surface] : by) {
+      if (-minus < 0.01 * traced) break;
+      const int n = validity_outputs(f->compilation.paths[k], surface, false);
+      if (outputs + n > kMaxMargins) continue;
+      outputs += n, expected.push_back(surface);
+    }
+    std::string list;
+    for (int q : p.surfaces) list += " " + std::to_string(q + 1);
+    INFO(p.name << ": surfaces" << list << "; " << c.describe());
+    CHECK(p.surfaces == expected);
+    CHECK(p.outputs == outputs);
+    // The compiled ghost carries validity outputs at exactly those surfaces.
+    std::vector<int> at;
+    for (const auto& out : f->compilation.systems[k].outputs)
+      if (is_validity(out.name)) at.push_back(surface_of_output(out.name));
+    for (int s : at) CHECK(std::find(expected.begin(), expected.end(), s) != expected.end());
+    for (int s : expected) CHECK(std::find(at.begin(), at.end(), s) != at.end());
+    CHECK(int(at.size()) <= outputs);
+    CHECK(f->evaluator->path(k).margins == int(at.size()));
+    chosen.push_back(expected);
+  }
+  // Measured: ghost 3-5 at surfaces 11 3 14 7 9, ghost 27-28 at 11 7 14 3 9 40 32 (1-based): the
+  // single list of before served both with 11 7 14 3 9 29.
+  CHECK(chosen[0] == std::vector<int>{10, 2, 13, 6, 8});
+  CHECK(chosen[1] == std::vector<int>{10, 6, 13, 2, 8, 39, 31});
+}
+
+TEST_CASE("Anamorphic: pruned validity outputs keep a phantom-lit ghost near exact tracing's energy",
+          "[polyflare][validity]") {
+  Light light;
+  light.dx = 0.05, light.dy = 0.03;
+  FlareLensOptions o;
+  o.degree = 3;
+  o.ghost_list = {{27, 28}};
+  o.light = light;
+  const auto plain = load_flare_lens(kAnamorphic, o);
+  o.clip = FlareLensOptions::Clip::automatic;
+  const auto pruned = load_flare_lens(kAnamorphic, o);
+  o.clip_prune = false;
+  const auto full = load_flare_lens(kAnamorphic, o);
+  o.clip_prune = true, o.clip_degree = 3; // the margins at the ghost's degree: their truncation
+  const auto three = load_flare_lens(kAnamorphic, o);
+  o.clip_degree = 5, o.degree = 5; // everything at degree 5
+  const auto five = load_flare_lens(kAnamorphic, o);
+  o.degree = 3;
+  o.clip = FlareLensOptions::Clip::none;
+  o.backend = Backend::reference;
+  const auto exact = load_flare_lens(kAnamorphic, o);
+  const double p = raster_flux(*plain, light), c = raster_flux(*pruned, light), u = raster_flux(*full, light),
+               m3 = raster_flux(*three, light), d5 = raster_flux(*five, light), e = raster_flux(*exact, light);
+  INFO("flux: plain " << p << ", pruned " << c << " (" << pruned->evaluator->path(0).margins << " margins), unpruned "
+                      << u << " (" << full->evaluator->path(0).margins << "), margins at degree 3 " << m3
+                      << ", all at degree 5 " << d5 << ", exact " << e);
+  REQUIRE(e > 0);
+  // Measured (48² grid, 2 wavelengths): 10.2× exact without clipping; clipped at its seven
+  // surfaces with the margins at degree 5 (the rest at 3) 1.27×, with the 20 validity outputs or
+  // the 2 of them that cut its grid rays alike; the margins at degree 3: 2.08×; all at degree 5:
+  // 1.24×.
+  CHECK(pruned->evaluator->path(0).margins < full->evaluator->path(0).margins);
+  CHECK(p / e > 8);
+  CHECK(c / e > 1.1);
+  CHECK(c / e < 1.4);
+  CHECK(std::abs(c / u - 1) < 0.01);
+  CHECK(m3 / e > 1.8);
+  CHECK(m3 / e < 2.4);
+  CHECK(d5 / e < 1.4);
 }
 
 TEST_CASE("polyflare clip surfaces: a fit and surfaces out of range are refused", "[polyflare][validity]") {

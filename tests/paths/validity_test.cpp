@@ -14,6 +14,7 @@
 
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 
@@ -140,4 +141,59 @@ TEST_CASE("the shared expansion builds the direct walk's validity outputs", "[pa
     for (const auto& o : direct.outputs) validity_outputs += is_aperture(o.name) || is_radicand(o.name);
   }
   CHECK(validity_outputs > 10 * int(all.size())); // every path carries several
+}
+
+TEST_CASE("each path keeps only its own validity surfaces, in the shared and the direct expansion",
+          "[paths][validity]") {
+  const LensFile file = frontend::parse_lens_string(test::kTessarFx, "tessar.fx");
+  Scene scene = file.scene;
+  scene.degree = 3;
+  paths::ExpansionSetup full = paths::make_setup(file.lens, scene, 3);
+  full.validity = true;
+  full.validity_surfaces = {0, 2, 5}; // the walks record these
+  const std::vector<paths::LightPath> all = paths::enumerate_paths(file.lens, scene, full.path_options);
+  paths::ExpansionSetup own = full;
+  // Every ghost its own subset (some none), by its ordinal; the image path is not listed and
+  // keeps all three.
+  for (std::size_t p = 1; p < all.size(); ++p)
+    own.validity_by_path[all[p].path.name] = p % 3 == 0   ? std::vector<int>{}
+                                             : p % 3 == 1 ? std::vector<int>{5}
+                                                          : std::vector<int>{0, 5};
+  const std::vector<poly::PolySystem> a = paths::expand_all(file.lens, full, nullptr, 2);
+  const std::vector<poly::PolySystem> b = paths::expand_all(file.lens, own, nullptr, 2);
+  REQUIRE(a.size() == all.size());
+  REQUIRE(b.size() == all.size());
+  int kept = 0, dropped = 0;
+  for (std::size_t p = 0; p < all.size(); ++p) {
+    const auto it = own.validity_by_path.find(all[p].path.name);
+    // b's outputs are a's, less the validity outputs at surfaces the path does not keep.
+    std::vector<std::size_t> in_a;
+    for (std::size_t k = 0; k < a[p].outputs.size(); ++k) {
+      const std::string& n = a[p].outputs[k].name;
+      const bool validity = n.rfind("domain", 0) == 0 || n.rfind("order", 0) == 0 || is_radicand(n) || is_aperture(n);
+      const bool keep = !validity || it == own.validity_by_path.end() ||
+                        std::find(it->second.begin(), it->second.end(), surface_of(n)) != it->second.end();
+      if (keep) in_a.push_back(k);
+      if (validity) ++(keep ? kept : dropped);
+    }
+    REQUIRE(b[p].outputs.size() == in_a.size());
+    const poly::PolySystem direct = paths::expand_path(all[p], own);
+    REQUIRE(direct.outputs.size() == in_a.size());
+    std::vector<double> va(a[p].outputs.size()), vb(b[p].outputs.size()), vd(vb.size());
+    for (const std::vector<double>& in : test::sample_inputs(own, 10, 0.8)) {
+      poly::evaluate(a[p], in.data(), va.data());
+      poly::evaluate(b[p], in.data(), vb.data());
+      poly::evaluate(direct, in.data(), vd.data());
+      const paths::ExactOutputs e = paths::exact_outputs(all[p], own, in.data());
+      if (e.status.ok()) REQUIRE(e.values.size() == in_a.size());
+      for (std::size_t k = 0; k < in_a.size(); ++k) {
+        REQUIRE(b[p].outputs[k].name == a[p].outputs[in_a[k]].name);
+        REQUIRE(direct.outputs[k].name == b[p].outputs[k].name);
+        CHECK(vb[k] == Approx(va[in_a[k]]).margin(1e-9).epsilon(1e-9));
+        CHECK(vd[k] == Approx(vb[k]).margin(1e-9).epsilon(1e-9));
+      }
+    }
+  }
+  CHECK(kept > 20);
+  CHECK(dropped > 20);
 }

@@ -1,11 +1,77 @@
-// The automatic choice of validity surfaces (clip_surfaces.h).
+// The automatic choice of validity surfaces, per path (clip_surfaces.h).
 #include "tools/polyflare/clip_surfaces.h"
+
+#include "polyc/polyc.h"
+#include "runtime/flare/worker_pool.h"
 
 #include <algorithm>
 #include <cstdio>
 #include <numeric>
 
 namespace polyc::flare::tool {
+
+int validity_outputs(const paths::LightPath& path, int surface, bool apertures) {
+  int n = 0;
+  for (const optics::Event& e : path.path.events) {
+    if (e.surface != surface || (e.kind != optics::EventKind::Refract && e.kind != optics::EventKind::Reflect))
+      continue;
+    ++n; // order
+    if (apertures && e.semi_aperture > 0.0) ++n;
+    const optics::SurfaceGeometry g = optics::geometry_of(e);
+    if (g.curvature != 0.0 && g.kappa == 1.0) ++n; // domain
+    if (e.kind == optics::EventKind::Refract && e.before != e.after &&
+        optics::index_of(e.before, 550.0) > optics::index_of(e.after, 550.0))
+      ++n; // radicand
+  }
+  return n;
+}
+
+namespace {
+
+// The path's first losses per surface on a grid of the light's rays over its entrance disc.
+PathClip trace_losses(const paths::LightPath& p, const paths::ExpansionSetup& s, std::size_t surfaces, int stop,
+                      const Light& light, const ClipSurfaceOptions& o) {
+  PathClip c;
+  c.name = p.path.name;
+  c.lost.assign(surfaces, 0);
+  const paths::VariableLayout& L = s.layout;
+  const poly::Variable &vx = s.inputs[std::size_t(L.x)], &vy = s.inputs[std::size_t(L.y)];
+  std::vector<double> in(s.inputs.size());
+  for (std::size_t v = 0; v < in.size(); ++v) in[v] = s.inputs[v].offset; // λ, zoom at their centres
+  const int g = std::max(2, o.grid);
+  for (int j = 0; j < g; ++j)
+    for (int i = 0; i < g; ++i) {
+      const double u = 2.0 * (i + 0.5) / g - 1, w = 2.0 * (j + 0.5) / g - 1;
+      if (u * u + w * w > 1) continue; // the entrance disc
+      in[std::size_t(L.x)] = vx.offset + vx.scale * u, in[std::size_t(L.y)] = vy.offset + vy.scale * w;
+      const Light::EntranceRay r = light.ray_at(in[std::size_t(L.x)], in[std::size_t(L.y)]);
+      in[std::size_t(L.dx)] = r.dx, in[std::size_t(L.dy)] = r.dy;
+      ++c.traced;
+      const paths::ExactOutputs e = paths::exact_outputs(p, s, in.data());
+      const optics::TraceStatus& f = e.status.fatal;
+      const int at = !f.ok() ? f.surface : o.apertures && !e.status.vignetted.ok() ? e.status.vignetted.surface : -1;
+      if (at >= 0 && at != stop && std::size_t(at) < surfaces) ++c.lost[std::size_t(at)];
+    }
+  return c;
+}
+
+// Lossiest first, as many as fit the path's output bound.
+void choose(PathClip& c, const paths::LightPath& p, const ClipSurfaceOptions& o) {
+  std::vector<int> order(c.lost.size());
+  std::iota(order.begin(), order.end(), 0);
+  std::stable_sort(order.begin(), order.end(),
+                   [&](int a, int b) { return c.lost[std::size_t(a)] > c.lost[std::size_t(b)]; });
+  for (int k : order) {
+    const long lost = c.lost[std::size_t(k)];
+    if (lost == 0 || double(lost) < o.min_share * double(c.traced)) break;
+    const int n = validity_outputs(p, k, o.apertures);
+    if (n == 0 || c.outputs + n > o.max_outputs) continue;
+    c.outputs += n;
+    c.surfaces.push_back(k);
+  }
+}
+
+} // namespace
 
 ClipSurfaceChoice choose_clip_surfaces(const std::vector<paths::LightPath>& paths, const paths::ExpansionSetup& setup,
                                        int stop_surface, const Light& light, const ClipSurfaceOptions& o) {
@@ -16,66 +82,160 @@ ClipSurfaceChoice choose_clip_surfaces(const std::vector<paths::LightPath>& path
   c.lost.assign(n, 0);
   paths::ExpansionSetup s = setup;
   s.validity = false, s.jacobian = false;
-  const paths::VariableLayout& L = s.layout;
-  const poly::Variable &vx = s.inputs[std::size_t(L.x)], &vy = s.inputs[std::size_t(L.y)];
-  std::vector<double> in(s.inputs.size());
-  for (std::size_t v = 0; v < in.size(); ++v) in[v] = s.inputs[v].offset; // λ, zoom at their centres
-  const int g = std::max(2, o.grid);
-  for (const paths::LightPath& p : paths) {
-    if (!p.ghost) continue;
-    for (int j = 0; j < g; ++j)
-      for (int i = 0; i < g; ++i) {
-        const double u = 2.0 * (i + 0.5) / g - 1, w = 2.0 * (j + 0.5) / g - 1;
-        if (u * u + w * w > 1) continue; // the entrance disc
-        in[std::size_t(L.x)] = vx.offset + vx.scale * u, in[std::size_t(L.y)] = vy.offset + vy.scale * w;
-        const Light::EntranceRay r = light.ray_at(in[std::size_t(L.x)], in[std::size_t(L.y)]);
-        in[std::size_t(L.dx)] = r.dx, in[std::size_t(L.dy)] = r.dy;
-        ++c.traced;
-        const paths::ExactOutputs e = paths::exact_outputs(p, s, in.data());
-        const optics::TraceStatus& f = e.status.fatal;
-        const int at = !f.ok() ? f.surface : o.apertures && !e.status.vignetted.ok() ? e.status.vignetted.surface : -1;
-        if (at >= 0 && at != stop_surface && std::size_t(at) < n) ++c.lost[std::size_t(at)];
-      }
+  c.paths.resize(paths.size());
+  WorkerPool pool(std::max(1, o.threads)); // each path writes its own slot: no dependence on threads
+  pool.run(paths.size(), [&](std::size_t k, int) {
+    c.paths[k] = trace_losses(paths[k], s, n, stop_surface, light, o);
+    choose(c.paths[k], paths[k], o);
+  });
+  for (const PathClip& pc : c.paths) {
+    for (std::size_t k = 0; k < n; ++k) c.lost[k] += pc.lost[k];
+    c.traced += pc.traced;
   }
   std::vector<int> order(n);
   std::iota(order.begin(), order.end(), 0);
   std::stable_sort(order.begin(), order.end(),
                    [&](int a, int b) { return c.lost[std::size_t(a)] > c.lost[std::size_t(b)]; });
-  // Interface passes per ghost and surface, for the bound on the outputs.
-  std::vector<std::vector<int>> passes;
-  for (const paths::LightPath& p : paths) {
-    if (!p.ghost) continue;
-    std::vector<int> count(n, 0);
-    for (const optics::Event& e : p.path.events)
-      if (e.surface >= 0 && (e.kind == optics::EventKind::Refract || e.kind == optics::EventKind::Reflect))
-        ++count[std::size_t(e.surface)];
-    passes.push_back(std::move(count));
-  }
-  std::vector<int> outputs(passes.size(), 0);
-  const int per_pass = o.apertures ? 4 : 3;
-  for (int k : order) {
-    if (int(c.surfaces.size()) >= o.max_surfaces || c.traced == 0 ||
-        double(c.lost[std::size_t(k)]) < o.min_share * double(c.traced))
-      break;
-    bool fits = true;
-    for (std::size_t g = 0; g < passes.size(); ++g)
-      fits = fits && outputs[g] + per_pass * passes[g][std::size_t(k)] <= o.max_outputs;
-    if (!fits) continue;
-    for (std::size_t g = 0; g < passes.size(); ++g) outputs[g] += per_pass * passes[g][std::size_t(k)];
-    c.surfaces.push_back(k);
-  }
+  for (int k : order)
+    if (std::any_of(c.paths.begin(), c.paths.end(), [&](const PathClip& p) {
+          return std::find(p.surfaces.begin(), p.surfaces.end(), k) != p.surfaces.end();
+        }))
+      c.surfaces.push_back(k);
   return c;
 }
 
+std::map<std::string, std::vector<int>> ClipSurfaceChoice::by_path() const {
+  std::map<std::string, std::vector<int>> m;
+  for (const PathClip& p : paths) m[p.name] = p.surfaces;
+  return m;
+}
+
 std::string ClipSurfaceChoice::describe(int shown) const {
-  std::string s = surfaces.empty() ? "no surface loses a noticeable share of rays" : "clipping at surfaces";
-  char buf[64];
+  if (surfaces.empty()) return "no path loses a noticeable share of its rays at a surface";
+  std::size_t clipped = 0;
+  long outputs = 0;
+  int most = 0;
+  for (const PathClip& p : paths) {
+    clipped += !p.surfaces.empty();
+    outputs += p.outputs;
+    most = std::max(most, p.outputs);
+  }
+  std::string s = std::to_string(clipped) + " of " + std::to_string(paths.size()) + " paths clipped, at surfaces";
+  char buf[96];
   for (std::size_t k = 0; k < surfaces.size() && int(k) < shown; ++k) {
     std::snprintf(buf, sizeof buf, " %d (%.1f %%)", surfaces[k] + 1,
                   100.0 * double(lost[std::size_t(surfaces[k])]) / double(std::max(traced, 1L)));
     s += buf;
   }
-  return s + " of " + std::to_string(traced) + " exact rays over the ghosts";
+  if (surfaces.size() > std::size_t(shown))
+    s += " and " + std::to_string(surfaces.size() - std::size_t(shown)) + " more";
+  std::snprintf(buf, sizeof buf, " of %ld exact rays; %.1f validity outputs per clipped path (at most %d)", traced,
+                double(outputs) / double(std::max<std::size_t>(clipped, 1)), most);
+  return s + buf;
+}
+
+namespace {
+
+bool is_validity(const std::string& n) {
+  return n.rfind("aperture", 0) == 0 || n.rfind("domain", 0) == 0 || n.rfind("radicand", 0) == 0 ||
+         n.rfind("order", 0) == 0;
+}
+
+// The margin of a validity value (runtime/flare/path_binding.cpp): >= 0 where the ray survives.
+double margin_of(const std::string& n, double v) { return n[0] == 'a' || n[0] == 'd' ? 1.0 - v : v; }
+
+// Which validity outputs of `sys` to keep (indices into its outputs).
+std::vector<std::size_t> needed_margins(const poly::PolySystem& sys, const paths::ExpansionSetup& s, const Light& light,
+                                        const PruneOptions& o) {
+  std::vector<std::size_t> margins, stops;
+  for (std::size_t k = 0; k < sys.outputs.size(); ++k) {
+    const std::string& n = sys.outputs[k].name;
+    if (is_validity(n)) margins.push_back(k);
+    else if (n.rfind("stop", 0) == 0 && n.size() > 2 && n.compare(n.size() - 2, 2, "_x") == 0) stops.push_back(k);
+  }
+  if (margins.empty()) return {};
+  const paths::VariableLayout& L = s.layout;
+  const poly::Variable &vx = s.inputs[std::size_t(L.x)], &vy = s.inputs[std::size_t(L.y)];
+  std::vector<double> in(s.inputs.size()), out(sys.outputs.size());
+  for (std::size_t v = 0; v < in.size(); ++v) in[v] = s.inputs[v].offset;
+  std::vector<std::vector<std::uint8_t>> cuts(margins.size()); // per margin: per surviving ray, cut
+  const int g = std::max(2, o.grid), nl = L.lambda >= 0 ? std::max(1, o.wavelengths) : 1;
+  const double r2 = o.iris_radius * o.iris_radius, fw = 1.05 * o.film_half_width, fh = 1.05 * o.film_half_height;
+  for (int j = 0; j < g; ++j)
+    for (int i = 0; i < g; ++i) {
+      const double u = 2.0 * (i + 0.5) / g - 1, w = 2.0 * (j + 0.5) / g - 1;
+      if (u * u + w * w > 1) continue;
+      in[std::size_t(L.x)] = vx.offset + vx.scale * u, in[std::size_t(L.y)] = vy.offset + vy.scale * w;
+      const Light::EntranceRay r = light.ray_at(in[std::size_t(L.x)], in[std::size_t(L.y)]);
+      in[std::size_t(L.dx)] = r.dx, in[std::size_t(L.dy)] = r.dy;
+      for (int l = 0; l < nl; ++l) {
+        if (L.lambda >= 0) {
+          const poly::Variable& vl = s.inputs[std::size_t(L.lambda)];
+          in[std::size_t(L.lambda)] = vl.offset + vl.scale * (2.0 * (l + 0.5) / nl - 1);
+        }
+        poly::evaluate(sys, in.data(), out.data());
+        bool through = std::abs(out[0]) <= fw && std::abs(out[1]) <= fh;
+        for (std::size_t k : stops) through = through && out[k] * out[k] + out[k + 1] * out[k + 1] <= r2;
+        if (!through) continue;
+        for (std::size_t m = 0; m < margins.size(); ++m)
+          cuts[m].push_back(!(margin_of(sys.outputs[margins[m]].name, out[margins[m]]) >= 0));
+      }
+    }
+  // Greedy cover of the cut rays: each round keeps the margin that cuts most rays still uncut.
+  const std::size_t rays = cuts[0].size();
+  std::vector<std::uint8_t> covered(rays, 0);
+  std::vector<std::size_t> keep;
+  for (;;) {
+    std::size_t best = margins.size(), best_count = 0;
+    for (std::size_t m = 0; m < margins.size(); ++m) {
+      std::size_t c = 0;
+      for (std::size_t r = 0; r < rays; ++r) c += cuts[m][r] && !covered[r];
+      if (c > best_count) best = m, best_count = c;
+    }
+    if (best == margins.size()) break;
+    for (std::size_t r = 0; r < rays; ++r) covered[r] = covered[r] || cuts[best][r];
+    keep.push_back(margins[best]);
+  }
+  std::sort(keep.begin(), keep.end());
+  return keep;
+}
+
+} // namespace
+
+PruneReport prune_validity_outputs(std::vector<poly::PolySystem>& systems, const paths::ExpansionSetup& setup,
+                                   const Light& light, const PruneOptions& o) {
+  std::vector<std::vector<std::size_t>> keep(systems.size());
+  WorkerPool pool(std::max(1, o.threads));
+  pool.run(systems.size(), [&](std::size_t k, int) { keep[k] = needed_margins(systems[k], setup, light, o); });
+  PruneReport report;
+  for (std::size_t k = 0; k < systems.size(); ++k) {
+    std::vector<poly::Output> outs;
+    for (std::size_t q = 0; q < systems[k].outputs.size(); ++q) {
+      const bool validity = is_validity(systems[k].outputs[q].name);
+      const bool kept = !validity || std::binary_search(keep[k].begin(), keep[k].end(), q);
+      if (kept) outs.push_back(std::move(systems[k].outputs[q]));
+      if (validity) ++(kept ? report.kept : report.dropped);
+    }
+    systems[k].outputs = std::move(outs);
+  }
+  return report;
+}
+
+void truncate_except_validity(std::vector<poly::PolySystem>& systems, int degree) {
+  for (poly::PolySystem& sys : systems)
+    for (poly::Output& out : sys.outputs) {
+      if (is_validity(out.name)) continue;
+      std::erase_if(out.terms, [&](const poly::Term& t) {
+        int d = 0;
+        for (auto e : t.exponents) d += e;
+        return d > degree;
+      });
+    }
+}
+
+std::string PruneReport::describe() const {
+  return "kept " + std::to_string(kept) + " of " + std::to_string(kept + dropped) +
+         " validity outputs (the others cut no grid ray the rest of their path lets through)";
 }
 
 } // namespace polyc::flare::tool

@@ -3,38 +3,78 @@
 // semi-aperture, misses the surface, totally internally reflects), so the rasterizer clips at
 // those surfaces (paths: ValidityValue; raster.cpp). Modelling every surface of every ghost costs
 // expansion time and kernel outputs; the surfaces where an exact trace of the light's rays over
-// each ghost's entrance disc loses a noticeable share are the ones that matter.
+// each ghost's entrance disc loses a noticeable share *of that ghost's rays* are the ones that
+// matter, and they differ from ghost to ghost: each path gets its own list.
 #pragma once
 #include "compiler/paths/expand.h"
 #include "runtime/flare/light.h"
 #include "runtime/flare/path_evaluator.h"
 
+#include <map>
 #include <string>
 #include <vector>
 
 namespace polyc::flare::tool {
 
 struct ClipSurfaceOptions {
-  int grid = 16;           // rays a side over the entrance disc, per ghost
-  double min_share = 0.01; // a surface's lost rays over all traced rays (all ghosts) to clip there
-  int max_surfaces = 6;    // the lossiest ones (each ghost meets a surface up to 3 times)
-  // ... and no more than keep every ghost within this many validity outputs (at most 3 per pass:
-  // order, domain, radicand; 4 with apertures).
+  int grid = 16;           // rays a side over the entrance disc, per path
+  double min_share = 0.01; // a surface's first losses over the path's traced rays, to clip there
+  // Per path, the lossiest surfaces while its validity outputs stay within this many (order,
+  // domain, radicand per pass, and aperture with `apertures`; validity_outputs below).
   int max_outputs = kMaxMargins;
   // Count the rays that pass outside a clear semi-aperture as lost too (off: only those exact
   // tracing drops, a surface missed or TIR: --reference does not vignette at semi-apertures).
   bool apertures = false;
+  int threads = 2; // paths traced in parallel
+};
+
+struct PathClip {
+  std::string name;
+  std::vector<int> surfaces; // 0-based, lossiest first
+  std::vector<long> lost;    // per surface of the lens: this path's rays lost there (first loss)
+  long traced = 0;           // rays traced through this path
+  int outputs = 0;           // validity outputs at the chosen surfaces (an upper bound)
 };
 
 struct ClipSurfaceChoice {
-  std::vector<int> surfaces;                 // 0-based, lossiest first
-  std::vector<long> lost;                    // per surface of the lens: rays lost there (first loss)
-  long traced = 0;                           // rays traced over all ghosts
-  std::string describe(int shown = 8) const; // one line: the surfaces chosen and their shares
+  std::vector<PathClip> paths;               // as the paths given
+  std::vector<int> surfaces;                 // the union, most lost rays over all paths first
+  std::vector<long> lost;                    // per surface: rays lost there over all paths
+  long traced = 0;                           // rays traced over all paths
+  std::string describe(int shown = 8) const; // one line: the union, its shares, outputs per path
+  // For driver::Options::validity_by_path: each path's own surfaces.
+  std::map<std::string, std::vector<int>> by_path() const;
 };
 
-// Over the ghost paths among `paths` (the stop excluded: the iris clips it already).
+// Validity outputs the walk records for `path` at `surface` (walk.h WalkObserver::add_validity
+// and its order values; an upper bound: an order value is left out where the light's position is
+// unknown).
+int validity_outputs(const paths::LightPath& path, int surface, bool apertures);
+
+// For every path among `paths` (the stop excluded: the iris clips it already).
 ClipSurfaceChoice choose_clip_surfaces(const std::vector<paths::LightPath>& paths, const paths::ExpansionSetup& setup,
                                        int stop_surface, const Light& light, const ClipSurfaceOptions& options = {});
+
+// Pruning (after the expansion, before code generation): a validity output that cuts none of the
+// rays the rest of its path lets through is compiled for nothing. On a grid of the light's rays
+// over each path's entrance disc (the light's direction, `wavelengths` over the band), the rays
+// that pass the iris circle at every stop pass and land on the film (within 5 % of its size) are
+// covered greedily by the margins that cut most of the still uncut ones; the others are dropped.
+struct PruneOptions {
+  int grid = 16, wavelengths = 2;
+  double iris_radius = 0;                             // mm: the circle through the iris's corners
+  double film_half_width = 18, film_half_height = 12; // mm
+  int threads = 2;
+};
+struct PruneReport {
+  long kept = 0, dropped = 0; // validity outputs over all paths
+  std::string describe() const;
+};
+// The outputs other than the validity ones truncated to `degree` (an expansion at a higher degree
+// for the margins alone: their series converge more slowly than the ray's, docs/flare.md).
+void truncate_except_validity(std::vector<poly::PolySystem>& systems, int degree);
+
+PruneReport prune_validity_outputs(std::vector<poly::PolySystem>& systems, const paths::ExpansionSetup& setup,
+                                   const Light& light, const PruneOptions& options);
 
 } // namespace polyc::flare::tool

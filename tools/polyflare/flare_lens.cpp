@@ -245,6 +245,9 @@ std::unique_ptr<FlareLens> load_flare_lens(LensFile file, const std::string& len
   const bool choose = o.max_degree > o.degree && p.expand;
   if (choose) p.degree = flux_degrees(o, lens_path);
   if (!o.fit.empty() && p.expand) p.fit = flare_fit(o);
+  const bool margin_degree = o.clip == FlareLensOptions::Clip::automatic && p.expand && !choose &&
+                             o.clip_degree > o.degree;
+  if (margin_degree) p.scene.degree = o.clip_degree;
   if (o.clip != FlareLensOptions::Clip::none && p.expand) {
     if (p.fit) throw std::invalid_argument("--clip-surfaces needs Taylor systems: it does not go with --fit");
     p.validity_apertures = o.clip_apertures;
@@ -262,19 +265,37 @@ std::unique_ptr<FlareLens> load_flare_lens(LensFile file, const std::string& len
       const auto t0 = std::chrono::steady_clock::now();
       ClipSurfaceOptions co;
       co.apertures = o.clip_apertures;
+      co.threads = o.threads > 0 ? o.threads : 2;
       const ClipSurfaceChoice choice = choose_clip_surfaces(pre.paths, pre.setup, pre.lens().stop_index, o.light, co);
       f->clip_report = choice.describe();
+      f->clip_choice = choice;
       log("--clip-surfaces auto: " + f->clip_report + " (" + std::to_string(seconds_since(t0)) + " s)");
-      if (!choice.surfaces.empty()) p.validity_surfaces = choice.surfaces;
+      if (!choice.surfaces.empty()) p.validity_surfaces = choice.surfaces, p.validity_by_path = choice.by_path();
     }
   }
   driver::Instrumentation local;
   driver::Instrumentation& in = hook ? *hook : local;
   f->compilation = driver::compile(std::move(file), p, &in);
 
+  if (margin_degree) {
+    truncate_except_validity(f->compilation.systems, o.degree);
+    log("--clip-surfaces auto: validity outputs at degree " + std::to_string(o.clip_degree) + ", the rest at " +
+        std::to_string(o.degree));
+  }
+  if (o.clip == FlareLensOptions::Clip::automatic && o.clip_prune && p.expand) {
+    const auto t0 = std::chrono::steady_clock::now();
+    PruneOptions po;
+    po.iris_radius = o.iris_radius > 0 ? o.iris_radius : stop_iris(f->compilation.lens(), lens_path).radius();
+    po.film_half_width = po.film_half_height = // the larger side: the film's aspect is the renderer's
+        0.5 * std::max(o.sensor_width_mm > 0 ? o.sensor_width_mm : f->compilation.lens().sensor.width,
+                       f->compilation.lens().sensor.height);
+    po.threads = o.threads > 0 ? o.threads : 2;
+    const PruneReport r = prune_validity_outputs(f->compilation.systems, f->compilation.setup, o.light, po);
+    log("--clip-surfaces auto: " + r.describe() + " (" + std::to_string(seconds_since(t0)) + " s)");
+  }
   const driver::Compilation& c = f->compilation;
   f->min_degree = o.degree;
-  f->max_degree = c.setup.degree;
+  f->max_degree = margin_degree ? o.degree : c.setup.degree;
   if (p.expand) {
     f->expand_seconds = in.seconds("expand");
     log("expanded " + std::to_string(c.systems.size()) + " paths at degree " + std::to_string(c.setup.degree) + " in " +

@@ -10,6 +10,7 @@
 #include "runtime/flare/light.h"
 #include "runtime/flare/path_evaluator.h"
 #include "runtime/flare/renderer.h"
+#include "tools/polyflare/clip_surfaces.h"
 
 #include <functional>
 #include <memory>
@@ -65,7 +66,11 @@ struct FlareLensOptions {
   enum class Clip { none, all, automatic, list };
   Clip clip = Clip::none;
   std::vector<int> clip_list;
-  bool clip_apertures = false;                 // the semi-aperture ratios too (vignetting --reference does not model)
+  bool clip_apertures = false; // the semi-aperture ratios too (vignetting --reference does not model)
+  bool clip_prune = true;      // auto: drop validity outputs that cut no grid ray (clip_surfaces.h PruneOptions)
+  // auto, without max_degree: the validity outputs at this degree (if above `degree`), the rest at
+  // `degree` (the margins' truncation is most of what clipping leaves, docs/flare.md).
+  int clip_degree = 5;
   std::string opencl_device;                   // executor device spec for Backend::opencl ("" the first device)
   std::function<void(const std::string&)> log; // progress notes (may be empty)
 };
@@ -82,6 +87,7 @@ struct FlareLens {
   int min_degree = 0, max_degree = 0; // of the compiled paths
   bool render_reflectance = false;    // the ghosts' reflectances come from the coatings at render time
   std::string clip_report;            // --clip-surfaces auto: the surfaces chosen and why
+  ClipSurfaceChoice clip_choice;      // --clip-surfaces auto: each path's surfaces and losses
   codegen::CompileReport compile_report;
 
   const LensFile& file() const { return *compilation.file; }

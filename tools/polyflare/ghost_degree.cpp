@@ -41,7 +41,7 @@ GridLanding land_grid(const PathEvaluator& e, std::size_t index, const GridRays&
   const std::size_t n = g.x.size();
   std::vector<float> sx(n), sy(n), t(n), stops[2 * kMaxStopPasses];
   GridLanding l;
-  l.valid.resize(n), l.through.resize(n);
+  l.valid.resize(n), l.through.resize(n), l.weight.assign(n, 0.0), l.cut.assign(n, 0);
   PathOutputs out{sx.data(), sy.data(), t.data(), {}, {}, l.valid.data()};
   const int passes = e.path(index).stop_passes;
   for (int s = 0; s < passes; ++s) {
@@ -58,10 +58,12 @@ GridLanding land_grid(const PathEvaluator& e, std::size_t index, const GridRays&
     bool through = true;
     for (int s = 0; s < passes && through; ++s)
       through = double(out.stop_x[s][r]) * out.stop_x[s][r] + double(out.stop_y[s][r]) * out.stop_y[s][r] <= r2;
+    const bool iris = through;
     for (int m = 0; m < margins && through; ++m) through = margin[m][r] >= 0;
-    l.through[r] = through;
+    l.through[r] = through, l.cut[r] = iris && !through;
     if (!through || !(std::abs(sx[r]) <= o.film_half_width && std::abs(sy[r]) <= o.film_half_height)) continue;
-    l.flux += (transmittance ? std::max(0.0f, t[r]) : 1.0f) * g.irradiance[r];
+    l.weight[r] = (transmittance ? std::max(0.0f, t[r]) : 1.0f) * g.irradiance[r];
+    l.flux += l.weight[r];
     ++l.landed;
   }
   return l;

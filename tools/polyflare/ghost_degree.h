@@ -41,6 +41,8 @@ struct GridLanding {
   double flux = 0;
   int landed = 0;
   std::vector<std::uint8_t> through, valid;
+  std::vector<double> weight;    // per ray: what it adds to flux (0 where it does not land)
+  std::vector<std::uint8_t> cut; // per ray: inside the iris circle but on the lost side of a margin
 };
 GridLanding land_grid(const PathEvaluator& e, std::size_t index, const GridRays& g, const FluxDegreeOptions& o,
                       bool transmittance = true);
