@@ -44,7 +44,9 @@ int main(int argc, char** argv) {
   CLI::App app{"bench_clip_gap: what remains of a clipped render's error against exact tracing", "bench_clip_gap"};
   std::string lens_path, light_dir = "0.05,0.03", clip = "auto";
   int degree = 3, max_degree = 0, grid = 48, wavelengths = 3, shown = 15;
-  double aspect = 1.0;
+  double aspect = 1.0, min_share = 0;
+  int clip_degree = 5, max_outputs = 0;
+  bool no_prune = false;
   app.add_option("lens", lens_path)->required();
   app.add_option("--degree,-d", degree)->capture_default_str();
   app.add_option("--max-degree", max_degree, "per-ghost degrees up to this (polyflare --max-degree)");
@@ -54,6 +56,10 @@ int main(int argc, char** argv) {
   app.add_option("--aspect", aspect, "film height / width")->capture_default_str();
   app.add_option("--clip-surfaces", clip, "auto | all | none (as polyflare)")->capture_default_str();
   app.add_option("--shown", shown, "ghosts listed (largest |clipped - exact| first)")->capture_default_str();
+  app.add_option("--clip-degree", clip_degree, "the margins' degree")->capture_default_str();
+  app.add_option("--min-share", min_share, "a ghost's rays lost at a surface to clip there")->capture_default_str();
+  app.add_option("--max-outputs", max_outputs, "validity outputs per ghost before pruning (0: the binding's cap)");
+  app.add_flag("--no-prune", no_prune, "keep every chosen surface's validity outputs");
   CLI11_PARSE(app, argc, argv);
   try {
     Light light;
@@ -62,9 +68,11 @@ int main(int argc, char** argv) {
     FlareLensOptions o;
     o.degree = degree, o.max_degree = max_degree, o.light = light;
     auto plain = load_flare_lens(lens_path, o);
-    o.clip = clip == "all" ? FlareLensOptions::Clip::all
+    o.clip = clip == "all"    ? FlareLensOptions::Clip::all
              : clip == "none" ? FlareLensOptions::Clip::none
                               : FlareLensOptions::Clip::automatic;
+    o.clip_degree = clip_degree, o.clip_prune = !no_prune, o.clip_min_share = min_share;
+    if (max_outputs > 0) o.clip_max_outputs = max_outputs;
     auto clipped = load_flare_lens(lens_path, o);
     paths::ExpansionSetup setup = clipped->compilation.setup;
     setup.validity = false, setup.validity_by_path.clear();
@@ -102,8 +110,8 @@ int main(int argc, char** argv) {
           in[std::size_t(L.dx)] = rays.dx[r], in[std::size_t(L.dy)] = rays.dy[r];
           if (L.lambda >= 0) in[std::size_t(L.lambda)] = rays.lambda[r];
           const optics::TraceStatus f = paths::exact_outputs(lp[k], setup, in.data()).status.fatal;
-          const bool listed = it != own.end() && std::find(it->second.begin(), it->second.end(), f.surface) !=
-                                                     it->second.end();
+          const bool listed = it != own.end() &&
+                              std::find(it->second.begin(), it->second.end(), f.surface) != it->second.end();
           (listed ? g.missed : g.unmodelled) += wp;
           (listed ? missed_at : unmodelled_at)[f.surface] += wp;
           g.kind[f.status == optics::RayStatus::Missed                    ? 0

@@ -154,11 +154,18 @@ std::vector<std::size_t> needed_margins(const poly::PolySystem& sys, const paths
     else if (n.rfind("stop", 0) == 0 && n.size() > 2 && n.compare(n.size() - 2, 2, "_x") == 0) stops.push_back(k);
   }
   if (margins.empty()) return {};
+  // The landing outputs (x, y, stop passes) apart from the margins: a ray that does not land
+  // needs no margin evaluated.
+  poly::PolySystem land = sys, marg = sys;
+  land.outputs = {sys.outputs[0], sys.outputs[1]};
+  for (std::size_t k : stops) land.outputs.push_back(sys.outputs[k]), land.outputs.push_back(sys.outputs[k + 1]);
+  marg.outputs.clear();
+  for (std::size_t k : margins) marg.outputs.push_back(sys.outputs[k]);
   const paths::VariableLayout& L = s.layout;
   const poly::Variable &vx = s.inputs[std::size_t(L.x)], &vy = s.inputs[std::size_t(L.y)];
-  std::vector<double> in(s.inputs.size()), out(sys.outputs.size());
+  std::vector<double> in(s.inputs.size()), out(land.outputs.size()), m(margins.size());
   for (std::size_t v = 0; v < in.size(); ++v) in[v] = s.inputs[v].offset;
-  std::vector<std::vector<std::uint8_t>> cuts(margins.size()); // per margin: per surviving ray, cut
+  std::vector<std::vector<double>> value(margins.size()); // per margin: per landing ray
   const int g = std::max(2, o.grid), nl = L.lambda >= 0 ? std::max(1, o.wavelengths) : 1;
   const double r2 = o.iris_radius * o.iris_radius, fw = 1.05 * o.film_half_width, fh = 1.05 * o.film_half_height;
   for (int j = 0; j < g; ++j)
@@ -173,14 +180,25 @@ std::vector<std::size_t> needed_margins(const poly::PolySystem& sys, const paths
           const poly::Variable& vl = s.inputs[std::size_t(L.lambda)];
           in[std::size_t(L.lambda)] = vl.offset + vl.scale * (2.0 * (l + 0.5) / nl - 1);
         }
-        poly::evaluate(sys, in.data(), out.data());
+        poly::evaluate(land, in.data(), out.data());
         bool through = std::abs(out[0]) <= fw && std::abs(out[1]) <= fh;
-        for (std::size_t k : stops) through = through && out[k] * out[k] + out[k + 1] * out[k + 1] <= r2;
+        for (std::size_t k = 2; k + 1 < out.size(); k += 2)
+          through = through && out[k] * out[k] + out[k + 1] * out[k + 1] <= r2;
         if (!through) continue;
-        for (std::size_t m = 0; m < margins.size(); ++m)
-          cuts[m].push_back(!(margin_of(sys.outputs[margins[m]].name, out[margins[m]]) >= 0));
+        poly::evaluate(marg, in.data(), m.data());
+        for (std::size_t q = 0; q < margins.size(); ++q)
+          value[q].push_back(margin_of(sys.outputs[margins[q]].name, m[q]));
       }
     }
+  if (value[0].empty()) return {};
+  // A ray counts as cut where the margin is below a twentieth of its range over the landing rays:
+  // a margin that cuts a sliver between grid rays comes close to zero on them.
+  std::vector<std::vector<std::uint8_t>> cuts(margins.size());
+  for (std::size_t q = 0; q < margins.size(); ++q) {
+    const auto [lo, hi] = std::minmax_element(value[q].begin(), value[q].end());
+    const double near = o.near_zero * (*hi - *lo);
+    for (double v : value[q]) cuts[q].push_back(!(v >= near));
+  }
   // Greedy cover of the cut rays: each round keeps the margin that cuts most rays still uncut.
   const std::size_t rays = cuts[0].size();
   std::vector<std::uint8_t> covered(rays, 0);
@@ -192,7 +210,7 @@ std::vector<std::size_t> needed_margins(const poly::PolySystem& sys, const paths
       for (std::size_t r = 0; r < rays; ++r) c += cuts[m][r] && !covered[r];
       if (c > best_count) best = m, best_count = c;
     }
-    if (best == margins.size()) break;
+    if (best == margins.size() || keep.size() >= std::size_t(o.max_kept)) break;
     for (std::size_t r = 0; r < rays; ++r) covered[r] = covered[r] || cuts[best][r];
     keep.push_back(margins[best]);
   }

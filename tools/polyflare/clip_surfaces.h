@@ -59,12 +59,15 @@ ClipSurfaceChoice choose_clip_surfaces(const std::vector<paths::LightPath>& path
 // rays the rest of its path lets through is compiled for nothing. On a grid of the light's rays
 // over each path's entrance disc (the light's direction, `wavelengths` over the band), the rays
 // that pass the iris circle at every stop pass and land on the film (within 5 % of its size) are
-// covered greedily by the margins that cut most of the still uncut ones; the others are dropped.
+// covered greedily by the margins that cut most of the still uncut ones (or come near cutting
+// them: `near_zero`); the others are dropped.
 struct PruneOptions {
-  int grid = 16, wavelengths = 2;
+  int grid = 24, wavelengths = 3;
   double iris_radius = 0;                             // mm: the circle through the iris's corners
   double film_half_width = 18, film_half_height = 12; // mm
   int threads = 2;
+  int max_kept = kMaxMargins; // per path, those that cut most first (what the binding takes)
+  double near_zero = 0.05;    // a margin below this share of its range on the landing rays "cuts"
 };
 struct PruneReport {
   long kept = 0, dropped = 0; // validity outputs over all paths

@@ -266,6 +266,7 @@ std::unique_ptr<FlareLens> load_flare_lens(LensFile file, const std::string& len
       ClipSurfaceOptions co;
       co.apertures = o.clip_apertures;
       co.threads = o.threads > 0 ? o.threads : 2;
+      co.min_share = o.clip_min_share, co.max_outputs = o.clip_max_outputs;
       const ClipSurfaceChoice choice = choose_clip_surfaces(pre.paths, pre.setup, pre.lens().stop_index, o.light, co);
       f->clip_report = choice.describe();
       f->clip_choice = choice;

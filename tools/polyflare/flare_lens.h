@@ -71,6 +71,10 @@ struct FlareLensOptions {
   // auto, without max_degree: the validity outputs at this degree (if above `degree`), the rest at
   // `degree` (the margins' truncation is most of what clipping leaves, docs/flare.md).
   int clip_degree = 5;
+  // auto: a ghost's share of rays lost at a surface to clip there (0: one ray), and its validity
+  // outputs at most before pruning (after it: the binding's kMaxMargins, those that cut most first).
+  double clip_min_share = 0;
+  int clip_max_outputs = 2 * kMaxMargins;
   std::string opencl_device;                   // executor device spec for Backend::opencl ("" the first device)
   std::function<void(const std::string&)> log; // progress notes (may be empty)
 };
