@@ -89,8 +89,8 @@ std::string format_ghost_check(const GhostCheckReport& r, const GhostCheckOption
        "(--reference)";
   if (lost_dominated > 0)
     s += "; where exact tracing loses most of the rays, the polynomial continues paths that do not exist there, "
-         "and a higher degree helps only as far as it sends them off the film (docs/flare.md, \"Where the "
-         "polynomial is poor\")";
+         "and a higher degree helps only as far as it sends them off the film: clip them with --clip-surfaces auto "
+         "(docs/flare.md, \"Where the polynomial is poor\")";
   return s + "\n";
 }
 

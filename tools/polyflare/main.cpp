@@ -199,8 +199,8 @@ void add_options(CLI::App& app, Args& a) {
                  "fit each path's polynomial to exact traces over its domain: lsq | minimax "
                  "(default: the Taylor expansion)");
   app.add_option("--clip-surfaces", a.clip_surfaces,
-                 "validity clipping of the ghosts beyond the iris: none | all | auto (the surfaces where exact "
-                 "traces lose rays) | K,K,... (1-based surfaces)")
+                 "validity clipping of the ghosts beyond the iris: none | all | auto (per ghost, the surfaces where "
+                 "its exact rays are lost, margins at degree 5) | K,K,... (1-based surfaces)")
       ->capture_default_str();
   app.add_flag("--clip-apertures", a.clip_apertures,
                "with --clip-surfaces: clip at the clear semi-apertures too (vignetting, which --reference does not "
