@@ -155,17 +155,18 @@ TEST_CASE("Anamorphic: --clip-surfaces auto clips each ghost where its own exact
     int traced = 0;
     const std::map<int, int> lost = first_losses(*f, k, light, traced);
     CHECK(p.traced == traced);
-    // Every surface with at least 1 % of the ghost's rays lost is chosen, lossiest first, unless
-    // it would take the ghost past 48 validity outputs; no other surface is.
+    // Every surface where the ghost loses rays (clip_min_share 0: one ray) is chosen, lossiest
+    // first, unless it would take the ghost past clip_max_outputs (96) validity outputs; no other
+    // surface is.
     std::vector<std::pair<int, int>> by(lost.size()); // (-lost, surface)
     std::transform(lost.begin(), lost.end(), by.begin(), [](const auto& q) { return std::pair{-q.second, q.first}; });
     std::sort(by.begin(), by.end());
     std::vector<int> expected;
     int outputs = 0;
     for (const auto& [minus, surface] : by) {
-      if (-minus < 0.01 * traced) break;
+      if (-minus < o.clip_min_share * traced) break;
       const int n = validity_outputs(f->compilation.paths[k], surface, false);
-      if (outputs + n > kMaxMargins) continue;
+      if (outputs + n > o.clip_max_outputs) continue;
       outputs += n, expected.push_back(surface);
     }
     std::string list;
@@ -183,10 +184,10 @@ TEST_CASE("Anamorphic: --clip-surfaces auto clips each ghost where its own exact
     CHECK(f->evaluator->path(k).margins == int(at.size()));
     chosen.push_back(expected);
   }
-  // Measured: ghost 3-5 at surfaces 11 3 14 7 9, ghost 27-28 at 11 7 14 3 9 40 32 (1-based): the
-  // single list of before served both with 11 7 14 3 9 29.
-  CHECK(chosen[0] == std::vector<int>{10, 2, 13, 6, 8});
-  CHECK(chosen[1] == std::vector<int>{10, 6, 13, 2, 8, 39, 31});
+  // Measured: ghost 3-5 at surfaces 11 3 14 7 9 40, ghost 27-28 at 11 7 14 3 9 40 32 33 35
+  // (1-based): the single list of before served both with 11 7 14 3 9.
+  CHECK(chosen[0] == std::vector<int>{10, 2, 13, 6, 8, 39});
+  CHECK(chosen[1] == std::vector<int>{10, 6, 13, 2, 8, 39, 31, 32, 34});
 }
 
 TEST_CASE("Anamorphic: pruned validity outputs keep a phantom-lit ghost near exact tracing's energy",
