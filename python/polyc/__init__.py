@@ -134,10 +134,18 @@ def _module_eval(self, path, *, threads=0, **inputs):
     missing = [n for n in names if n not in inputs]
     unknown = [n for n in inputs if n not in names]
     if missing or unknown:
+        hint = ""
+        field = {"theta_x": "equidistant", "stereo_x": "stereographic", "equisolid_x": "equisolid"}
+        if len(names) > 2 and names[2] in field and ("dx" in unknown or "dy" in unknown):
+            hint = (f" (compiled with field_map='{field[names[2]]}': convert the directions with "
+                    f"polyc.field_coordinates('{field[names[2]]}', dx, dy))")
+        elif "stop_x" in missing and ("x" in unknown or "y" in unknown):
+            hint = " (a fit on the stop plane: stop_x, stop_y are the ray's position on the aperture stop, mm)"
         raise TypeError(
             f"path '{path}' takes inputs {', '.join(names)}"
             + (f"; missing: {', '.join(missing)}" if missing else "")
             + (f"; unknown: {', '.join(unknown)}" if unknown else "")
+            + hint
         )
     arrays, shape = _as_inputs([(n, inputs[n]) for n in names], _np.dtype(self.dtype))
     return _reshape(self._eval(path, arrays, int(threads)), shape)
@@ -148,7 +156,8 @@ Module.eval = _module_eval
 
 def flare(lens, light_dir=(0.05, 0.03), width=512, height=None, samples=10**5, *, degree=3, ghosts="all",
           direct=False, spectrum="blackbody:6500", light_distance=0.0, illuminance=1.0, fit=None,
-          sensor_width=None, iris_radius=None, seed=1, threads=0, method="raster", grid=128):
+          sensor_width=None, iris_radius=None, seed=1, threads=0, method="raster", grid=128, field_map="cosines",
+          fit_flops=0, fit_degree=11):
     """Render the lens flare of a point light as polyflare does; returns a float64 array of shape
     (height, width, 3): linear Rec.709 RGB whose luminance is sensor illuminance in lux.
 
@@ -156,12 +165,17 @@ def flare(lens, light_dir=(0.05, 0.03), width=512, height=None, samples=10**5, *
     "none" or "I,J[,I,J...]"; direct=True adds the image path (the light's bokeh). height: from the
     sensor's aspect when None. spectrum: blackbody:K, mono:NM, table:NM=W,..., lines:NM=W,...
     method: "raster" (polyflare's default: a grid of `grid` x `grid` cells per path drawn as
-    polygons, noise-free) or "random" (`samples` stratified rays per path splatted)."""
+    polygons, noise-free) or "random" (`samples` stratified rays per path splatted). fit: None
+    (Taylor), "lsq" or "minimax" (every path fitted to exact traces); fit_flops > 0 makes the fits
+    sparse, at most that many FLOPs per ray from the monomials to fit_degree (polyflare
+    --fit-flops). field_map: the paths' direction inputs, "cosines" or field-angle coordinates
+    ("equidistant", "stereographic", "equisolid", "auto"; polyflare --field-map); the renderer
+    converts the light's direction, so the image is the same up to the polynomials' accuracy."""
     dx, dy = light_dir
     return _polyc._flare(lens, (float(dx), float(dy)), int(width), None if height is None else int(height),
                          int(samples), int(degree), str(ghosts), bool(direct), str(spectrum), float(light_distance),
                          float(illuminance), fit, sensor_width, iris_radius, int(seed), int(threads), str(method),
-                         int(grid))
+                         int(grid), str(field_map), int(fit_flops), int(fit_degree))
 
 
 def camera(lens, degree=5, fit=None, precision=None, *, focus_shift=0.0, focus_range=None, lambda_nm=None,

@@ -28,7 +28,7 @@ NumpyArray<double> flare(const Lens& lens, std::pair<double, double> light_dir, 
                          const std::string& spectrum, double light_distance, double illuminance,
                          std::optional<std::string> fit, std::optional<double> sensor_width,
                          std::optional<double> iris_radius, std::uint64_t seed, int threads, const std::string& method,
-                         int grid) {
+                         int grid, const std::string& field_map, std::size_t fit_flops, int fit_degree) {
   using namespace flare;
   using namespace flare::tool;
   Light light;
@@ -64,6 +64,12 @@ NumpyArray<double> flare(const Lens& lens, std::pair<double, double> light_dir, 
   }
   o.threads = threads;
   o.fit = fit.value_or("");
+  if (fit_flops > 0 && o.fit.empty())
+    throw nb::value_error("fit_flops chooses the terms of a fit: give fit='lsq' or fit='minimax' as well");
+  if (fit_degree < 1 || fit_degree > 15) throw nb::value_error("fit_degree must be 1..15");
+  o.fit_flops = fit_flops;
+  o.fit_degree = fit_degree;
+  o.field_map = field_map; // checked by load_flare_lens
   o.light = light;
   o.iris_radius = iris_radius.value_or(0.0);
   o.sensor_width_mm = film_width_mm;
@@ -93,7 +99,8 @@ NumpyArray<double> flare(const Lens& lens, std::pair<double, double> light_dir, 
 void bind_flare(nb::module_& m) {
   m.def("_flare", &flare, "lens"_a, "light_dir"_a, "width"_a, "height"_a.none(), "samples"_a, "degree"_a, "ghosts"_a,
         "direct"_a, "spectrum"_a, "light_distance"_a, "illuminance"_a, "fit"_a.none(), "sensor_width"_a.none(),
-        "iris_radius"_a.none(), "seed"_a, "threads"_a, "method"_a, "grid"_a);
+        "iris_radius"_a.none(), "seed"_a, "threads"_a, "method"_a, "grid"_a, "field_map"_a, "fit_flops"_a,
+        "fit_degree"_a);
 }
 
 } // namespace polyc::python

@@ -35,7 +35,8 @@ void ModuleEvaluator::evaluate(std::size_t index, const RayBatch& rays, const Pa
   const std::size_t fixed = std::count(b.input_source.begin(), b.input_source.end(), -1);
   scratch.resize((fixed + b.outputs) * n);
   float* fixed_space = scratch.data() + b.outputs * n;
-  const float* ray_inputs[5] = {rays.x, rays.y, rays.dx, rays.dy, rays.lambda_nm};
+  thread_local std::vector<float> field; // the direction in the path's field coordinates
+  const std::array<const float*, 5> ray_inputs = b.ray_components(rays, field);
   std::vector<const float*> in(b.input_source.size());
   for (std::size_t i = 0; i < in.size(); ++i) {
     if (b.input_source[i] >= 0) {

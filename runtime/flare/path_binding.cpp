@@ -19,12 +19,31 @@ PathBinding PathBinding::bind(const std::string& path, const std::vector<Input>&
   polyc_parse_ghost_path(path.c_str(), &b.info.ghost_i, &b.info.ghost_j);
   double sx = 0, sy = 0;
   int seen = 0;
+  std::string field_y = POLYC_INPUT_DY;
   for (const Input& in : inputs) {
     static const char* const kRay[] = {POLYC_INPUT_X, POLYC_INPUT_Y, POLYC_INPUT_DX, POLYC_INPUT_DY,
                                        POLYC_INPUT_LAMBDA};
+    // A field map's pair stands where dx, dy stand: the direction, converted per ray.
+    static const char* const kField[][2] = {{POLYC_INPUT_THETA_X, POLYC_INPUT_THETA_Y},
+                                            {POLYC_INPUT_STEREO_X, POLYC_INPUT_STEREO_Y},
+                                            {POLYC_INPUT_EQUISOLID_X, POLYC_INPUT_EQUISOLID_Y}};
+    int k = -1;
     const auto it = std::find(std::begin(kRay), std::end(kRay), in.name);
-    if (it != std::end(kRay)) {
-      const int k = static_cast<int>(it - std::begin(kRay));
+    if (it != std::end(kRay)) k = static_cast<int>(it - std::begin(kRay));
+    for (const auto& pair : kField)
+      for (int axis = 0; axis < 2; ++axis)
+        if (in.name == pair[axis]) {
+          k = 2 + axis;
+          if (axis == 0) b.field_input = pair[0];
+          else field_y = pair[1];
+        }
+    if (in.name == POLYC_INPUT_STOP_X || in.name == POLYC_INPUT_STOP_Y)
+      throw std::invalid_argument(
+          "path " + path + ": input '" + in.name +
+          "' is the ray's position on the aperture stop (a fit with --fit-plane stop); the flare renderer "
+          "samples its rays on the entrance plane and cannot bind it: fit on the entrance plane (no --fit-plane "
+          "stop; --field-map and --fit-flops work there)");
+    if (k >= 0) {
       b.input_source.push_back(k);
       b.input_fixed.push_back(0.0);
       if (k < 4) seen |= 1 << k;
@@ -40,7 +59,15 @@ PathBinding PathBinding::bind(const std::string& path, const std::vector<Input>&
       b.input_fixed.push_back(f->second);
     }
   }
-  if (seen != 15) throw std::invalid_argument("path " + path + ": needs inputs x, y, dx, dy");
+  if (seen != 15)
+    throw std::invalid_argument("path " + path +
+                                ": needs inputs x, y and the direction (dx, dy, or one field map's pair)");
+  char expected_y[32] = "dy";
+  if (b.field_coordinates()) std::snprintf(expected_y, sizeof expected_y, "%.*s_y",
+                                           int(b.field_input.size() - 2), b.field_input.c_str());
+  if (field_y != expected_y)
+    throw std::invalid_argument("path " + path + ": direction inputs '" + b.field_input + "' and '" + field_y +
+                                "' are of two different coordinates (expected '" + expected_y + "')");
   b.disc.radius = std::max(std::abs(sx), std::abs(sy));
   b.outputs = outputs.size();
   for (std::size_t o = 0; o < outputs.size(); ++o) {
@@ -77,6 +104,22 @@ PathBinding PathBinding::bind(const std::string& path, const std::vector<Input>&
   return b;
 }
 
+std::array<const float*, 5> PathBinding::ray_components(const RayBatch& rays, std::vector<float>& scratch) const {
+  std::array<const float*, 5> c = {rays.x, rays.y, rays.dx, rays.dy, rays.lambda_nm};
+  if (!field_coordinates()) return c;
+  const std::size_t n = rays.count;
+  scratch.resize(2 * n);
+  float *a = scratch.data(), *bb = scratch.data() + n;
+  const char* name = field_input.c_str();
+  for (std::size_t r = 0; r < n; ++r) {
+    double fa = 0, fb = 0;
+    polyc_field_coordinates(name, rays.dx[r], rays.dy[r], &fa, &fb);
+    a[r] = static_cast<float>(fa), bb[r] = static_cast<float>(fb);
+  }
+  c[2] = a, c[3] = bb;
+  return c;
+}
+
 std::vector<float*> PathBinding::route(const PathOutputs& out, float* scratch, std::size_t n) const {
   std::vector<float*> o(outputs, nullptr);
   o[std::size_t(out_x)] = out.sensor_x;
@@ -111,7 +154,13 @@ void PathBinding::finish(const PathOutputs& out, std::size_t n) const {
 }
 
 std::string to_text(const PathBinding& b) {
-  static const char* const kSource[] = {"ray x", "ray y", "ray dx", "ray dy", "ray wavelength"};
+  // A field map's inputs are both made from (dx, dy): say so, with the map.
+  const std::string map = b.field_input == POLYC_INPUT_THETA_X    ? "equidistant"
+                          : b.field_input == POLYC_INPUT_STEREO_X ? "stereographic"
+                                                                  : "equisolid";
+  const std::string source_x = b.field_coordinates() ? map + " field x of the ray's (dx, dy)" : "ray dx";
+  const std::string source_y = b.field_coordinates() ? map + " field y of the ray's (dx, dy)" : "ray dy";
+  const char* const kSource[] = {"ray x", "ray y", source_x.c_str(), source_y.c_str(), "ray wavelength"};
   std::string s = "path " + b.info.name;
   if (b.info.ghost_i > 0)
     s += " (ghost: reflects at surface " + std::to_string(b.info.ghost_j) + ", then " + std::to_string(b.info.ghost_i) +

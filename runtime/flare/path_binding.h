@@ -3,6 +3,7 @@
 #pragma once
 #include "runtime/flare/path_evaluator.h"
 
+#include <array>
 #include <map>
 #include <string>
 #include <vector>
@@ -19,6 +20,11 @@ struct PathBinding {
   std::vector<std::string> output_names; // and its outputs
   EntranceDisc disc;                     // x, y normalization: where the path was expanded
   std::vector<int> input_source;         // per input: 0..4 = x, y, dx, dy, lambda; -1: a fixed value
+  // The direction inputs' coordinates: "dx" (the cosines themselves) or, for a path compiled with
+  // a field map (polyc --field-map), the name of its x input ("theta_x", "stereo_x",
+  // "equisolid_x"): sources 2 and 3 are then the batch's direction converted by
+  // polyc_field_coordinates (ray_components).
+  std::string field_input = "dx";
   std::vector<double> input_fixed;       // the value where input_source is -1
   std::size_t outputs = 0;
   int out_x = -1, out_y = -1, out_t = -1, out_cos[2] = {-1, -1};
@@ -26,13 +32,20 @@ struct PathBinding {
   int out_margin[kMaxMargins] = {};       // info.margins of them: the validity outputs
   bool margin_aperture[kMaxMargins] = {}; // aperture<K>_<n> (margin 1 − v) or radicand<K>_<n> (v)
 
-  // Inputs x, y, dx, dy, optionally lambda (nm), others from `fixed`; outputs x, y (sensor),
+  // Inputs x, y, the direction as dx, dy or as one field map's pair (theta_x, theta_y /
+  // stereo_x, stereo_y / equisolid_x, equisolid_y), optionally lambda (nm), others from `fixed`; outputs x, y (sensor),
   // stopK_x / stopK_y (K = 1..3), validity outputs aperture / domain / radicand<K>_<n> (at most
   // kMaxMargins) and optionally T, or T_refract with cos_r1 and cos_r2 (the path is
   // then split_reflectance). Throws std::invalid_argument naming the path
   // and what it cannot map.
   static PathBinding bind(const std::string& path, const std::vector<Input>& inputs,
                           const std::vector<std::string>& outputs, const std::map<std::string, double>& fixed = {});
+
+  // The five ray components the inputs read (x, y, the direction in the path's coordinates, λ):
+  // the batch's own arrays, the direction converted into `scratch` (2 n floats) where the path
+  // takes field coordinates. Every evaluator reads its inputs through this.
+  std::array<const float*, 5> ray_components(const RayBatch& rays, std::vector<float>& scratch) const;
+  bool field_coordinates() const { return field_input != "dx"; }
 
   // One pointer per output: the renderer's arrays for what it reads, `scratch` (n floats per
   // output) for the rest.

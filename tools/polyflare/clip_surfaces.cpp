@@ -1,6 +1,8 @@
 // The automatic choice of validity surfaces (clip_surfaces.h).
 #include "tools/polyflare/clip_surfaces.h"
 
+#include "compiler/optics/field_map.h"
+
 #include <algorithm>
 #include <cstdio>
 #include <numeric>
@@ -29,7 +31,7 @@ ClipSurfaceChoice choose_clip_surfaces(const std::vector<paths::LightPath>& path
         if (u * u + w * w > 1) continue; // the entrance disc
         in[std::size_t(L.x)] = vx.offset + vx.scale * u, in[std::size_t(L.y)] = vy.offset + vy.scale * w;
         const Light::EntranceRay r = light.ray_at(in[std::size_t(L.x)], in[std::size_t(L.y)]);
-        in[std::size_t(L.dx)] = r.dx, in[std::size_t(L.dy)] = r.dy;
+        optics::field_of_direction(s.plane.field_map, r.dx, r.dy, in[std::size_t(L.dx)], in[std::size_t(L.dy)]);
         ++c.traced;
         const paths::ExactOutputs e = paths::exact_outputs(p, s, in.data());
         const optics::TraceStatus& f = e.status.fatal;

@@ -1,6 +1,8 @@
 // One exact trace per ray; outputs in the order paths::output_names gives them.
 #include "tools/polyflare/exact_evaluator.h"
 
+#include "compiler/optics/field_map.h"
+
 #include <algorithm>
 #include <cmath>
 
@@ -33,8 +35,9 @@ void ExactPathEvaluator::evaluate(std::size_t index, const RayBatch& rays, const
   for (std::size_t r = 0; r < rays.count; ++r) {
     in[std::size_t(l.x)] = rays.x[r];
     in[std::size_t(l.y)] = rays.y[r];
-    in[std::size_t(l.dx)] = rays.dx[r];
-    in[std::size_t(l.dy)] = rays.dy[r];
+    // The setup's direction inputs (exact_outputs reads them in its field map, if any).
+    optics::field_of_direction(setup_.plane.field_map, rays.dx[r], rays.dy[r], in[std::size_t(l.dx)],
+                               in[std::size_t(l.dy)]);
     if (l.lambda >= 0) in[std::size_t(l.lambda)] = rays.lambda_nm[r];
     const paths::ExactOutputs e = paths::exact_outputs(path, setup_, in.data());
     if (!e.status.ok()) {

@@ -119,6 +119,7 @@ driver::SceneOverrides flare_scene(const FlareLensOptions& o) {
   s.zoom = std::to_string(o.zoom);
   s.image_path = o.image_path;
   s.ghosts = o.ghosts;
+  s.field_map = o.field_map; // checked (naming the valid maps) by the pipeline's setup
   s.sensor_direction = false;
   s.stop_passes = s.transmittance = true;
   s.jacobian = false;
@@ -224,6 +225,10 @@ std::unique_ptr<FlareLens> load_flare_lens(LensFile file, const std::string& len
   if (o.max_degree > 0 && o.max_degree < o.degree)
     throw std::invalid_argument("--max-degree " + std::to_string(o.max_degree) + " is below --degree " +
                                 std::to_string(o.degree));
+  const char* const maps[] = {"cosines", "equidistant", "stereographic", "equisolid", "auto"};
+  if (std::find(std::begin(maps), std::end(maps), o.field_map) == std::end(maps))
+    throw std::invalid_argument("--field-map '" + o.field_map +
+                                "': expected cosines, equidistant, stereographic, equisolid or auto");
   auto f = std::make_unique<FlareLens>();
   f->lens_path = lens_path;
   if (o.coat_all) {

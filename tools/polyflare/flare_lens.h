@@ -37,6 +37,11 @@ struct FlareLensOptions {
   double lambda_nm = 587.56; // ... or the one wavelength
   int zoom = 0;
   int threads = 0;
+  // The paths' direction inputs (polyc --field-map): "cosines", a field map ("equidistant",
+  // "stereographic", "equisolid"; compiler/optics/field_map.h) or "auto" (the driver's measured
+  // choice). The renderer still hands every evaluator direction cosines: the path binding converts
+  // them (runtime/flare/path_binding.h), exact tracing converts them back.
+  std::string field_map = "cosines";
   // Replace each Taylor system by a polynomial fitted to exact traces over the path's plausible
   // domain (compiler/fit: "lsq" or "minimax"; empty: keep Taylor), with this many rays.
   std::string fit;

@@ -73,6 +73,7 @@ struct Args {
   std::uint64_t samples = 1u << 18, seed = 1;
   std::size_t fit_rays = 20000, fit_flops = 0;
   int fit_degree = 11;
+  std::string field_map = "cosines", fit_plane = "entrance";
   std::string clip_surfaces = "none";
   bool clip_apertures = false;
   bool reference = false, direct = false, no_ghosts = false, no_png = false, half = false, quiet = false;
@@ -212,6 +213,15 @@ void add_options(CLI::App& app, Args& a) {
   app.add_option("--fit-degree", a.fit_degree, "with --fit-flops: the candidates' degree")
       ->capture_default_str()
       ->check(CLI::Range(1, 15));
+  app.add_option("--field-map", a.field_map,
+                 "the paths' direction inputs: cosines (dx, dy), or field-angle coordinates g(theta) (cos phi, sin "
+                 "phi) for wide fields: equidistant | stereographic | equisolid | auto (measured per lens; "
+                 "docs/fitting.md); the renderer converts the light's direction")
+      ->capture_default_str();
+  app.add_option("--fit-plane", a.fit_plane,
+                 "entrance (the only plane the flare renderer samples; polyc fit --fit-plane stop is not for "
+                 "flare: docs/flare.md)")
+      ->capture_default_str();
   app.add_flag("--fit-report", a.fit_report, "print the per-path accuracy of Taylor and the fit");
   app.add_option("--backend", a.backend, "jit | interpreted | reference | opencl")->capture_default_str();
   app.add_option("--device", a.device, "cpu | opencl[:SPEC] (SPEC: device index or name)")->capture_default_str();
@@ -316,6 +326,16 @@ FlareLensOptions lens_options(Args& a, const Light& light, const GhostSelection&
   if (a.fit_flops > 0 && a.fit.empty())
     throw std::invalid_argument("--fit-flops " + std::to_string(a.fit_flops) +
                                 " chooses the terms of a fit: give --fit lsq or --fit minimax as well");
+  if (a.fit_plane == "stop")
+    throw std::invalid_argument(
+        "--fit-plane stop cannot be rendered: its paths take the ray's position on the aperture stop, but the flare "
+        "renderer lays its grid and samples on the entrance pupil (each carrying the light's irradiance times its "
+        "entrance-plane area), and where a ghost first crosses the stop (after both reflections when they lie in "
+        "front of it) is known only by tracing each ray. Fit on the entrance plane instead: --fit minimax "
+        "[--fit-flops B] [--field-map MAP] (docs/flare.md, \"Fits and field coordinates\")");
+  if (a.fit_plane != "entrance")
+    throw std::invalid_argument("--fit-plane '" + a.fit_plane + "': expected entrance (stop is not for flare)");
+  lo.field_map = a.field_map;
   lo.image_path = !a.no_direct;
   lo.ghosts = !a.no_ghosts;
   if (a.fake_seed >= 0) {

@@ -54,7 +54,8 @@ void OpenClEvaluator::evaluate(std::size_t index, const RayBatch& rays, const Pa
   const State::Bound& bound = state_->paths[index];
   const PathBinding& b = bound.binding;
   const std::size_t n = rays.count;
-  const float* ray_inputs[5] = {rays.x, rays.y, rays.dx, rays.dy, rays.lambda_nm};
+  thread_local std::vector<float> field; // the direction in the path's field coordinates
+  const std::array<const float*, 5> ray_inputs = b.ray_components(rays, field);
   std::vector<const void*> in;
   for (int v : b.input_source) in.push_back(ray_inputs[v]);
   thread_local std::vector<float> scratch;
