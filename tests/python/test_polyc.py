@@ -238,6 +238,34 @@ def test_flare_equals_polyflare(tessar, polyflare_bin, tmp_path, method):
     np.testing.assert_allclose(img, cli, rtol=1e-6, atol=1e-6 * img.max())
 
 
+def test_flare_field_map(tessar):
+    # polyflare --field-map through the same driver: the paths take equisolid field coordinates,
+    # the renderer converts the light's direction, and the image is the cosines' up to the two
+    # degree-3 truncations (measured 2026-12-18: relative L1 1.0e-3, energy 1 - 2e-5, light 10° off axis).
+    kw = dict(light_dir=(0.15, 0.09), width=96, height=64, ghosts="2,5,1,8,6,7", grid=48)
+    cosines = polyc.flare(tessar, **kw)
+    equisolid = polyc.flare(tessar, field_map="equisolid", **kw)
+    assert cosines.sum() > 0
+    assert equisolid.sum() == pytest.approx(cosines.sum(), rel=0.01)
+    assert np.abs(equisolid - cosines).sum() / cosines.sum() < 0.01
+    with pytest.raises(ValueError, match="--field-map 'polar'"):
+        polyc.flare(tessar, field_map="polar", **kw)
+    with pytest.raises(ValueError, match="fit_flops"):
+        polyc.flare(tessar, fit_flops=400, **kw)
+
+
+def test_eval_names_the_field_inputs_it_misses(tessar):
+    # A host that binds by name and passes the cosines to a field-map module is told what to convert.
+    m = polyc.compile(tessar, degree=3, paths="image", field_map="equidistant", measure="none")
+    x, y, dx, dy = rays(8, radius=5.0, field=0.05)
+    with pytest.raises(TypeError, match=r"missing: theta_x, theta_y.*polyc.field_coordinates\('equidistant'"):
+        m.eval("image", x=x, y=y, dx=dx, dy=dy)
+    a, b = polyc.field_coordinates("equidistant", dx, dy)
+    out = m.eval("image", x=x, y=y, theta_x=a, theta_y=b)
+    plain = polyc.compile(tessar, degree=3, paths="image", measure="none").eval("image", x=x, y=y, dx=dx, dy=dy)
+    np.testing.assert_allclose(out["x"], plain["x"], atol=1e-3)  # mm: two truncations near the axis (2.6e-5)
+
+
 def test_inputs_are_read_in_place():
     from polyc._arrays import as_inputs
 
