@@ -34,7 +34,7 @@ PathBinding PathBinding::bind(const std::string& path, const std::vector<Input>&
       for (int axis = 0; axis < 2; ++axis)
         if (in.name == pair[axis]) {
           k = 2 + axis;
-          if (axis == 0) b.field_input = pair[0];
+          if (axis == 0) b.field_input = pair[0], b.field_map = int(&pair - kField) + 1;
           else field_y = pair[1];
         }
     if (in.name == POLYC_INPUT_STOP_X || in.name == POLYC_INPUT_STOP_Y)
@@ -63,8 +63,8 @@ PathBinding PathBinding::bind(const std::string& path, const std::vector<Input>&
     throw std::invalid_argument("path " + path +
                                 ": needs inputs x, y and the direction (dx, dy, or one field map's pair)");
   char expected_y[32] = "dy";
-  if (b.field_coordinates()) std::snprintf(expected_y, sizeof expected_y, "%.*s_y",
-                                           int(b.field_input.size() - 2), b.field_input.c_str());
+  if (b.field_coordinates())
+    std::snprintf(expected_y, sizeof expected_y, "%.*s_y", int(b.field_input.size() - 2), b.field_input.c_str());
   if (field_y != expected_y)
     throw std::invalid_argument("path " + path + ": direction inputs '" + b.field_input + "' and '" + field_y +
                                 "' are of two different coordinates (expected '" + expected_y + "')");
@@ -104,18 +104,34 @@ PathBinding PathBinding::bind(const std::string& path, const std::vector<Input>&
   return b;
 }
 
+namespace {
+// (a, b) = g(θ) / sin θ · (dx, dy) as polyc_field_coordinates (polyc.h) gives them, in float and
+// with the map fixed for the whole batch: no name lookup and no double divisions per ray (the
+// kernels read float anyway; tested against polyc_field_coordinates to float's rounding).
+template <int Map> void to_field(const float* dx, const float* dy, float* a, float* b, std::size_t n) {
+  for (std::size_t r = 0; r < n; ++r) {
+    const float s2 = dx[r] * dx[r] + dy[r] * dy[r], c = std::sqrt(std::max(0.0f, 1.0f - s2));
+    float k;
+    if constexpr (Map == 2) k = 2.0f / (1.0f + c);
+    else if constexpr (Map == 3) k = std::sqrt(2.0f / (1.0f + c));
+    else {
+      const float s = std::sqrt(s2);
+      k = s < 1e-4f ? 1.0f + s2 / 6.0f : std::atan2(s, c) / s;
+    }
+    a[r] = k * dx[r], b[r] = k * dy[r];
+  }
+}
+} // namespace
+
 std::array<const float*, 5> PathBinding::ray_components(const RayBatch& rays, std::vector<float>& scratch) const {
   std::array<const float*, 5> c = {rays.x, rays.y, rays.dx, rays.dy, rays.lambda_nm};
   if (!field_coordinates()) return c;
   const std::size_t n = rays.count;
   scratch.resize(2 * n);
   float *a = scratch.data(), *bb = scratch.data() + n;
-  const char* name = field_input.c_str();
-  for (std::size_t r = 0; r < n; ++r) {
-    double fa = 0, fb = 0;
-    polyc_field_coordinates(name, rays.dx[r], rays.dy[r], &fa, &fb);
-    a[r] = static_cast<float>(fa), bb[r] = static_cast<float>(fb);
-  }
+  if (field_map == 1) to_field<1>(rays.dx, rays.dy, a, bb, n);
+  else if (field_map == 2) to_field<2>(rays.dx, rays.dy, a, bb, n);
+  else to_field<3>(rays.dx, rays.dy, a, bb, n);
   c[2] = a, c[3] = bb;
   return c;
 }

@@ -25,7 +25,8 @@ struct PathBinding {
   // "equisolid_x"): sources 2 and 3 are then the batch's direction converted by
   // polyc_field_coordinates (ray_components).
   std::string field_input = "dx";
-  std::vector<double> input_fixed;       // the value where input_source is -1
+  int field_map = 0;               // the same as a number: 0 cosines, 1 equidistant, 2 stereographic, 3 equisolid
+  std::vector<double> input_fixed; // the value where input_source is -1
   std::size_t outputs = 0;
   int out_x = -1, out_y = -1, out_t = -1, out_cos[2] = {-1, -1};
   int out_stop_x[kMaxStopPasses] = {-1, -1, -1}, out_stop_y[kMaxStopPasses] = {-1, -1, -1};

@@ -3,11 +3,13 @@
 // every render method gives the image of the cosines up to the polynomials' own difference;
 // inputs the renderer cannot bind (the stop plane's) are refused by name.
 #include "compiler/optics/field_map.h"
+#include "polyc/polyc.h"
 #include "runtime/flare/path_binding.h"
 #include "runtime/flare/renderer.h"
 #include "tools/polyflare/flare_lens.h"
 #include "tools/polyflare/poly_system_evaluator.h"
 
+#include <algorithm>
 #include <catch2/catch.hpp>
 #include <cmath>
 
@@ -62,16 +64,40 @@ TEST_CASE("Binding: field-map inputs read the light's direction converted, stop-
   CHECK(c[2][1] == 0.0f); // the axis stays the axis
   CHECK_THAT(to_text(b), Catch::Contains("equisolid field x of the ray's (dx, dy)"));
 
+  // Every map against the host's conversion (polyc.h, in double) over the forward hemisphere.
+  std::vector<float> fx, fy;
+  for (int i = 0; i <= 40; ++i)
+    for (int j = 0; j <= 40; ++j)
+      if (std::hypot(i / 40.0 * 2 - 1, j / 40.0 * 2 - 1) <= 0.999)
+        fx.push_back(float(i / 40.0 * 2 - 1)), fy.push_back(float(j / 40.0 * 2 - 1));
+  fx.push_back(1e-6f), fy.push_back(0.0f); // the series branch near the axis
+  RayBatch hemisphere;
+  hemisphere.count = fx.size(), hemisphere.x = hemisphere.y = fx.data(), hemisphere.dx = fx.data(),
+  hemisphere.dy = fy.data();
+  for (const char* map : {"theta", "stereo", "equisolid"}) {
+    const std::string xn = std::string(map) + "_x", yn = std::string(map) + "_y";
+    const PathBinding m = PathBinding::bind("image", inputs(xn.c_str(), yn.c_str()), {"x", "y"});
+    const auto f = m.ray_components(hemisphere, scratch);
+    double worst = 0;
+    for (std::size_t r = 0; r < fx.size(); ++r) {
+      double ea = 0, eb = 0;
+      REQUIRE(polyc_field_coordinates(xn.c_str(), fx[r], fy[r], &ea, &eb) == 1);
+      worst = std::max({worst, std::abs(f[2][r] - ea) / std::max(1e-6, std::hypot(ea, eb)),
+                        std::abs(f[3][r] - eb) / std::max(1e-6, std::hypot(ea, eb))});
+    }
+    INFO(map);
+    CHECK(worst < 1e-6); // float's rounding
+  }
+
   const PathBinding cosines = PathBinding::bind("image", inputs("dx", "dy"), {"x", "y"});
   CHECK(!cosines.field_coordinates());
   CHECK(cosines.ray_components(rays, scratch)[2] == dx); // no copy for the cosines
 
   CHECK_THROWS_WITH(PathBinding::bind("image", inputs("theta_x", "stereo_y"), {"x", "y"}),
                     Catch::Contains("two different coordinates") && Catch::Contains("theta_y"));
-  CHECK_THROWS_WITH(PathBinding::bind("image", {{"stop_x", 0, 8}, {"stop_y", 0, 8}, {"dx", 0, 1}, {"dy", 0, 1}},
-                                      {"x", "y"}),
-                    Catch::Contains("input 'stop_x'") && Catch::Contains("--fit-plane stop") &&
-                        Catch::Contains("entrance plane"));
+  CHECK_THROWS_WITH(
+      PathBinding::bind("image", {{"stop_x", 0, 8}, {"stop_y", 0, 8}, {"dx", 0, 1}, {"dy", 0, 1}}, {"x", "y"}),
+      Catch::Contains("input 'stop_x'") && Catch::Contains("--fit-plane stop") && Catch::Contains("entrance plane"));
 }
 
 TEST_CASE("Wide-angle flare in equisolid coordinates renders as in the cosines: raster, random, exact",
@@ -144,7 +170,7 @@ TEST_CASE("Flare field maps: the interpreted back end agrees, a bad map is a cle
   const RenderResult a = render(*jit, RenderSettings::Method::Raster, light);
   const RenderResult b = render(*interpreted, RenderSettings::Method::Raster, light);
   CHECK(b.total_flux() == Approx(a.total_flux()).epsilon(1e-3)); // float kernels vs double
-  CHECK(relative_l1(b.image, a.image) < 0.01);                     // measured 1.2e-6
+  CHECK(relative_l1(b.image, a.image) < 0.01);                   // measured 1.2e-6
 
   o.field_map = "polar";
   CHECK_THROWS_WITH(load_flare_lens(kTessar, o),

@@ -28,8 +28,7 @@ void PolySystemEvaluator::evaluate(std::size_t index, const RayBatch& rays, cons
   const std::array<const float*, 5> source = b.ray_components(rays, field);
   std::vector<double> in(c.system.inputs.size()), res(c.system.outputs.size());
   for (std::size_t r = 0; r < n; ++r) {
-    const float ray[5] = {source[0][r], source[1][r], source[2][r], source[3][r],
-                          source[4] ? source[4][r] : 550.0f};
+    const float ray[5] = {source[0][r], source[1][r], source[2][r], source[3][r], source[4] ? source[4][r] : 550.0f};
     for (std::size_t k = 0; k < in.size(); ++k)
       in[k] = b.input_source[k] >= 0 ? ray[b.input_source[k]] : b.input_fixed[k];
     poly::evaluate(c.system, in.data(), res.data());
