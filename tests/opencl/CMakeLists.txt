@@ -5,9 +5,10 @@ if(NOT POLYC_SPIRV_VAL)
   set(POLYC_SPIRV_VAL "")
 endif()
 
-set(POLYC_OPENCL_TEST_SOURCES device_code_test.cpp executor_test.cpp agreement_test.cpp lens_test.cpp)
+set(POLYC_OPENCL_TEST_SOURCES device_code_test.cpp executor_test.cpp agreement_test.cpp lens_test.cpp
+    flare_field_map_test.cpp)
 set(POLYC_OPENCL_TEST_LIBS polyc_codegen_opencl polyc_codegen polyc_opencl polyc_runtime
-    polyc_synthetic polyc_poly polyc_driver)
+    polyc_synthetic polyc_poly polyc_driver polyflare_lens)
 # One test case per bundled lens (lens_cases.inc lists them).
 file(GLOB POLYC_BUNDLED_LENSES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/lenses/*.lens)
 set(POLYC_LENS_CASES "")
