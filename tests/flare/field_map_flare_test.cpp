@@ -79,13 +79,15 @@ TEST_CASE("Binding: field-map inputs read the light's direction converted, stop-
     const PathBinding m = PathBinding::bind("image", inputs(xn.c_str(), yn.c_str()), {"x", "y"});
     const auto f = m.ray_components(hemisphere, scratch);
     double worst = 0;
+    int known = 1;
     for (std::size_t r = 0; r < fx.size(); ++r) {
       double ea = 0, eb = 0;
-      REQUIRE(polyc_field_coordinates(xn.c_str(), fx[r], fy[r], &ea, &eb) == 1);
+      known &= polyc_field_coordinates(xn.c_str(), fx[r], fy[r], &ea, &eb);
       worst = std::max({worst, std::abs(f[2][r] - ea) / std::max(1e-6, std::hypot(ea, eb)),
                         std::abs(f[3][r] - eb) / std::max(1e-6, std::hypot(ea, eb))});
     }
     INFO(map);
+    CHECK(known == 1);
     CHECK(worst < 1e-6); // float's rounding
   }
 
