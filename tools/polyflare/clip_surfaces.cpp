@@ -1,6 +1,7 @@
 // The automatic choice of validity surfaces, per path (clip_surfaces.h).
 #include "tools/polyflare/clip_surfaces.h"
 
+#include "compiler/optics/field_map.h"
 #include "polyc/polyc.h"
 #include "runtime/flare/worker_pool.h"
 
@@ -45,7 +46,7 @@ PathClip trace_losses(const paths::LightPath& p, const paths::ExpansionSetup& s,
       if (u * u + w * w > 1) continue; // the entrance disc
       in[std::size_t(L.x)] = vx.offset + vx.scale * u, in[std::size_t(L.y)] = vy.offset + vy.scale * w;
       const Light::EntranceRay r = light.ray_at(in[std::size_t(L.x)], in[std::size_t(L.y)]);
-      in[std::size_t(L.dx)] = r.dx, in[std::size_t(L.dy)] = r.dy;
+      optics::field_of_direction(s.plane.field_map, r.dx, r.dy, in[std::size_t(L.dx)], in[std::size_t(L.dy)]);
       ++c.traced;
       const paths::ExactOutputs e = paths::exact_outputs(p, s, in.data());
       const optics::TraceStatus& f = e.status.fatal;
@@ -174,7 +175,7 @@ std::vector<std::size_t> needed_margins(const poly::PolySystem& sys, const paths
       if (u * u + w * w > 1) continue;
       in[std::size_t(L.x)] = vx.offset + vx.scale * u, in[std::size_t(L.y)] = vy.offset + vy.scale * w;
       const Light::EntranceRay r = light.ray_at(in[std::size_t(L.x)], in[std::size_t(L.y)]);
-      in[std::size_t(L.dx)] = r.dx, in[std::size_t(L.dy)] = r.dy;
+      optics::field_of_direction(s.plane.field_map, r.dx, r.dy, in[std::size_t(L.dx)], in[std::size_t(L.dy)]);
       for (int l = 0; l < nl; ++l) {
         if (L.lambda >= 0) {
           const poly::Variable& vl = s.inputs[std::size_t(L.lambda)];
