@@ -2,7 +2,9 @@
 // reference, image circle, fit) — the domain's exact-ok fraction, the no-ray answer against the
 // exact inverse over the whole frame, the landing error over the domain, FLOPs per ray.
 // Usage: bench_camera_wide LENS DEGREE vertex|surface|auto frame|circle|auto taylor|lsq|minimax
-// [SAMPLES [APERTURE_DEGREE [fit-apertures]]]
+// [SAMPLES [APERTURE_DEGREE [fit-apertures|- [FLOPS [SPARSE_DEGREE [TRAINING]]]]]]
+// FLOPS > 0: the sparse fit (CameraFitOptions::flop_budget) from every symmetric monomial to
+// SPARSE_DEGREE (default 11) on TRAINING exact samples (default: fit_camera's).
 // (docs/camera.md, "Wide-angle and fisheye lenses").
 #include "compiler/camera/camera_fit.h"
 #include "compiler/camera/exact_inverse.h"
@@ -16,6 +18,7 @@
 #include <cstdio>
 #include <cstring>
 #include <random>
+#include <string>
 
 using namespace polyc;
 using namespace polyc::camera;
@@ -24,7 +27,7 @@ int main(int argc, char** argv) {
   if (argc < 6) {
     std::fprintf(stderr,
                  "usage: bench_camera_wide LENS DEGREE vertex|surface|auto frame|circle|auto taylor|lsq|minimax "
-                 "[SAMPLES [APERTURE_DEGREE [fit-apertures]]]\n");
+                 "[SAMPLES [APERTURE_DEGREE [fit-apertures|- [FLOPS [SPARSE_DEGREE [TRAINING]]]]]]\n");
     return 2;
   }
   const LensSystem lens = frontend::load_lens(argv[1]).lens;
@@ -43,9 +46,20 @@ int main(int argc, char** argv) {
     CameraFitOptions fo;
     fo.norm = fit == "lsq" ? fit::Norm::LeastSquares : fit::Norm::Minimax;
     fo.apertures = argc > 8 && std::strcmp(argv[8], "fit-apertures") == 0;
+    fo.flop_budget = argc > 9 ? std::size_t(std::atol(argv[9])) : 0;
+    fo.sparse_degree = argc > 10 ? std::atoi(argv[10]) : 11;
+    fo.samples = argc > 11 ? std::atoi(argv[11]) : 0;
+    if (fo.flop_budget > 0) fo.progress = [](const std::string& line) { std::fprintf(stderr, "%s\n", line.c_str()); };
     const auto t = std::chrono::steady_clock::now();
-    fit_camera(cam, fo);
+    const CameraFitReport report = fit_camera(cam, fo);
     fit_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
+    if (fo.flop_budget > 0) {
+      std::printf("  sparse to degree %d under %zu FLOPs on %zu samples: terms", fo.sparse_degree, fo.flop_budget,
+                  report.training);
+      for (std::size_t k = 0; k < cam.system.outputs.size(); ++k)
+        std::printf(" %s %zu", cam.system.outputs[k].name.c_str(), cam.system.outputs[k].terms.size());
+      std::printf("\n");
+    }
   }
   const double stop = measure_accuracy(cam, lens, n, 1);
   {

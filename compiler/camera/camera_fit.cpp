@@ -3,9 +3,15 @@
 
 #include "compiler/camera/exact_inverse.h"
 #include "compiler/camera/stop_walk.h"
+#include "compiler/fit/cost.h"
 #include "compiler/optics/transfer.h"
 
+#include "polyc/polyc.h"
+
+#include <algorithm>
+#include <cmath>
 #include <random>
+#include <stdexcept>
 
 namespace polyc::camera {
 
@@ -76,6 +82,64 @@ std::vector<fit::OutputFit> fit_apertures(CameraPolynomial& camera, const Camera
   return fit_in_place(camera.system, training, fit::Norm::LeastSquares, std::move(outputs)).outputs;
 }
 
+// The direction outputs' weight in the sparse pursuit: (∂x_sensor/∂direction)² on the axis, from
+// the polynomial's own slope of the direction in x_sensor (a direction error δ moves the landing
+// point by about δ / slope), so that the pursuit compares terms by the sensor error they remove.
+double direction_weight(const poly::PolySystem& sys, const CameraGeometry& g) {
+  std::vector<double> in(sys.inputs.size()), lo(sys.outputs.size()), hi(sys.outputs.size());
+  const double h = 1e-3 * g.sensor_half_x;
+  CameraSample s;
+  s.lambda_nm = g.lambda_nm, s.focus_mm = g.focus_mm;
+  s.x_sensor = -h;
+  physical_inputs(g, s, in.data());
+  poly::evaluate(sys, in.data(), lo.data());
+  s.x_sensor = h;
+  physical_inputs(g, s, in.data());
+  poly::evaluate(sys, in.data(), hi.data());
+  const double slope = (hi[kOutDx] - lo[kOutDx]) / (2 * h);
+  return std::isfinite(slope) && slope != 0.0 ? 1.0 / (slope * slope) : 1e2;
+}
+
+// The sparse fit of `outputs`: the selection under the whole system's budget, then the refit in
+// `norm` on the chosen terms (least squares: the selection's own coefficients).
+fit::FitResult fit_sparse(CameraPolynomial& camera, const fit::SampleSet& training, const CameraFitOptions& options,
+                          std::vector<std::string> outputs, fit::SparseReport& report) {
+  poly::PolySystem& sys = camera.system;
+  fit::FitOptions fo;
+  fo.norm = options.norm;
+  fo.outputs = outputs;
+  fo.threads = 2;
+  fo.progress = options.progress;
+  fit::SparseOptions so;
+  so.flop_budget = options.flop_budget;
+  so.degree = options.sparse_degree;
+  const double wd = options.direction_weight > 0 ? options.direction_weight : direction_weight(sys, camera.geometry);
+  for (const auto& o : sys.outputs)
+    so.weights.push_back(
+        o.name == sys.outputs[kOutDx].name || o.name == sys.outputs[kOutDy].name ? wd : fit::default_weight(o.name));
+  const poly::Accuracy kept = sys.accuracy;
+  poly::PolySystem selected = fit::select_sparse(sys, training, fo, so, &report);
+  fit::FitResult r;
+  if (options.norm == fit::Norm::Minimax) {
+    fo.basis = fit::BasisChoice::Pattern;
+    fo.warm_start = true;
+    r = fit::fit_system(selected, training, fo);
+  } else {
+    r.system = std::move(selected);
+    r.training_samples = training.size();
+    for (const auto& o : r.system.outputs) {
+      fit::OutputFit f;
+      f.name = o.name;
+      f.fitted = std::find(outputs.begin(), outputs.end(), o.name) != outputs.end();
+      f.terms = o.terms.size();
+      r.outputs.push_back(f);
+    }
+  }
+  sys = r.system;
+  sys.accuracy = kept;
+  return r;
+}
+
 } // namespace
 
 CameraFitReport fit_camera(CameraPolynomial& camera, const CameraFitOptions& options) {
@@ -84,7 +148,31 @@ CameraFitReport fit_camera(CameraPolynomial& camera, const CameraFitOptions& opt
   std::size_t largest = 0;
   for (std::size_t k = 0; k <= kOutWeight; ++k) largest = std::max(largest, sys.outputs[k].terms.size());
   if (g.z_output >= 0) largest = std::max(largest, sys.outputs[std::size_t(g.z_output)].terms.size());
+  if (options.flop_budget > 0 && (options.sparse_degree < 1 || options.sparse_degree > poly::kMaxDegree))
+    throw std::invalid_argument("camera fit: sparse degree " + std::to_string(options.sparse_degree) +
+                                " is outside 1.." + std::to_string(poly::kMaxDegree));
+  // Sparse: every symmetric candidate of the largest output's basis, about 8 rays each (the
+  // pursuit keeps at most one term per 3 rays).
+  if (options.flop_budget > 0)
+    largest = std::max(largest, fit::full_basis(int(sys.inputs.size()), options.sparse_degree,
+                                                fit::mirror_parity(POLYC_OUTPUT_T, sys.inputs))
+                                        .size() *
+                                    2);
   const int wanted = options.samples > 0 ? options.samples : int(4 * largest + 200);
+  std::vector<std::string> outputs;
+  for (std::size_t k = 0; k <= kOutWeight; ++k) outputs.push_back(sys.outputs[k].name);
+  if (g.z_output >= 0) outputs.push_back(sys.outputs[std::size_t(g.z_output)].name);
+  if (options.flop_budget > 0) { // before the exact samples: a budget too small fails at once
+    fit::FitOptions fo;
+    fo.outputs = outputs;
+    const std::size_t least = fit::minimum_flops(sys, fo);
+    if (options.flop_budget < least)
+      throw fit::FitError("camera fit: a budget of " + std::to_string(options.flop_budget) +
+                          " FLOPs per ray cannot hold this camera: its normalization, linear ray terms and " +
+                          std::to_string(sys.outputs.size() - outputs.size()) + " aperture/circle outputs alone cost " +
+                          std::to_string(least) + " (give at least " + std::to_string(least) +
+                          "; the camera as built costs " + std::to_string(fit::cost_of(sys).flops) + ")");
+  }
 
   // Vignetted corners are not in the domain; the aperture outputs keep the model's values.
   const fit::SampleSet training = exact_samples(
@@ -101,13 +189,14 @@ CameraFitReport fit_camera(CameraPolynomial& camera, const CameraFitOptions& opt
       });
   std::vector<fit::OutputFit> aperture_fits;
   if (options.apertures && !g.aperture_surfaces.empty()) aperture_fits = fit_apertures(camera, options, wanted);
-  std::vector<std::string> outputs;
-  for (std::size_t k = 0; k <= kOutWeight; ++k) outputs.push_back(sys.outputs[k].name);
-  if (g.z_output >= 0) outputs.push_back(sys.outputs[std::size_t(g.z_output)].name);
-  fit::FitResult r = fit_in_place(sys, training, options.norm, std::move(outputs));
+  if (options.progress)
+    options.progress("camera fit: " + std::to_string(training.size()) + " exact samples (seed " +
+                     std::to_string(options.seed) + ")");
+  CameraFitReport report;
+  fit::FitResult r = options.flop_budget > 0 ? fit_sparse(camera, training, options, std::move(outputs), report.sparse)
+                                             : fit_in_place(sys, training, options.norm, std::move(outputs));
   sys.accuracy.method = options.norm == fit::Norm::Minimax ? "minimax" : "lsq";
   sys.accuracy.rays = 0; // not measured any more: measure_accuracy again
-  CameraFitReport report;
   report.training = training.size();
   report.outputs = std::move(r.outputs);
   for (std::size_t k = 0; k < aperture_fits.size() && k < report.outputs.size(); ++k)

@@ -4,6 +4,10 @@
 #pragma once
 #include "compiler/camera/camera.h"
 #include "compiler/fit/fit.h"
+#include "compiler/fit/select.h"
+
+#include <functional>
+#include <string>
 
 namespace polyc::camera {
 
@@ -14,16 +18,30 @@ struct CameraFitOptions {
   // Also refit the aperture outputs, to the exact (x² + y²)/r² of the solved rays that are ok or
   // vignetted (the vignetting edge is in that domain); false: they keep their Taylor terms.
   bool apertures = false;
+  // > 0: a sparse fit (compiler/fit/select.h): the terms of x, y, the direction, T, weight (and z)
+  // chosen from every mirror-symmetric monomial to sparse_degree by orthogonal matching pursuit
+  // per FLOP, so that the whole camera system (apertures and circle included, as they stand) costs
+  // at most flop_budget FLOPs per ray (fit::cost_of); then refitted in `norm` on those terms.
+  std::size_t flop_budget = 0;
+  int sparse_degree = 11;
+  // The direction outputs' weight in the pursuit relative to the positions (mm²); 0: the square of
+  // ∂x_sensor/∂direction on the axis (about the focal length for dx, twice it for sx), so that a
+  // direction error weighs what it moves the landing point on the sensor.
+  double direction_weight = 0.0;
+  // Optional: one line per stage (sampling, the selection, the refit).
+  std::function<void(const std::string&)> progress;
 };
 
 struct CameraFitReport {
   std::size_t training = 0; // samples the fit used
   std::vector<fit::OutputFit> outputs;
+  fit::SparseReport sparse; // when options.flop_budget > 0
 };
 
 // Refits x, y, dx, dy, T and weight (and z) of camera.system in place (the aperture outputs keep
-// their Taylor terms unless options.apertures); accuracy.method becomes "lsq" or "minimax". Throws fit::FitError when too few
-// samples are solved.
+// their Taylor terms unless options.apertures); accuracy.method becomes "lsq" or "minimax". Throws fit::FitError when too few samples are solved
+// or the budget cannot hold the camera's linear terms, std::invalid_argument on a sparse degree
+// outside 1..poly::kMaxDegree.
 CameraFitReport fit_camera(CameraPolynomial& camera, const CameraFitOptions& options = {});
 
 } // namespace polyc::camera

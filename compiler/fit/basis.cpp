@@ -38,10 +38,18 @@ const LegendreTable& legendre_table() {
 }
 
 bool is_x_like(const std::string& name) {
-  return name == POLYC_OUTPUT_X || name == POLYC_OUTPUT_DX || (name.size() > 2 && name.ends_with("_x"));
+  return name == POLYC_OUTPUT_X || name == POLYC_OUTPUT_DX || name == POLYC_OUTPUT_SX ||
+         (name.size() > 2 && name.ends_with("_x"));
 }
 bool is_y_like(const std::string& name) {
-  return name == POLYC_OUTPUT_Y || name == POLYC_OUTPUT_DY || (name.size() > 2 && name.ends_with("_y"));
+  return name == POLYC_OUTPUT_Y || name == POLYC_OUTPUT_DY || name == POLYC_OUTPUT_SY ||
+         (name.size() > 2 && name.ends_with("_y"));
+}
+// Outputs that a mirror leaves unchanged: T, and the camera path's weight, sag z, image-circle
+// test and aperture tests ((x² + y²)/r²).
+bool is_even(const std::string& name) {
+  return name == POLYC_OUTPUT_T || name == POLYC_OUTPUT_WEIGHT || name == POLYC_OUTPUT_Z ||
+         name == POLYC_OUTPUT_CIRCLE || (name.starts_with("aperture") && name.size() > 8);
 }
 
 } // namespace
@@ -73,8 +81,11 @@ Parity mirror_parity(const std::string& output, const std::vector<poly::Variable
       if (inputs[v].name == optics::field_input_name(m, 'x')) p.group[v] = 0;
       if (inputs[v].name == optics::field_input_name(m, 'y')) p.group[v] = 1;
     }
-    if (inputs[v].name == POLYC_INPUT_X || inputs[v].name == POLYC_INPUT_STOP_X) p.group[v] = 0;
-    if (inputs[v].name == POLYC_INPUT_Y || inputs[v].name == POLYC_INPUT_STOP_Y) p.group[v] = 1;
+    // The camera path's sensor point and aperture point mirror with the ray.
+    for (const char* x : {POLYC_INPUT_X, POLYC_INPUT_STOP_X, POLYC_INPUT_X_SENSOR, POLYC_INPUT_U})
+      if (inputs[v].name == x) p.group[v] = 0;
+    for (const char* y : {POLYC_INPUT_Y, POLYC_INPUT_STOP_Y, POLYC_INPUT_Y_SENSOR, POLYC_INPUT_V})
+      if (inputs[v].name == y) p.group[v] = 1;
   }
   if (is_x_like(output)) {
     p.parity[0] = 1;
@@ -82,7 +93,7 @@ Parity mirror_parity(const std::string& output, const std::vector<poly::Variable
   } else if (is_y_like(output)) {
     p.parity[0] = 0;
     p.parity[1] = 1;
-  } else if (output == POLYC_OUTPUT_T) {
+  } else if (is_even(output)) {
     p.parity[0] = 0;
     p.parity[1] = 0;
   }

@@ -166,7 +166,7 @@ def flare(lens, light_dir=(0.05, 0.03), width=512, height=None, samples=10**5, *
 
 def camera(lens, degree=5, fit=None, precision=None, *, focus_shift=0.0, focus_range=None, lambda_nm=None,
            band=None, zoom=None, exact=False, fit_samples=0, front="auto", domain="auto", aperture_degree=0,
-           fit_apertures=False):
+           fit_apertures=False, fit_flops=0, fit_degree=11):
     """The lens's camera (paper sec. 5, docs/camera.md): for a point on the sensor and a point on
     the aperture stop, the ray into the lens and its weight. Returns a polyc.Camera.
 
@@ -186,8 +186,12 @@ def camera(lens, degree=5, fit=None, precision=None, *, focus_shift=0.0, focus_r
     circle; outside, status outside-image-circle) or "auto". sample() returns the vertex-plane
     ray either way. aperture_degree: the degree of the aperture outputs (the vignetting test; 0:
     the camera's); fit_apertures=True (with fit) refits them too, over the solved samples that are
-    ok or vignetted.
+    ok or vignetted. fit_flops=B (with fit) makes the fit sparse: the terms of the ray, T and weight
+    chosen from every mirror-symmetric monomial to fit_degree (default 11) by orthogonal matching
+    pursuit per FLOP, so that the whole camera costs at most B FLOPs per ray (docs/camera.md).
     """
+    if int(fit_flops) < 0:
+        raise ValueError("fit_flops must be >= 0 (0: no sparse fit)")
     if precision is None:
         precision = "double" if exact else "float"
     if zoom is not None:
@@ -199,7 +203,8 @@ def camera(lens, degree=5, fit=None, precision=None, *, focus_shift=0.0, focus_r
     lam = 587.56 if lambda_nm is None else float(lambda_nm)
     return _polyc._camera(lens, int(degree), fit, str(precision), float(focus_shift),
                           None if focus_range is None else float(focus_range), lam, band, zoom, bool(exact),
-                          int(fit_samples), str(front), str(domain), int(aperture_degree), bool(fit_apertures))
+                          int(fit_samples), str(front), str(domain), int(aperture_degree), bool(fit_apertures),
+                          int(fit_flops), int(fit_degree))
 
 
 def _camera_sample(self, x_sensor, y_sensor, u, v, lambda_nm=None, *, focus_shift=None, threads=0):

@@ -63,7 +63,7 @@ Camera* make_camera(const Lens& lens, int degree, std::optional<std::string> fit
                     double focus_shift, std::optional<double> focus_range, double lambda_nm,
                     std::optional<std::pair<double, double>> band, std::optional<std::string> zoom, bool exact,
                     int fit_samples, const std::string& front, const std::string& domain, int aperture_degree,
-                    bool fit_apertures) {
+                    bool fit_apertures, std::size_t fit_flops, int fit_degree) {
   if (precision != "float" && precision != "double")
     throw nb::value_error(("precision '" + precision + "': expected 'float' or 'double'").c_str());
   if (exact && precision != "double")
@@ -78,6 +78,11 @@ Camera* make_camera(const Lens& lens, int degree, std::optional<std::string> fit
   if (fit_samples < 0) throw nb::value_error("fit_samples must be >= 0 (0: 4 per coefficient + 200)");
   if (aperture_degree < 0) throw nb::value_error("aperture_degree must be >= 0 (0: the camera's degree)");
   if (fit_apertures && !fit) throw nb::value_error("fit_apertures refits the aperture outputs: give fit too");
+  if (fit_flops > 0 && !fit)
+    throw nb::value_error("fit_flops is a sparse fit of the polynomial: give fit='lsq' or fit='minimax' too");
+  if (fit_degree < 1 || fit_degree > poly::kMaxDegree)
+    throw nb::value_error(
+        ("fit_degree " + std::to_string(fit_degree) + " is outside 1.." + std::to_string(poly::kMaxDegree)).c_str());
   camera::CameraOptions o;
   o.degree = degree;
   o.lambda_nm = lambda_nm;
@@ -112,6 +117,8 @@ Camera* make_camera(const Lens& lens, int degree, std::optional<std::string> fit
     fo.norm = *fit == "lsq" ? fit::Norm::LeastSquares : fit::Norm::Minimax;
     fo.samples = fit_samples;
     fo.apertures = fit_apertures;
+    fo.flop_budget = fit_flops;
+    fo.sparse_degree = fit_degree;
     camera::fit_camera(cam->poly, fo); // fit::FitError (too few solved samples): RuntimeError
   }
   if (!exact) cam->jit = std::make_unique<camera::JitCamera>(cam->poly, cam->precision);
@@ -364,7 +371,8 @@ void bind_camera(nb::module_& m) {
       });
   m.def("_camera", &make_camera, "lens"_a, "degree"_a, "fit"_a.none(), "precision"_a, "focus_shift"_a,
         "focus_range"_a.none(), "lambda_nm"_a, "band"_a.none(), "zoom"_a.none(), "exact"_a, "fit_samples"_a, "front"_a,
-        "domain"_a, "aperture_degree"_a, "fit_apertures"_a, nb::rv_policy::take_ownership);
+        "domain"_a, "aperture_degree"_a, "fit_apertures"_a, "fit_flops"_a, "fit_degree"_a,
+        nb::rv_policy::take_ownership);
   m.def("_camera_status_text", &status_text, "status"_a, "surface"_a, "reason"_a);
 }
 

@@ -16,3 +16,7 @@ target_compile_definitions(lens_image_test PRIVATE POLYC_LENS_DIR="${PROJECT_SOU
 # The fisheye camera: the ray at the first surface, the image circle, the fit against the exact inverse.
 polyc_add_test(camera_wide_test SOURCES camera_wide_test.cpp LIBS polyc_camera polyc_frontend)
 target_compile_definitions(camera_wide_test PRIVATE POLYC_LENS_DIR="${PROJECT_SOURCE_DIR}/lenses")
+
+# The sparse camera fit under a FLOP budget (tessar: deterministic, within budget and error bound).
+polyc_add_test(camera_sparse_test SOURCES camera_sparse_test.cpp LIBS polyc_camera polyc_frontend)
+target_compile_definitions(camera_sparse_test PRIVATE POLYC_LENS_DIR="${PROJECT_SOURCE_DIR}/lenses")

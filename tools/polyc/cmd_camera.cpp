@@ -20,7 +20,8 @@ using namespace polyc;
 
 struct CameraCommandOptions {
   std::string lens, format, rays, output = "-", zoom, fit, front = "auto", domain = "auto";
-  int degree = 7, aperture_degree = 0;
+  int degree = 7, aperture_degree = 0, fit_degree = 11;
+  std::size_t fit_flops = 0;
   double lambda_nm = 587.56, focus_shift_mm = 0.0;
   bool exact = false, fit_apertures = false;
   cli::LoadFlags load; // --repair, --focus (the object distance: the sensor placed for it)
@@ -72,6 +73,14 @@ POLYC_COMMAND("camera", "Camera rays: sensor point and aperture point to the ray
   sub.add_flag("--fit-apertures", o->fit_apertures,
                "with --fit: refit the aperture outputs too, over the solved samples that are ok or vignetted "
                "(a lower --aperture-degree needs it)");
+  sub.add_option("--fit-flops", o->fit_flops,
+                 "with --fit: a sparse fit, the terms of the ray, T and weight chosen from every mirror-symmetric "
+                 "monomial to --fit-degree by orthogonal matching pursuit per FLOP, so that the whole camera "
+                 "system costs at most this many FLOPs per ray (docs/camera.md)")
+      ->check(CLI::Range(std::size_t(1), std::size_t(1000000)));
+  sub.add_option("--fit-degree", o->fit_degree, "with --fit-flops: the candidates' total degree")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 15));
   sub.add_flag("--exact", o->exact,
                "solve each sample exactly (safeguarded Newton on the exact tracer, to 1e-10 mm at the "
                "stop, started from the polynomial)");
@@ -85,6 +94,11 @@ POLYC_COMMAND("camera", "Camera rays: sensor point and aperture point to the ray
   return [o]() -> int {
     const auto file = cli::load_lens_file(o->lens, o->format, nullptr, o->load);
     if (!file) return cli::kError;
+    if (o->fit.empty() && (o->fit_flops > 0 || o->fit_apertures)) {
+      std::cerr << "polyc camera: error: " << (o->fit_flops > 0 ? "--fit-flops" : "--fit-apertures")
+                << " refits the polynomial: give --fit minimax or --fit lsq too\n";
+      return cli::kUsage;
+    }
     camera::SampleTable table;
     try {
       table = camera::read_sample_csv_file(o->rays);
@@ -121,9 +135,17 @@ POLYC_COMMAND("camera", "Camera rays: sensor point and aperture point to the ray
         camera::CameraFitOptions fo;
         fo.norm = o->fit == "lsq" ? fit::Norm::LeastSquares : fit::Norm::Minimax;
         fo.apertures = o->fit_apertures;
+        fo.flop_budget = o->fit_flops;
+        fo.sparse_degree = o->fit_degree;
+        if (fo.flop_budget > 0) fo.progress = [](const std::string& line) { std::cerr << "polyc: " << line << "\n"; };
         const camera::CameraFitReport report = camera::fit_camera(cam, fo);
-        std::cerr << "camera: " << o->fit << " fit of degree " << co.degree << " on " << report.training
-                  << " exact samples\n";
+        if (fo.flop_budget > 0)
+          std::cerr << "camera: sparse " << o->fit << " fit to degree " << fo.sparse_degree << ", "
+                    << report.sparse.flops << " of " << fo.flop_budget << " FLOPs per ray, on " << report.training
+                    << " exact samples\n";
+        else
+          std::cerr << "camera: " << o->fit << " fit of degree " << co.degree << " on " << report.training
+                    << " exact samples\n";
       }
       if (o->exact) camera::evaluate_exact(cam, table.rows, rays);
       else camera::evaluate_polynomial(cam, table.rows, rays);

@@ -36,7 +36,8 @@ struct CompileArgs {
   double union_slack = 0.25, max_error_domain = 1.0, camera_focus_shift = 0.0, camera_focus_range = 0.0;
   bool header = false, quiet = false, fast_isel = false, camera = false;
   std::string camera_front = "auto", camera_domain = "auto";
-  int camera_aperture_degree = 0;
+  int camera_aperture_degree = 0, camera_fit_degree = 11;
+  std::size_t camera_fit_flops = 0;
   bool camera_fit_apertures = false;
   cli::FitCliOptions fit;
   cli::MeasureCliOptions measure;
@@ -144,6 +145,14 @@ void add_compile_options(CLI::App& sub, CompileArgs& a) {
       ->check(CLI::Range(0, 13));
   sub.add_flag("--camera-fit-apertures", a.camera_fit_apertures,
                "with --fit: refit the camera path's aperture outputs too, as polyc camera --fit-apertures");
+  sub.add_option("--camera-fit-flops", a.camera_fit_flops,
+                 "with --fit: a sparse fit of the camera path to at most this many FLOPs per ray for its whole "
+                 "system, as polyc camera --fit-flops (the image paths' budget is --fit-flops)")
+      ->check(CLI::Range(std::size_t(1), std::size_t(1000000)));
+  sub.add_option("--camera-fit-degree", a.camera_fit_degree,
+                 "with --camera-fit-flops: the candidates' total degree, as polyc camera --fit-degree")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 15));
   cli::add_fit_options(sub, a.fit);
   a.measure_group = cli::add_measure_options(sub, a.measure);
 }
@@ -195,8 +204,18 @@ std::optional<std::vector<poly::PolySystem>> front_end(CompileArgs& a, driver::I
       camera::CameraFitOptions fo;
       fo.norm = a.fit.norm == "lsq" ? fit::Norm::LeastSquares : fit::Norm::Minimax;
       fo.apertures = a.camera_fit_apertures;
-      const camera::CameraFitReport report = camera::fit_camera(cam, fo);
-      std::cerr << "camera: " << a.fit.norm << " fit on " << report.training << " exact samples\n";
+      fo.flop_budget = a.camera_fit_flops;
+      fo.sparse_degree = a.camera_fit_degree;
+      if (fo.flop_budget > 0 && !a.quiet)
+        fo.progress = [](const std::string& line) { std::cerr << "polyc: " << line << "\n"; };
+      camera::CameraFitReport report;
+      try {
+        report = camera::fit_camera(cam, fo);
+      } catch (const std::exception& e) {
+        throw std::runtime_error(a.lens + ": error: " + e.what());
+      }
+      std::cerr << "camera: " << (fo.flop_budget > 0 ? "sparse " : "") << a.fit.norm << " fit on " << report.training
+                << " exact samples\n";
     }
     camera::measure_accuracy(cam, file->lens, 512);
     std::cerr << "camera: degree " << co.degree << (co.vary_focus() ? ", focus an input" : "") << ", "
@@ -282,6 +301,11 @@ int run_compile(CompileArgs& a) {
   const auto start = std::chrono::steady_clock::now();
   if (a.lens.empty() == a.from_poly.empty()) {
     std::cerr << "polyc compile: error: give a lens file or --from-poly FILE (one of them)\n";
+    return cli::kUsage;
+  }
+  if (a.camera_fit_flops > 0 && (!a.camera || (a.fit.norm != "lsq" && a.fit.norm != "minimax"))) {
+    std::cerr << "polyc compile: error: --camera-fit-flops is a sparse fit of the camera path: give --camera and "
+                 "--fit lsq or --fit minimax too\n";
     return cli::kUsage;
   }
   if (!a.from_poly.empty() && a.measure_group->count_all() > 0) {
