@@ -58,6 +58,10 @@ int main(int argc, char** argv) {
                   report.training);
       for (std::size_t k = 0; k < cam.system.outputs.size(); ++k)
         std::printf(" %s %zu", cam.system.outputs[k].name.c_str(), cam.system.outputs[k].terms.size());
+      std::printf("\n  relative rms on the training samples (least squares):");
+      for (std::size_t k = 0; k < report.sparse.relative_rms.size(); ++k)
+        if (k <= kOutWeight || int(k) == g.z_output)
+          std::printf(" %s %.2e", cam.system.outputs[k].name.c_str(), report.sparse.relative_rms[k]);
       std::printf("\n");
     }
   }

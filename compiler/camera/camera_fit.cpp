@@ -114,9 +114,9 @@ fit::FitResult fit_sparse(CameraPolynomial& camera, const fit::SampleSet& traini
   so.flop_budget = options.flop_budget;
   so.degree = options.sparse_degree;
   const double wd = options.direction_weight > 0 ? options.direction_weight : direction_weight(sys, camera.geometry);
-  for (const auto& o : sys.outputs)
-    so.weights.push_back(
-        o.name == sys.outputs[kOutDx].name || o.name == sys.outputs[kOutDy].name ? wd : fit::default_weight(o.name));
+  // Positions and z as their mm; T and weight: an error of 10⁻³ (0.1 % of a sample's radiance)
+  // weighs as 1 µm on the sensor.
+  for (std::size_t k = 0; k < sys.outputs.size(); ++k) so.weights.push_back(k == kOutDx || k == kOutDy ? wd : 1.0);
   const poly::Accuracy kept = sys.accuracy;
   poly::PolySystem selected = fit::select_sparse(sys, training, fo, so, &report);
   fit::FitResult r;

@@ -66,10 +66,11 @@ TEST_CASE("camera: a sparse fit is deterministic, within its budget and its erro
     above5 += t.exponents[0] + t.exponents[1] + t.exponents[2] + t.exponents[3] > 5;
   CHECK(above5 > 0);
   measure_accuracy(a, lens, 400);
-  INFO("dense degree 5: " << dense5 << " FLOPs; sparse landing max " << 1e3 * a.system.accuracy.max_error
-                          << " um, rms " << 1e3 * a.system.accuracy.rms_error << " um");
+  INFO("dense degree 5: " << dense5 << " FLOPs; sparse landing max " << 1e3 * a.system.accuracy.max_error << " um, rms "
+                          << 1e3 * a.system.accuracy.rms_error << " um");
   CHECK(a.system.accuracy.rays > 300);
-  CHECK(a.system.accuracy.max_error < 0.004); // measured 2.2 um at 612 FLOPs (dense degree-5 fit: 8.6 um, docs/camera.md)
+  CHECK(a.system.accuracy.max_error <
+        0.004); // measured 1.4 um at 612 FLOPs (dense degree-5 fit: 8.6 um, docs/camera.md)
 }
 
 TEST_CASE("camera: a sparse fit's budget too small or its degree out of range is refused", "[camera][sparse]") {

@@ -256,3 +256,25 @@ def test_camera_aperture_degree_and_refit(tessar):
     assert np.mean((rays["status"] == 0) != (exact["status"] == 0)) < 0.03
     with pytest.raises(ValueError, match="fit_apertures"):
         polyc.camera(tessar, fit_apertures=True)
+
+
+def test_sparse_camera_equals_polyc_camera(tessar, run_cli, tmp_path):
+    # fit_flops: the sparse fit under a FLOP budget (docs/camera.md, "Sparse cameras"), the same
+    # camera as `polyc camera --fit-flops` (deterministic for the default seed); within its budget
+    # and a few um of the exact inverse's sensor point on the tessar.
+    args = dict(degree=5, fit="lsq", aperture_degree=3, fit_flops=613, fit_degree=7, precision="double")
+    cam = polyc.camera(tessar, **args)
+    s = cam.system()
+    assert int(np.asarray(s["exponents"]).sum(axis=1).max()) > 5  # terms beyond the Taylor camera's degree
+    xs, ys, u, v = samples(60, seed=21)
+    ours = cam.sample(xs, ys, u, v)
+    theirs = cli_camera(run_cli, tmp_path, (xs, ys, u, v), "--degree", "5", "--fit", "lsq", "--aperture-degree", "3",
+                        "--fit-flops", "613", "--fit-degree", "7")
+    for k in ("x", "y", "dx", "dy", "weight"):
+        np.testing.assert_allclose(ours[k], theirs[k], rtol=0, atol=1e-9, equal_nan=True)
+    acc = cam.accuracy(rays=300)
+    assert acc["max_error"] < 0.004  # measured 1.4 um (the C++ test's case)
+    with pytest.raises(ValueError, match="fit_flops"):
+        polyc.camera(tessar, fit_flops=613)
+    with pytest.raises(RuntimeError, match="budget of 10 FLOPs"):
+        polyc.camera(tessar, degree=5, fit="lsq", fit_flops=10)

@@ -218,7 +218,7 @@ std::optional<std::vector<poly::PolySystem>> front_end(CompileArgs& a, driver::I
                 << " exact samples\n";
     }
     camera::measure_accuracy(cam, file->lens, 512);
-    std::cerr << "camera: degree " << co.degree << (co.vary_focus() ? ", focus an input" : "") << ", "
+    std::cerr << "camera: degree " << cam.system.degree << (co.vary_focus() ? ", focus an input" : "") << ", "
               << cam.system.total_terms() << " terms, " << cam.system.accuracy.method << " landing error max "
               << 1e3 * cam.system.accuracy.max_error << " um, rms " << 1e3 * cam.system.accuracy.rms_error
               << " um over " << cam.system.accuracy.rays << " samples\n";
