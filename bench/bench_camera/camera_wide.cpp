@@ -2,9 +2,10 @@
 // reference, image circle, fit) — the domain's exact-ok fraction, the no-ray answer against the
 // exact inverse over the whole frame, the landing error over the domain, FLOPs per ray.
 // Usage: bench_camera_wide LENS DEGREE vertex|surface|auto frame|circle|auto taylor|lsq|minimax
-// [SAMPLES [APERTURE_DEGREE [fit-apertures|- [FLOPS [SPARSE_DEGREE [TRAINING]]]]]]
+// [SAMPLES [APERTURE_DEGREE [fit-apertures|- [FLOPS [SPARSE_DEGREE [TRAINING [POSITION_WEIGHT]]]]]]]
 // FLOPS > 0: the sparse fit (CameraFitOptions::flop_budget) from every symmetric monomial to
-// SPARSE_DEGREE (default 11) on TRAINING exact samples (default: fit_camera's).
+// SPARSE_DEGREE (default 11) on TRAINING exact samples (default: fit_camera's), the positions
+// weighted POSITION_WEIGHT (CameraFitOptions::position_weight, default 1).
 // (docs/camera.md, "Wide-angle and fisheye lenses").
 #include "compiler/camera/camera_fit.h"
 #include "compiler/camera/exact_inverse.h"
@@ -25,9 +26,9 @@ using namespace polyc::camera;
 
 int main(int argc, char** argv) {
   if (argc < 6) {
-    std::fprintf(stderr,
-                 "usage: bench_camera_wide LENS DEGREE vertex|surface|auto frame|circle|auto taylor|lsq|minimax "
-                 "[SAMPLES [APERTURE_DEGREE [fit-apertures|- [FLOPS [SPARSE_DEGREE [TRAINING]]]]]]\n");
+    std::fprintf(
+        stderr, "usage: bench_camera_wide LENS DEGREE vertex|surface|auto frame|circle|auto taylor|lsq|minimax "
+                "[SAMPLES [APERTURE_DEGREE [fit-apertures|- [FLOPS [SPARSE_DEGREE [TRAINING [POSITION_WEIGHT]]]]]]]\n");
     return 2;
   }
   const LensSystem lens = frontend::load_lens(argv[1]).lens;
@@ -49,6 +50,7 @@ int main(int argc, char** argv) {
     fo.flop_budget = argc > 9 ? std::size_t(std::atol(argv[9])) : 0;
     fo.sparse_degree = argc > 10 ? std::atoi(argv[10]) : 11;
     fo.samples = argc > 11 ? std::atoi(argv[11]) : 0;
+    fo.position_weight = argc > 12 ? std::atof(argv[12]) : 1.0;
     if (fo.flop_budget > 0) fo.progress = [](const std::string& line) { std::fprintf(stderr, "%s\n", line.c_str()); };
     const auto t = std::chrono::steady_clock::now();
     const CameraFitReport report = fit_camera(cam, fo);

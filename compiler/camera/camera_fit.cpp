@@ -116,7 +116,10 @@ fit::FitResult fit_sparse(CameraPolynomial& camera, const fit::SampleSet& traini
   const double wd = options.direction_weight > 0 ? options.direction_weight : direction_weight(sys, camera.geometry);
   // Positions and z as their mm; T and weight: an error of 10⁻³ (0.1 % of a sample's radiance)
   // weighs as 1 µm on the sensor.
-  for (std::size_t k = 0; k < sys.outputs.size(); ++k) so.weights.push_back(k == kOutDx || k == kOutDy ? wd : 1.0);
+  for (std::size_t k = 0; k < sys.outputs.size(); ++k)
+    so.weights.push_back(k == kOutDx || k == kOutDy      ? wd
+                         : k == kOutT || k == kOutWeight ? 1.0
+                                                         : options.position_weight);
   const poly::Accuracy kept = sys.accuracy;
   poly::PolySystem selected = fit::select_sparse(sys, training, fo, so, &report);
   fit::FitResult r;

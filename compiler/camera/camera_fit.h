@@ -28,6 +28,8 @@ struct CameraFitOptions {
   // ∂x_sensor/∂direction on the axis (about the focal length for dx, twice it for sx), so that a
   // direction error weighs what it moves the landing point on the sensor.
   double direction_weight = 0.0;
+  // The positions' (x, y, z) weight, per mm²; T and weight count 10⁻³ as 1 µm.
+  double position_weight = 1.0;
   // Optional: one line per stage (sampling, the selection, the refit).
   std::function<void(const std::string&)> progress;
 };
