@@ -5,7 +5,7 @@
 // [SAMPLES [APERTURE_DEGREE [fit-apertures|- [FLOPS [SPARSE_DEGREE [TRAINING [POSITION_WEIGHT]]]]]]]
 // FLOPS > 0: the sparse fit (CameraFitOptions::flop_budget) from every symmetric monomial to
 // SPARSE_DEGREE (default 11) on TRAINING exact samples (default: fit_camera's), the positions
-// weighted POSITION_WEIGHT (CameraFitOptions::position_weight, default 1).
+// weighted POSITION_WEIGHT (default: CameraFitOptions::position_weight's).
 // (docs/camera.md, "Wide-angle and fisheye lenses").
 #include "compiler/camera/camera_fit.h"
 #include "compiler/camera/exact_inverse.h"
@@ -50,7 +50,7 @@ int main(int argc, char** argv) {
     fo.flop_budget = argc > 9 ? std::size_t(std::atol(argv[9])) : 0;
     fo.sparse_degree = argc > 10 ? std::atoi(argv[10]) : 11;
     fo.samples = argc > 11 ? std::atoi(argv[11]) : 0;
-    fo.position_weight = argc > 12 ? std::atof(argv[12]) : 1.0;
+    if (argc > 12) fo.position_weight = std::atof(argv[12]);
     if (fo.flop_budget > 0) fo.progress = [](const std::string& line) { std::fprintf(stderr, "%s\n", line.c_str()); };
     const auto t = std::chrono::steady_clock::now();
     const CameraFitReport report = fit_camera(cam, fo);

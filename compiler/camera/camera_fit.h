@@ -28,8 +28,10 @@ struct CameraFitOptions {
   // ∂x_sensor/∂direction on the axis (about the focal length for dx, twice it for sx), so that a
   // direction error weighs what it moves the landing point on the sensor.
   double direction_weight = 0.0;
-  // The positions' (x, y, z) weight, per mm²; T and weight count 10⁻³ as 1 µm.
-  double position_weight = 1.0;
+  // The positions' (x, y, z) weight, per mm² (T and weight count 10⁻³ as 1 µm). Focused at
+  // infinity, a position error at the front hardly moves the landing point: 0.01 hands the FLOPs
+  // to the direction (fisheye-ii: 4.94 → 4.89 µm at degree 13, 2.40 µm at degree 15; docs/camera.md).
+  double position_weight = 0.01;
   // Optional: one line per stage (sampling, the selection, the refit).
   std::function<void(const std::string&)> progress;
 };

@@ -70,7 +70,7 @@ TEST_CASE("camera: a sparse fit is deterministic, within its budget and its erro
                           << 1e3 * a.system.accuracy.rms_error << " um");
   CHECK(a.system.accuracy.rays > 300);
   CHECK(a.system.accuracy.max_error <
-        0.004); // measured 1.4 um at 612 FLOPs (dense degree-5 fit: 8.6 um, docs/camera.md)
+        0.004); // measured 0.96 um at 612 FLOPs (dense degree-5 fit: 8.6 um, docs/camera.md)
 }
 
 TEST_CASE("camera: a sparse fit's budget too small or its degree out of range is refused", "[camera][sparse]") {

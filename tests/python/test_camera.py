@@ -273,7 +273,7 @@ def test_sparse_camera_equals_polyc_camera(tessar, run_cli, tmp_path):
     for k in ("x", "y", "dx", "dy", "weight"):
         np.testing.assert_allclose(ours[k], theirs[k], rtol=0, atol=1e-9, equal_nan=True)
     acc = cam.accuracy(rays=300)
-    assert acc["max_error"] < 0.004  # measured 1.4 um (the C++ test's case)
+    assert acc["max_error"] < 0.004  # measured 0.96 um (the C++ test's case)
     with pytest.raises(ValueError, match="fit_flops"):
         polyc.camera(tessar, fit_flops=613)
     with pytest.raises(RuntimeError, match="budget of 10 FLOPs"):
