@@ -114,8 +114,8 @@ fit::FitResult fit_sparse(CameraPolynomial& camera, const fit::SampleSet& traini
   so.flop_budget = options.flop_budget;
   so.degree = options.sparse_degree;
   const double wd = options.direction_weight > 0 ? options.direction_weight : direction_weight(sys, camera.geometry);
-  // Positions and z as their mm; T and weight: an error of 10⁻³ (0.1 % of a sample's radiance)
-  // weighs as 1 µm on the sensor.
+  // Positions and z: options.position_weight per mm²; T and weight: an error of 10⁻³ (0.1 % of a
+  // sample's radiance) weighs as 1 µm on the sensor. (The outputs not fitted are not weighed.)
   for (std::size_t k = 0; k < sys.outputs.size(); ++k)
     so.weights.push_back(k == kOutDx || k == kOutDy      ? wd
                          : k == kOutT || k == kOutWeight ? 1.0
