@@ -154,13 +154,14 @@ CameraFitReport fit_camera(CameraPolynomial& camera, const CameraFitOptions& opt
   if (options.flop_budget > 0 && (options.sparse_degree < 1 || options.sparse_degree > poly::kMaxDegree))
     throw std::invalid_argument("camera fit: sparse degree " + std::to_string(options.sparse_degree) +
                                 " is outside 1.." + std::to_string(poly::kMaxDegree));
-  // Sparse: every symmetric candidate of the largest output's basis, about 8 rays each (the
-  // pursuit keeps at most one term per 3 rays).
+  // Sparse: 8 rays per candidate of the largest fitted output's basis (the pursuit keeps at most
+  // one term per 3 rays).
   if (options.flop_budget > 0)
-    largest = std::max(largest, fit::full_basis(int(sys.inputs.size()), options.sparse_degree,
-                                                fit::mirror_parity(POLYC_OUTPUT_T, sys.inputs))
-                                        .size() *
-                                    2);
+    for (std::size_t k = 0; k < sys.outputs.size(); ++k)
+      if (k <= kOutWeight || int(k) == g.z_output)
+        largest = std::max(largest, 2 * fit::full_basis(int(sys.inputs.size()), options.sparse_degree,
+                                                        fit::mirror_parity(sys.outputs[k].name, sys.inputs))
+                                            .size());
   const int wanted = options.samples > 0 ? options.samples : int(4 * largest + 200);
   std::vector<std::string> outputs;
   for (std::size_t k = 0; k <= kOutWeight; ++k) outputs.push_back(sys.outputs[k].name);

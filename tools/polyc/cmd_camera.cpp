@@ -20,7 +20,7 @@ using namespace polyc;
 
 struct CameraCommandOptions {
   std::string lens, format, rays, output = "-", zoom, fit, front = "auto", domain = "auto";
-  int degree = 7, aperture_degree = 0, fit_degree = 11;
+  int degree = 7, aperture_degree = 0, fit_degree = 11, fit_samples = 0;
   std::size_t fit_flops = 0;
   double lambda_nm = 587.56, focus_shift_mm = 0.0;
   bool exact = false, fit_apertures = false;
@@ -81,6 +81,11 @@ POLYC_COMMAND("camera", "Camera rays: sensor point and aperture point to the ray
   sub.add_option("--fit-degree", o->fit_degree, "with --fit-flops: the candidates' total degree")
       ->capture_default_str()
       ->check(CLI::Range(1, 15));
+  sub.add_option("--fit-samples", o->fit_samples,
+                 "with --fit: exact training samples (0: 4 per coefficient + 200; with --fit-flops 8 per candidate "
+                 "of the largest output + 200)")
+      ->capture_default_str()
+      ->check(CLI::Range(0, 10000000));
   sub.add_flag("--exact", o->exact,
                "solve each sample exactly (safeguarded Newton on the exact tracer, to 1e-10 mm at the "
                "stop, started from the polynomial)");
@@ -94,8 +99,11 @@ POLYC_COMMAND("camera", "Camera rays: sensor point and aperture point to the ray
   return [o]() -> int {
     const auto file = cli::load_lens_file(o->lens, o->format, nullptr, o->load);
     if (!file) return cli::kError;
-    if (o->fit.empty() && (o->fit_flops > 0 || o->fit_apertures)) {
-      std::cerr << "polyc camera: error: " << (o->fit_flops > 0 ? "--fit-flops" : "--fit-apertures")
+    if (o->fit.empty() && (o->fit_flops > 0 || o->fit_apertures || o->fit_samples > 0)) {
+      std::cerr << "polyc camera: error: "
+                << (o->fit_flops > 0   ? "--fit-flops"
+                    : o->fit_apertures ? "--fit-apertures"
+                                       : "--fit-samples")
                 << " refits the polynomial: give --fit minimax or --fit lsq too\n";
       return cli::kUsage;
     }
@@ -137,6 +145,7 @@ POLYC_COMMAND("camera", "Camera rays: sensor point and aperture point to the ray
         fo.apertures = o->fit_apertures;
         fo.flop_budget = o->fit_flops;
         fo.sparse_degree = o->fit_degree;
+        fo.samples = o->fit_samples;
         if (fo.flop_budget > 0) fo.progress = [](const std::string& line) { std::cerr << "polyc: " << line << "\n"; };
         const camera::CameraFitReport report = camera::fit_camera(cam, fo);
         if (fo.flop_budget > 0)
