@@ -9,6 +9,7 @@ packages=(
   clang-14 libclang-rt-14-dev clang-format
   ccache pkg-config python3-venv python3-dev python3-pip
   libllvm19
+  python3-matplotlib
 )
 missing=()
 for p in "${packages[@]}"; do

@@ -1,14 +1,16 @@
 #!/usr/bin/env python3
 """The error-vs-FLOPs table (docs/fitting.md) and Pareto plot (docs/tradeoff.md) from run_pareto.sh.
 
-    python3 bench/bench_fit/pareto.py OUT_DIR [docs/images/pareto-fit.png] > table.md
+    python3 bench/bench_fit/pareto.py OUT_DIR [docs/images/pareto-fit.png] [--earlier CSV] > table.md
 
 One row per lens, one column per method, each cell "max / RMS (FLOPs)": the image path's sensor
 position |(dx, dy)| in um over its plausible domain and the whole system's FLOPs per ray. The plot
 (needs matplotlib, Debian's python3-matplotlib) is max error (log) against FLOPs per ray, one
 colour per lens, one marker per method, with the 4.7 um line (half a pixel of a 4K frame on a
-36 mm sensor).
+36 mm sensor). --earlier CSV (bench/bench_fit/pareto-earlier.csv) fills the cells OUT_DIR lacks
+with figures measured before, with the same commands; the table marks them with a dagger.
 """
+import csv
 import glob
 import os
 import re
@@ -17,7 +19,7 @@ import sys
 GOAL_UM = 4.7
 # (cell, column title, plot marker); "taylor7" is read from dense7's tay_* columns.
 METHODS = [
-    ("taylor7", "Taylor 7", "x"),
+    ("taylor7", "Taylor 7", "X"),
     ("dense5", "dense 5", "v"),
     ("dense7", "dense 7", "o"),
     ("sparse600", "sparse 600", "<"),
@@ -31,7 +33,8 @@ LENSES = [
     ("brendel-tessar", "tessar"), ("double-gauss", "double Gauss"), ("double-gauss-1930", "double Gauss 1930"),
     ("double-gauss-angenieux", "Angenieux f/1.1"), ("petzval", "Petzval"), ("petzval-kodak", "Kodak Petzval"),
     ("kreitzer-tele", "Kreitzer tele 400"), ("lensbaby", "lensbaby"), ("edmund-nt32-921", "Edmund NT32-921"),
-    ("edmund-nt49-291", "Edmund NT49-291"), ("wideangle", "wideangle"), ("wideangle-ii", "wideangle-ii"),
+    ("edmund-nt49-291", "Edmund NT49-291"), ("biconvex-100", "biconvex singlet"), ("wideangle", "wideangle"),
+    ("wideangle-ii", "wideangle-ii"),
     ("wideangle-1971", "wideangle-1971"), ("fisheye", "fisheye (220°)"), ("fisheye-ii", "fisheye-ii"),
     ("fisheye-iii", "fisheye-iii (270°)"), ("fisheye-aspherical", "fisheye-aspherical"),
 ]
@@ -74,10 +77,21 @@ def chosen_map(log):
     return m.group(1) if m else None
 
 
-def load(out):
+def read_earlier(path):
+    """{lens: {cell: figures}} from a CSV of earlier measurements (lines starting with # skipped)."""
+    res = {}
+    for row in csv.DictReader(line for line in open(path) if not line.startswith("#")):
+        r = {"max": float(row["max_um"]), "rms": float(row["rms_um"]), "flops": int(row["flops"]), "earlier": True}
+        if row.get("map"):
+            r["map"] = row["map"]
+        res.setdefault(row["lens"], {})[row["cell"]] = r
+    return res
+
+
+def load(out, earlier):
     res = {}
     for lens, _ in LENSES:
-        cells = {}
+        cells = dict(earlier.get(lens, {}))
         for f in glob.glob(os.path.join(out, lens + "--*.txt")):
             cell = os.path.basename(f)[len(lens) + 2:-4]
             r = read_rings(f) if cell == "rings7" else read_polyc_fit(f)
@@ -106,6 +120,8 @@ def cell_text(r, method):
         return "–"
     best = r["max"] <= GOAL_UM and method != "taylor7"
     mx = f"**{fmt(r['max'])}**" if best else fmt(r["max"])
+    if r.get("earlier"):
+        mx += " †"
     extra = f", {r['map']}" if r.get("map") else ""
     return f"{mx} / {fmt(r['rms'])} ({r['flops']}{extra})"
 
@@ -128,16 +144,27 @@ def plot(res, png):
     colours = plt.get_cmap("tab20").colors
     for k, (lens, label) in enumerate(LENSES):
         cells = res.get(lens, {})
-        for m, title, marker in METHODS:
+        colour = colours[k % len(colours)]
+        for j, (m, title, marker) in enumerate(METHODS):
             r = cells.get(m)
             if r:
-                ax.scatter(r["flops"], r["max"], color=colours[k % len(colours)], marker=marker, s=36,
-                           edgecolors="black" if lens in GOAL_LENSES else "none", linewidths=0.6)
+                # Many cells share a FLOP count (1211): spread the methods sideways (±5 %) to see them.
+                ax.scatter(r["flops"] * (1 + 0.012 * (j - 4)), r["max"], color=colour, marker=marker, s=36,
+                           edgecolors="black" if lens in GOAL_LENSES else "none", linewidths=0.6, zorder=3)
+        # The lens's Pareto front: the least error at each cost or less.
+        pts = sorted((r["flops"], r["max"]) for m, r in cells.items())
+        front, best = [], float("inf")
+        for f, e in pts:
+            if e < best:
+                front.append((f, e))
+                best = e
+        if len(front) > 1:
+            ax.step([f for f, _ in front], [e for _, e in front], where="post", color=colour, lw=0.8, alpha=0.7)
     for k, (lens, label) in enumerate(LENSES):
         if res.get(lens):
             ax.scatter([], [], color=colours[k % len(colours)], marker="o", label=label)
     for m, title, marker in METHODS:
-        ax.scatter([], [], color="grey", marker=marker, label=title.replace(" ¹", ""))
+        ax.scatter([], [], color="black", marker=marker, label=title.replace(" ¹", ""))
     ax.set_xscale("log")
     ax.set_yscale("log")
     ax.axhline(GOAL_UM, color="red", lw=0.8, ls="--")
@@ -146,7 +173,7 @@ def plot(res, png):
     ax.text(2422 * 1.02, ax.get_ylim()[1] * 0.5, "2422 FLOPs", fontsize=7, color="grey", rotation=90, va="top")
     ax.set_xlabel("FLOPs per ray, whole image-path system (cost_of)")
     ax.set_ylabel("max sensor-position error over the plausible domain (µm)")
-    ax.set_title("polyc fit, image path: error vs FLOPs per ray (black rim: the issue's goal lenses)")
+    ax.set_title("polyc fit, image path: error vs FLOPs per ray\n(black rim: the issue's goal lenses; lines: each lens's Pareto front)")
     ax.legend(fontsize=7, ncol=2, loc="center left", bbox_to_anchor=(1.01, 0.5))
     ax.grid(True, which="both", alpha=0.3)
     fig.tight_layout()
@@ -154,12 +181,18 @@ def plot(res, png):
 
 
 def main():
-    if len(sys.argv) not in (2, 3):
+    args = sys.argv[1:]
+    earlier = {}
+    if "--earlier" in args:
+        k = args.index("--earlier")
+        earlier = read_earlier(args[k + 1])
+        del args[k:k + 2]
+    if len(args) not in (1, 2):
         sys.exit(__doc__)
-    res = load(sys.argv[1])
+    res = load(args[0], earlier)
     print(table(res))
-    if len(sys.argv) == 3:
-        plot(res, sys.argv[2])
+    if len(args) == 2:
+        plot(res, args[1])
 
 
 if __name__ == "__main__":

@@ -20,11 +20,12 @@ out=${2:?usage: run_pareto.sh BUILD_DIR OUT_DIR}
 root=$(cd "$(dirname "$0")/../.." && pwd)
 polyc="$build/tools/polyc/polyc"
 bench="$build/bench/bench_fit/bench_fit"
-# Every bundled prime, rotationally symmetric photographic lens and the four fisheyes (not: the
-# zooms, the anamorphics, the eye, the test singlets; docs/fitting.md says why).
+# Every bundled prime, rotationally symmetric photographic lens, the two doublets, the thick
+# singlet and the four fisheyes (not: the zooms, the anamorphics, the eye, the two test systems;
+# docs/fitting.md says why).
 lenses=${LENSES:-"brendel-tessar double-gauss double-gauss-1930 double-gauss-angenieux wideangle wideangle-ii
   wideangle-1971 petzval petzval-kodak kreitzer-tele lensbaby edmund-nt32-921 edmund-nt49-291
-  fisheye fisheye-ii fisheye-iii fisheye-aspherical"}
+  biconvex-100 fisheye fisheye-ii fisheye-iii fisheye-aspherical"}
 cells=${CELLS:-"dense7 dense5 sparse1211 stop7 stopsparse1211 rings7 sparse600 sparse2422"}
 rays=${RAYS:-20000}
 mkdir -p "$out"
