@@ -88,6 +88,13 @@ def read_earlier(path):
     return res
 
 
+def field_map(stem):
+    """The field map of a cell: the one its command names, or the one `auto` chose."""
+    cmd = open(stem + ".cmd").read().split() if os.path.exists(stem + ".cmd") else []
+    given = cmd[cmd.index("--field-map") + 1] if "--field-map" in cmd else None
+    return chosen_map(stem + ".log") if given in (None, "auto") else given
+
+
 def load(out, earlier):
     res = {}
     for lens, _ in LENSES:
@@ -100,7 +107,7 @@ def load(out, earlier):
             if cell == "dense7":
                 cells["taylor7"] = {"max": r["tay_max"], "rms": r["tay_rms"], "flops": r["tay_flops"]}
             if cell.startswith("stop"):
-                r["map"] = chosen_map(f[:-4] + ".log") or chosen_map(os.path.join(out, lens + "--stop7.log"))
+                r["map"] = field_map(f[:-4])
             cells[cell] = r
         # The rings fit only x and y: add what the dense degree-7 system's other outputs (stop
         # passes, T) cost over its x and y, measured in the same bench_fit call.
@@ -140,7 +147,7 @@ def plot(res, png):
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
-    fig, ax = plt.subplots(figsize=(10, 6.5), dpi=110)
+    fig, ax = plt.subplots(figsize=(11, 7), dpi=110)
     colours = plt.get_cmap("tab20").colors
     for k, (lens, label) in enumerate(LENSES):
         cells = res.get(lens, {})
@@ -159,7 +166,7 @@ def plot(res, png):
                 front.append((f, e))
                 best = e
         if len(front) > 1:
-            ax.step([f for f, _ in front], [e for _, e in front], where="post", color=colour, lw=0.8, alpha=0.7)
+            ax.step([f for f, _ in front], [e for _, e in front], where="post", color=colour, lw=0.7, alpha=0.5)
     for k, (lens, label) in enumerate(LENSES):
         if res.get(lens):
             ax.scatter([], [], color=colours[k % len(colours)], marker="o", label=label)

@@ -13,7 +13,8 @@
 #   stop7     --fit-plane stop --field-map auto, dense degree 7 (the map chosen is in its .log)
 #   stopsparse1211   --fit-plane stop, the map stop7 chose, --fit-flops 1211 --fit-degree 11
 #   rings7    bench_fit: 3 field rings, minimax degree 7, x and y only (its FLOPs: one piece + the ring test)
-# A cell whose .txt already holds a result is kept (the script resumes); LENSES, RAYS override.
+# A cell whose .txt already holds a result is kept (the script resumes); LENSES, RAYS override,
+# MAP sets the stop-plane sparse fits' field map (default: the one stop7 chose).
 set -eu
 build=${1:?usage: run_pareto.sh BUILD_DIR OUT_DIR}
 out=${2:?usage: run_pareto.sh BUILD_DIR OUT_DIR}
@@ -72,7 +73,7 @@ for cell in $cells; do
         ;;
       stop7) run "$c" fit "$lens" --degree 7 --fit-plane stop --field-map auto --print-after=setup ;;
       stopsparse1211)
-        map=$(chosen_map "$lens--stop7")
+        map=${MAP:-$(chosen_map "$lens--stop7")}
         [ -z "$map" ] || run "$c" fit "$lens" --degree 7 --fit-plane stop --field-map "$map" --fit-flops 1211 \
           --fit-degree 11
         ;;
