@@ -1,0 +1,1 @@
+build/release/bench/bench_fit/bench_fit --lens /work/wt-fittable/lenses/biconvex-100.lens --degrees 7 --norms minimax --pieces 3 --split field --train 20000 --test 20000 --pool 200000 --rounds 8 --threads 2

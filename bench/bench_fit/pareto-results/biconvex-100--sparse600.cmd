@@ -1,0 +1,1 @@
+fit biconvex-100 --degree 7 --fit-flops 600 --fit-degree 11

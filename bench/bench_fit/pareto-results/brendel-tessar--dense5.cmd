@@ -1,0 +1,1 @@
+fit brendel-tessar --degree 5

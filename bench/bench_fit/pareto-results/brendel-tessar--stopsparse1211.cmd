@@ -1,0 +1,1 @@
+fit brendel-tessar --degree 7 --fit-plane stop --field-map equidistant --fit-flops 1211 --fit-degree 11

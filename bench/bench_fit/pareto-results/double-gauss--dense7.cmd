@@ -1,0 +1,1 @@
+fit double-gauss --degree 7

@@ -1,0 +1,1 @@
+fit double-gauss-1930 --degree 5

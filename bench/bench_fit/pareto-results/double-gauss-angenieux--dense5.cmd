@@ -1,0 +1,1 @@
+fit double-gauss-angenieux --degree 5

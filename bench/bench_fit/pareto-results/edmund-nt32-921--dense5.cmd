@@ -1,0 +1,1 @@
+fit edmund-nt32-921 --degree 5

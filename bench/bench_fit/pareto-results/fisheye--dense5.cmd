@@ -1,0 +1,1 @@
+fit fisheye --degree 5

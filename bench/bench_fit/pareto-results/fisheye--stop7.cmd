@@ -1,0 +1,1 @@
+fit fisheye --degree 7 --fit-plane stop --field-map auto --print-after=setup

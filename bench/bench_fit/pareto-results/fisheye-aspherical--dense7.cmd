@@ -1,0 +1,1 @@
+fit fisheye-aspherical --degree 7

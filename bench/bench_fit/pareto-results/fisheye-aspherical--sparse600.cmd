@@ -1,0 +1,1 @@
+fit fisheye-aspherical --degree 7 --fit-flops 600 --fit-degree 11

@@ -1,0 +1,1 @@
+fit fisheye-ii --degree 7

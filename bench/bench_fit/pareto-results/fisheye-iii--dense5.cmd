@@ -1,0 +1,1 @@
+fit fisheye-iii --degree 5

@@ -1,0 +1,1 @@
+fit fisheye-iii --degree 7 --fit-plane stop --field-map auto --print-after=setup

@@ -1,0 +1,1 @@
+fit fisheye-iii --degree 7 --fit-plane stop --field-map stereographic --fit-flops 1211 --fit-degree 11

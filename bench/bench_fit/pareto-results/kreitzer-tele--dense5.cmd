@@ -1,0 +1,1 @@
+fit kreitzer-tele --degree 5

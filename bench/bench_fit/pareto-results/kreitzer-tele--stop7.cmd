@@ -1,0 +1,1 @@
+fit kreitzer-tele --degree 7 --fit-plane stop --field-map auto --print-after=setup

@@ -1,0 +1,1 @@
+fit lensbaby --degree 5

@@ -1,0 +1,1 @@
+fit lensbaby --degree 7 --fit-plane stop --field-map auto --print-after=setup

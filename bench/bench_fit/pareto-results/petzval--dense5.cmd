@@ -1,0 +1,1 @@
+fit petzval --degree 5

@@ -1,0 +1,1 @@
+fit petzval --degree 7 --fit-flops 1211 --fit-degree 11

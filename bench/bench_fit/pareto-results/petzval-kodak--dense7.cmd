@@ -1,0 +1,1 @@
+fit petzval-kodak --degree 7

@@ -1,0 +1,1 @@
+fit petzval-kodak --degree 7 --fit-plane stop --field-map equisolid --fit-flops 1211 --fit-degree 11

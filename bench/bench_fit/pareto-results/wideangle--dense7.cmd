@@ -1,0 +1,1 @@
+fit wideangle --degree 7

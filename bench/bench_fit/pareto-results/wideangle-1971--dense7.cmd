@@ -1,0 +1,1 @@
+fit wideangle-1971 --degree 7

@@ -1,0 +1,1 @@
+fit wideangle-ii --degree 5
