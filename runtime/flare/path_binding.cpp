@@ -10,6 +10,21 @@
 
 namespace polyc::flare {
 
+namespace {
+// A field map's pair stands where dx, dy stand: the direction, converted per ray (field_map − 1).
+const char* const kField[][2] = {{POLYC_INPUT_THETA_X, POLYC_INPUT_THETA_Y},
+                                 {POLYC_INPUT_STEREO_X, POLYC_INPUT_STEREO_Y},
+                                 {POLYC_INPUT_EQUISOLID_X, POLYC_INPUT_EQUISOLID_Y}};
+} // namespace
+
+bool is_validity_output(const std::string& n) {
+  return n.rfind("aperture", 0) == 0 || n.rfind("domain", 0) == 0 || n.rfind("radicand", 0) == 0 ||
+         n.rfind("order", 0) == 0;
+}
+bool is_ratio_validity(const std::string& n) { return n.rfind("aperture", 0) == 0 || n.rfind("domain", 0) == 0; }
+
+const char* PathBinding::field_input() const { return field_map == 0 ? POLYC_INPUT_DX : kField[field_map - 1][0]; }
+
 PathBinding PathBinding::bind(const std::string& path, const std::vector<Input>& inputs,
                               const std::vector<std::string>& outputs, const std::map<std::string, double>& fixed) {
   PathBinding b;
@@ -23,10 +38,6 @@ PathBinding PathBinding::bind(const std::string& path, const std::vector<Input>&
   for (const Input& in : inputs) {
     static const char* const kRay[] = {POLYC_INPUT_X, POLYC_INPUT_Y, POLYC_INPUT_DX, POLYC_INPUT_DY,
                                        POLYC_INPUT_LAMBDA};
-    // A field map's pair stands where dx, dy stand: the direction, converted per ray.
-    static const char* const kField[][2] = {{POLYC_INPUT_THETA_X, POLYC_INPUT_THETA_Y},
-                                            {POLYC_INPUT_STEREO_X, POLYC_INPUT_STEREO_Y},
-                                            {POLYC_INPUT_EQUISOLID_X, POLYC_INPUT_EQUISOLID_Y}};
     int k = -1;
     const auto it = std::find(std::begin(kRay), std::end(kRay), in.name);
     if (it != std::end(kRay)) k = static_cast<int>(it - std::begin(kRay));
@@ -34,7 +45,7 @@ PathBinding PathBinding::bind(const std::string& path, const std::vector<Input>&
       for (int axis = 0; axis < 2; ++axis)
         if (in.name == pair[axis]) {
           k = 2 + axis;
-          if (axis == 0) b.field_input = pair[0], b.field_map = int(&pair - kField) + 1;
+          if (axis == 0) b.field_map = int(&pair - kField) + 1;
           else field_y = pair[1];
         }
     if (in.name == POLYC_INPUT_STOP_X || in.name == POLYC_INPUT_STOP_Y)
@@ -62,11 +73,9 @@ PathBinding PathBinding::bind(const std::string& path, const std::vector<Input>&
   if (seen != 15)
     throw std::invalid_argument("path " + path +
                                 ": needs inputs x, y and the direction (dx, dy, or one field map's pair)");
-  char expected_y[32] = "dy";
-  if (b.field_coordinates())
-    std::snprintf(expected_y, sizeof expected_y, "%.*s_y", int(b.field_input.size() - 2), b.field_input.c_str());
+  const std::string expected_y = b.field_coordinates() ? kField[b.field_map - 1][1] : POLYC_INPUT_DY;
   if (field_y != expected_y)
-    throw std::invalid_argument("path " + path + ": direction inputs '" + b.field_input + "' and '" + field_y +
+    throw std::invalid_argument("path " + path + ": direction inputs '" + b.field_input() + "' and '" + field_y +
                                 "' are of two different coordinates (expected '" + expected_y + "')");
   b.disc.radius = std::max(std::abs(sx), std::abs(sy));
   b.outputs = outputs.size();
@@ -80,12 +89,11 @@ PathBinding PathBinding::bind(const std::string& path, const std::vector<Input>&
     else if (n == POLYC_OUTPUT_T || n == POLYC_OUTPUT_T_REFRACT) b.out_t = i;
     else if (n == POLYC_OUTPUT_COS_REFLECT1) b.out_cos[0] = i;
     else if (n == POLYC_OUTPUT_COS_REFLECT2) b.out_cos[1] = i;
-    else if (n.rfind("aperture", 0) == 0 || n.rfind("domain", 0) == 0 || n.rfind("radicand", 0) == 0 ||
-             n.rfind("order", 0) == 0) {
+    else if (is_validity_output(n)) {
       if (b.info.margins == kMaxMargins)
         throw std::invalid_argument("path " + path + ": more than " + std::to_string(kMaxMargins) +
                                     " validity outputs (aperture/domain/radicand/order); clip fewer surfaces");
-      b.margin_aperture[b.info.margins] = n[0] == 'a' || n[0] == 'd'; // ratios: lost above 1
+      b.margin_aperture[b.info.margins] = is_ratio_validity(n);
       b.out_margin[b.info.margins++] = i;
     } else if (polyc_parse_stop_output(n.c_str(), &pass, &axis) && pass <= kMaxStopPasses) {
       (axis == 'x' ? b.out_stop_x : b.out_stop_y)[pass - 1] = i;
@@ -171,9 +179,8 @@ void PathBinding::finish(const PathOutputs& out, std::size_t n) const {
 
 std::string to_text(const PathBinding& b) {
   // A field map's inputs are both made from (dx, dy): say so, with the map.
-  const std::string map = b.field_input == POLYC_INPUT_THETA_X    ? "equidistant"
-                          : b.field_input == POLYC_INPUT_STEREO_X ? "stereographic"
-                                                                  : "equisolid";
+  static const char* const kMapName[] = {"cosines", "equidistant", "stereographic", "equisolid"};
+  const std::string map = kMapName[b.field_map];
   const std::string source_x = b.field_coordinates() ? map + " field x of the ray's (dx, dy)" : "ray dx";
   const std::string source_y = b.field_coordinates() ? map + " field y of the ray's (dx, dy)" : "ray dy";
   const char* const kSource[] = {"ray x", "ray y", source_x.c_str(), source_y.c_str(), "ray wavelength"};

@@ -24,8 +24,7 @@ struct PathBinding {
   // a field map (polyc --field-map), the name of its x input ("theta_x", "stereo_x",
   // "equisolid_x"): sources 2 and 3 are then the batch's direction converted by
   // polyc_field_coordinates (ray_components).
-  std::string field_input = "dx";
-  int field_map = 0;               // the same as a number: 0 cosines, 1 equidistant, 2 stereographic, 3 equisolid
+  int field_map = 0;               // 0 cosines (dx, dy), 1 equidistant, 2 stereographic, 3 equisolid
   std::vector<double> input_fixed; // the value where input_source is -1
   std::size_t outputs = 0;
   int out_x = -1, out_y = -1, out_t = -1, out_cos[2] = {-1, -1};
@@ -46,7 +45,9 @@ struct PathBinding {
   // the batch's own arrays, the direction converted into `scratch` (2 n floats) where the path
   // takes field coordinates. Every evaluator reads its inputs through this.
   std::array<const float*, 5> ray_components(const RayBatch& rays, std::vector<float>& scratch) const;
-  bool field_coordinates() const { return field_input != "dx"; }
+  bool field_coordinates() const { return field_map != 0; }
+  // The direction's x input as the path names it ("dx", "theta_x", "stereo_x", "equisolid_x").
+  const char* field_input() const;
 
   // One pointer per output: the renderer's arrays for what it reads, `scratch` (n floats per
   // output) for the rest.
@@ -55,6 +56,12 @@ struct PathBinding {
   // margins; valid = every output read is finite.
   void finish(const PathOutputs& out, std::size_t n) const;
 };
+
+// Validity outputs (compiler/paths walk.h: aperture<K>_<n>, domain<K>_<n>, order<K>_<n>,
+// radicand<K>_<n>), and which of them are ratios, lost above 1 (aperture, domain: margin 1 − v)
+// rather than values lost below 0 (order, radicand: margin v).
+bool is_validity_output(const std::string& name);
+bool is_ratio_validity(const std::string& name);
 
 // The binding as text: the path, each input's source (a ray component or a fixed value) and
 // normalization, which output feeds the sensor position, the stop passes and T.

@@ -2,7 +2,9 @@
 #include "tools/polyflare/clip_surfaces.h"
 
 #include "compiler/optics/field_map.h"
+#include "compiler/passes/prune.h"
 #include "polyc/polyc.h"
+#include "runtime/flare/path_binding.h"
 #include "runtime/flare/worker_pool.h"
 
 #include <algorithm>
@@ -29,17 +31,16 @@ int validity_outputs(const paths::LightPath& path, int surface, bool apertures) 
 
 namespace {
 
-// The path's first losses per surface on a grid of the light's rays over its entrance disc.
-PathClip trace_losses(const paths::LightPath& p, const paths::ExpansionSetup& s, std::size_t surfaces, int stop,
-                      const Light& light, const ClipSurfaceOptions& o) {
-  PathClip c;
-  c.name = p.path.name;
-  c.lost.assign(surfaces, 0);
+// Calls visit(in) for each ray of a grid × grid raster over the entrance disc of the setup's
+// normalized domain: `in` holds the path's inputs, the position, the light's direction in the
+// setup's direction coordinates, every other input (λ, zoom) at its centre.
+template <class Visit>
+void for_each_entrance_ray(const paths::ExpansionSetup& s, const Light& light, int grid, Visit&& visit) {
   const paths::VariableLayout& L = s.layout;
   const poly::Variable &vx = s.inputs[std::size_t(L.x)], &vy = s.inputs[std::size_t(L.y)];
   std::vector<double> in(s.inputs.size());
-  for (std::size_t v = 0; v < in.size(); ++v) in[v] = s.inputs[v].offset; // λ, zoom at their centres
-  const int g = std::max(2, o.grid);
+  for (std::size_t v = 0; v < in.size(); ++v) in[v] = s.inputs[v].offset;
+  const int g = std::max(2, grid);
   for (int j = 0; j < g; ++j)
     for (int i = 0; i < g; ++i) {
       const double u = 2.0 * (i + 0.5) / g - 1, w = 2.0 * (j + 0.5) / g - 1;
@@ -47,12 +48,23 @@ PathClip trace_losses(const paths::LightPath& p, const paths::ExpansionSetup& s,
       in[std::size_t(L.x)] = vx.offset + vx.scale * u, in[std::size_t(L.y)] = vy.offset + vy.scale * w;
       const Light::EntranceRay r = light.ray_at(in[std::size_t(L.x)], in[std::size_t(L.y)]);
       optics::field_of_direction(s.plane.field_map, r.dx, r.dy, in[std::size_t(L.dx)], in[std::size_t(L.dy)]);
-      ++c.traced;
-      const paths::ExactOutputs e = paths::exact_outputs(p, s, in.data());
-      const optics::TraceStatus& f = e.status.fatal;
-      const int at = !f.ok() ? f.surface : o.apertures && !e.status.vignetted.ok() ? e.status.vignetted.surface : -1;
-      if (at >= 0 && at != stop && std::size_t(at) < surfaces) ++c.lost[std::size_t(at)];
+      visit(in);
     }
+}
+
+// The path's first losses per surface on a grid of the light's rays over its entrance disc.
+PathClip trace_losses(const paths::LightPath& p, const paths::ExpansionSetup& s, std::size_t surfaces, int stop,
+                      const Light& light, const ClipSurfaceOptions& o) {
+  PathClip c;
+  c.name = p.path.name;
+  c.lost.assign(surfaces, 0);
+  for_each_entrance_ray(s, light, o.grid, [&](const std::vector<double>& in) {
+    ++c.traced;
+    const paths::ExactOutputs e = paths::exact_outputs(p, s, in.data());
+    const optics::TraceStatus& f = e.status.fatal;
+    const int at = !f.ok() ? f.surface : o.apertures && !e.status.vignetted.ok() ? e.status.vignetted.surface : -1;
+    if (at >= 0 && at != stop && std::size_t(at) < surfaces) ++c.lost[std::size_t(at)];
+  });
   return c;
 }
 
@@ -137,13 +149,8 @@ std::string ClipSurfaceChoice::describe(int shown) const {
 
 namespace {
 
-bool is_validity(const std::string& n) {
-  return n.rfind("aperture", 0) == 0 || n.rfind("domain", 0) == 0 || n.rfind("radicand", 0) == 0 ||
-         n.rfind("order", 0) == 0;
-}
-
-// The margin of a validity value (runtime/flare/path_binding.cpp): >= 0 where the ray survives.
-double margin_of(const std::string& n, double v) { return n[0] == 'a' || n[0] == 'd' ? 1.0 - v : v; }
+// The margin of a validity value, as the renderer takes it (path_binding.h): >= 0 where the ray survives.
+double margin_of(const std::string& n, double v) { return is_ratio_validity(n) ? 1.0 - v : v; }
 
 // Which validity outputs of `sys` to keep (indices into its outputs).
 std::vector<std::size_t> needed_margins(const poly::PolySystem& sys, const paths::ExpansionSetup& s, const Light& light,
@@ -151,7 +158,7 @@ std::vector<std::size_t> needed_margins(const poly::PolySystem& sys, const paths
   std::vector<std::size_t> margins, stops;
   for (std::size_t k = 0; k < sys.outputs.size(); ++k) {
     const std::string& n = sys.outputs[k].name;
-    if (is_validity(n)) margins.push_back(k);
+    if (is_validity_output(n)) margins.push_back(k);
     else if (n.rfind("stop", 0) == 0 && n.size() > 2 && n.compare(n.size() - 2, 2, "_x") == 0) stops.push_back(k);
   }
   if (margins.empty()) return {};
@@ -163,34 +170,26 @@ std::vector<std::size_t> needed_margins(const poly::PolySystem& sys, const paths
   marg.outputs.clear();
   for (std::size_t k : margins) marg.outputs.push_back(sys.outputs[k]);
   const paths::VariableLayout& L = s.layout;
-  const poly::Variable &vx = s.inputs[std::size_t(L.x)], &vy = s.inputs[std::size_t(L.y)];
-  std::vector<double> in(s.inputs.size()), out(land.outputs.size()), m(margins.size());
-  for (std::size_t v = 0; v < in.size(); ++v) in[v] = s.inputs[v].offset;
+  std::vector<double> out(land.outputs.size()), m(margins.size());
   std::vector<std::vector<double>> value(margins.size()); // per margin: per landing ray
-  const int g = std::max(2, o.grid), nl = L.lambda >= 0 ? std::max(1, o.wavelengths) : 1;
+  const int nl = L.lambda >= 0 ? std::max(1, o.wavelengths) : 1;
   const double r2 = o.iris_radius * o.iris_radius, fw = 1.05 * o.film_half_width, fh = 1.05 * o.film_half_height;
-  for (int j = 0; j < g; ++j)
-    for (int i = 0; i < g; ++i) {
-      const double u = 2.0 * (i + 0.5) / g - 1, w = 2.0 * (j + 0.5) / g - 1;
-      if (u * u + w * w > 1) continue;
-      in[std::size_t(L.x)] = vx.offset + vx.scale * u, in[std::size_t(L.y)] = vy.offset + vy.scale * w;
-      const Light::EntranceRay r = light.ray_at(in[std::size_t(L.x)], in[std::size_t(L.y)]);
-      optics::field_of_direction(s.plane.field_map, r.dx, r.dy, in[std::size_t(L.dx)], in[std::size_t(L.dy)]);
-      for (int l = 0; l < nl; ++l) {
-        if (L.lambda >= 0) {
-          const poly::Variable& vl = s.inputs[std::size_t(L.lambda)];
-          in[std::size_t(L.lambda)] = vl.offset + vl.scale * (2.0 * (l + 0.5) / nl - 1);
-        }
-        poly::evaluate(land, in.data(), out.data());
-        bool through = std::abs(out[0]) <= fw && std::abs(out[1]) <= fh;
-        for (std::size_t k = 2; k + 1 < out.size(); k += 2)
-          through = through && out[k] * out[k] + out[k + 1] * out[k + 1] <= r2;
-        if (!through) continue;
-        poly::evaluate(marg, in.data(), m.data());
-        for (std::size_t q = 0; q < margins.size(); ++q)
-          value[q].push_back(margin_of(sys.outputs[margins[q]].name, m[q]));
+  for_each_entrance_ray(s, light, o.grid, [&](std::vector<double>& in) {
+    for (int l = 0; l < nl; ++l) {
+      if (L.lambda >= 0) {
+        const poly::Variable& vl = s.inputs[std::size_t(L.lambda)];
+        in[std::size_t(L.lambda)] = vl.offset + vl.scale * (2.0 * (l + 0.5) / nl - 1);
       }
+      poly::evaluate(land, in.data(), out.data());
+      bool through = std::abs(out[0]) <= fw && std::abs(out[1]) <= fh;
+      for (std::size_t k = 2; k + 1 < out.size(); k += 2)
+        through = through && out[k] * out[k] + out[k + 1] * out[k + 1] <= r2;
+      if (!through) continue;
+      poly::evaluate(marg, in.data(), m.data());
+      for (std::size_t q = 0; q < margins.size(); ++q)
+        value[q].push_back(margin_of(sys.outputs[margins[q]].name, m[q]));
     }
+  });
   if (value[0].empty()) return {};
   // A ray counts as cut where the margin is below a twentieth of its range over the landing rays:
   // a margin that cuts a sliver between grid rays comes close to zero on them.
@@ -230,7 +229,7 @@ PruneReport prune_validity_outputs(std::vector<poly::PolySystem>& systems, const
   for (std::size_t k = 0; k < systems.size(); ++k) {
     std::vector<poly::Output> outs;
     for (std::size_t q = 0; q < systems[k].outputs.size(); ++q) {
-      const bool validity = is_validity(systems[k].outputs[q].name);
+      const bool validity = is_validity_output(systems[k].outputs[q].name);
       const bool kept = !validity || std::binary_search(keep[k].begin(), keep[k].end(), q);
       if (kept) outs.push_back(std::move(systems[k].outputs[q]));
       if (validity) ++(kept ? report.kept : report.dropped);
@@ -241,15 +240,11 @@ PruneReport prune_validity_outputs(std::vector<poly::PolySystem>& systems, const
 }
 
 void truncate_except_validity(std::vector<poly::PolySystem>& systems, int degree) {
-  for (poly::PolySystem& sys : systems)
-    for (poly::Output& out : sys.outputs) {
-      if (is_validity(out.name)) continue;
-      std::erase_if(out.terms, [&](const poly::Term& t) {
-        int d = 0;
-        for (auto e : t.exponents) d += e;
-        return d > degree;
-      });
-    }
+  for (poly::PolySystem& sys : systems) {
+    poly::PolySystem truncated = passes::truncate_degree(sys, degree);
+    for (std::size_t k = 0; k < sys.outputs.size(); ++k)
+      if (!is_validity_output(sys.outputs[k].name)) sys.outputs[k] = std::move(truncated.outputs[k]);
+  }
 }
 
 std::string PruneReport::describe() const {
