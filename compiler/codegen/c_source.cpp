@@ -55,7 +55,7 @@ std::string c_source(std::span<const poly::PolySystem> systems, const Options& o
     for (std::size_t s = 0; s < slot.size(); ++s) c << "    " << T << " a" << s << " = " << slot[s] << ";\n";
     std::vector<unsigned> next(n_out, 0);
     const auto& nodes = k.tree.nodes();
-    for (int id : k.tree.depth_first()) {
+    for (int id : k.tree.emission_order()) {
       if (id == 0) continue;
       const MonomialNode& node = nodes[id];
       std::string m = "m" + std::to_string(id);

@@ -1,5 +1,5 @@
 // The "source path" this design avoids, kept for comparison: the same kernels (same plan, same
-// depth-first monomial walk) written as C for a C compiler. bench/ measures compile time and
+// monomial walk in the tree's emission order) written as C for a C compiler. bench/ measures compile time and
 // speed against the IR path; no polyc target depends on it.
 #pragma once
 #include "compiler/codegen/codegen.h"

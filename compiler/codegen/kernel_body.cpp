@@ -1,15 +1,21 @@
-// Kernel-body IR: shared monomials depth first, multiply-adds into interleaved accumulators.
+// Kernel-body IR: shared monomials in the tree's emission order, multiply-adds into interleaved accumulators.
 #include "compiler/codegen/kernel_body.h"
 
 #include <llvm/IR/CallingConv.h>
 #include <llvm/IR/Constants.h>
 #include <llvm/IR/Intrinsics.h>
 
+#include <cstdlib>
+#include <cstring>
 #include <unordered_map>
 
 namespace polyc::codegen {
 
 namespace {
+bool ab_has(const char* key) { // AB-KNOB
+  const char* ab = std::getenv("POLYC_AB");
+  return ab && std::strstr(ab, key);
+}
 // "m.2010" for x^2 y^0 dx^1 dy^0: the exponents, one hex digit per input (dumps read as math).
 std::string monomial_name(const MonomialNode& node, int num_inputs) {
   std::string name = "m.";
@@ -93,12 +99,13 @@ std::vector<llvm::Value*> KernelBody::start(llvm::IRBuilder<>& b, CoefficientSou
 void KernelBody::accumulate(llvm::IRBuilder<>& b, std::span<llvm::Value* const> u, NodeRange range,
                             CoefficientSource& c, std::vector<llvm::Value*>& slots) const {
   const auto& nodes = kernel_.tree.nodes();
-  const auto& order = kernel_.tree.depth_first();
+  const auto& order = kernel_.tree.emission_order();
   const std::size_t header = 2 * static_cast<std::size_t>(kernel_.pattern.num_inputs);
   std::unordered_map<int, llvm::Value*> value; // monomial values of this range (and ancestors)
   auto monomial = [&](auto&& self, int id) -> llvm::Value* {
     if (auto it = value.find(id); it != value.end()) return it->second;
     const MonomialNode& node = nodes[id];
+    if (ab_has("noprod")) return u[node.variable]; // AB-KNOB timing only
     llvm::Value* v = node.degree == 1 ? u[node.variable]
                                       : b.CreateFMul(self(self, node.parent), u[node.variable],
                                                      monomial_name(node, kernel_.pattern.num_inputs));
@@ -122,7 +129,7 @@ void KernelBody::accumulate(llvm::IRBuilder<>& b, std::span<llvm::Value* const> 
 KernelBody::MonomialValues KernelBody::monomials(llvm::IRBuilder<>& b, std::span<llvm::Value* const> u,
                                                  NodeRange range) const {
   const auto& nodes = kernel_.tree.nodes();
-  const auto& order = kernel_.tree.depth_first();
+  const auto& order = kernel_.tree.emission_order();
   MonomialValues value(nodes.size(), nullptr);
   auto monomial = [&](auto&& self, int id) -> llvm::Value* {
     if (value[id]) return value[id];
@@ -140,7 +147,7 @@ KernelBody::MonomialValues KernelBody::monomials(llvm::IRBuilder<>& b, std::span
 void KernelBody::accumulate_terms(llvm::IRBuilder<>& b, const MonomialValues& values, NodeRange range,
                                   CoefficientSource& c, std::vector<llvm::Value*>& slots) const {
   const auto& nodes = kernel_.tree.nodes();
-  const auto& order = kernel_.tree.depth_first();
+  const auto& order = kernel_.tree.emission_order();
   const std::size_t header = 2 * static_cast<std::size_t>(kernel_.pattern.num_inputs);
   std::vector<unsigned> next(kernel_.pattern.outputs.size(), 0);
   for (std::size_t k = range.first; k < range.second; ++k) {
@@ -158,7 +165,7 @@ void KernelBody::accumulate_terms_pair(llvm::IRBuilder<>& b, const MonomialValue
                                        const std::vector<bool>& group, std::vector<llvm::Value*>& slots_a,
                                        std::vector<llvm::Value*>& slots_b) const {
   const auto& nodes = kernel_.tree.nodes();
-  const auto& order = kernel_.tree.depth_first();
+  const auto& order = kernel_.tree.emission_order();
   const std::size_t header = 2 * static_cast<std::size_t>(kernel_.pattern.num_inputs);
   std::vector<unsigned> next(kernel_.pattern.outputs.size(), 0);
   for (std::size_t k = range.first; k < range.second; ++k) {
@@ -176,7 +183,7 @@ void KernelBody::accumulate_terms_pair(llvm::IRBuilder<>& b, const MonomialValue
 
 std::vector<bool> KernelBody::outputs_in(NodeRange range) const {
   std::vector<bool> touched(kernel_.pattern.outputs.size(), false);
-  const auto& order = kernel_.tree.depth_first();
+  const auto& order = kernel_.tree.emission_order();
   for (std::size_t k = range.first; k < range.second; ++k)
     if (order[k] != 0)
       for (const MonomialNode::Use& use : kernel_.tree.nodes()[order[k]].uses) touched[use.output] = true;
@@ -184,7 +191,7 @@ std::vector<bool> KernelBody::outputs_in(NodeRange range) const {
 }
 
 std::vector<NodeRange> KernelBody::monomial_blocks(unsigned max_monomials) const {
-  const auto& order = kernel_.tree.depth_first();
+  const auto& order = kernel_.tree.emission_order();
   std::vector<NodeRange> blocks;
   std::size_t begin = 0, count = 0;
   for (std::size_t k = 0; k < order.size(); ++k) {
@@ -217,7 +224,7 @@ std::vector<llvm::Value*> KernelBody::finish(llvm::IRBuilder<>& b, const std::ve
 
 std::vector<NodeRange> KernelBody::chunks(unsigned max_ops) const {
   const auto& nodes = kernel_.tree.nodes();
-  const auto& order = kernel_.tree.depth_first();
+  const auto& order = kernel_.tree.emission_order();
   std::vector<NodeRange> ranges;
   std::size_t begin = 0, ops = 0;
   for (std::size_t k = 0; k < order.size(); ++k) {
@@ -247,7 +254,7 @@ std::vector<llvm::Value*> KernelBody::evaluate(llvm::IRBuilder<>& b, llvm::Modul
   std::vector<llvm::Value*> u = normalize(b, physical, c);
   std::vector<llvm::Value*> slots = start(b, c);
   if (chunks.size() <= 1) {
-    accumulate(b, u, {0, kernel_.tree.depth_first().size()}, c, slots);
+    accumulate(b, u, {0, kernel_.tree.emission_order().size()}, c, slots);
     return finish(b, slots);
   }
   llvm::Type* lane = lane_type(m.getContext(), target_);
@@ -282,7 +289,7 @@ llvm::Function* KernelBody::declare_chunk_function(llvm::Module& m, const std::s
 
 std::vector<std::size_t> KernelBody::chunk_terms(NodeRange range) const {
   const auto& nodes = kernel_.tree.nodes();
-  const auto& order = kernel_.tree.depth_first();
+  const auto& order = kernel_.tree.emission_order();
   const std::size_t header = 2 * static_cast<std::size_t>(kernel_.pattern.num_inputs);
   std::vector<std::size_t> terms;
   for (std::size_t k = range.first; k < range.second; ++k)
@@ -300,6 +307,10 @@ public:
     for (std::size_t j = 0; j < terms.size(); ++j) position_.emplace(terms[j], j);
   }
   llvm::Value* get(llvm::IRBuilder<>& b, std::size_t index) override {
+    if (ab_has("onecoef")) { // AB-KNOB timing only
+      if (!one_) one_ = b.CreateAlignedLoad(lane_, vectors_, align_);
+      return one_;
+    }
     return b.CreateAlignedLoad(lane_, b.CreateConstInBoundsGEP1_64(lane_, vectors_, position_.at(index)), align_);
   }
 
@@ -308,6 +319,7 @@ private:
   llvm::Value* vectors_;
   llvm::Align align_;
   std::unordered_map<std::size_t, std::size_t> position_;
+  llvm::Value* one_ = nullptr;
 };
 } // namespace
 

@@ -1,4 +1,4 @@
-// The target-agnostic IR of a kernel body: normalization of the inputs, the depth-first walk over
+// The target-agnostic IR of a kernel body: normalization of the inputs, the walk over
 // shared monomials with multiply-adds into interleaved accumulators, and chunk functions for large
 // kernels. Targets (CPU loop, OpenCL work-item) wrap it; internal to compiler/codegen.
 #pragma once
@@ -49,7 +49,7 @@ private:
   std::span<const double> table_;
 };
 
-// A contiguous range [begin, end) of the depth-first node order.
+// A contiguous range [begin, end) of the tree's emission order (MonomialTree::emission_order).
 using NodeRange = std::pair<std::size_t, std::size_t>;
 
 // Symbols: the kernel entry and its chunk functions (shared by the CPU and OpenCL forms).
@@ -86,7 +86,7 @@ public:
                              std::vector<llvm::Value*>& slots_a, std::vector<llvm::Value*>& slots_b) const;
   // Outputs that have a term in `range`.
   std::vector<bool> outputs_in(NodeRange range) const;
-  // Depth-first ranges with at most `max_monomials` monomials each.
+  // Ranges of the emission order with at most `max_monomials` monomials each.
   std::vector<NodeRange> monomial_blocks(unsigned max_monomials) const;
 
   // The outputs for one vector of rays from their physical inputs: normalize, then the monomial
@@ -100,7 +100,7 @@ public:
   // Sum the partial accumulators of each output.
   std::vector<llvm::Value*> finish(llvm::IRBuilder<>& b, const std::vector<llvm::Value*>& slots) const;
 
-  // Depth-first ranges of at most about `max_ops` operations each (one range when it fits).
+  // Ranges of the emission order of at most about `max_ops` operations each (one range when it fits).
   std::vector<NodeRange> chunks(unsigned max_ops) const;
 
   // A chunk as its own function: void name(ptr u, ptr slots, ptr table), reading the normalized

@@ -5,6 +5,8 @@
 #include "compiler/codegen/kernel_plan.h"
 
 #include <algorithm>
+#include <cstdlib>
+#include <cstring>
 #include <map>
 
 namespace polyc::codegen {
@@ -79,6 +81,56 @@ MonomialTree::MonomialTree(const Pattern& pattern) {
     const auto& children = nodes_[id].children;
     for (auto it = children.rbegin(); it != children.rend(); ++it) stack.push_back(*it);
   }
+  emission_ = spread_by_outputs();
+}
+
+// One accumulator per output is a chain of multiply-adds of latency 4: on two FMA pipes an output
+// can take one multiply-add per 8 operations. Depth first, the monomials come in runs that feed
+// the same outputs (by parity: x-like ones feed 4 outputs, y-like 4, even ones only the
+// transmittance), and some stretches give one output more than that (the transmittance 65-68
+// multiply-adds in 500 operations in the image paths of degree 5 and 7), so its chain stalls the
+// pipes. Here the used monomials are grouped by the set of outputs they feed, each group keeps its
+// depth-first order, and the groups are merged in proportion to their sizes (the k-th of n due at
+// (k + 1/2) / n of the walk); a monomial's ancestors that are not placed yet come just before it,
+// with their own terms. Same order for every kernel form, so their float bits stay equal.
+std::vector<int> MonomialTree::spread_by_outputs() const {
+  if (const char* ab = std::getenv("POLYC_AB"); ab && std::strstr(ab, "order=dfs")) return dfs_; // AB-KNOB
+  std::map<std::vector<int>, int> group_of; // the outputs a monomial feeds -> its group
+  std::vector<std::vector<int>> groups;
+  for (int id : dfs_) {
+    if (nodes_[id].uses.empty() || id == 0) continue;
+    std::vector<int> outputs;
+    for (const MonomialNode::Use& use : nodes_[id].uses) outputs.push_back(use.output);
+    std::sort(outputs.begin(), outputs.end());
+    outputs.erase(std::unique(outputs.begin(), outputs.end()), outputs.end());
+    auto [it, fresh] = group_of.emplace(std::move(outputs), static_cast<int>(groups.size()));
+    if (fresh) groups.emplace_back();
+    groups[it->second].push_back(id);
+  }
+  std::vector<int> order{0};
+  std::vector<char> placed(nodes_.size(), 0);
+  placed[0] = 1;
+  // Ancestors first: a product needs its parent (a used ancestor comes with its terms, early).
+  auto place = [&](auto&& self, int id) -> void {
+    if (placed[id]) return;
+    self(self, nodes_[id].parent);
+    placed[id] = 1;
+    order.push_back(id);
+  };
+  std::vector<std::size_t> next(groups.size(), 0);
+  for (;;) {
+    int pick = -1;
+    double due = 0;
+    for (std::size_t g = 0; g < groups.size(); ++g) {
+      if (next[g] == groups[g].size()) continue;
+      const double d = (static_cast<double>(next[g]) + 0.5) / static_cast<double>(groups[g].size());
+      if (pick < 0 || d < due) pick = static_cast<int>(g), due = d;
+    }
+    if (pick < 0) break;
+    place(place, groups[pick][next[pick]++]);
+  }
+  for (int id : dfs_) place(place, id); // intermediates below which nothing is used (none today)
+  return order;
 }
 
 std::size_t MonomialTree::multiplies() const {

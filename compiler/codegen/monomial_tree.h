@@ -33,13 +33,19 @@ public:
   const std::vector<MonomialNode>& nodes() const { return nodes_; }
   // Nodes in depth-first order (node 0, the root, first).
   const std::vector<int>& depth_first() const { return dfs_; }
+  // The order the kernels emit the monomials and their multiply-adds in: every node after its
+  // parent (the root first), the monomials that feed the same outputs spread evenly through the
+  // walk instead of in runs (see monomial_tree.cpp).
+  const std::vector<int>& emission_order() const { return emission_; }
   // Multiplications per ray: nodes of degree >= 2 (degree-1 nodes are the inputs themselves).
   std::size_t multiplies() const;
   std::size_t monomials() const { return nodes_.size() - 1; }
 
 private:
+  std::vector<int> spread_by_outputs() const;
   std::vector<MonomialNode> nodes_;
   std::vector<int> dfs_;
+  std::vector<int> emission_;
 };
 
 } // namespace polyc::codegen

@@ -74,6 +74,48 @@ TEST_CASE("monomial tree: one multiply per monomial, each node its parent times 
   }
 }
 
+// The most multiply-adds one output gets in any `window` consecutive operations (products and
+// multiply-adds, in the order accumulate() emits them) of the walk `order`.
+static int busiest_output(const MonomialTree& tree, const std::vector<int>& order, std::size_t window) {
+  std::vector<int> ops; // the output of each multiply-add, -1 for a product
+  for (int id : order) {
+    const MonomialNode& node = tree.nodes()[id];
+    if (id == 0) continue;
+    if (node.degree >= 2) ops.push_back(-1);
+    for (const MonomialNode::Use& use : node.uses) ops.push_back(use.output);
+  }
+  int busiest = 0;
+  std::vector<int> count(16, 0);
+  for (std::size_t k = 0; k < ops.size(); ++k) {
+    if (ops[k] >= 0) busiest = std::max(busiest, ++count[ops[k]]);
+    if (k >= window && ops[k - window] >= 0) --count[ops[k - window]];
+  }
+  return busiest;
+}
+
+TEST_CASE("emission order: parents first, no output's multiply-adds in runs", "[codegen][plan]") {
+  for (int degree : {3, 5, 7}) {
+    auto s = testing::optics_system({6, degree, 9}, 99, "image");
+    MonomialTree tree(pattern_of(s));
+    const std::vector<int>& order = tree.emission_order();
+    REQUIRE(order.size() == tree.nodes().size());
+    CHECK(order.front() == 0);
+    std::vector<int> position(order.size(), -1);
+    for (std::size_t k = 0; k < order.size(); ++k) {
+      REQUIRE(position[order[k]] == -1); // each node once
+      position[order[k]] = static_cast<int>(k);
+    }
+    for (std::size_t id = 1; id < tree.nodes().size(); ++id) CHECK(position[tree.nodes()[id].parent] < position[id]);
+    if (degree == 3) continue; // about 270 operations: little more than one window
+    // One accumulator per output, latency 4, 2 pipes: an output takes at most one multiply-add per
+    // 8 operations. Depth first, the transmittance's even monomials come in runs that exceed it
+    // (65 of 500 at degree 5, 68 at degree 7); merged by output set they stay below.
+    INFO("degree " << degree);
+    CHECK(busiest_output(tree, tree.depth_first(), 500) > 500 / 8);
+    CHECK(busiest_output(tree, order, 500) <= 500 / 8);
+  }
+}
+
 TEST_CASE("graded order matches compiler/poly: degree, then first variable most significant", "[codegen][plan]") {
   poly::Exponents x2{2}, xy{1, 1}, y2{0, 2}, x{1};
   CHECK(graded_less(x, x2, 2));

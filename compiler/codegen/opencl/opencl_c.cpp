@@ -1,6 +1,6 @@
 // OpenCL C writer. Multiply-adds are written `c * m + a` under FP_CONTRACT ON, which the OpenCL
-// C compiler turns into llvm.fmuladd exactly as the IR builder writes them; monomials live in
-// nested blocks following the depth-first walk, so only the current product chain is in scope.
+// C compiler turns into llvm.fmuladd exactly as the IR builder writes them; the monomials come in
+// the tree's emission order (not depth first), so each product is a local of the function.
 #include "compiler/codegen/opencl/opencl_c.h"
 
 #include "compiler/codegen/cpu_kernel.h"
@@ -96,43 +96,28 @@ private:
     return std::string("(") + buffer + ")";
   }
 
-  // The depth-first walk of KernelBody::accumulate: one block per monomial of degree >= 1,
-  // the multiply-adds of its terms round robin over each output's accumulators.
+  // The walk of KernelBody::accumulate in the tree's emission order: each product declared where
+  // it is computed, then the multiply-adds of its terms round robin over each output's
+  // accumulators.
   void walk() {
     const auto& nodes = k_.tree.nodes();
-    const auto& order = k_.tree.depth_first();
-    std::vector<int> open{0}; // the chain of monomials in scope, root first
     std::vector<std::string> name(nodes.size());
     std::vector<unsigned> next(k_.pattern.outputs.size(), 0);
-    for (int id : order) {
+    for (int id : k_.tree.emission_order()) {
       if (id == 0) continue;
       const MonomialNode& node = nodes[id];
-      while (open.size() > 1 && open.back() != node.parent) {
-        open.pop_back();
-        indent(open.size());
-        os_ << "}\n";
-      }
-      if (open.back() != node.parent) throw CodegenError("internal error: monomial tree order is not depth first");
-      indent(open.size());
-      os_ << "{";
       if (node.degree == 1) {
         name[id] = "u" + std::to_string(node.variable);
-        os_ << "\n";
       } else {
         name[id] = "m" + std::to_string(id);
-        os_ << " const " << lane_ << " " << name[id] << " = " << name[node.parent] << " * u" << node.variable << ";\n";
+        indent(1);
+        os_ << "const " << lane_ << " " << name[id] << " = " << name[node.parent] << " * u" << node.variable << ";\n";
       }
-      open.push_back(id);
       for (const MonomialNode::Use& use : node.uses) {
         std::size_t slot = use.output * acc_ + next[use.output]++ % acc_;
-        indent(open.size());
+        indent(1);
         os_ << "a" << slot << " = " << coefficient(header_ + use.term) << " * " << name[id] << " + a" << slot << ";\n";
       }
-    }
-    while (open.size() > 1) {
-      open.pop_back();
-      indent(open.size());
-      os_ << "}\n";
     }
   }
 

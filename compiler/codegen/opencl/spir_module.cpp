@@ -51,7 +51,7 @@ std::unique_ptr<llvm::Module> build_spir_module(llvm::LLVMContext& ctx, const Mo
     KernelBody body(t, k, k.accumulators);
     std::vector<NodeRange> chunks = options.max_function_ops ? body.chunks(options.max_function_ops)
                                                              : std::vector<NodeRange>{};
-    if (chunks.empty()) chunks.push_back({0, k.tree.depth_first().size()});
+    if (chunks.empty()) chunks.push_back({0, k.tree.emission_order().size()});
     std::span<const double> folded;
     if (k.folded) folded = plan.paths[k.paths.front()].table;
     emit_work_item_kernel(*m, t, k, body, chunks, folded);
