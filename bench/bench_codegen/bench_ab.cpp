@@ -16,6 +16,38 @@ int main(int argc, char** argv) {
   if (argc < 4) return 2;
   int degree = std::atoi(argv[1]);
   int rounds = std::atoi(argv[2]);
+  if (std::getenv("AB_FAMILY")) { // eval_paths over bench_eval's 861 ghosts, one output buffer for all
+    auto ghosts = testing::ghost_family(861, {5, degree, 9}, 42);
+    const std::size_t n = 1024;
+    auto rays = testing::random_rays(ghosts[0], n, 5);
+    std::vector<std::vector<float>> in, out(9, std::vector<float>(n));
+    std::vector<const void*> ip;
+    for (auto& r : rays) in.emplace_back(r.begin(), r.end());
+    for (auto& v : in) ip.push_back(v.data());
+    std::vector<void*> op;
+    for (std::size_t p = 0; p < ghosts.size(); ++p)
+      for (auto& v : out) op.push_back(v.data());
+    std::vector<std::uint32_t> all;
+    for (std::uint32_t p = 0; p < ghosts.size(); ++p) all.push_back(p);
+    std::vector<runtime::Module> ms;
+    std::vector<double> best;
+    for (int a = 3; a < argc; ++a) {
+      if (std::strcmp(argv[a], "-") == 0) unsetenv("POLYC_AB");
+      else setenv("POLYC_AB", argv[a], 1);
+      codegen::Options o;
+      o.block_monomials = 64;
+      ms.push_back(codegen::compile_jit(ghosts, o));
+      best.push_back(1e300);
+    }
+    unsetenv("POLYC_AB");
+    for (int r = 0; r < rounds; ++r)
+      for (std::size_t v = 0; v < ms.size(); ++v)
+        best[v] = std::min(best[v], best_cpu(3, [&] { ms[v].eval_paths(all, ip.data(), op.data(), n); }));
+    for (std::size_t v = 0; v < ms.size(); ++v)
+      std::printf("%-24s %8.3f ns/ray/path  %.3f vs first\n", argv[v + 3], best[v] * 1e9 / (n * ghosts.size()),
+                  best[v] / best[0]);
+    return 0;
+  }
   const bool ghost = std::getenv("AB_GHOST") != nullptr; // the 5-input ghost of bench_eval's ghost table
   std::vector<poly::PolySystem> one{ghost ? testing::ghost_family(1, {5, degree, 9}, 2012)[0]
                                           : testing::optics_system({6, degree, 9}, 99, "image")};
