@@ -5,17 +5,11 @@
 #include <llvm/IR/Constants.h>
 #include <llvm/IR/Intrinsics.h>
 
-#include <cstdlib>
-#include <cstring>
 #include <unordered_map>
 
 namespace polyc::codegen {
 
 namespace {
-bool ab_has(const char* key) { // AB-KNOB
-  const char* ab = std::getenv("POLYC_AB");
-  return ab && std::strstr(ab, key);
-}
 // "m.2010" for x^2 y^0 dx^1 dy^0: the exponents, one hex digit per input (dumps read as math).
 std::string monomial_name(const MonomialNode& node, int num_inputs) {
   std::string name = "m.";
@@ -105,7 +99,6 @@ void KernelBody::accumulate(llvm::IRBuilder<>& b, std::span<llvm::Value* const> 
   auto monomial = [&](auto&& self, int id) -> llvm::Value* {
     if (auto it = value.find(id); it != value.end()) return it->second;
     const MonomialNode& node = nodes[id];
-    if (ab_has("noprod")) return u[node.variable]; // AB-KNOB timing only
     llvm::Value* v = node.degree == 1 ? u[node.variable]
                                       : b.CreateFMul(self(self, node.parent), u[node.variable],
                                                      monomial_name(node, kernel_.pattern.num_inputs));
@@ -307,10 +300,6 @@ public:
     for (std::size_t j = 0; j < terms.size(); ++j) position_.emplace(terms[j], j);
   }
   llvm::Value* get(llvm::IRBuilder<>& b, std::size_t index) override {
-    if (ab_has("onecoef")) { // AB-KNOB timing only
-      if (!one_) one_ = b.CreateAlignedLoad(lane_, vectors_, align_);
-      return one_;
-    }
     return b.CreateAlignedLoad(lane_, b.CreateConstInBoundsGEP1_64(lane_, vectors_, position_.at(index)), align_);
   }
 
@@ -319,7 +308,6 @@ private:
   llvm::Value* vectors_;
   llvm::Align align_;
   std::unordered_map<std::size_t, std::size_t> position_;
-  llvm::Value* one_ = nullptr;
 };
 } // namespace
 

@@ -5,8 +5,6 @@
 #include "compiler/codegen/kernel_plan.h"
 
 #include <algorithm>
-#include <cstdlib>
-#include <cstring>
 #include <map>
 
 namespace polyc::codegen {
@@ -94,7 +92,6 @@ MonomialTree::MonomialTree(const Pattern& pattern) {
 // (k + 1/2) / n of the walk); a monomial's ancestors that are not placed yet come just before it,
 // with their own terms. Same order for every kernel form, so their float bits stay equal.
 std::vector<int> MonomialTree::spread_by_outputs() const {
-  if (const char* ab = std::getenv("POLYC_AB"); ab && std::strstr(ab, "order=dfs")) return dfs_; // AB-KNOB
   std::map<std::vector<int>, int> group_of; // the outputs a monomial feeds -> its group
   std::vector<std::vector<int>> groups;
   for (int id : dfs_) {
