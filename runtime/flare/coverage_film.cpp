@@ -9,23 +9,6 @@
 #include <stdexcept>
 
 namespace polyc::flare {
-namespace {
-
-// Antiderivative of clamp(u, 0, 1).
-double ramp_integral(double u) {
-  if (u <= 0) return 0.0;
-  if (u >= 1) return u - 0.5;
-  return 0.5 * u * u;
-}
-
-// Mean over the segment x from xa to xb of clamp(edge - x, 0, 1), edge = i + 1.
-double mean_cover(double edge, double xa, double xb) {
-  const double w = xb - xa;
-  if (std::abs(w) < 1e-7) return std::clamp(edge - 0.5 * (xa + xb), 0.0, 1.0);
-  return (ramp_integral(edge - xa) - ramp_integral(edge - xb)) / w;
-}
-
-} // namespace
 
 CoverageFilm::CoverageFilm(int width, int height)
     : width_(width), height_(height), stride_(std::size_t(width) + 1),
@@ -61,14 +44,25 @@ void CoverageFilm::add_edge(double x0, double y0, double x1, double y1, const st
       row[3 * i + 3] += rest * w[0], row[3 * i + 4] += rest * w[1], row[3 * i + 5] += rest * w[2];
       continue;
     }
-    // Pixels left of `first` are not reached (c = 0); from `last` on, c = d.
-    const int first = std::max(static_cast<int>(std::floor(lo)), 0);
-    const int last = std::clamp(static_cast<int>(std::floor(hi)) + 1, first, width_);
+    // Pixels left of `first` are not reached (c = 0); from `last` on, c = d. In between, with
+    // k = d / (hi - lo) the height per unit of x: c = k (f + 1 - lo)² / 2 at f = floor(lo),
+    // k (i - lo + 1/2) for f < i < floor(hi), d - k u² / 2 at floor(hi) (u = hi - floor(hi)): the
+    // integral of the clamp in closed form, so a long span costs an add per pixel, no division.
+    // (f and g clamped to the frame's columns: beyond them the cases are the same.)
+    const int f = static_cast<int>(std::max(flo, -1.0)), g = static_cast<int>(std::min(std::floor(hi), double(width_)));
+    const int first = std::max(f, 0);
+    const int last = std::clamp(g + 1, first, width_);
     if (first >= width_) continue; // entirely right of the frame
+    const double k = d / (hi - lo), u = hi - g;
+    auto cover = [&](int i) {
+      if (i == f) return 0.5 * k * (f + 1 - lo) * (f + 1 - lo);
+      if (i < g) return k * (i - lo + 0.5);
+      return d - 0.5 * k * u * u;
+    };
     double* row = &acc_[3 * std::size_t(r) * stride_];
     double prev = 0.0;
     for (int i = first; i < last; ++i) {
-      const double c = d * mean_cover(i + 1.0, xa, xb);
+      const double c = cover(i);
       const double dc = c - prev;
       prev = c;
       row[3 * i] += dc * w[0], row[3 * i + 1] += dc * w[1], row[3 * i + 2] += dc * w[2];

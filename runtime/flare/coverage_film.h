@@ -17,6 +17,7 @@ public:
 
   int width() const { return width_; }
   int height() const { return height_; }
+  std::size_t row_bytes() const { return 3 * stride_ * sizeof(double); }
   // Polygon xy[0..2n) in continuous pixel coordinates (pixel (i, j) covers [i, i+1) × [j, j+1)),
   // value = its total (density × its area). Only rows in [row_begin, row_end) are touched, so
   // threads owning disjoint bands may add the same polygons concurrently. A polygon of

@@ -185,6 +185,18 @@ struct ItemResult {
   bool culled = false;  // below RenderSettings::raster_cull: not drawn
 };
 
+// A polygon or edge of a round's item, binned into the sub-band that draws it.
+struct DrawRef {
+  std::uint32_t item, index;
+  bool poly;
+};
+
+// Film per drawing sub-band (4 MB measured faster than 1 MB and 256 KB: each sub-band an edge
+// spans costs its set-up once more) and work items per round (the more items a round draws, the
+// more row steps each sub-band's rows serve while in cache). docs/BENCHMARKS.md, "Rasterized
+// ghosts".
+constexpr std::size_t kSubBandBytes = std::size_t(4) << 20, kRoundItems = 512;
+
 struct Item {
   std::size_t plan; // index into the survey
   int lambda;       // wavelength index
@@ -574,7 +586,7 @@ RenderResult render_raster(const PathEvaluator& lens, const RenderSettings& rs, 
   const std::vector<int> grids = budget_grids(demand, rs.raster_budget, rs.raster_min_grid);
   for (std::size_t k = 0; k < result.paths.size(); ++k) result.paths[k].raster_grid = grids[k];
   std::vector<Buffers> buffers(std::size_t(pool.size()));
-  const std::size_t round = std::max<std::size_t>(16, 8 * std::size_t(pool.size()));
+  const std::size_t round = std::max<std::size_t>(kRoundItems, 8 * std::size_t(pool.size()));
   std::vector<ItemResult> slots(round);
   // Coarse film levels (RenderSettings::raster_coarse_px): pixels 1, 2 and 4 wide.
   constexpr int kLevels = 3;
@@ -639,19 +651,50 @@ RenderResult render_raster(const PathEvaluator& lens, const RenderSettings& rs, 
     const double cpu1 = process_cpu_seconds();
     result.raster_cpu.grids += cpu1 - cpu0;
     pool.run(std::size_t(bands), [&](std::size_t b, int) {
+      // A band is drawn by sub-bands of kSubBandBytes of film, so that the row steps of a round's
+      // items find their rows in cache. The band's shapes are binned first, in item order, so
+      // every pixel still receives its additions in the same order: the image does not depend
+      // on the sub-band size.
+      thread_local std::vector<std::vector<DrawRef>> bins;
       for (std::size_t l = 0; l < cover.size(); ++l) {
         CoverageFilm& c = cover[l];
         const int row0 = int(std::int64_t(b) * c.height() / bands),
                   row1 = int(std::int64_t(b + 1) * c.height() / bands);
+        const int sub_rows = std::max(4, int(kSubBandBytes / c.row_bytes()));
+        const int subs = std::max(1, (row1 - row0 + sub_rows - 1) / sub_rows);
+        if (bins.size() < std::size_t(subs)) bins.resize(std::size_t(subs));
+        for (int s = 0; s < subs; ++s) bins[std::size_t(s)].clear();
+        // The sub-bands a shape spanning rows [y0, y1] touches.
+        auto bin = [&](float y0, float y1, DrawRef ref) {
+          if (!(y1 >= row0 && y0 < row1)) return;
+          const int s0 = int((std::max(y0, float(row0)) - row0) / sub_rows);
+          const int s1 = std::min(subs - 1, int((std::min(y1, float(row1 - 1)) - row0) / sub_rows));
+          for (int s = s0; s <= s1; ++s) bins[std::size_t(s)].push_back(ref);
+        };
         for (std::size_t k = 0; k < count; ++k) {
           if (std::size_t(slots[k].level) != l) continue;
-          for (const Poly& p : slots[k].polys)
-            if (p.y1 >= row0 && p.y0 < row1) c.add_polygon(&slots[k].xy[2 * p.first], int(p.n), p.value, row0, row1);
-          const std::array<double, 3>& rgb = slots[k].rgb;
-          for (const Edge& e : slots[k].edges)
-            if (std::max(e.y0, e.y1) >= row0 && std::min(e.y0, e.y1) < row1 && std::min(e.x0, e.x1) < c.width())
-              c.add_boundary(e.x0, e.y0, e.x1, e.y1, {e.density * rgb[0], e.density * rgb[1], e.density * rgb[2]}, row0,
-                             row1);
+          const ItemResult& res = slots[k];
+          for (std::size_t i = 0; i < res.polys.size(); ++i)
+            bin(res.polys[i].y0, res.polys[i].y1, {std::uint32_t(k), std::uint32_t(i), true});
+          for (std::size_t i = 0; i < res.edges.size(); ++i) {
+            const Edge& e = res.edges[i];
+            if (std::min(e.x0, e.x1) < c.width())
+              bin(std::min(e.y0, e.y1), std::max(e.y0, e.y1), {std::uint32_t(k), std::uint32_t(i), false});
+          }
+        }
+        for (int s = 0; s < subs; ++s) {
+          const int r0 = row0 + s * sub_rows, r1 = std::min(row1, r0 + sub_rows);
+          for (const DrawRef& ref : bins[std::size_t(s)]) {
+            const ItemResult& res = slots[ref.item];
+            if (ref.poly) {
+              const Poly& p = res.polys[ref.index];
+              c.add_polygon(&res.xy[2 * p.first], int(p.n), p.value, r0, r1);
+            } else {
+              const Edge& e = res.edges[ref.index];
+              c.add_boundary(e.x0, e.y0, e.x1, e.y1,
+                             {e.density * res.rgb[0], e.density * res.rgb[1], e.density * res.rgb[2]}, r0, r1);
+            }
+          }
         }
       }
     });
