@@ -67,6 +67,7 @@ int main(int argc, char** argv) {
       throw std::invalid_argument("--light-dir: expected DX,DY");
     FlareLensOptions o;
     o.degree = degree, o.max_degree = max_degree, o.light = light;
+    o.clip = FlareLensOptions::Clip::none;
     auto plain = load_flare_lens(lens_path, o);
     o.clip = clip == "all"    ? FlareLensOptions::Clip::all
              : clip == "none" ? FlareLensOptions::Clip::none

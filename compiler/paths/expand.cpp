@@ -416,7 +416,7 @@ poly::PolySystem expand_path(const LightPath& path, const ExpansionSetup& s) {
 }
 
 std::vector<poly::PolySystem> expand_all(const LensSystem& lens, const ExpansionSetup& s, ExpandTimings* timings,
-                                         int threads) {
+                                         int threads, const std::vector<std::pair<int, int>>* only_ghosts) {
   const double t0 = now_s();
   threads = default_threads(threads);
   const int n = int(lens.surfaces.size());
@@ -432,12 +432,17 @@ std::vector<poly::PolySystem> expand_all(const LensSystem& lens, const Expansion
   // Ghost ordinals in enumerate_paths order (J ascending, then I ascending).
   std::vector<std::vector<int>> ordinal(size_t(n), std::vector<int>(size_t(n), -1));
   int count = s.scene.image_path ? 1 : 0;
-  std::vector<int> second_used(size_t(n), 0);
+  std::vector<int> second_used(size_t(n), 0), last_second(size_t(n), n); // per J: the smallest I wanted
+  std::vector<std::vector<char>> wanted(size_t(n), std::vector<char>(size_t(n), only_ghosts ? 0 : 1));
+  if (only_ghosts)
+    for (const auto& [i, j] : *only_ghosts)
+      if (0 <= i && i < j && j < n) wanted[size_t(i)][size_t(j)] = 1;
   if (ghosts)
     for (int j = 0; j < n; ++j) {
       if (!can_reflect(lens, j)) continue;
       for (int i = 0; i < j; ++i)
-        if (can_reflect(lens, i)) {
+        if (can_reflect(lens, i) && wanted[size_t(i)][size_t(j)]) {
+          last_second[size_t(j)] = std::min(last_second[size_t(j)], i);
           ordinal[size_t(i)][size_t(j)] = count++;
           second_used[size_t(i)] = 1;
         }
@@ -480,14 +485,14 @@ std::vector<poly::PolySystem> expand_all(const LensSystem& lens, const Expansion
   std::vector<int> firsts;
   if (ghosts)
     for (int j = n - 1; j >= 0; --j)
-      if (can_reflect(lens, j) && j > 0) firsts.push_back(j);
+      if (can_reflect(lens, j) && j > 0 && last_second[size_t(j)] < j) firsts.push_back(j);
   std::atomic<int> compositions{0};
   parallel_for(int(firsts.size()), threads, [&](int task) {
     const int j = firsts[size_t(task)];
     const LightPath& chain = seg.chain[size_t(j)];
     PathState<Tps> st = at_vertex[size_t(j)];
     std::size_t done = 0;
-    for (int i = j - 1; i >= 0; --i) {
+    for (int i = j - 1; i >= last_second[size_t(j)]; --i) {
       const std::size_t upto = seg.arrive[size_t(j)][size_t(i)];
       require(walk(chain, done, upto, st, p.lambda, p.zoom, walk_options(s), &p.indices), ghost_name(i, j));
       done = upto;

@@ -82,9 +82,12 @@ struct ExpandTimings {
 };
 
 // Every path of enumerate_paths(lens, setup.scene, setup.path_options), in that order, with the
-// shared prefix/suffix scheme. threads <= 0: one per hardware thread (at most 2 here).
+// shared prefix/suffix scheme. threads <= 0: one per hardware thread (at most 2 here). With
+// `only_ghosts` (pairs of 0-based surfaces, second reflection I < first J): of the ghosts just
+// those, still in that order, the shared walks cut short where no listed ghost needs them.
 std::vector<poly::PolySystem> expand_all(const LensSystem& lens, const ExpansionSetup& setup,
-                                         ExpandTimings* timings = nullptr, int threads = 0);
+                                         ExpandTimings* timings = nullptr, int threads = 0,
+                                         const std::vector<std::pair<int, int>>* only_ghosts = nullptr);
 
 // The exact values of the same outputs for one ray given by its physical inputs (one per
 // setup.inputs entry): the exact tracer through the same events, the Fresnel product in double,

@@ -83,6 +83,7 @@ TEST_CASE("Anamorphic: validity clipping brings a phantom-lit ghost's energy to 
   o.degree = 3;
   o.ghost_list = {{3, 5}};
   o.light = light;
+  o.clip = FlareLensOptions::Clip::none; // the default is auto
   const auto plain = load_flare_lens(kAnamorphic, o);
   o.clip = FlareLensOptions::Clip::automatic;
   const auto clipped = load_flare_lens(kAnamorphic, o);
@@ -102,24 +103,38 @@ TEST_CASE("Anamorphic: validity clipping brings a phantom-lit ghost's energy to 
 
 namespace {
 
-// A ghost's first exact losses per surface on the chooser's grid (16² over its entrance disc),
-// counted here apart from clip_surfaces.cpp: the surface of optics' first fatal status.
+// A ghost's first exact losses per surface on the chooser's grid (24² over its entrance disc, the
+// rays its polynomial lands through the iris circle at one of 3 wavelengths, each traced at the
+// first of them), counted here apart from clip_surfaces.cpp: the surface of optics' first fatal
+// status.
 std::map<int, int> first_losses(const FlareLens& f, std::size_t path, const Light& light, int& traced) {
   polyc::paths::ExpansionSetup s = f.compilation.setup;
-  s.validity = false, s.validity_by_path.clear();
+  const polyc::poly::PolySystem& sys = f.compilation.systems[path];
   const polyc::paths::VariableLayout& L = s.layout;
-  std::vector<double> in(s.inputs.size());
+  const double r = f.iris().radius(), film = 0.525 * std::max(f.lens().sensor.width, f.lens().sensor.height);
+  std::vector<double> in(s.inputs.size()), out(sys.outputs.size());
   for (std::size_t v = 0; v < in.size(); ++v) in[v] = s.inputs[v].offset;
   std::map<int, int> lost;
   traced = 0;
-  for (int j = 0; j < 16; ++j)
-    for (int i = 0; i < 16; ++i) {
-      const double u = (i + 0.5) / 8 - 1, w = (j + 0.5) / 8 - 1;
+  for (int j = 0; j < 24; ++j)
+    for (int i = 0; i < 24; ++i) {
+      const double u = (i + 0.5) / 12 - 1, w = (j + 0.5) / 12 - 1;
       if (u * u + w * w > 1) continue;
       in[std::size_t(L.x)] = s.inputs[std::size_t(L.x)].offset + s.inputs[std::size_t(L.x)].scale * u;
       in[std::size_t(L.y)] = s.inputs[std::size_t(L.y)].offset + s.inputs[std::size_t(L.y)].scale * w;
-      const Light::EntranceRay r = light.ray_at(in[std::size_t(L.x)], in[std::size_t(L.y)]);
-      in[std::size_t(L.dx)] = r.dx, in[std::size_t(L.dy)] = r.dy;
+      const Light::EntranceRay ray = light.ray_at(in[std::size_t(L.x)], in[std::size_t(L.y)]);
+      in[std::size_t(L.dx)] = ray.dx, in[std::size_t(L.dy)] = ray.dy;
+      bool landed = false;
+      for (int l = 0; l < 3 && !landed; ++l) {
+        const polyc::poly::Variable& vl = s.inputs[std::size_t(L.lambda)];
+        in[std::size_t(L.lambda)] = vl.offset + vl.scale * ((l + 0.5) / 1.5 - 1);
+        polyc::poly::evaluate(sys, in.data(), out.data());
+        landed = std::abs(out[0]) <= film && std::abs(out[1]) <= film;
+        for (std::size_t k = 0; k < sys.outputs.size(); ++k)
+          if (sys.outputs[k].name.rfind("stop", 0) == 0 && sys.outputs[k].name.back() == 'x')
+            landed = landed && out[k] * out[k] + out[k + 1] * out[k + 1] <= r * r;
+      }
+      if (!landed) continue;
       ++traced;
       const polyc::paths::ExactOutputs e = polyc::paths::exact_outputs(f.compilation.paths[path], s, in.data());
       if (!e.status.ok() && e.status.fatal.surface != f.lens().stop_index) ++lost[e.status.fatal.surface];
@@ -144,7 +159,8 @@ TEST_CASE("Anamorphic: --clip-surfaces auto clips each ghost where its own exact
   o.ghost_list = {{3, 5}, {27, 28}};
   o.light = light;
   o.clip = FlareLensOptions::Clip::automatic;
-  o.clip_prune = false; // every chosen surface's outputs, to check them
+  o.clip_prune = false;     // every chosen surface's outputs, to check them
+  o.clip_phantom_share = 0; // and every ghost with phantom light clipped
   const auto f = load_flare_lens(kAnamorphic, o);
   const ClipSurfaceChoice& c = f->clip_choice;
   REQUIRE(c.paths.size() == 2);
@@ -184,10 +200,12 @@ TEST_CASE("Anamorphic: --clip-surfaces auto clips each ghost where its own exact
     CHECK(f->evaluator->path(k).margins == int(at.size()));
     chosen.push_back(expected);
   }
-  // Measured: ghost 3-5 at surfaces 11 3 14 7 9 40, ghost 27-28 at 11 7 14 3 9 40 32 33 35
-  // (1-based): the single list of before served both with 11 7 14 3 9.
-  CHECK(chosen[0] == std::vector<int>{10, 2, 13, 6, 8, 39});
-  CHECK(chosen[1] == std::vector<int>{10, 6, 13, 2, 8, 39, 31, 32, 34});
+  // Measured: ghost 3-5 at surfaces 11 14 40, ghost 27-28 at 11 14 40 33 35 32 13 (1-based).
+  // Over every ray of the disc (not only those the polynomial lands) they were 11 3 14 7 9 40 and
+  // 11 7 14 3 9 40 32 33 35: surfaces 3, 7 and 9 lose only rays the polynomial sends off the film
+  // or outside the iris, whose margins pruning dropped anyway.
+  CHECK(chosen[0] == std::vector<int>{10, 13, 39});
+  CHECK(chosen[1] == std::vector<int>{10, 13, 39, 32, 34, 31, 12});
 }
 
 TEST_CASE("Anamorphic: pruned validity outputs keep a phantom-lit ghost near exact tracing's energy",
@@ -198,6 +216,7 @@ TEST_CASE("Anamorphic: pruned validity outputs keep a phantom-lit ghost near exa
   o.degree = 3;
   o.ghost_list = {{27, 28}};
   o.light = light;
+  o.clip = FlareLensOptions::Clip::none; // the default is auto
   const auto plain = load_flare_lens(kAnamorphic, o);
   o.clip = FlareLensOptions::Clip::automatic;
   const auto pruned = load_flare_lens(kAnamorphic, o);
@@ -240,4 +259,34 @@ TEST_CASE("polyflare clip surfaces: a fit and surfaces out of range are refused"
   o.clip_list = {11};
   o.fit = "lsq";
   CHECK_THROWS_WITH(load_flare_lens(kAnamorphic, o), Catch::Contains("--fit"));
+  o.clip = FlareLensOptions::Clip::automatic; // asked for by name: the same error
+  CHECK_THROWS_WITH(load_flare_lens(kAnamorphic, o), Catch::Contains("--clip-surfaces needs Taylor systems"));
+}
+
+TEST_CASE("polyflare clip surfaces: auto is the default, none for fitted systems with a note",
+          "[polyflare][validity]") {
+  Light light;
+  light.dx = 0.05, light.dy = 0.03;
+  FlareLensOptions o;
+  CHECK(!o.clip.has_value());
+  o.ghost_list = {{3, 5}};
+  o.light = light;
+  std::vector<std::string> notes;
+  o.log = [&](const std::string& s) { notes.push_back(s); };
+  const auto clipped = load_flare_lens(kAnamorphic, o);
+  CHECK(clipped->clip == FlareLensOptions::Clip::automatic);
+  CHECK(clipped->evaluator->path(0).margins > 0); // ghost 3-5 loses most of its landing rays
+  notes.clear();
+  o.fit = "lsq", o.fit_rays = 400;
+  const auto fitted = load_flare_lens(kAnamorphic, o);
+  CHECK(fitted->clip == FlareLensOptions::Clip::none);
+  CHECK(fitted->evaluator->path(0).margins == 0);
+  CHECK(std::count_if(notes.begin(), notes.end(), [](const std::string& s) {
+          return s.find("--clip-surfaces none: validity clipping needs Taylor systems") != std::string::npos;
+        }) == 1);
+  // And it renders.
+  CHECK(raster_flux(*fitted, light) > 0);
+  o.fit.clear();
+  o.backend = Backend::reference; // exact tracing loses its rays itself: nothing to clip
+  CHECK(load_flare_lens(kAnamorphic, o)->clip == FlareLensOptions::Clip::none);
 }

@@ -4,7 +4,10 @@
 // those surfaces (paths: ValidityValue; raster.cpp). Modelling every surface of every ghost costs
 // expansion time and kernel outputs; the surfaces where an exact trace of the light's rays over
 // each ghost's entrance disc loses a noticeable share *of that ghost's rays* are the ones that
-// matter, and they differ from ghost to ghost: each path gets its own list.
+// matter, and they differ from ghost to ghost: each path gets its own list. Only the rays the
+// path's own polynomial lands on the film through the iris are traced: a margin can change the
+// image only there (the pruning below keeps no other), and a path none of whose landing rays exact
+// tracing loses is neither expanded again nor pruned.
 #pragma once
 #include "compiler/paths/expand.h"
 #include "runtime/flare/light.h"
@@ -26,21 +29,33 @@ struct ClipSurfaceOptions {
   // tracing drops, a surface missed or TIR: --reference does not vignette at semi-apertures).
   bool apertures = false;
   int threads = 2; // paths traced in parallel
+  // The landing test of the paths' polynomials (choose_clip_surfaces' `systems`): the circle
+  // through the iris's corners at every stop pass, the film within 5 % of its size (mm).
+  double iris_radius = 0, film_half_width = 18, film_half_height = 12;
+  // With `systems`: the ghosts whose phantom light (Σ T of the rays their polynomials land and
+  // exact tracing loses) is faintest get no surfaces while it sums to at most this share of all
+  // ghosts' light on the film (the image path: of its own); their margins could change no more.
+  double phantom_share = 0.005;
+  // With `systems`: the landing test's grid (rays a side) and wavelengths over the band, as the
+  // pruning's (the ghosts' images are small: a coarser grid misses the rays a margin cuts).
+  int landing_grid = 24, wavelengths = 3;
 };
 
 struct PathClip {
   std::string name;
-  std::vector<int> surfaces; // 0-based, lossiest first
-  std::vector<long> lost;    // per surface of the lens: this path's rays lost there (first loss)
-  long traced = 0;           // rays traced through this path
-  int outputs = 0;           // validity outputs at the chosen surfaces (an upper bound)
+  std::vector<int> surfaces;    // 0-based, lossiest first
+  std::vector<long> lost;       // per surface of the lens: this path's rays lost there (first loss)
+  long rays = 0;                // grid rays over the path's entrance disc
+  long traced = 0;              // rays traced exactly through this path (those its polynomial lands)
+  double flux = 0, phantom = 0; // with systems: Σ T of its landing rays, and of those exact tracing loses
+  int outputs = 0;              // validity outputs at the chosen surfaces (an upper bound)
 };
 
 struct ClipSurfaceChoice {
   std::vector<PathClip> paths;               // as the paths given
   std::vector<int> surfaces;                 // the union, most lost rays over all paths first
   std::vector<long> lost;                    // per surface: rays lost there over all paths
-  long traced = 0;                           // rays traced over all paths
+  long rays = 0, traced = 0;                 // grid rays, and those traced exactly, over all paths
   std::string describe(int shown = 8) const; // one line: the union, its shares, outputs per path
   // For driver::Options::validity_by_path: each path's own surfaces.
   std::map<std::string, std::vector<int>> by_path() const;
@@ -51,9 +66,21 @@ struct ClipSurfaceChoice {
 // unknown).
 int validity_outputs(const paths::LightPath& path, int surface, bool apertures);
 
-// For every path among `paths` (the stop excluded: the iris clips it already).
+// For every path among `paths` (the stop excluded: the iris clips it already). With `systems`
+// (the paths' polynomials, in the same order, without validity outputs) only the grid rays they
+// land on the film through the iris are traced exactly; without, every ray of the grid.
 ClipSurfaceChoice choose_clip_surfaces(const std::vector<paths::LightPath>& paths, const paths::ExpansionSetup& setup,
-                                       int stop_surface, const Light& light, const ClipSurfaceOptions& options = {});
+                                       int stop_surface, const Light& light, const ClipSurfaceOptions& options = {},
+                                       const std::vector<poly::PolySystem>* systems = nullptr);
+
+// The validity outputs of each path the choice clips, appended to its system (after T, where the
+// walk puts them): the clipped paths alone expanded again with them (one shared expansion,
+// paths::expand_all), the margins kept at max(`degree`, the path's own degree) (their series
+// converge more slowly than the ray's, docs/flare.md), the other paths untouched. `setup` is the
+// systems' (no validity outputs). Returns the clipped paths' count.
+std::size_t add_validity_outputs(std::vector<poly::PolySystem>& systems, const std::vector<paths::LightPath>& paths,
+                                 const LensSystem& lens, const paths::ExpansionSetup& setup,
+                                 const ClipSurfaceChoice& choice, bool apertures, int degree, int threads);
 
 // Pruning (after the expansion, before code generation): a validity output that cuts none of the
 // rays the rest of its path lets through is compiled for nothing. On a grid of the light's rays
@@ -73,10 +100,6 @@ struct PruneReport {
   long kept = 0, dropped = 0; // validity outputs over all paths
   std::string describe() const;
 };
-// The outputs other than the validity ones truncated to `degree` (an expansion at a higher degree
-// for the margins alone: their series converge more slowly than the ray's, docs/flare.md).
-void truncate_except_validity(std::vector<poly::PolySystem>& systems, int degree);
-
 PruneReport prune_validity_outputs(std::vector<poly::PolySystem>& systems, const paths::ExpansionSetup& setup,
                                    const Light& light, const PruneOptions& options);
 

@@ -210,6 +210,47 @@ bool has_multilayer_stack(const LensSystem& lens) {
                      [](const Surface& s) { return s.coating.present && s.coating.layers.size() > 1; });
 }
 
+// --clip-surfaces auto on the compiled systems: exact traces of the rays each path's polynomial
+// lands choose its surfaces (clip_surfaces.h), the clipped paths alone are walked again with
+// validity outputs (at clip_degree at least), and those that cut no landing ray are pruned.
+void clip_automatically(FlareLens& f, const FlareLensOptions& o, const std::string& lens_path,
+                        driver::Instrumentation& in, const std::function<void(const std::string&)>& log) {
+  driver::Compilation& c = f.compilation;
+  const int threads = o.threads > 0 ? o.threads : 2;
+  const double iris = o.iris_radius > 0 ? o.iris_radius : stop_iris(c.lens(), lens_path).radius();
+  // The larger side both ways: the film's aspect is the renderer's.
+  const double film = 0.5 * std::max(o.sensor_width_mm > 0 ? o.sensor_width_mm : c.lens().sensor.width,
+                                     c.lens().sensor.height);
+  auto t0 = std::chrono::steady_clock::now();
+  ClipSurfaceOptions co;
+  co.apertures = o.clip_apertures;
+  co.threads = threads;
+  co.min_share = o.clip_min_share, co.max_outputs = o.clip_max_outputs;
+  co.iris_radius = iris, co.film_half_width = co.film_half_height = film;
+  co.phantom_share = o.clip_phantom_share;
+  f.clip_choice = choose_clip_surfaces(c.paths, c.setup, c.lens().stop_index, o.light, co, &c.systems);
+  f.clip_report = f.clip_choice.describe();
+  in.record("clip choice", seconds_since(t0));
+  log("--clip-surfaces auto: " + f.clip_report + " (" + std::to_string(in.seconds("clip choice")) + " s)");
+  if (f.clip_choice.surfaces.empty()) return;
+  t0 = std::chrono::steady_clock::now();
+  const std::size_t n = add_validity_outputs(c.systems, c.paths, c.lens(), c.setup, f.clip_choice, o.clip_apertures,
+                                             o.clip_degree, threads);
+  in.record("clip expand", seconds_since(t0));
+  log("--clip-surfaces auto: expanded " + std::to_string(n) + " clipped paths again with validity outputs at degree " +
+      std::to_string(std::max(o.clip_degree, c.setup.degree)) + " (the rest as compiled) in " +
+      std::to_string(in.seconds("clip expand")) + " s");
+  if (!o.clip_prune) return;
+  t0 = std::chrono::steady_clock::now();
+  PruneOptions po;
+  po.iris_radius = iris;
+  po.film_half_width = po.film_half_height = film;
+  po.threads = threads;
+  const PruneReport r = prune_validity_outputs(c.systems, c.setup, o.light, po);
+  in.record("clip prune", seconds_since(t0));
+  log("--clip-surfaces auto: " + r.describe() + " (" + std::to_string(in.seconds("clip prune")) + " s)");
+}
+
 } // namespace
 
 std::unique_ptr<FlareLens> load_flare_lens(const std::string& lens_path, const FlareLensOptions& o,
@@ -250,58 +291,29 @@ std::unique_ptr<FlareLens> load_flare_lens(LensFile file, const std::string& len
   const bool choose = o.max_degree > o.degree && p.expand;
   if (choose) p.degree = flux_degrees(o, lens_path);
   if (!o.fit.empty() && p.expand) p.fit = flare_fit(o);
-  const bool margin_degree = o.clip == FlareLensOptions::Clip::automatic && p.expand && !choose &&
-                             o.clip_degree > o.degree;
-  if (margin_degree) p.scene.degree = o.clip_degree;
-  if (o.clip != FlareLensOptions::Clip::none && p.expand) {
+  // The default is auto, but for fitted systems (the validity outputs are Taylor series: nothing
+  // fits them) and exact tracing (which loses its rays itself).
+  using Clip = FlareLensOptions::Clip;
+  f->clip = o.clip.value_or(p.fit ? Clip::none : Clip::automatic);
+  if (!p.expand) f->clip = Clip::none;
+  if (!o.clip && p.fit) log("--clip-surfaces none: validity clipping needs Taylor systems, not --fit");
+  if (f->clip != Clip::none) {
     if (p.fit) throw std::invalid_argument("--clip-surfaces needs Taylor systems: it does not go with --fit");
     p.validity_apertures = o.clip_apertures;
-    if (o.clip == FlareLensOptions::Clip::all) p.validity_surfaces = std::vector<int>{};
-    if (o.clip == FlareLensOptions::Clip::list) {
+    if (f->clip == Clip::all) p.validity_surfaces = std::vector<int>{};
+    if (f->clip == Clip::list) {
       std::vector<int> zero_based;
       for (int k : o.clip_list) zero_based.push_back(k - 1);
       p.validity_surfaces = zero_based;
-    }
-    if (o.clip == FlareLensOptions::Clip::automatic) {
-      driver::Options q = p; // the paths and the setup only
-      q.expand = false, q.degree = {}, q.validity_surfaces.reset();
-      driver::Instrumentation quiet;
-      const driver::Compilation pre = driver::compile(LensFile(file), q, &quiet);
-      const auto t0 = std::chrono::steady_clock::now();
-      ClipSurfaceOptions co;
-      co.apertures = o.clip_apertures;
-      co.threads = o.threads > 0 ? o.threads : 2;
-      co.min_share = o.clip_min_share, co.max_outputs = o.clip_max_outputs;
-      const ClipSurfaceChoice choice = choose_clip_surfaces(pre.paths, pre.setup, pre.lens().stop_index, o.light, co);
-      f->clip_report = choice.describe();
-      f->clip_choice = choice;
-      log("--clip-surfaces auto: " + f->clip_report + " (" + std::to_string(seconds_since(t0)) + " s)");
-      if (!choice.surfaces.empty()) p.validity_surfaces = choice.surfaces, p.validity_by_path = choice.by_path();
     }
   }
   driver::Instrumentation local;
   driver::Instrumentation& in = hook ? *hook : local;
   f->compilation = driver::compile(std::move(file), p, &in);
-
-  if (margin_degree) {
-    truncate_except_validity(f->compilation.systems, o.degree);
-    log("--clip-surfaces auto: validity outputs at degree " + std::to_string(o.clip_degree) + ", the rest at " +
-        std::to_string(o.degree));
-  }
-  if (o.clip == FlareLensOptions::Clip::automatic && o.clip_prune && p.expand) {
-    const auto t0 = std::chrono::steady_clock::now();
-    PruneOptions po;
-    po.iris_radius = o.iris_radius > 0 ? o.iris_radius : stop_iris(f->compilation.lens(), lens_path).radius();
-    po.film_half_width = po.film_half_height = // the larger side: the film's aspect is the renderer's
-        0.5 * std::max(o.sensor_width_mm > 0 ? o.sensor_width_mm : f->compilation.lens().sensor.width,
-                       f->compilation.lens().sensor.height);
-    po.threads = o.threads > 0 ? o.threads : 2;
-    const PruneReport r = prune_validity_outputs(f->compilation.systems, f->compilation.setup, o.light, po);
-    log("--clip-surfaces auto: " + r.describe() + " (" + std::to_string(seconds_since(t0)) + " s)");
-  }
+  if (f->clip == Clip::automatic) clip_automatically(*f, o, lens_path, in, log);
   const driver::Compilation& c = f->compilation;
   f->min_degree = o.degree;
-  f->max_degree = margin_degree ? o.degree : c.setup.degree;
+  f->max_degree = c.setup.degree;
   if (p.expand) {
     f->expand_seconds = in.seconds("expand");
     log("expanded " + std::to_string(c.systems.size()) + " paths at degree " + std::to_string(c.setup.degree) + " in " +

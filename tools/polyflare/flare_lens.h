@@ -68,18 +68,23 @@ struct FlareLensOptions {
   Reflectance reflectance = Reflectance::automatic;
   // Validity outputs (--clip-surfaces): none; every surface; the surfaces where exact traces of
   // the ghosts lose rays (clip_surfaces.h); or the 1-based surfaces in clip_list. Taylor only.
+  // Unset (the default): automatic, or none for fitted systems (with a note; an explicit choice
+  // with --fit is an error).
   enum class Clip { none, all, automatic, list };
-  Clip clip = Clip::none;
+  std::optional<Clip> clip;
   std::vector<int> clip_list;
   bool clip_apertures = false; // the semi-aperture ratios too (vignetting --reference does not model)
   bool clip_prune = true;      // auto: drop validity outputs that cut no grid ray (clip_surfaces.h PruneOptions)
-  // auto, without max_degree: the validity outputs at this degree (if above `degree`), the rest at
-  // `degree` (the margins' truncation is most of what clipping leaves, docs/flare.md).
+  // auto: the validity outputs at this degree at least (each clipped path walked again with them;
+  // the rest of every path at its own degree: the margins' truncation is most of what clipping
+  // leaves, docs/flare.md).
   int clip_degree = 5;
   // auto: a ghost's share of rays lost at a surface to clip there (0: one ray), and its validity
   // outputs at most before pruning (after it: the binding's kMaxMargins, those that cut most first).
   double clip_min_share = 0;
   int clip_max_outputs = 2 * kMaxMargins;
+  // auto: the faintest phantom light left unclipped, as a share of all ghosts' (ClipSurfaceOptions).
+  double clip_phantom_share = ClipSurfaceOptions{}.phantom_share;
   std::string opencl_device;                   // executor device spec for Backend::opencl ("" the first device)
   std::function<void(const std::string&)> log; // progress notes (may be empty)
 };
@@ -96,7 +101,8 @@ struct FlareLens {
   int min_degree = 0, max_degree = 0; // of the compiled paths
   bool render_reflectance = false;    // the ghosts' reflectances come from the coatings at render time
   std::string clip_report;            // --clip-surfaces auto: the surfaces chosen and why
-  ClipSurfaceChoice clip_choice;      // --clip-surfaces auto: each path's surfaces and losses
+  FlareLensOptions::Clip clip = FlareLensOptions::Clip::none; // what the options resolved to
+  ClipSurfaceChoice clip_choice;                              // --clip-surfaces auto: each path's surfaces and losses
   codegen::CompileReport compile_report;
 
   const LensFile& file() const { return *compilation.file; }

@@ -74,7 +74,7 @@ struct Args {
   std::size_t fit_rays = 20000, fit_flops = 0;
   int fit_degree = 11;
   std::string field_map = "cosines", fit_plane = "entrance";
-  std::string clip_surfaces = "none";
+  std::string clip_surfaces; // empty: the default (auto; none with --fit)
   bool clip_apertures = false;
   bool reference = false, direct = false, no_ghosts = false, no_png = false, half = false, quiet = false;
   bool progress = false, no_fit = false, front = false, fit_report = false, no_importance = false;
@@ -201,8 +201,8 @@ void add_options(CLI::App& app, Args& a) {
                  "(default: the Taylor expansion)");
   app.add_option("--clip-surfaces", a.clip_surfaces,
                  "validity clipping of the ghosts beyond the iris: none | all | auto (per ghost, the surfaces where "
-                 "its exact rays are lost, margins at degree 5) | K,K,... (1-based surfaces)")
-      ->capture_default_str();
+                 "exact tracing loses the rays its polynomial lands, margins at degree 5) | K,K,... (1-based "
+                 "surfaces); default: auto, none with --fit");
   app.add_flag("--clip-apertures", a.clip_apertures,
                "with --clip-surfaces: clip at the clear semi-apertures too (vignetting, which --reference does not "
                "model); otherwise only where the ray misses a surface or is totally reflected");
@@ -376,9 +376,10 @@ FlareLensOptions lens_options(Args& a, const Light& light, const GhostSelection&
   if (!a.quiet) lo.log = [](const std::string& s) { std::cerr << "polyflare: " << s << "\n"; };
   lo.coat_all = coat_all;
   lo.clip_apertures = a.clip_apertures;
-  if (a.clip_surfaces == "all") lo.clip = FlareLensOptions::Clip::all;
+  if (a.clip_surfaces == "none") lo.clip = FlareLensOptions::Clip::none;
+  else if (a.clip_surfaces == "all") lo.clip = FlareLensOptions::Clip::all;
   else if (a.clip_surfaces == "auto") lo.clip = FlareLensOptions::Clip::automatic;
-  else if (a.clip_surfaces != "none") {
+  else if (!a.clip_surfaces.empty()) {
     lo.clip = FlareLensOptions::Clip::list;
     for (std::size_t at = 0; at <= a.clip_surfaces.size();) {
       const std::size_t comma = std::min(a.clip_surfaces.find(',', at), a.clip_surfaces.size());
