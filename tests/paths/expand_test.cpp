@@ -82,6 +82,40 @@ TEST_CASE("shared expansion of all ghosts equals the direct walk of each path", 
   }
 }
 
+TEST_CASE("shared expansion of a subset of the ghosts equals the full one for those ghosts", "[paths][expand]") {
+  // polyflare --clip-surfaces auto expands only the ghosts it clips again, with validity outputs.
+  const LensSystem lens = load_fx(test::kCanonZoomFx, "canon-zoom.fx");
+  Scene scene;
+  scene.vary_wavelength = true;
+  ExpansionSetup setup = make_setup(lens, scene, 3);
+  setup.validity = true;
+  const auto all = expand_all(lens, setup, nullptr, 2);
+  const auto paths = enumerate_paths(lens, scene, setup.path_options);
+  REQUIRE(all.size() == paths.size());
+  std::vector<std::pair<int, int>> some; // (I, J) 0-based: every seventh ghost, the last among them
+  std::vector<std::size_t> at;
+  for (std::size_t p = 0; p < paths.size(); ++p)
+    if (paths[p].ghost && (p % 7 == 3 || p + 1 == paths.size()))
+      some.emplace_back(paths[p].second, paths[p].first), at.push_back(p);
+  REQUIRE(some.size() > 5);
+  setup.scene.image_path = false;
+  ExpandTimings timings;
+  const auto subset = expand_all(lens, setup, &timings, 2, &some);
+  REQUIRE(subset.size() == at.size());
+  CHECK(timings.compositions == int(at.size()));
+  for (std::size_t q = 0; q < at.size(); ++q) {
+    const poly::PolySystem& a = all[at[q]];
+    REQUIRE(subset[q].name == a.name);
+    REQUIRE(subset[q].outputs.size() == a.outputs.size());
+    for (std::size_t k = 0; k < a.outputs.size(); ++k) {
+      CHECK(subset[q].outputs[k].name == a.outputs[k].name);
+      REQUIRE(subset[q].outputs[k].terms.size() == a.outputs[k].terms.size());
+      for (std::size_t t = 0; t < a.outputs[k].terms.size(); ++t)
+        CHECK(subset[q].outputs[k].terms[t].coefficient == a.outputs[k].terms[t].coefficient); // the same arithmetic
+    }
+  }
+}
+
 TEST_CASE("ghost polynomials match the exact trace of the same path; the error falls with degree", "[paths][expand]") {
   const LensSystem lens = load_fx(test::kTessarFx, "brendel-tessar.fx");
   Scene scene;

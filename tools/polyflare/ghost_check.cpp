@@ -88,9 +88,12 @@ std::string format_ghost_check(const GhostCheckReport& r, const GhostCheckOption
   s += "polyflare: raise the degree (--max-degree 7 chooses per ghost), fit (--fit), or trace exactly "
        "(--reference)";
   if (lost_dominated > 0)
-    s += "; where exact tracing loses most of the rays, the polynomial continues paths that do not exist there, "
-         "and a higher degree helps only as far as it sends them off the film: clip them with --clip-surfaces auto "
-         "(docs/flare.md, \"Where the polynomial is poor\")";
+    s += std::string("; where exact tracing loses most of the rays, the polynomial continues paths that do not exist "
+                     "there, and a higher degree helps only as far as it sends them off the film: ") +
+         (o.clipped ? "validity clipping (--clip-surfaces) cuts them only as far as its margins' series follow "
+                      "the real losses"
+                    : "clip them with --clip-surfaces auto (the default but with --fit)") +
+         " (docs/flare.md, \"Where the polynomial is poor\")";
   return s + "\n";
 }
 

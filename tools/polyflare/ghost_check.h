@@ -23,6 +23,7 @@ struct GhostCheckOptions {
   // Weigh each ray by T (off: by irradiance alone, where exact tracing's T is not the rendered
   // one's, e.g. reflectances evaluated at render time).
   bool transmittance = true;
+  bool clipped = false; // the rendered paths are validity-clipped (--clip-surfaces): the advice says so
 };
 
 struct GhostCheck {

@@ -607,6 +607,7 @@ void check_polynomials(const FlareLens& lens, const std::vector<std::size_t>& ch
   o.flux.film_half_height = 0.5 * rs.film.sensor_height_mm();
   o.flux.threads = a.threads > 0 ? a.threads : 2;
   o.transmittance = !lens.render_reflectance; // exact tracing has no render-time reflectances
+  o.clipped = lens.clip != FlareLensOptions::Clip::none;
   const ExactPathEvaluator exact(lens.compilation.paths, lens.compilation.setup);
   const GhostCheckReport report = check_ghosts(*lens.evaluator, exact, ghosts, lens.compilation.setup, o);
   const std::string warning = format_ghost_check(report, o);
