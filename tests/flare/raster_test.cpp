@@ -105,6 +105,41 @@ private:
 
 } // namespace
 
+TEST_CASE("Coverage film: shallow edges span many pixels of a row exactly; bands add up bit for bit", "[raster]") {
+  // A thin triangle whose long edges cross up to 9 pixels within one row (the closed-form ramp),
+  // partly left of the frame, against supersampled point coverage (256² points per pixel).
+  const float tri[] = {-2.3f, 1.2f, 15.7f, 2.9f, 3.1f, 4.6f};
+  const double area = std::abs(polygon_area(tri, 3));
+  CoverageFilm film(16, 6);
+  film.add_polygon(tri, 3, {area, 0, 0}, 0, 6);
+  const Image im = film.resolve();
+  auto inside = [&](double x, double y) {
+    double s = 0;
+    for (int k = 0; k < 3; ++k) {
+      const int m = (k + 1) % 3;
+      const double c = (tri[2 * m] - tri[2 * k]) * (y - tri[2 * k + 1]) -
+                       (tri[2 * m + 1] - tri[2 * k + 1]) * (x - tri[2 * k]);
+      if (k == 0) s = c;
+      else if ((c > 0) != (s > 0)) return false;
+    }
+    return true;
+  };
+  constexpr int kSub = 256;
+  double worst = 0;
+  for (int j = 0; j < 6; ++j)
+    for (int i = 0; i < 16; ++i) {
+      int hits = 0;
+      for (int b = 0; b < kSub; ++b)
+        for (int a = 0; a < kSub; ++a) hits += inside(i + (a + 0.5) / kSub, j + (b + 0.5) / kSub);
+      worst = std::max(worst, std::abs(im.pixel(i, j)[0] - double(hits) / (kSub * kSub)));
+    }
+  CHECK(worst < 2e-3); // the supersampling's own error: an edge crosses at most ~2 · 256 points
+  // Drawn band by band (as the rasterizer's threads and sub-bands do), the same bits.
+  CoverageFilm banded(16, 6);
+  for (int r : {0, 2, 3}) banded.add_polygon(tri, 3, {area, 0, 0}, r, r == 0 ? 2 : r == 2 ? 3 : 6);
+  CHECK(banded.resolve().data() == im.data());
+}
+
 TEST_CASE("Coverage film: every pixel gets its exact share of a polygon's area", "[raster]") {
   CoverageFilm film(8, 6);
   // The square [0.5, 2.5] × [0.25, 1.25], value 2 (density 1 per pixel²).
