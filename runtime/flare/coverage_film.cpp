@@ -21,8 +21,11 @@ void CoverageFilm::add_edge(double x0, double y0, double x1, double y1, const st
   if (y0 == y1) return;
   double sign = 1.0;
   if (y0 > y1) std::swap(x0, x1), std::swap(y0, y1), sign = -1.0;
-  const int ra = std::max({static_cast<int>(std::floor(y0)), row_begin, 0});
-  const int rb = std::min({static_cast<int>(std::ceil(y1)), row_end, height_});
+  // (Rows and columns are clamped to the frame before they become ints: a wild polynomial can put
+  // a vertex at 1e12 pixels.)
+  const double rows = height_;
+  const int ra = std::max(static_cast<int>(std::clamp(std::floor(y0), 0.0, rows)), row_begin);
+  const int rb = std::min(static_cast<int>(std::clamp(std::ceil(y1), 0.0, rows)), row_end);
   const double slope = (x1 - x0) / (y1 - y0);
   for (int r = ra; r < rb; ++r) {
     const double ya = std::max(y0, double(r)), yb = std::min(y1, double(r + 1));
@@ -49,7 +52,9 @@ void CoverageFilm::add_edge(double x0, double y0, double x1, double y1, const st
     // k (i - lo + 1/2) for f < i < floor(hi), d - k u² / 2 at floor(hi) (u = hi - floor(hi)): the
     // integral of the clamp in closed form, so a long span costs an add per pixel, no division.
     // (f and g clamped to the frame's columns: beyond them the cases are the same.)
-    const int f = static_cast<int>(std::max(flo, -1.0)), g = static_cast<int>(std::min(std::floor(hi), double(width_)));
+    const double cols = width_;
+    const int f = static_cast<int>(std::clamp(flo, -1.0, cols));
+    const int g = static_cast<int>(std::clamp(std::floor(hi), -1.0, cols));
     const int first = std::max(f, 0);
     const int last = std::clamp(g + 1, first, width_);
     if (first >= width_) continue; // entirely right of the frame

@@ -138,6 +138,16 @@ TEST_CASE("Coverage film: shallow edges span many pixels of a row exactly; bands
   CoverageFilm banded(16, 6);
   for (int r : {0, 2, 3}) banded.add_polygon(tri, 3, {area, 0, 0}, r, r == 0 ? 2 : r == 2 ? 3 : 6);
   CHECK(banded.resolve().data() == im.data());
+
+  // Vertices 1e12 pixels away (a wild polynomial): rows and columns are clamped before they
+  // become integers, and the frame still gets exact coverage.
+  const float far[] = {1.0f, 1.0f, 1e12f, 2.0f, 2.0f, 1e12f};
+  CoverageFilm wide(16, 6);
+  wide.add_polygon(far, 3, {std::abs(polygon_area(far, 3)), 0, 0}, 0, 6);
+  const Image wim = wide.resolve();
+  CHECK(wim.pixel(0, 0)[0] == Approx(0.0).margin(1e-9));
+  CHECK(wim.pixel(5, 4)[0] == Approx(1.0).margin(1e-6));
+  CHECK(wim.pixel(15, 5)[0] == Approx(1.0).margin(1e-6));
 }
 
 TEST_CASE("Coverage film: every pixel gets its exact share of a polygon's area", "[raster]") {
