@@ -588,15 +588,19 @@ RenderResult render_raster(const PathEvaluator& lens, const RenderSettings& rs, 
   std::vector<Buffers> buffers(std::size_t(pool.size()));
   const std::size_t round = std::max<std::size_t>(kRoundItems, 8 * std::size_t(pool.size()));
   std::vector<ItemResult> slots(round);
-  // Coarse film levels (RenderSettings::raster_coarse_px): pixels 1, 2 and 4 wide.
-  constexpr int kLevels = 3;
+  // Coarse film levels (RenderSettings::raster_coarse_px): pixels 1, 2 and 4 wide (place() below).
   const bool coarse = rs.raster_coarse_px > 0;
-  std::vector<CoverageFilm> cover;
-  for (int l = 0; l < (coarse ? kLevels : 1); ++l)
+  const double coarse_peak = std::max(rs.raster_coarse_peak, 0.0) * light.illuminance_lux;
+  std::vector<CoverageFilm> cover; // level 0, and the coarse levels once an item needs them
+  auto add_level = [&] {
+    const int l = int(cover.size());
     cover.emplace_back((film.width + (1 << l) - 1) >> l, (film.height + (1 << l) - 1) >> l);
-  // The level of an item: by its polygons' mean area on the film; its vertices in that level's pixels.
-  auto place = [&](ItemResult& res) {
-    if (!coarse || res.shapes == 0) return;
+  };
+  add_level();
+  // The level of an item: by its polygons' mean area on the film, if it is dim enough (its
+  // brightest pixel with all of its path's wavelengths as bright); its vertices in that level's pixels.
+  auto place = [&](ItemResult& res, int wavelengths) {
+    if (!coarse || res.shapes == 0 || !(res.peak * wavelengths < coarse_peak)) return;
     const double side = std::sqrt(res.film_area / double(res.shapes));
     res.level = side >= 2 * rs.raster_coarse_px ? 2 : side >= rs.raster_coarse_px ? 1 : 0;
     if (res.level == 0) return;
@@ -646,10 +650,12 @@ RenderResult render_raster(const PathEvaluator& lens, const RenderSettings& rs, 
         slots[k].polys.clear();
         slots[k].edges.clear();
       }
-      place(slots[k]);
+      place(slots[k], item_lambdas(it.plan));
     });
     const double cpu1 = process_cpu_seconds();
     result.raster_cpu.grids += cpu1 - cpu0;
+    for (std::size_t k = 0; k < count; ++k)
+      while (cover.size() <= std::size_t(slots[k].level)) add_level();
     pool.run(std::size_t(bands), [&](std::size_t b, int) {
       // A band is drawn by sub-bands of kSubBandBytes of film, so that the row steps of a round's
       // items find their rows in cache. The band's shapes are binned first, in item order, so

@@ -40,11 +40,15 @@ struct RenderSettings {
   double raster_budget = 3e6; // just above the tessar's 21 ghosts × 8 λ × 128²
   int raster_min_grid = 16;
   // Coarse film: a path and wavelength whose cells are on average at least this many pixels a
-  // side on the film is drawn into a film of 2× coarser pixels (at least twice this: 4×), added
-  // back by an energy-conserving tent; the coverage cost falls with the pixel count, and such
-  // large cells are smooth (their edges blur by about the coarse pixel). 0: every item at full
-  // resolution.
-  double raster_coarse_px = 0;
+  // side on the film, and whose brightest pixel (times the path's wavelength count) stays below
+  // raster_coarse_peak × the light's illuminance, is drawn into a film of 2× coarser pixels (at
+  // least twice this: 4×), added back by an energy-conserving tent; the coverage cost falls with
+  // the pixel count, and such large cells are smooth (their edges blur by about the coarse
+  // pixel). The default peak, 1e-5, is about one 8-bit step of the preview at the default key,
+  // so the blur stays below what the preview can show. 0 px: every item at full resolution;
+  // a peak of 1 or more: every item by its cell size alone.
+  double raster_coarse_px = 8;
+  double raster_coarse_peak = 1e-5;
   // Dim-ghost culling: a path and wavelength whose brightest pixel (times the path's wavelength
   // count) stays below this fraction of the light's illuminance is not drawn (its flux still
   // counts in PathStats). 0: every item is drawn.

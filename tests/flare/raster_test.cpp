@@ -27,6 +27,8 @@ RenderSettings raster_settings(int grid = 32) {
   s.method = RenderSettings::Method::Raster;
   s.raster_grid = grid;
   s.threads = 2;
+  s.raster_coarse_px = 0;       // full resolution unless a test asks for the coarse film
+  s.raster_coarse_peak = 1e300; // and then every item by its cell size alone
   return s;
 }
 
@@ -418,6 +420,15 @@ TEST_CASE("Raster: the coarse film keeps the energy and the picture at its scale
     CHECK(relative_l1(binned(coarse.image, 8), binned(fine.image, 8)) < 0.03);
     CHECK(relative_l1(coarse.image, fine.image) > 1e-3); // it did draw coarser
   }
+  // The peak gate: only items whose brightest pixel stays below raster_coarse_peak × the light's
+  // illuminance go coarse. Above this ghost's peak, the coarse image; below it, the fine one.
+  s.raster_coarse_px = 8;
+  const RenderResult all = FlareRenderer(lens, s).render({0}, light);
+  s.raster_coarse_peak = 1e-12; // brighter than that: stays fine
+  CHECK(FlareRenderer(lens, s).render({0}, light).image.data() == fine.image.data());
+  s.raster_coarse_peak = 1e300;
+  CHECK(FlareRenderer(lens, s).render({0}, light).image.data() == all.image.data());
+  CHECK(relative_l1(all.image, fine.image) > 1e-3);
 }
 
 TEST_CASE("Raster: cells far outside the iris (clipped by the few planes they can cross) keep exact areas",

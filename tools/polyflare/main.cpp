@@ -64,7 +64,7 @@ struct Args {
   int grid = 128, raster_lambdas = 8, max_refine = 8;
   double cell_px = 0, raster_budget = 3e6;
   int raster_min_grid = 16;
-  double coarse_film = 0, cull = 0;
+  double coarse_film = RenderSettings{}.raster_coarse_px, coarse_peak = RenderSettings{}.raster_coarse_peak, cull = 0;
   std::string ghosts = "all", filter = "tent:1", device = "cpu", backend = "jit", stats_csv, band = "380,780", fit;
   double light_distance = 0, illuminance = 1.0, exposure = 0, iris_radius = 0, iris_rotation = NAN;
   double sensor_width = 0, lambda_fixed = 0, degree_tolerance = 0.02, max_radius = 16.0;
@@ -145,10 +145,17 @@ void add_options(CLI::App& app, Args& a) {
                  "below this fraction of the light's illuminance (0: draw all)")
       ->check(CLI::Range(0.0, 1.0));
   app.add_option("--coarse-film", a.coarse_film,
-                 "raster: ghosts whose cells are at least PX pixels a side on the film are drawn into a 2x coarser "
-                 "film (2 PX: 4x), added back smoothly; cheaper, edges blur by the coarse pixel (0: off)")
+                 "raster: dim ghosts (see --coarse-peak) whose cells are at least PX pixels a side on the film are "
+                 "drawn into a 2x coarser film (2 PX: 4x), added back smoothly; cheaper, their edges blur by the "
+                 "coarse pixel (0: off)")
       ->capture_default_str()
       ->check(CLI::Range(0.0, 1e4));
+  app.add_option("--coarse-peak", a.coarse_peak,
+                 "raster: a ghost's wavelength may go to the coarse film only if its brightest pixel (times its "
+                 "wavelength count) is below this fraction of the light's illuminance (1e-5: about one 8-bit step of "
+                 "the preview; 1: any ghost)")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 1e300));
   app.add_option("--raster-min-grid", a.raster_min_grid, "raster: the budget never gives a ghost fewer cells a side")
       ->capture_default_str()
       ->check(CLI::Range(1, 4096));
@@ -420,6 +427,7 @@ RenderSettings render_settings(const Args& a, const FlareLens& lens, Backend bac
   rs.raster_budget = a.raster_budget;
   rs.raster_min_grid = a.raster_min_grid;
   rs.raster_coarse_px = a.coarse_film;
+  rs.raster_coarse_peak = a.coarse_peak;
   rs.raster_cull = a.cull;
   rs.samples = a.samples;
   rs.seed = a.seed;
