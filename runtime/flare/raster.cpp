@@ -193,8 +193,8 @@ struct DrawRef {
 
 // Film per drawing sub-band (4 MB measured faster than 1 MB and 256 KB: each sub-band an edge
 // spans costs its set-up once more) and work items per round (the more items a round draws, the
-// more row steps each sub-band's rows serve while in cache). docs/BENCHMARKS.md, "Rasterized
-// ghosts".
+// more row steps each sub-band's rows serve while in cache). docs/BENCHMARKS.md, "Sub-banded
+// drawing".
 constexpr std::size_t kSubBandBytes = std::size_t(4) << 20, kRoundItems = 512;
 
 struct Item {
