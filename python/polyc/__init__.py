@@ -157,7 +157,7 @@ Module.eval = _module_eval
 def flare(lens, light_dir=(0.05, 0.03), width=512, height=None, samples=10**5, *, degree=3, ghosts="all",
           direct=False, spectrum="blackbody:6500", light_distance=0.0, illuminance=1.0, fit=None,
           sensor_width=None, iris_radius=None, seed=1, threads=0, method="raster", grid=128, field_map="cosines",
-          fit_flops=0, fit_degree=11):
+          fit_flops=0, fit_degree=11, clip_surfaces=None, coarse_film=8.0, coarse_peak=1e-5):
     """Render the lens flare of a point light as polyflare does; returns a float64 array of shape
     (height, width, 3): linear Rec.709 RGB whose luminance is sensor illuminance in lux.
 
@@ -170,12 +170,18 @@ def flare(lens, light_dir=(0.05, 0.03), width=512, height=None, samples=10**5, *
     sparse, at most that many FLOPs per ray from the monomials to fit_degree (polyflare
     --fit-flops). field_map: the paths' direction inputs, "cosines" or field-angle coordinates
     ("equidistant", "stereographic", "equisolid", "auto"; polyflare --field-map); the renderer
-    converts the light's direction, so the image is the same up to the polynomials' accuracy."""
+    converts the light's direction, so the image is the same up to the polynomials' accuracy.
+    clip_surfaces: validity clipping (polyflare --clip-surfaces): None (the default: "auto", or
+    "none" with fit), "none", "all", "auto" (per ghost, where exact tracing loses the rays its
+    polynomial lands) or 1-based surfaces "K,K,...". coarse_film, coarse_peak: ghosts dimmer than
+    coarse_peak x the light's illuminance whose cells are at least coarse_film pixels a side are
+    drawn into a coarser film (polyflare --coarse-film, --coarse-peak; coarse_film=0: off)."""
     dx, dy = light_dir
     return _polyc._flare(lens, (float(dx), float(dy)), int(width), None if height is None else int(height),
                          int(samples), int(degree), str(ghosts), bool(direct), str(spectrum), float(light_distance),
                          float(illuminance), fit, sensor_width, iris_radius, int(seed), int(threads), str(method),
-                         int(grid), str(field_map), int(fit_flops), int(fit_degree))
+                         int(grid), str(field_map), int(fit_flops), int(fit_degree),
+                         None if clip_surfaces is None else str(clip_surfaces), float(coarse_film), float(coarse_peak))
 
 
 def camera(lens, degree=5, fit=None, precision=None, *, focus_shift=0.0, focus_range=None, lambda_nm=None,

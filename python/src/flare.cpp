@@ -28,7 +28,8 @@ NumpyArray<double> flare(const Lens& lens, std::pair<double, double> light_dir, 
                          const std::string& spectrum, double light_distance, double illuminance,
                          std::optional<std::string> fit, std::optional<double> sensor_width,
                          std::optional<double> iris_radius, std::uint64_t seed, int threads, const std::string& method,
-                         int grid, const std::string& field_map, std::size_t fit_flops, int fit_degree) {
+                         int grid, const std::string& field_map, std::size_t fit_flops, int fit_degree,
+                         std::optional<std::string> clip_surfaces, double coarse_film, double coarse_peak) {
   using namespace flare;
   using namespace flare::tool;
   Light light;
@@ -47,6 +48,8 @@ NumpyArray<double> flare(const Lens& lens, std::pair<double, double> light_dir, 
   if (method != "raster" && method != "random")
     throw nb::value_error(("method '" + method + "': expected 'raster' (polyflare's default) or 'random'").c_str());
   if (grid < 1 || grid > 4096) throw nb::value_error("grid must be 1..4096 cells a side");
+  if (!(coarse_film >= 0 && coarse_film <= 1e4)) throw nb::value_error("coarse_film must be 0..10000 pixels (0: off)");
+  if (!(coarse_peak >= 0)) throw nb::value_error("coarse_peak must be >= 0 (a fraction of the light's illuminance)");
 
   FlareLensOptions o; // polyflare's defaults but for what the arguments say
   o.degree = degree;
@@ -64,6 +67,7 @@ NumpyArray<double> flare(const Lens& lens, std::pair<double, double> light_dir, 
   }
   o.threads = threads;
   o.fit = fit.value_or("");
+  parse_clip_surfaces(clip_surfaces.value_or(""), o);
   if (fit_flops > 0 && o.fit.empty())
     throw nb::value_error("fit_flops chooses the terms of a fit: give fit='lsq' or fit='minimax' as well");
   if (fit_degree < 1 || fit_degree > 15) throw nb::value_error("fit_degree must be 1..15");
@@ -83,6 +87,8 @@ NumpyArray<double> flare(const Lens& lens, std::pair<double, double> light_dir, 
   rs.iris = iris_radius ? flare::Iris(*iris_radius, fl->iris().blades(), fl->iris().rotation_deg()) : fl->iris();
   rs.method = method == "raster" ? RenderSettings::Method::Raster : RenderSettings::Method::Random;
   rs.raster_grid = grid;
+  rs.raster_coarse_px = coarse_film;
+  rs.raster_coarse_peak = coarse_peak;
   rs.samples = samples;
   rs.seed = seed;
   rs.threads = threads;
@@ -100,7 +106,7 @@ void bind_flare(nb::module_& m) {
   m.def("_flare", &flare, "lens"_a, "light_dir"_a, "width"_a, "height"_a.none(), "samples"_a, "degree"_a, "ghosts"_a,
         "direct"_a, "spectrum"_a, "light_distance"_a, "illuminance"_a, "fit"_a.none(), "sensor_width"_a.none(),
         "iris_radius"_a.none(), "seed"_a, "threads"_a, "method"_a, "grid"_a, "field_map"_a, "fit_flops"_a,
-        "fit_degree"_a);
+        "fit_degree"_a, "clip_surfaces"_a.none(), "coarse_film"_a, "coarse_peak"_a);
 }
 
 } // namespace polyc::python

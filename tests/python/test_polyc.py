@@ -254,6 +254,25 @@ def test_flare_field_map(tessar):
         polyc.flare(tessar, fit_flops=400, **kw)
 
 
+def test_flare_clip_surfaces_and_coarse_film(tessar):
+    # polyflare's --clip-surfaces, --coarse-film and --coarse-peak. On the tessar the per-ghost
+    # choice clips nothing (its phantom rays never land: docs/flare.md), so auto and none agree
+    # exactly; every ghost in the coarse film (coarse_peak=1) blurs its edges but keeps its energy.
+    kw = dict(light_dir=(0.05, 0.03), width=96, height=64, ghosts="2,5,1,3", grid=32)
+    default = polyc.flare(tessar, **kw)
+    np.testing.assert_array_equal(polyc.flare(tessar, clip_surfaces="auto", **kw), default)
+    np.testing.assert_array_equal(polyc.flare(tessar, clip_surfaces="none", **kw), default)
+    fine = polyc.flare(tessar, coarse_film=0, **kw)
+    coarse = polyc.flare(tessar, coarse_film=2, coarse_peak=1, **kw)
+    assert fine.sum() > 0
+    assert coarse.sum() == pytest.approx(fine.sum(), rel=1e-6)
+    assert np.abs(coarse - fine).sum() / fine.sum() > 1e-3  # it did draw coarser
+    with pytest.raises(ValueError, match="--clip-surfaces: 'x'"):
+        polyc.flare(tessar, clip_surfaces="3,x", **kw)
+    with pytest.raises(ValueError, match="coarse_film"):
+        polyc.flare(tessar, coarse_film=-1, **kw)
+
+
 def test_eval_names_the_field_inputs_it_misses(tessar):
     # A host that binds by name and passes the cosines to a field-map module is told what to convert.
     m = polyc.compile(tessar, degree=3, paths="image", field_map="equidistant", measure="none")

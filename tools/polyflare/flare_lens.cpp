@@ -3,6 +3,7 @@
 
 #include "compiler/driver/lower.h"
 #include "frontend/coatings.h"
+#include "frontend/text_util.h"
 #include "runtime/flare/module_evaluator.h"
 #include "tools/polyflare/clip_surfaces.h"
 #include "tools/polyflare/exact_evaluator.h"
@@ -80,6 +81,27 @@ GhostSelection parse_ghost_selection(const std::string& text) {
     g.pairs.emplace_back(v[k], v[k + 1]);
   }
   return g;
+}
+
+void parse_clip_surfaces(const std::string& text, FlareLensOptions& o) {
+  o.clip_list.clear();
+  if (text.empty()) o.clip.reset();
+  else if (text == "none") o.clip = FlareLensOptions::Clip::none;
+  else if (text == "all") o.clip = FlareLensOptions::Clip::all;
+  else if (text == "auto") o.clip = FlareLensOptions::Clip::automatic;
+  else {
+    o.clip = FlareLensOptions::Clip::list;
+    for (std::size_t at = 0; at <= text.size();) {
+      const std::size_t comma = std::min(text.find(',', at), text.size());
+      const std::string item = text.substr(at, comma - at);
+      const std::optional<long> k = polyc::frontend::parse_integer(item);
+      if (!k || *k < 1 || *k > 1000000)
+        throw std::invalid_argument("--clip-surfaces: '" + item +
+                                    "' is not a surface number; expected none, all, auto or 1-based surfaces K,K,...");
+      o.clip_list.push_back(int(*k));
+      at = comma + 1;
+    }
+  }
 }
 
 namespace {

@@ -135,4 +135,8 @@ struct GhostSelection {
 };
 GhostSelection parse_ghost_selection(const std::string& text);
 
+// --clip-surfaces: "none", "all", "auto" or 1-based surfaces "K,K,..." into o.clip and
+// o.clip_list; "" leaves the default (auto, or none for fitted systems).
+void parse_clip_surfaces(const std::string& text, FlareLensOptions& o);
+
 } // namespace polyc::flare::tool

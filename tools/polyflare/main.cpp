@@ -14,7 +14,6 @@
 #include "compiler/driver/driver.h"
 #include "frontend/coatings.h"
 #include "frontend/focus.h"
-#include "frontend/text_util.h"
 
 #include <CLI/CLI.hpp>
 #include <algorithm>
@@ -383,22 +382,7 @@ FlareLensOptions lens_options(Args& a, const Light& light, const GhostSelection&
   if (!a.quiet) lo.log = [](const std::string& s) { std::cerr << "polyflare: " << s << "\n"; };
   lo.coat_all = coat_all;
   lo.clip_apertures = a.clip_apertures;
-  if (a.clip_surfaces == "none") lo.clip = FlareLensOptions::Clip::none;
-  else if (a.clip_surfaces == "all") lo.clip = FlareLensOptions::Clip::all;
-  else if (a.clip_surfaces == "auto") lo.clip = FlareLensOptions::Clip::automatic;
-  else if (!a.clip_surfaces.empty()) {
-    lo.clip = FlareLensOptions::Clip::list;
-    for (std::size_t at = 0; at <= a.clip_surfaces.size();) {
-      const std::size_t comma = std::min(a.clip_surfaces.find(',', at), a.clip_surfaces.size());
-      const std::string item = a.clip_surfaces.substr(at, comma - at);
-      const std::optional<long> k = polyc::frontend::parse_integer(item);
-      if (!k || *k < 1 || *k > 1000000)
-        throw std::invalid_argument("--clip-surfaces: '" + item +
-                                    "' is not a surface number; expected none, all, auto or 1-based surfaces K,K,...");
-      lo.clip_list.push_back(int(*k));
-      at = comma + 1;
-    }
-  }
+  parse_clip_surfaces(a.clip_surfaces, lo);
   lo.reflectance = a.reflectance == "render"       ? FlareLensOptions::Reflectance::render
                    : a.reflectance == "polynomial" ? FlareLensOptions::Reflectance::polynomial
                                                    : FlareLensOptions::Reflectance::automatic;
