@@ -3,6 +3,7 @@
 # for polyc modules). Links the runtime only: no compiler library or header.
 add_library(polyc_flare STATIC
   coverage_film.cpp
+  page_buffer.cpp
   fake_flare.cpp
   film.cpp
   image_io.cpp

@@ -10,11 +10,16 @@
 
 namespace polyc::flare {
 
-CoverageFilm::CoverageFilm(int width, int height)
-    : width_(width), height_(height), stride_(std::size_t(width) + 1),
-      acc_(3 * (std::size_t(width) + 1) * std::size_t(std::max(height, 0)), 0.0) {
-  if (width <= 0 || height <= 0) throw std::invalid_argument("CoverageFilm: size must be positive");
+namespace {
+int positive(int n) {
+  if (n <= 0) throw std::invalid_argument("CoverageFilm: size must be positive");
+  return n;
 }
+} // namespace
+
+CoverageFilm::CoverageFilm(int width, int height)
+    : width_(positive(width)), height_(positive(height)), stride_(std::size_t(width) + 1),
+      acc_(3 * stride_ * std::size_t(height)) {}
 
 void CoverageFilm::add_edge(double x0, double y0, double x1, double y1, const std::array<double, 3>& w, int row_begin,
                             int row_end) {

@@ -5,6 +5,7 @@
 // of either orientation add positively, so folded (mirrored) cells need no special case.
 #pragma once
 #include "runtime/flare/film.h"
+#include "runtime/flare/page_buffer.h"
 
 #include <array>
 #include <vector>
@@ -41,7 +42,7 @@ private:
   double* cell(int col, int row) { return &acc_[3 * (std::size_t(row) * stride_ + std::size_t(col))]; }
   int width_, height_;
   std::size_t stride_; // width + 1: column `width` absorbs what lies right of the frame
-  std::vector<double> acc_;
+  PageBuffer acc_;
 };
 
 // Signed (shoelace) area of a polygon given as x, y pairs.
