@@ -140,12 +140,7 @@ double polygon_area(const float* xy, int n) {
   return 0.5 * a;
 }
 
-void clip_half_plane(std::vector<double>& xy, double a, double b, double c) {
-  const std::size_t n = xy.size() / 2;
-  if (n == 0) return;
-  thread_local std::vector<double> out; // swapped with xy: no allocation once warm
-  out.resize(4 * n);                    // each vertex gives at most itself and one crossing
-  double* o = out.data();
+std::size_t clip_half_plane(const double* xy, std::size_t n, double* o, double a, double b, double c) {
   std::size_t len = 0;
   for (std::size_t k = 0; k < n; ++k) {
     const std::size_t m = k + 1 == n ? 0 : k + 1;
@@ -157,7 +152,14 @@ void clip_half_plane(std::vector<double>& xy, double a, double b, double c) {
       o[len++] = px + t * (qx - px), o[len++] = py + t * (qy - py);
     }
   }
-  out.resize(len);
+  return len / 2;
+}
+
+void clip_half_plane(std::vector<double>& xy, double a, double b, double c) {
+  const std::size_t n = xy.size() / 2;
+  if (n == 0) return;
+  std::vector<double> out(4 * n); // each vertex gives at most itself and one crossing
+  out.resize(2 * clip_half_plane(xy.data(), n, out.data(), a, b, c));
   xy.swap(out);
 }
 

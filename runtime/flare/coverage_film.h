@@ -51,5 +51,9 @@ double polygon_area(const float* xy, int n);
 // Clips a convex or non-convex polygon in place to the half-plane a·x + b·y + c <= 0
 // (Sutherland–Hodgman step). xy holds x, y pairs.
 void clip_half_plane(std::vector<double>& xy, double a, double b, double c);
+// The same step from n vertices at xy into `out`, which must hold 4 n doubles (each vertex gives
+// at most itself and one crossing); returns the vertices written. No allocation: the grid
+// rasterizer clips every triangle this way between two buffers of its own.
+std::size_t clip_half_plane(const double* xy, std::size_t n, double* out, double a, double b, double c);
 
 } // namespace polyc::flare

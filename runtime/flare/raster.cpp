@@ -141,7 +141,39 @@ struct VertexGrid {
   }
 };
 
-// Evaluator buffers of one worker.
+// The parameter-space polygon of the triangle being clipped, in two buffers used in turn (a clip
+// reads one and writes the other), so clipping allocates nothing once they have grown.
+class ClipPolygon {
+public:
+  void start_triangle() { // (0,0), (1,0), (0,1)
+    if (buf_[0].size() < 64) buf_[0].resize(64), buf_[1].resize(64);
+    cur_ = 0, n_ = 3;
+    double* p = buf_[0].data();
+    p[0] = 0, p[1] = 0, p[2] = 1, p[3] = 0, p[4] = 0, p[5] = 1;
+  }
+  // Keeps the part where a·s + b·t + c <= 0 (clip_half_plane).
+  void clip(double a, double b, double c) {
+    std::vector<double>& out = buf_[1 - cur_];
+    if (out.size() < 4 * n_) out.resize(4 * n_);
+    n_ = clip_half_plane(buf_[cur_].data(), n_, out.data(), a, b, c);
+    cur_ = 1 - cur_;
+  }
+  int size() const { return int(n_); } // vertices
+  const double* data() const { return buf_[cur_].data(); }
+
+private:
+  std::vector<double> buf_[2];
+  int cur_ = 0;
+  std::size_t n_ = 0;
+};
+
+// Cells of a grid the rasterizer subdivides (ItemRasterizer::run).
+struct Refine {
+  int i, j, s;
+};
+
+// Evaluator and grid buffers of one worker, kept from item to item: an item allocates nothing
+// once they have grown.
 struct Buffers {
   Buffers() {
     for (auto* v : {&x, &y, &dx, &dy, &lambda, &sx, &sy, &t, &s0x, &s0y, &s1x, &s1y, &s2x, &s2y, &irr})
@@ -152,8 +184,12 @@ struct Buffers {
   std::vector<float> margin[kMaxMargins]; // sized on first use
 
   std::vector<std::uint8_t> valid;
-  std::vector<double> poly;
+  ClipPolygon poly;
   std::vector<float> irr;
+  std::vector<double> px, py;        // entrance coordinates of a grid's columns and rows
+  VertexGrid grid, sub;              // an item's grid, and a refined cell's
+  std::vector<double> rho, sub_rho;  // their boundary densities (grid_edges)
+  std::vector<Refine> refine;
 };
 
 struct Poly {
@@ -183,6 +219,16 @@ struct ItemResult {
   double peak = 0;      // the largest illuminance one of its polygons puts on a pixel, lux
   int level = 0;        // coarse film level it is drawn into (pixels 2^level wide)
   bool culled = false;  // below RenderSettings::raster_cull: not drawn
+
+  // Empty again, keeping the buffers' capacity (a slot serves one item per round).
+  void reset() {
+    std::vector<float> keep_xy = std::move(xy);
+    std::vector<Poly> keep_polys = std::move(polys);
+    std::vector<Edge> keep_edges = std::move(edges);
+    *this = ItemResult{};
+    xy = std::move(keep_xy), polys = std::move(keep_polys), edges = std::move(keep_edges);
+    xy.clear(), polys.clear(), edges.clear();
+  }
 };
 
 // A polygon or edge of a round's item, binned into the sub-band that draws it.
@@ -222,15 +268,14 @@ public:
 
   void run() {
     const int g = std::max(1, st_.raster_grid);
-    VertexGrid grid;
+    VertexGrid& grid = buf_.grid;
     evaluate(grid, st_.rect_x0, st_.rect_y0, st_.rect_x1, st_.rect_y1, g, g);
-    struct Refine {
-      int i, j, s;
-    };
-    std::vector<Refine> refine;
+    std::vector<Refine>& refine = buf_.refine;
+    refine.clear();
     out_.rgb = rgb_;
     const bool shared = rs_.raster_shared_edges;
-    std::vector<double> rho(shared ? 2 * std::size_t(g) * g : 0, 0.0), sub_rho;
+    std::vector<double>&rho = buf_.rho, &sub_rho = buf_.sub_rho;
+    rho.assign(shared ? 2 * std::size_t(g) * g : 0, 0.0);
     // A path the budget made coarser refines only cells that would be large at its full grid
     // too: refinement must not undo the budget.
     const double coarse = double(full_grid(rs_, st_)) / g;
@@ -256,7 +301,7 @@ public:
       }
     if (shared) grid_edges(grid, g, g, rho);
     const double cw = (st_.rect_x1 - st_.rect_x0) / g, ch = (st_.rect_y1 - st_.rect_y0) / g;
-    VertexGrid sub; // reused: its buffers are allocated once per item
+    VertexGrid& sub = buf_.sub;
     for (const Refine& r : refine) {
       const double x0 = st_.rect_x0 + r.i * cw, y0 = st_.rect_y0 + r.j * ch;
       evaluate(sub, x0, y0, x0 + cw, y0 + ch, r.s, r.s);
@@ -289,24 +334,35 @@ private:
       buf_.margin[m].resize(kBatch);
       o.margin[m] = buf_.margin[m].data();
     }
+    // The grid's entrance coordinates per column and row, and the light's ray once where it is
+    // the same everywhere (a light at infinity).
+    std::vector<double>&gx = buf_.px, &gy = buf_.py;
+    gx.resize(std::size_t(grid.nx)), gy.resize(std::size_t(grid.ny));
+    for (int i = 0; i < grid.nx; ++i) gx[std::size_t(i)] = x0 + (x1 - x0) * double(i) / cx;
+    for (int j = 0; j < grid.ny; ++j) gy[std::size_t(j)] = y0 + (y1 - y0) * double(j) / cy;
+    const bool parallel = light_.distance_mm <= 0;
+    const Light::EntranceRay ray0 = light_.ray_at(0, 0);
+    const double pitch = film.pitch_mm(), half_width = 0.5 * film.width, half_height = 0.5 * film.height;
     for (std::size_t begin = 0; begin < total; begin += kBatch) {
       const std::size_t n = std::min(kBatch, total - begin);
       std::vector<float>& irr = buf_.irr;
+      std::size_t col = begin % std::size_t(grid.nx), row = begin / std::size_t(grid.nx);
       for (std::size_t k = 0; k < n; ++k) {
-        const std::size_t v = begin + k;
-        const double px = x0 + (x1 - x0) * double(v % grid.nx) / cx;
-        const double py = y0 + (y1 - y0) * double(v / grid.nx) / cy;
-        const Light::EntranceRay r = light_.ray_at(px, py);
+        const double px = gx[col], py = gy[row];
+        const Light::EntranceRay r = parallel ? ray0 : light_.ray_at(px, py);
         buf_.x[k] = float(px), buf_.y[k] = float(py), buf_.dx[k] = float(r.dx), buf_.dy[k] = float(r.dy);
         buf_.lambda[k] = nm_;
         irr[k] = float(r.irradiance_factor);
+        if (++col == std::size_t(grid.nx)) col = 0, ++row;
       }
       lens_.evaluate(st_.path, {n, buf_.x.data(), buf_.y.data(), buf_.dx.data(), buf_.dy.data(), buf_.lambda.data()},
                      o);
       for (std::size_t k = 0; k < n; ++k) {
         const std::size_t v = begin + k;
         grid.ex[v] = buf_.x[k], grid.ey[v] = buf_.y[k];
-        grid.fx[v] = float(film.column(o.sensor_x[k])), grid.fy[v] = float(film.row(o.sensor_y[k]));
+        // FilmGeometry::column and row, with the pitch divided out once per item.
+        grid.fx[v] = float(half_width + double(o.sensor_x[k]) / pitch);
+        grid.fy[v] = float(half_height + double(o.sensor_y[k]) / pitch);
         grid.w[v] = std::max(0.0f, o.transmittance[k]) * irr[k];
         bool ok = o.valid[k] && std::isfinite(grid.fx[v]) && std::isfinite(grid.fy[v]) && std::isfinite(grid.w[v]);
         for (int p = 0; p < passes_; ++p) {
@@ -490,16 +546,16 @@ private:
         return;
       }
       // Affine in the parameters (s, t): f = fa + s (fb - fa) + t (fc - fa).
-      clip_half_plane(buf_.poly, fb - fa, fc - fa, fa);
+      buf_.poly.clip(fb - fa, fc - fa, fa);
       clipped_ = true;
-      if (buf_.poly.size() < 6) alive = false;
+      if (buf_.poly.size() < 3) alive = false;
     });
     return alive;
   }
 
   // With `rho`, a triangle nothing clips (drawn whole) leaves its boundary density there.
   void triangle(const VertexGrid& g, int a, int b, int c, double* rho) {
-    buf_.poly.assign({0.0, 0.0, 1.0, 0.0, 0.0, 1.0});
+    buf_.poly.start_triangle();
     clipped_ = false;
     if (!clip(disc_, g.ex, g.ey, g.disc, a, b, c)) return;
     for (int p = 0; p < passes_; ++p)
@@ -512,12 +568,12 @@ private:
       const double fa = -double(mg[a]), fb = -double(mg[b]), fc = -double(mg[c]); // > 0: lost
       if (fa <= 0 && fb <= 0 && fc <= 0) continue;
       if (fa > 0 && fb > 0 && fc > 0) return;
-      clip_half_plane(buf_.poly, fb - fa, fc - fa, fa);
+      buf_.poly.clip(fb - fa, fc - fa, fa);
       clipped_ = true;
-      if (buf_.poly.size() < 6) return;
+      if (buf_.poly.size() < 3) return;
     }
-    const std::vector<double>& q = buf_.poly;
-    const int n = int(q.size() / 2);
+    const double* q = buf_.poly.data();
+    const int n = buf_.poly.size();
     // Parameter-space area and centroid of what passes.
     double area = 0, cs = 0, ct = 0;
     for (int k = 0; k < n; ++k) {
@@ -613,12 +669,22 @@ RenderResult render_raster(const PathEvaluator& lens, const RenderSettings& rs, 
   const double pixel_area = film.pixel_area_mm2();
   const int bands = 4 * pool.size();
 
+  // Each path's entrance disc as a Region (256 half-planes), once for all its wavelengths.
+  std::vector<Region> discs(result.paths.size());
+  {
+    const double cpu0 = process_cpu_seconds();
+    pool.run(discs.size(), [&](std::size_t k, int) {
+      const EntranceDisc d = rs.entrance ? *rs.entrance : lens.entrance(result.paths[k].path);
+      discs[k] = make_region(Iris(d.radius).half_planes(), d.center_x, d.center_y);
+    });
+    result.raster_cpu.grids += process_cpu_seconds() - cpu0;
+  }
+
   auto run_item = [&](const Item& it, ItemResult& res, Buffers& buf) {
-    res = ItemResult{};
+    res.reset();
     const PathStats& st = result.paths[it.plan];
     const PathInfo& info = lens.path(st.path);
-    const EntranceDisc d = rs.entrance ? *rs.entrance : lens.entrance(st.path);
-    const Region disc = make_region(Iris(d.radius).half_planes(), d.center_x, d.center_y);
+    const Region& disc = discs[it.plan];
     double nm = spectral.midpoint_nm(), y = spectral.fixed_y(), k = 1;
     std::array<double, 3> rgb = spectral.fixed_rgb();
     if (info.uses_wavelength) {
