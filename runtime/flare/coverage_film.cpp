@@ -142,15 +142,18 @@ double polygon_area(const float* xy, int n) {
 
 std::size_t clip_half_plane(const double* xy, std::size_t n, double* o, double a, double b, double c) {
   std::size_t len = 0;
+  const double f0 = a * xy[0] + b * xy[1] + c;
+  double fp = f0; // each vertex's value once: it serves the edge before it and the one after
   for (std::size_t k = 0; k < n; ++k) {
     const std::size_t m = k + 1 == n ? 0 : k + 1;
     const double px = xy[2 * k], py = xy[2 * k + 1], qx = xy[2 * m], qy = xy[2 * m + 1];
-    const double fp = a * px + b * py + c, fq = a * qx + b * qy + c;
+    const double fq = m == 0 ? f0 : a * qx + b * qy + c;
     if (fp <= 0) o[len++] = px, o[len++] = py;
     if ((fp <= 0) != (fq <= 0)) {
       const double t = fp / (fp - fq);
       o[len++] = px + t * (qx - px), o[len++] = py + t * (qy - py);
     }
+    fp = fq;
   }
   return len / 2;
 }

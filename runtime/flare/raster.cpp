@@ -55,6 +55,14 @@ Region make_region(std::vector<Iris::HalfPlane> planes, double cx, double cy) {
   return r;
 }
 
+// A vertex against one Region, found once per vertex (a vertex serves up to six triangles): inside
+// the inner circle (nothing to test), or the planes it may be outside of, lo..hi (unwrapped
+// indices), and the plane nearest its angle.
+struct VertexSide {
+  bool inside = false;
+  int lo = 0, hi = 0, nearest = 0;
+};
+
 // The planes that some of the points may lie outside, as a bit set (ascending order, so clipping
 // applies them in the same order as a full pass); a superset: the tests themselves stay exact.
 // `nearest` is, per point outside the inner circle, the plane it is furthest outside of.
@@ -71,6 +79,16 @@ struct PlaneSet {
       bits[w] |= hi_mask & ~((1ull << a) - 1);
     }
   }
+  // The (wrapped) range lo..hi of a vertex's candidate planes, n planes.
+  void add(const VertexSide& s, int n) {
+    if (s.hi - s.lo + 1 >= n) {
+      set_range(0, n - 1);
+      return;
+    }
+    const int l = ((s.lo % n) + n) % n, h = l + (s.hi - s.lo);
+    if (h < n) set_range(l, h);
+    else set_range(l, n - 1), set_range(0, h - n);
+  }
   template <class F> void for_each(int n, F&& f) const {
     if (all) {
       for (int k = 0; k < n; ++k) f(k);
@@ -79,14 +97,6 @@ struct PlaneSet {
     for (int w = 0; w * 64 < n; ++w)
       for (std::uint64_t m = bits[w]; m; m &= m - 1) f(64 * w + std::countr_zero(m));
   }
-};
-
-// A vertex against one Region, found once per vertex (a vertex serves up to six triangles): inside
-// the inner circle (nothing to test), or the planes it may be outside of, lo..hi (unwrapped
-// indices), and the plane nearest its angle.
-struct VertexSide {
-  bool inside = false;
-  int lo = 0, hi = 0, nearest = 0;
 };
 
 VertexSide side_of(const Region& r, double x, double y) {
@@ -114,13 +124,29 @@ PlaneSet candidate_planes(const Region& r, const std::vector<VertexSide>& side, 
     const VertexSide& s = side[std::size_t(v[i])];
     if (s.inside) continue;
     set.nearest[set.outside++] = s.nearest;
-    if (s.hi - s.lo + 1 >= n) {
-      set.set_range(0, n - 1);
-      continue;
-    }
-    const int l = ((s.lo % n) + n) % n, h = l + (s.hi - s.lo);
-    if (h < n) set.set_range(l, h);
-    else set.set_range(l, n - 1), set.set_range(0, h - n);
+    set.add(s, n);
+  }
+  return set;
+}
+
+// The planes that all of the points may lie outside of (the intersection of their ranges; a
+// superset of the planes every point is outside of): the only ones that can reject a cell whole.
+// Empty when a point is inside the inner circle.
+PlaneSet common_planes(const Region& r, const std::vector<VertexSide>& side, const int* v, int nv) {
+  PlaneSet set;
+  const int n = int(r.planes.size());
+  if (!r.regular || n > PlaneSet::kMax) {
+    set.all = true;
+    return set;
+  }
+  for (int i = 0; i < nv; ++i) {
+    const VertexSide& s = side[std::size_t(v[i])];
+    if (s.inside) return PlaneSet{};
+    PlaneSet one;
+    one.add(s, n);
+    if (i == 0) set = one;
+    else
+      for (int w = 0; w < PlaneSet::kMax / 64; ++w) set.bits[w] &= one.bits[w];
   }
   return set;
 }
@@ -402,16 +428,16 @@ private:
   bool may_pass(const VertexGrid& g, std::array<int, 4> v) const {
     auto check = [&](const Region& r, const std::vector<float>& px, const std::vector<float>& py,
                      const std::vector<VertexSide>& side) {
-      bool inside = true;
-      for (int k : v) inside = inside && side[std::size_t(k)].inside;
-      if (inside) return true;
-      const PlaneSet set = candidate_planes(r, side, v.data(), int(v.size()));
+      for (int k : v)
+        if (side[std::size_t(k)].inside) return true; // inside every plane
+      const PlaneSet set = common_planes(r, side, v.data(), int(v.size()));
       bool out = false;
       set.for_each(int(r.planes.size()), [&](int c) {
+        if (out) return;
         const Iris::HalfPlane& h = r.planes[std::size_t(c)];
         bool all = true;
         for (int k : v) all = all && h.nx * px[k] + h.ny * py[k] > h.offset;
-        out = out || all;
+        out = all;
       });
       return !out;
     };
