@@ -12,6 +12,7 @@
 #include <bit>
 #include <chrono>
 #include <cmath>
+#include <cstring>
 #include <numbers>
 
 namespace polyc::flare {
@@ -99,18 +100,23 @@ struct PlaneSet {
   }
 };
 
-VertexSide side_of(const Region& r, double x, double y) {
+// The planes a vertex outside the inner circle may be outside of (side_of).
+[[gnu::noinline]] VertexSide side_of_rim(const Region& r, double dx, double dy, double d2) {
   VertexSide v;
-  const double dx = x - r.cx, dy = y - r.cy, d2 = dx * dx + dy * dy;
-  v.inside = d2 <= r.inner2;
   const int n = int(r.planes.size());
-  if (v.inside || !r.regular || n > PlaneSet::kMax) return v;
   const double phi = std::atan2(dy, dx), alpha = std::acos(std::min(1.0, r.inner / std::sqrt(d2)));
   const double t = (phi - r.theta0) / r.step;
   v.nearest = ((int(std::lround(t)) % n) + n) % n;
   // Half a step of margin on each side against rounding; extra planes cost only a test.
   v.lo = int(std::ceil(t - alpha / r.step - 0.5)), v.hi = int(std::floor(t + alpha / r.step + 0.5));
   return v;
+}
+
+inline VertexSide side_of(const Region& r, double x, double y) {
+  const double dx = x - r.cx, dy = y - r.cy, d2 = dx * dx + dy * dy;
+  if (d2 <= r.inner2) return {true, 0, 0, 0};
+  if (!r.regular || r.planes.size() > std::size_t(PlaneSet::kMax)) return {};
+  return side_of_rim(r, dx, dy, d2);
 }
 
 PlaneSet candidate_planes(const Region& r, const std::vector<VertexSide>& side, const int* v, int nv) {
@@ -383,23 +389,39 @@ private:
       }
       lens_.evaluate(st_.path, {n, buf_.x.data(), buf_.y.data(), buf_.dx.data(), buf_.dy.data(), buf_.lambda.data()},
                      o);
+      // Stream by stream (raw pointers: the byte stores of `valid` would make the compiler
+      // reload every vector's pointer per vertex).
+      const std::size_t bytes = n * sizeof(float);
+      std::memcpy(grid.ex.data() + begin, buf_.x.data(), bytes);
+      std::memcpy(grid.ey.data() + begin, buf_.y.data(), bytes);
+      float *fx = grid.fx.data() + begin, *fy = grid.fy.data() + begin, *w = grid.w.data() + begin;
+      const float *sensor_x = o.sensor_x, *sensor_y = o.sensor_y, *trans = o.transmittance, *ir = irr.data();
       for (std::size_t k = 0; k < n; ++k) {
-        const std::size_t v = begin + k;
-        grid.ex[v] = buf_.x[k], grid.ey[v] = buf_.y[k];
         // FilmGeometry::column and row, with the pitch divided out once per item.
-        grid.fx[v] = float(half_width + double(o.sensor_x[k]) / pitch);
-        grid.fy[v] = float(half_height + double(o.sensor_y[k]) / pitch);
-        grid.w[v] = std::max(0.0f, o.transmittance[k]) * irr[k];
-        bool ok = o.valid[k] && std::isfinite(grid.fx[v]) && std::isfinite(grid.fy[v]) && std::isfinite(grid.w[v]);
-        for (int p = 0; p < passes_; ++p) {
-          grid.sx[p][v] = o.stop_x[p][k], grid.sy[p][v] = o.stop_y[p][k];
-          ok = ok && std::isfinite(o.stop_x[p][k]) && std::isfinite(o.stop_y[p][k]);
-        }
-        for (int m = 0; m < margins_; ++m) grid.margin[m][v] = o.margin[m][k];
-        grid.valid[v] = ok;
-        if (!ok) continue;
-        grid.disc[v] = side_of(disc_, grid.ex[v], grid.ey[v]);
-        for (int p = 0; p < passes_; ++p) grid.iris[p][v] = side_of(iris_, grid.sx[p][v], grid.sy[p][v]);
+        fx[k] = float(half_width + double(sensor_x[k]) / pitch);
+        fy[k] = float(half_height + double(sensor_y[k]) / pitch);
+        w[k] = std::max(0.0f, trans[k]) * ir[k];
+      }
+      for (int p = 0; p < passes_; ++p) {
+        std::memcpy(grid.sx[p].data() + begin, o.stop_x[p], bytes);
+        std::memcpy(grid.sy[p].data() + begin, o.stop_y[p], bytes);
+      }
+      for (int m = 0; m < margins_; ++m) std::memcpy(grid.margin[m].data() + begin, o.margin[m], bytes);
+      std::uint8_t* valid = grid.valid.data() + begin;
+      for (std::size_t k = 0; k < n; ++k) {
+        bool ok = o.valid[k] && std::isfinite(fx[k]) && std::isfinite(fy[k]) && std::isfinite(w[k]);
+        for (int p = 0; p < passes_; ++p) ok = ok && std::isfinite(o.stop_x[p][k]) && std::isfinite(o.stop_y[p][k]);
+        valid[k] = ok;
+      }
+      VertexSide* disc = grid.disc.data() + begin;
+      const float *ex = grid.ex.data() + begin, *ey = grid.ey.data() + begin;
+      for (std::size_t k = 0; k < n; ++k)
+        if (valid[k]) disc[k] = side_of(disc_, ex[k], ey[k]);
+      for (int p = 0; p < passes_; ++p) {
+        VertexSide* side = grid.iris[p].data() + begin;
+        const float *sx = o.stop_x[p], *sy = o.stop_y[p];
+        for (std::size_t k = 0; k < n; ++k)
+          if (valid[k]) side[k] = side_of(iris_, sx[k], sy[k]);
       }
     }
     out_.rays += total;
