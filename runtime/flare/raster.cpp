@@ -159,7 +159,6 @@ PlaneSet common_planes(const Region& r, const std::vector<VertexSide>& side, con
 
 // The path's values at a grid of entrance points, stored per vertex.
 struct VertexGrid {
-  int nx = 0, ny = 0; // vertices a side
   std::vector<float> ex, ey, fx, fy, w, sx[kMaxStopPasses], sy[kMaxStopPasses];
   std::vector<float> margin[kMaxMargins]; // PathOutputs::margin: >= 0 the ray survives
   std::vector<std::uint8_t> valid;
@@ -204,6 +203,12 @@ struct Refine {
   int i, j, s;
 };
 
+// A grid of cx × cy cells over [x0, x1] × [y0, y1] of the entrance plane.
+struct Rect {
+  double x0, y0, x1, y1;
+  int cx, cy;
+};
+
 // Evaluator and grid buffers of one worker, kept from item to item: an item allocates nothing
 // once they have grown.
 struct Buffers {
@@ -222,6 +227,7 @@ struct Buffers {
   VertexGrid grid, sub;              // an item's grid, and a refined cell's
   std::vector<double> rho, sub_rho;  // their boundary densities (grid_edges)
   std::vector<Refine> refine;
+  std::vector<Rect> rects;
 };
 
 struct Poly {
@@ -301,7 +307,9 @@ public:
   void run() {
     const int g = std::max(1, st_.raster_grid);
     VertexGrid& grid = buf_.grid;
-    evaluate(grid, st_.rect_x0, st_.rect_y0, st_.rect_x1, st_.rect_y1, g, g);
+    std::vector<Rect>& rects = buf_.rects;
+    rects.assign(1, {st_.rect_x0, st_.rect_y0, st_.rect_x1, st_.rect_y1, g, g});
+    evaluate(grid, rects);
     std::vector<Refine>& refine = buf_.refine;
     refine.clear();
     out_.rgb = rgb_;
@@ -333,28 +341,52 @@ public:
       }
     if (shared) grid_edges(grid, g, g, rho);
     const double cw = (st_.rect_x1 - st_.rect_x0) / g, ch = (st_.rect_y1 - st_.rect_y0) / g;
+    // Every refined cell's sub-grid in one evaluation, then drawn cell by cell as before.
     VertexGrid& sub = buf_.sub;
+    rects.clear();
     for (const Refine& r : refine) {
       const double x0 = st_.rect_x0 + r.i * cw, y0 = st_.rect_y0 + r.j * ch;
-      evaluate(sub, x0, y0, x0 + cw, y0 + ch, r.s, r.s);
+      rects.push_back({x0, y0, x0 + cw, y0 + ch, r.s, r.s});
+    }
+    if (!refine.empty()) evaluate(sub, rects);
+    int base = 0; // the sub-grid's first vertex
+    for (const Refine& r : refine) {
       if (shared) sub_rho.assign(2 * std::size_t(r.s) * r.s, 0.0);
       for (int j = 0; j < r.s; ++j)
         for (int i = 0; i < r.s; ++i) {
-          const int v00 = j * (r.s + 1) + i, v10 = v00 + 1, v01 = v00 + r.s + 1, v11 = v01 + 1;
+          const int v00 = base + j * (r.s + 1) + i, v10 = v00 + 1, v01 = v00 + r.s + 1, v11 = v01 + 1;
           if (sub.valid[v00] && sub.valid[v10] && sub.valid[v01] && sub.valid[v11] &&
               may_pass(sub, {v00, v10, v11, v01}))
             cell(sub, v00, v10, v11, v01, shared ? &sub_rho[2 * (std::size_t(j) * r.s + i)] : nullptr);
         }
-      if (shared) grid_edges(sub, r.s, r.s, sub_rho);
+      if (shared) grid_edges(sub, r.s, r.s, sub_rho, base);
+      base += (r.s + 1) * (r.s + 1);
     }
   }
 
 private:
-  // Vertices (nx + 1) × (ny + 1) over [x0, x1] × [y0, y1].
-  void evaluate(VertexGrid& grid, double x0, double y0, double x1, double y1, int cx, int cy) {
-    grid.nx = cx + 1, grid.ny = cy + 1;
-    const std::size_t total = std::size_t(grid.nx) * grid.ny;
+  // Vertices (cx + 1) × (cy + 1) over [x0, x1] × [y0, y1] of each rectangle, one grid after the
+  // other in `grid` (row-major each), in as few evaluator calls
+  // as kBatch allows: a refined cell's few vertices share the calls of all the item's others.
+  // (A ray's values do not depend on its batch: the kernels' tail runs the same vector body.)
+  void evaluate(VertexGrid& grid, const std::vector<Rect>& rects) {
+    std::size_t total = 0;
+    for (const Rect& r : rects) total += std::size_t(r.cx + 1) * std::size_t(r.cy + 1);
     grid.resize(total, margins_);
+    // Every vertex's entrance point.
+    std::vector<double>&vx = buf_.px, &vy = buf_.py;
+    vx.resize(total), vy.resize(total);
+    std::size_t at = 0;
+    for (const Rect& r : rects) {
+      double* row_x = vx.data() + at; // the first row's coordinates, then copied down
+      for (int i = 0; i <= r.cx; ++i) row_x[i] = r.x0 + (r.x1 - r.x0) * double(i) / r.cx;
+      for (int j = 0; j <= r.cy; ++j) {
+        const double py = r.y0 + (r.y1 - r.y0) * double(j) / r.cy;
+        if (j > 0) std::copy(row_x, row_x + r.cx + 1, vx.data() + at);
+        std::fill(vy.data() + at, vy.data() + at + r.cx + 1, py);
+        at += std::size_t(r.cx) + 1;
+      }
+    }
     const FilmGeometry& film = rs_.film;
     PathOutputs o;
     o.sensor_x = buf_.sx.data(), o.sensor_y = buf_.sy.data(), o.transmittance = buf_.t.data();
@@ -366,26 +398,19 @@ private:
       buf_.margin[m].resize(kBatch);
       o.margin[m] = buf_.margin[m].data();
     }
-    // The grid's entrance coordinates per column and row, and the light's ray once where it is
-    // the same everywhere (a light at infinity).
-    std::vector<double>&gx = buf_.px, &gy = buf_.py;
-    gx.resize(std::size_t(grid.nx)), gy.resize(std::size_t(grid.ny));
-    for (int i = 0; i < grid.nx; ++i) gx[std::size_t(i)] = x0 + (x1 - x0) * double(i) / cx;
-    for (int j = 0; j < grid.ny; ++j) gy[std::size_t(j)] = y0 + (y1 - y0) * double(j) / cy;
+    // The light's ray once where it is the same everywhere (a light at infinity).
     const bool parallel = light_.distance_mm <= 0;
     const Light::EntranceRay ray0 = light_.ray_at(0, 0);
     const double pitch = film.pitch_mm(), half_width = 0.5 * film.width, half_height = 0.5 * film.height;
     for (std::size_t begin = 0; begin < total; begin += kBatch) {
       const std::size_t n = std::min(kBatch, total - begin);
       std::vector<float>& irr = buf_.irr;
-      std::size_t col = begin % std::size_t(grid.nx), row = begin / std::size_t(grid.nx);
       for (std::size_t k = 0; k < n; ++k) {
-        const double px = gx[col], py = gy[row];
+        const double px = vx[begin + k], py = vy[begin + k];
         const Light::EntranceRay r = parallel ? ray0 : light_.ray_at(px, py);
         buf_.x[k] = float(px), buf_.y[k] = float(py), buf_.dx[k] = float(r.dx), buf_.dy[k] = float(r.dy);
         buf_.lambda[k] = nm_;
         irr[k] = float(r.irradiance_factor);
-        if (++col == std::size_t(grid.nx)) col = 0, ++row;
       }
       lens_.evaluate(st_.path, {n, buf_.x.data(), buf_.y.data(), buf_.dx.data(), buf_.dy.data(), buf_.lambda.data()},
                      o);
@@ -496,11 +521,12 @@ private:
   // has both at its density, so its diagonal cancels). An edge carries the difference of the
   // densities on its two sides (equal ones cancel exactly), so an unclipped region costs its
   // grid lines: about half the edges of one polygon per cell, a third of two triangles.
-  void grid_edges(const VertexGrid& g, int cx, int cy, const std::vector<double>& rho) {
+  void grid_edges(const VertexGrid& g, int cx, int cy, const std::vector<double>& rho, int base = 0) {
     auto r = [&](int i, int j, int t) {
       return i < 0 || j < 0 || i >= cx || j >= cy ? 0.0 : rho[2 * (std::size_t(j) * cx + i) + t];
     };
     auto edge = [&](int a, int b, double d) {
+      a += base, b += base;
       if (d != 0) out_.edges.push_back({g.fx[a], g.fy[a], g.fx[b], g.fy[b], d});
     };
     const int n = cx + 1;
