@@ -140,22 +140,24 @@ double polygon_area(const float* xy, int n) {
   return 0.5 * a;
 }
 
-std::size_t clip_half_plane(const double* xy, std::size_t n, double* o, double a, double b, double c) {
+std::size_t clip_half_plane(const double* xy, const double* f, std::size_t n, double* o) {
   std::size_t len = 0;
-  const double f0 = a * xy[0] + b * xy[1] + c;
-  double fp = f0; // each vertex's value once: it serves the edge before it and the one after
   for (std::size_t k = 0; k < n; ++k) {
     const std::size_t m = k + 1 == n ? 0 : k + 1;
-    const double px = xy[2 * k], py = xy[2 * k + 1], qx = xy[2 * m], qy = xy[2 * m + 1];
-    const double fq = m == 0 ? f0 : a * qx + b * qy + c;
+    const double px = xy[2 * k], py = xy[2 * k + 1], fp = f[k], fq = f[m];
     if (fp <= 0) o[len++] = px, o[len++] = py;
     if ((fp <= 0) != (fq <= 0)) {
-      const double t = fp / (fp - fq);
+      const double qx = xy[2 * m], qy = xy[2 * m + 1], t = fp / (fp - fq);
       o[len++] = px + t * (qx - px), o[len++] = py + t * (qy - py);
     }
-    fp = fq;
   }
   return len / 2;
+}
+
+std::size_t clip_half_plane(const double* xy, std::size_t n, double* out, double a, double b, double c) {
+  std::vector<double> f(n);
+  for (std::size_t k = 0; k < n; ++k) f[k] = a * xy[2 * k] + b * xy[2 * k + 1] + c;
+  return clip_half_plane(xy, f.data(), n, out);
 }
 
 void clip_half_plane(std::vector<double>& xy, double a, double b, double c) {

@@ -55,5 +55,8 @@ void clip_half_plane(std::vector<double>& xy, double a, double b, double c);
 // at most itself and one crossing); returns the vertices written. No allocation: the grid
 // rasterizer clips every triangle this way between two buffers of its own.
 std::size_t clip_half_plane(const double* xy, std::size_t n, double* out, double a, double b, double c);
+// The same with the values f[k] = a·x + b·y + c of the n vertices given (the caller may have
+// needed them already: a clip that keeps every vertex need not be made).
+std::size_t clip_half_plane(const double* xy, const double* f, std::size_t n, double* out);
 
 } // namespace polyc::flare

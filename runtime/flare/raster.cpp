@@ -182,18 +182,29 @@ public:
     double* p = buf_[0].data();
     p[0] = 0, p[1] = 0, p[2] = 1, p[3] = 0, p[4] = 0, p[5] = 1;
   }
-  // Keeps the part where a·s + b·t + c <= 0 (clip_half_plane).
+  // Keeps the part where a·s + b·t + c <= 0 (clip_half_plane). Where every vertex is inside (half
+  // of the clips on the anamorphic: an earlier plane cut the part this one would), the polygon
+  // stays as it is, as the clip would leave it.
   void clip(double a, double b, double c) {
+    if (f_.size() < n_) f_.resize(2 * n_);
+    const double* p = buf_[cur_].data();
+    double* f = f_.data();
+    bool inside = true;
+    for (std::size_t k = 0; k < n_; ++k) {
+      f[k] = a * p[2 * k] + b * p[2 * k + 1] + c;
+      inside = inside && f[k] <= 0;
+    }
+    if (inside) return;
     std::vector<double>& out = buf_[1 - cur_];
     if (out.size() < 4 * n_) out.resize(4 * n_);
-    n_ = clip_half_plane(buf_[cur_].data(), n_, out.data(), a, b, c);
+    n_ = clip_half_plane(p, f, n_, out.data());
     cur_ = 1 - cur_;
   }
   int size() const { return int(n_); } // vertices
   const double* data() const { return buf_[cur_].data(); }
 
 private:
-  std::vector<double> buf_[2];
+  std::vector<double> buf_[2], f_ = std::vector<double>(64);
   int cur_ = 0;
   std::size_t n_ = 0;
 };
