@@ -131,15 +131,6 @@ Image CoverageFilm::resolve() const {
   return out;
 }
 
-double polygon_area(const float* xy, int n) {
-  double a = 0;
-  for (int k = 0; k < n; ++k) {
-    const int m = k + 1 == n ? 0 : k + 1;
-    a += double(xy[2 * k]) * xy[2 * m + 1] - double(xy[2 * m]) * xy[2 * k + 1];
-  }
-  return 0.5 * a;
-}
-
 std::size_t clip_half_plane(const double* xy, const double* f, std::size_t n, double* o) {
   std::size_t len = 0;
   for (std::size_t k = 0; k < n; ++k) {

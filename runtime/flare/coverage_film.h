@@ -45,8 +45,16 @@ private:
   PageBuffer acc_;
 };
 
-// Signed (shoelace) area of a polygon given as x, y pairs.
-double polygon_area(const float* xy, int n);
+// Signed (shoelace) area of a polygon given as x, y pairs. (Inline: the grid rasterizer takes
+// one per cell.)
+inline double polygon_area(const float* xy, int n) {
+  double a = 0;
+  for (int k = 0; k < n; ++k) {
+    const int m = k + 1 == n ? 0 : k + 1;
+    a += double(xy[2 * k]) * xy[2 * m + 1] - double(xy[2 * m]) * xy[2 * k + 1];
+  }
+  return 0.5 * a;
+}
 
 // Clips a convex or non-convex polygon in place to the half-plane a·x + b·y + c <= 0
 // (Sutherland–Hodgman step). xy holds x, y pairs.

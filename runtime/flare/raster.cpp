@@ -313,7 +313,7 @@ public:
                  const Region& disc, const Region& iris, int passes, int margins, double nm, std::array<double, 3> rgb,
                  double y, Buffers& buf, ItemResult& out)
       : lens_(lens), rs_(rs), light_(light), st_(st), disc_(disc), iris_(iris), passes_(passes), margins_(margins),
-        nm_(float(nm)), rgb_(rgb), y_(y), buf_(buf), out_(out) {}
+        nm_(float(nm)), rgb_(rgb), y_(y), pixel_area_(rs.film.pixel_area_mm2()), buf_(buf), out_(out) {}
 
   void run() {
     const int g = std::max(1, st_.raster_grid);
@@ -336,10 +336,12 @@ public:
         const int v00 = j * (g + 1) + i, v10 = v00 + 1, v01 = v00 + g + 1, v11 = v01 + 1;
         if (!(grid.valid[v00] && grid.valid[v10] && grid.valid[v01] && grid.valid[v11])) continue;
         ++out_.cells;
-        // Every vertex outside one half-plane: the clipping of its triangles would leave nothing.
-        if (!may_pass(grid, {v00, v10, v11, v01})) continue;
+        // Inside every region (the common case: nothing to clip); otherwise, every vertex outside
+        // one half-plane: the clipping of its triangles would leave nothing.
+        const bool inside = inside_all(grid, {v00, v10, v11, v01});
+        if (!inside && !may_pass(grid, {v00, v10, v11, v01})) continue;
+        const double a1 = signed_area(grid, v00, v10, v11), a2 = signed_area(grid, v00, v11, v01);
         if (rs_.raster_max_refine > 1) {
-          const double a1 = signed_area(grid, v00, v10, v11), a2 = signed_area(grid, v00, v11, v01);
           const double area = std::abs(a1) + std::abs(a2);
           const bool fold = (a1 > 0) != (a2 > 0) && std::min(std::abs(a1), std::abs(a2)) > 1e-3;
           if ((area > limit || fold) && near_frame(grid, {v00, v10, v11, v01})) {
@@ -348,7 +350,7 @@ public:
             continue;
           }
         }
-        cell(grid, v00, v10, v11, v01, shared ? &rho[2 * (std::size_t(j) * g + i)] : nullptr);
+        cell(grid, v00, v10, v11, v01, a1, a2, inside, shared ? &rho[2 * (std::size_t(j) * g + i)] : nullptr);
       }
     if (shared) grid_edges(grid, g, g, rho);
     const double cw = (st_.rect_x1 - st_.rect_x0) / g, ch = (st_.rect_y1 - st_.rect_y0) / g;
@@ -366,9 +368,11 @@ public:
       for (int j = 0; j < r.s; ++j)
         for (int i = 0; i < r.s; ++i) {
           const int v00 = base + j * (r.s + 1) + i, v10 = v00 + 1, v01 = v00 + r.s + 1, v11 = v01 + 1;
-          if (sub.valid[v00] && sub.valid[v10] && sub.valid[v01] && sub.valid[v11] &&
-              may_pass(sub, {v00, v10, v11, v01}))
-            cell(sub, v00, v10, v11, v01, shared ? &sub_rho[2 * (std::size_t(j) * r.s + i)] : nullptr);
+          if (!(sub.valid[v00] && sub.valid[v10] && sub.valid[v01] && sub.valid[v11])) continue;
+          const bool inside = inside_all(sub, {v00, v10, v11, v01});
+          if (!inside && !may_pass(sub, {v00, v10, v11, v01})) continue;
+          cell(sub, v00, v10, v11, v01, signed_area(sub, v00, v10, v11), signed_area(sub, v00, v11, v01), inside,
+               shared ? &sub_rho[2 * (std::size_t(j) * r.s + i)] : nullptr);
         }
       if (shared) grid_edges(sub, r.s, r.s, sub_rho, base);
       base += (r.s + 1) * (r.s + 1);
@@ -553,9 +557,9 @@ private:
   // fold; otherwise its two triangles, each clipped exactly. With `rho` (two slots), such a quad
   // wider than a pixel, or a triangle nothing clips, leaves its boundary density there for
   // grid_edges instead of a polygon.
-  void cell(const VertexGrid& g, int v00, int v10, int v11, int v01, double* rho) {
-    const double a1 = signed_area(g, v00, v10, v11), a2 = signed_area(g, v00, v11, v01);
-    if ((a1 > 0) == (a2 > 0) && inside_all(g, {v00, v10, v11, v01})) {
+  // a1, a2: the triangles' signed film areas; inside: inside_all.
+  void cell(const VertexGrid& g, int v00, int v10, int v11, int v01, double a1, double a2, bool inside, double* rho) {
+    if ((a1 > 0) == (a2 > 0) && inside) {
       auto ent = [&](int a, int b, int c) {
         return std::abs((double(g.ex[b]) - g.ex[a]) * (double(g.ey[c]) - g.ey[a]) -
                         (double(g.ex[c]) - g.ex[a]) * (double(g.ey[b]) - g.ey[a])) /
@@ -595,7 +599,7 @@ private:
     if (xhi < 0 || xlo >= rs_.film.width || poly.y1 < 0 || poly.y0 >= rs_.film.height) return; // off the frame
     const double signed_area = polygon_area(xy, n), area = std::abs(signed_area);
     out_.film_area += area;
-    out_.peak = std::max(out_.peak, energy * y_ / (std::max(area, 1.0) * rs_.film.pixel_area_mm2()));
+    out_.peak = std::max(out_.peak, energy * y_ / (std::max(area, 1.0) * pixel_area_));
     ++out_.shapes;
     if (rho && area > 1e-9 && (std::floor(xlo) != std::floor(xhi) || std::floor(poly.y0) != std::floor(poly.y1))) {
       *rho = energy / signed_area;
@@ -694,7 +698,7 @@ private:
   int passes_, margins_;
   float nm_;
   std::array<double, 3> rgb_;
-  double y_;
+  double y_, pixel_area_;
   Buffers& buf_;
   ItemResult& out_;
   bool clipped_ = false; // the current triangle lost a part
@@ -765,27 +769,39 @@ RenderResult render_raster(const PathEvaluator& lens, const RenderSettings& rs, 
     result.raster_cpu.grids += process_cpu_seconds() - cpu0;
   }
 
-  auto run_item = [&](const Item& it, ItemResult& res, Buffers& buf) {
-    res.reset();
-    const PathStats& st = result.paths[it.plan];
-    const PathInfo& info = lens.path(st.path);
-    const Region& disc = discs[it.plan];
+  // An item's wavelength, luminance and colour: index `lambdas` for a path that does not depend
+  // on the wavelength, 0..lambdas-1 for one wavelength per equal-energy part of the spectrum, at
+  // its middle, carrying the part's mean colour (so the colours sum to the spectrum's exactly,
+  // whatever the count). The same for every path: made once.
+  struct Band {
+    double nm, y;
+    std::array<double, 3> rgb;
+  };
+  std::vector<Band> band_of(std::size_t(lambdas) + 1);
+  for (int l = 0; l <= lambdas; ++l) {
     double nm = spectral.midpoint_nm(), y = spectral.fixed_y(), k = 1;
     std::array<double, 3> rgb = spectral.fixed_rgb();
-    if (info.uses_wavelength) {
-      // One wavelength per equal-energy part of the spectrum, at its middle, carrying the part's
-      // mean colour (so the colours sum to the spectrum's exactly, whatever the count).
+    if (l < lambdas) {
       constexpr int kSub = 64;
-      nm = spectral.sample((it.lambda + 0.5) / lambdas).nm, y = 0, rgb = {0, 0, 0};
+      nm = spectral.sample((l + 0.5) / lambdas).nm, y = 0, rgb = {0, 0, 0};
       for (int q = 0; q < kSub; ++q) {
-        const SpectralWeights::Entry e = spectral.sample((it.lambda + (q + 0.5) / kSub) / lambdas);
+        const SpectralWeights::Entry e = spectral.sample((l + (q + 0.5) / kSub) / lambdas);
         y += e.y / kSub;
         for (int c = 0; c < 3; ++c) rgb[c] += e.rgb[c] / kSub;
       }
       k = lambdas;
     }
     for (double& c : rgb) c /= k * pixel_area;
-    ItemRasterizer(lens, rs, light, st, disc, iris, info.stop_passes, info.margins, nm, rgb, y / k, buf, res).run();
+    band_of[std::size_t(l)] = {nm, y / k, rgb};
+  }
+
+  auto run_item = [&](const Item& it, ItemResult& res, Buffers& buf) {
+    res.reset();
+    const PathStats& st = result.paths[it.plan];
+    const PathInfo& info = lens.path(st.path);
+    const Region& disc = discs[it.plan];
+    const Band& b = band_of[std::size_t(info.uses_wavelength ? it.lambda : lambdas)];
+    ItemRasterizer(lens, rs, light, st, disc, iris, info.stop_passes, info.margins, b.nm, b.rgb, b.y, buf, res).run();
   };
 
   for (std::size_t begin = 0; begin < items.size(); begin += round) {
