@@ -15,6 +15,7 @@ add_library(polyc_flare STATIC
   pupil_density.cpp
   raster.cpp
   raster_budget.cpp
+  raster_region.cpp
   renderer.cpp
   spectral_weights.cpp
   starburst.cpp

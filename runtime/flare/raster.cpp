@@ -5,6 +5,7 @@
 
 #include "runtime/flare/coverage_film.h"
 #include "runtime/flare/raster_budget.h"
+#include "runtime/flare/raster_region.h"
 #include "runtime/flare/spectral_weights.h"
 #include "runtime/flare/worker_pool.h"
 
@@ -19,143 +20,6 @@ namespace polyc::flare {
 namespace {
 
 constexpr std::size_t kBatch = 4096; // rays per evaluator call
-
-// One constraint region (entrance disc, or the iris at one stop pass) as half-planes in the
-// plane of its positions, with the radius of a circle inside all of them for the quick test.
-// The planes of an Iris are regular (normals at theta0 + k step, one offset): a point at
-// distance d > r from the centre, at angle φ, is outside exactly the planes whose normal lies
-// within acos(r / d) of φ, so a cell tests those few instead of all 256 of a circle.
-struct Region {
-  std::vector<Iris::HalfPlane> planes;
-  double cx = 0, cy = 0, inner2 = 0;
-  bool regular = false;
-  double inner = 0, theta0 = 0, step = 0;
-};
-
-Region make_region(std::vector<Iris::HalfPlane> planes, double cx, double cy) {
-  Region r;
-  r.cx = cx, r.cy = cy;
-  double inner = INFINITY;
-  for (Iris::HalfPlane& h : planes) {
-    h.offset += h.nx * cx + h.ny * cy; // planes about (cx, cy)
-    inner = std::min(inner, h.offset - h.nx * cx - h.ny * cy);
-  }
-  r.inner2 = inner * inner * (1 - 1e-9);
-  const std::size_t n = planes.size();
-  if (n >= 3) {
-    r.regular = true, r.inner = inner;
-    r.theta0 = std::atan2(planes[0].ny, planes[0].nx), r.step = 2 * std::numbers::pi / double(n);
-    for (std::size_t k = 0; k < n && r.regular; ++k) {
-      const double a = r.theta0 + double(k) * r.step;
-      const Iris::HalfPlane& h = planes[k];
-      r.regular = std::abs(h.nx - std::cos(a)) < 1e-9 && std::abs(h.ny - std::sin(a)) < 1e-9 &&
-                  std::abs(h.offset - h.nx * cx - h.ny * cy - inner) < 1e-9 * std::max(1.0, inner);
-    }
-  }
-  r.planes = std::move(planes);
-  return r;
-}
-
-// A vertex against one Region, found once per vertex (a vertex serves up to six triangles): inside
-// the inner circle (nothing to test), or the planes it may be outside of, lo..hi (unwrapped
-// indices), and the plane nearest its angle.
-struct VertexSide {
-  bool inside = false;
-  int lo = 0, hi = 0, nearest = 0;
-};
-
-// The planes that some of the points may lie outside, as a bit set (ascending order, so clipping
-// applies them in the same order as a full pass); a superset: the tests themselves stay exact.
-// `nearest` is, per point outside the inner circle, the plane it is furthest outside of.
-struct PlaneSet {
-  static constexpr int kMax = 256;
-  std::uint64_t bits[kMax / 64] = {};
-  int nearest[4] = {};
-  int outside = 0;                 // points outside the inner circle
-  bool all = false;                // every plane (not regular, or more than kMax)
-  void set_range(int lo, int hi) { // lo..hi inclusive, 0 <= lo <= hi < kMax
-    for (int w = lo / 64; w <= hi / 64; ++w) {
-      const int a = std::max(lo - 64 * w, 0), b = std::min(hi - 64 * w, 63);
-      const std::uint64_t hi_mask = b == 63 ? ~0ull : (1ull << (b + 1)) - 1;
-      bits[w] |= hi_mask & ~((1ull << a) - 1);
-    }
-  }
-  // The (wrapped) range lo..hi of a vertex's candidate planes, n planes.
-  void add(const VertexSide& s, int n) {
-    if (s.hi - s.lo + 1 >= n) {
-      set_range(0, n - 1);
-      return;
-    }
-    const int l = ((s.lo % n) + n) % n, h = l + (s.hi - s.lo);
-    if (h < n) set_range(l, h);
-    else set_range(l, n - 1), set_range(0, h - n);
-  }
-  template <class F> void for_each(int n, F&& f) const {
-    if (all) {
-      for (int k = 0; k < n; ++k) f(k);
-      return;
-    }
-    for (int w = 0; w * 64 < n; ++w)
-      for (std::uint64_t m = bits[w]; m; m &= m - 1) f(64 * w + std::countr_zero(m));
-  }
-};
-
-// The planes a vertex outside the inner circle may be outside of (side_of).
-[[gnu::noinline]] VertexSide side_of_rim(const Region& r, double dx, double dy, double d2) {
-  VertexSide v;
-  const int n = int(r.planes.size());
-  const double phi = std::atan2(dy, dx), alpha = std::acos(std::min(1.0, r.inner / std::sqrt(d2)));
-  const double t = (phi - r.theta0) / r.step;
-  v.nearest = ((int(std::lround(t)) % n) + n) % n;
-  // Half a step of margin on each side against rounding; extra planes cost only a test.
-  v.lo = int(std::ceil(t - alpha / r.step - 0.5)), v.hi = int(std::floor(t + alpha / r.step + 0.5));
-  return v;
-}
-
-inline VertexSide side_of(const Region& r, double x, double y) {
-  const double dx = x - r.cx, dy = y - r.cy, d2 = dx * dx + dy * dy;
-  if (d2 <= r.inner2) return {true, 0, 0, 0};
-  if (!r.regular || r.planes.size() > std::size_t(PlaneSet::kMax)) return {};
-  return side_of_rim(r, dx, dy, d2);
-}
-
-PlaneSet candidate_planes(const Region& r, const std::vector<VertexSide>& side, const int* v, int nv) {
-  PlaneSet set;
-  const int n = int(r.planes.size());
-  if (!r.regular || n > PlaneSet::kMax) {
-    set.all = true; // and no nearest planes (outside stays 0)
-    return set;
-  }
-  for (int i = 0; i < nv; ++i) {
-    const VertexSide& s = side[std::size_t(v[i])];
-    if (s.inside) continue;
-    set.nearest[set.outside++] = s.nearest;
-    set.add(s, n);
-  }
-  return set;
-}
-
-// The planes that all of the points may lie outside of (the intersection of their ranges; a
-// superset of the planes every point is outside of): the only ones that can reject a cell whole.
-// Empty when a point is inside the inner circle.
-PlaneSet common_planes(const Region& r, const std::vector<VertexSide>& side, const int* v, int nv) {
-  PlaneSet set;
-  const int n = int(r.planes.size());
-  if (!r.regular || n > PlaneSet::kMax) {
-    set.all = true;
-    return set;
-  }
-  for (int i = 0; i < nv; ++i) {
-    const VertexSide& s = side[std::size_t(v[i])];
-    if (s.inside) return PlaneSet{};
-    PlaneSet one;
-    one.add(s, n);
-    if (i == 0) set = one;
-    else
-      for (int w = 0; w < PlaneSet::kMax / 64; ++w) set.bits[w] &= one.bits[w];
-  }
-  return set;
-}
 
 // The path's values at a grid of entrance points, stored per vertex.
 struct VertexGrid {
@@ -234,9 +98,9 @@ struct Buffers {
   std::vector<std::uint8_t> valid;
   ClipPolygon poly;
   std::vector<float> irr;
-  std::vector<double> px, py;        // entrance coordinates of a grid's columns and rows
-  VertexGrid grid, sub;              // an item's grid, and a refined cell's
-  std::vector<double> rho, sub_rho;  // their boundary densities (grid_edges)
+  std::vector<double> px, py;       // entrance coordinates of a grid's columns and rows
+  VertexGrid grid, sub;             // an item's grid, and a refined cell's
+  std::vector<double> rho, sub_rho; // their boundary densities (grid_edges)
   std::vector<Refine> refine;
   std::vector<Rect> rects;
 };
