@@ -167,14 +167,17 @@ void PathBinding::finish(const PathOutputs& out, std::size_t n) const {
   for (int m = 0; m < info.margins; ++m)
     if (out.margin[m] && margin_aperture[m])
       for (std::size_t r = 0; r < n; ++r) out.margin[m][r] = 1.0f - out.margin[m][r];
-  for (std::size_t r = 0; r < n; ++r) {
-    bool finite = std::isfinite(out.sensor_x[r]) && std::isfinite(out.sensor_y[r]) &&
-                  std::isfinite(out.transmittance[r]);
-    for (int s = 0; s < info.stop_passes; ++s)
-      finite = finite && std::isfinite(out.stop_x[s][r]) && std::isfinite(out.stop_y[s][r]);
-    for (int m = 0; m < info.margins; ++m) finite = finite && (!out.margin[m] || std::isfinite(out.margin[m][r]));
-    out.valid[r] = finite ? 1 : 0;
-  }
+  // Output by output into `valid` (its byte stores would otherwise make every pointer of `out`
+  // reload per ray).
+  std::uint8_t* valid = out.valid;
+  const float *sx = out.sensor_x, *sy = out.sensor_y, *t = out.transmittance;
+  for (std::size_t r = 0; r < n; ++r) valid[r] = std::isfinite(sx[r]) && std::isfinite(sy[r]) && std::isfinite(t[r]);
+  auto also_finite = [&](const float* v) {
+    for (std::size_t r = 0; r < n; ++r) valid[r] = valid[r] && std::isfinite(v[r]);
+  };
+  for (int s = 0; s < info.stop_passes; ++s) also_finite(out.stop_x[s]), also_finite(out.stop_y[s]);
+  for (int m = 0; m < info.margins; ++m)
+    if (out.margin[m]) also_finite(out.margin[m]);
 }
 
 std::string to_text(const PathBinding& b) {

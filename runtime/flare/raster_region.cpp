@@ -31,13 +31,45 @@ Region make_region(std::vector<Iris::HalfPlane> planes, double cx, double cy) {
   return r;
 }
 
+namespace {
+
+// atan2 and acos to within 1e-7 rad (Abramowitz & Stegun 4.4.49 and 4.4.46, |error| <= 2e-8 for
+// the polynomials): the ranges below have half a plane step (>= 0.012 rad) of margin, so the
+// planes they give are the same superset, at a fraction of libm's cost (the rim vertices of a
+// ghost's grid take a pair each).
+double fast_atan2(double y, double x) {
+  const double ax = std::abs(x), ay = std::abs(y);
+  const double big = std::max(ax, ay), small = std::min(ax, ay);
+  if (!(big > 0)) return 0.0;
+  const double z = small / big, z2 = z * z;
+  double a = 0.0028662257;
+  for (double c : {-0.0161657367, 0.0429096138, -0.0752896400, 0.1065626393, -0.1420889944, 0.1999355085,
+                   -0.3333314528, 1.0})
+    a = a * z2 + c;
+  a *= z; // atan(small / big) in [0, pi/4]
+  if (ay > ax) a = 0.5 * std::numbers::pi - a;
+  if (x < 0) a = std::numbers::pi - a;
+  return y < 0 ? -a : a;
+}
+
+double fast_acos(double x) { // 0 <= x <= 1
+  double a = -0.0012624911;
+  for (double c : {0.0066700901, -0.0170881256, 0.0308918810, -0.0501743046, 0.0889789874, -0.2145988016,
+                   1.5707963050})
+    a = a * x + c;
+  return std::sqrt(1.0 - x) * a;
+}
+
+} // namespace
+
 VertexSide side_of_rim(const Region& r, double dx, double dy, double d2) {
   VertexSide v;
   const int n = int(r.planes.size());
-  const double phi = std::atan2(dy, dx), alpha = std::acos(std::min(1.0, r.inner / std::sqrt(d2)));
+  const double phi = fast_atan2(dy, dx), alpha = fast_acos(std::clamp(r.inner / std::sqrt(d2), 0.0, 1.0));
   const double t = (phi - r.theta0) / r.step;
   v.nearest = ((int(std::lround(t)) % n) + n) % n;
-  // Half a step of margin on each side against rounding; extra planes cost only a test.
+  // Half a step of margin on each side against rounding and the approximations; extra planes
+  // cost only a test.
   v.lo = int(std::ceil(t - alpha / r.step - 0.5)), v.hi = int(std::floor(t + alpha / r.step + 0.5));
   return v;
 }
