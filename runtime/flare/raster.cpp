@@ -27,12 +27,17 @@ struct VertexGrid {
   std::vector<float> margin[kMaxMargins]; // PathOutputs::margin: >= 0 the ray survives
   std::vector<std::uint8_t> valid;
   std::vector<VertexSide> disc, iris[kMaxStopPasses]; // against the entrance disc, the iris at each pass
+  // At least n vertices. Never shrinks: evaluate() writes every value a cell reads, so a grid
+  // smaller than the last item's need not zero what a larger one then grows into again.
   void resize(std::size_t n, int margins) {
-    for (auto* v : {&ex, &ey, &fx, &fy, &w}) v->resize(n);
-    disc.resize(n);
-    for (int p = 0; p < kMaxStopPasses; ++p) sx[p].resize(n), sy[p].resize(n), iris[p].resize(n);
-    for (int m = 0; m < margins; ++m) margin[m].resize(n);
-    valid.resize(n);
+    auto grow = [n](auto& v) {
+      if (v.size() < n) v.resize(n);
+    };
+    for (auto* v : {&ex, &ey, &fx, &fy, &w}) grow(*v);
+    grow(disc);
+    for (int p = 0; p < kMaxStopPasses; ++p) grow(sx[p]), grow(sy[p]), grow(iris[p]);
+    for (int m = 0; m < margins; ++m) grow(margin[m]);
+    grow(valid);
   }
 };
 
@@ -254,7 +259,7 @@ private:
     grid.resize(total, margins_);
     // Every vertex's entrance point.
     std::vector<double>&vx = buf_.px, &vy = buf_.py;
-    vx.resize(total), vy.resize(total);
+    if (vx.size() < total) vx.resize(total), vy.resize(total);
     std::size_t at = 0;
     for (const Rect& r : rects) {
       double* row_x = vx.data() + at; // the first row's coordinates, then copied down

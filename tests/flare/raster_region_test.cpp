@@ -60,7 +60,8 @@ TEST_CASE("Raster regions: a point's, a triangle's and a cell's candidate planes
       const std::array<double, 2> centre = point();
       for (int i = 0; i < 4; ++i) {
         p[i] = point();
-        if (trial % 2) p[i] = {centre[0] + 0.1 * c.radius * (u(rng) - 0.5), centre[1] + 0.1 * c.radius * (u(rng) - 0.5)};
+        if (trial % 2)
+          p[i] = {centre[0] + 0.1 * c.radius * (u(rng) - 0.5), centre[1] + 0.1 * c.radius * (u(rng) - 0.5)};
         side[i] = side_of(r, p[i][0], p[i][1]);
       }
       const int v[4] = {0, 1, 2, 3};
@@ -80,7 +81,7 @@ TEST_CASE("Raster regions: a point's, a triangle's and a cell's candidate planes
           REQUIRE(in_range);
         }
         if (o[0] || o[1] || o[2]) REQUIRE(has(any, n, k)); // the triangle is clipped by it
-        if (o[0] && o[1] && o[2] && o[3]) { // the cell is rejected by it
+        if (o[0] && o[1] && o[2] && o[3]) {                // the cell is rejected by it
           REQUIRE(has(all, n, k));
           rejected = true;
         }
