@@ -8,8 +8,17 @@
 #include <cmath>
 #include <stdexcept>
 
-namespace polyc::flare {
+// add_edge is the renderer's hot loop. On x86-64 with ifunc support it is compiled twice, for the
+// baseline and for x86-64-v3 (AVX2 and FMA: one instruction per floor, 256-bit pixels), and the
+// loader picks one for the CPU. Contraction into FMAs is off for this file (CMakeLists.txt), so
+// both clones give the same bits.
+#if defined(__x86_64__) && defined(__linux__) && defined(__GNUC__)
+#define POLYC_FILM_CLONES __attribute__((target_clones("arch=x86-64-v3", "default")))
+#else
+#define POLYC_FILM_CLONES
+#endif
 
+namespace polyc::flare {
 namespace {
 int positive(int n) {
   if (n <= 0) throw std::invalid_argument("CoverageFilm: size must be positive");
@@ -19,10 +28,10 @@ int positive(int n) {
 
 CoverageFilm::CoverageFilm(int width, int height)
     : width_(positive(width)), height_(positive(height)), stride_(std::size_t(width) + 1),
-      acc_(3 * stride_ * std::size_t(height)) {}
+      acc_(stride_ * std::size_t(height) * sizeof(Px)) {}
 
-void CoverageFilm::add_edge(double x0, double y0, double x1, double y1, const std::array<double, 3>& w, int row_begin,
-                            int row_end) {
+POLYC_FILM_CLONES void CoverageFilm::add_edge(double x0, double y0, double x1, double y1,
+                                              const std::array<double, 3>& weight, int row_begin, int row_end) {
   if (y0 == y1) return;
   double sign = 1.0;
   if (y0 > y1) std::swap(x0, x1), std::swap(y0, y1), sign = -1.0;
@@ -32,6 +41,7 @@ void CoverageFilm::add_edge(double x0, double y0, double x1, double y1, const st
   const int ra = std::max(static_cast<int>(std::clamp(std::floor(y0), 0.0, rows)), row_begin);
   const int rb = std::min(static_cast<int>(std::clamp(std::ceil(y1), 0.0, rows)), row_end);
   const double slope = (x1 - x0) / (y1 - y0);
+  const Px w = {weight[0], weight[1], weight[2], 0.0};
   for (int r = ra; r < rb; ++r) {
     const double ya = std::max(y0, double(r)), yb = std::min(y1, double(r + 1));
     if (!(yb > ya)) continue;
@@ -39,46 +49,52 @@ void CoverageFilm::add_edge(double x0, double y0, double x1, double y1, const st
     const double xa = x0 + (ya - y0) * slope, xb = x0 + (yb - y0) * slope;
     const double lo = std::min(xa, xb), hi = std::max(xa, xb);
     const double flo = std::floor(lo);
+    Px* row = row_of(r);
     if (flo == std::floor(hi)) { // within one column (the common case): c = d (i + 1 - mean x)
       if (flo >= width_) continue;
-      double* row = &acc_[3 * std::size_t(r) * stride_];
       if (flo < 0) {
-        row[0] += d * w[0], row[1] += d * w[1], row[2] += d * w[2];
+        row[0] += d * w;
         continue;
       }
       const int i = static_cast<int>(flo);
-      const double c = d * (flo + 1.0 - 0.5 * (xa + xb)), rest = d - c;
-      row[3 * i] += c * w[0], row[3 * i + 1] += c * w[1], row[3 * i + 2] += c * w[2];
-      row[3 * i + 3] += rest * w[0], row[3 * i + 4] += rest * w[1], row[3 * i + 5] += rest * w[2];
+      const double c = d * (flo + 1.0 - 0.5 * (xa + xb));
+      row[i] += c * w;
+      row[i + 1] += (d - c) * w;
       continue;
     }
     // Pixels left of `first` are not reached (c = 0); from `last` on, c = d. In between, with
     // k = d / (hi - lo) the height per unit of x: c = k (f + 1 - lo)² / 2 at f = floor(lo),
     // k (i - lo + 1/2) for f < i < floor(hi), d - k u² / 2 at floor(hi) (u = hi - floor(hi)): the
-    // integral of the clamp in closed form, so a long span costs an add per pixel, no division.
-    // (f and g clamped to the frame's columns: beyond them the cases are the same.)
+    // integral of the clamp in closed form. Along the ramp consecutive pixels differ by k, so a
+    // long span costs one vector add per pixel. (f and g clamped to the frame's columns: beyond
+    // them the cases are the same.)
     const double cols = width_;
     const int f = static_cast<int>(std::clamp(flo, -1.0, cols));
     const int g = static_cast<int>(std::clamp(std::floor(hi), -1.0, cols));
     const int first = std::max(f, 0);
     const int last = std::clamp(g + 1, first, width_);
     if (first >= width_) continue; // entirely right of the frame
-    const double k = d / (hi - lo), u = hi - g;
-    auto cover = [&](int i) {
-      if (i == f) return 0.5 * k * (f + 1 - lo) * (f + 1 - lo);
-      if (i < g) return k * (i - lo + 0.5);
-      return d - 0.5 * k * u * u;
-    };
-    double* row = &acc_[3 * std::size_t(r) * stride_];
+    const double k = d / (hi - lo);
     double prev = 0.0;
-    for (int i = first; i < last; ++i) {
-      const double c = cover(i);
-      const double dc = c - prev;
-      prev = c;
-      row[3 * i] += dc * w[0], row[3 * i + 1] += dc * w[1], row[3 * i + 2] += dc * w[2];
+    int i = first;
+    if (i == f && i < last) { // the pixel where the edge enters
+      prev = 0.5 * k * (f + 1 - lo) * (f + 1 - lo);
+      row[i++] += prev * w;
     }
-    const double dc = d - prev;
-    row[3 * last] += dc * w[0], row[3 * last + 1] += dc * w[1], row[3 * last + 2] += dc * w[2];
+    const int ramp_end = std::min(g, last);
+    if (i < ramp_end) {
+      const double c = k * (i - lo + 0.5);
+      row[i++] += (c - prev) * w;
+      const Px kw = k * w;
+      for (; i < ramp_end; ++i) row[i] += kw;
+      prev = k * (ramp_end - 1 - lo + 0.5);
+    }
+    if (i < last) { // the pixel where it leaves
+      const double u = hi - g, c = d - 0.5 * k * u * u;
+      row[i] += (c - prev) * w;
+      prev = c;
+    }
+    row[last] += (d - prev) * w;
   }
 }
 
@@ -113,19 +129,21 @@ void CoverageFilm::add_point(double px, double py, const std::array<double, 3>& 
   if (!(px >= 0 && px < width_ && py >= 0 && py < height_)) return;
   const int i = static_cast<int>(px), j = static_cast<int>(py);
   if (j < row_begin || j >= row_end) return;
-  double* a = cell(i, j);
-  double* b = cell(i + 1, j);
-  for (int c = 0; c < 3; ++c) a[c] += value[c], b[c] -= value[c];
+  const Px v = {value[0], value[1], value[2], 0.0};
+  Px* row = row_of(j);
+  row[i] += v;
+  row[i + 1] -= v;
 }
 
 Image CoverageFilm::resolve() const {
   Image out(width_, height_);
   for (int j = 0; j < height_; ++j) {
-    const double* row = &acc_[3 * std::size_t(j) * stride_];
-    double run[3] = {0, 0, 0};
+    const Px* row = row_of(j);
+    Px run = {0, 0, 0, 0};
     for (int i = 0; i < width_; ++i) {
+      run += row[i];
       double* p = out.pixel(i, j);
-      for (int c = 0; c < 3; ++c) p[c] = run[c] += row[3 * i + c];
+      p[0] = run[0], p[1] = run[1], p[2] = run[2];
     }
   }
   return out;

@@ -18,7 +18,7 @@ public:
 
   int width() const { return width_; }
   int height() const { return height_; }
-  std::size_t row_bytes() const { return 3 * stride_ * sizeof(double); }
+  std::size_t row_bytes() const { return stride_ * sizeof(Px); }
   // Polygon xy[0..2n) in continuous pixel coordinates (pixel (i, j) covers [i, i+1) × [j, j+1)),
   // value = its total (density × its area). Only rows in [row_begin, row_end) are touched, so
   // threads owning disjoint bands may add the same polygons concurrently. A polygon of
@@ -39,7 +39,11 @@ public:
 
 private:
   void add_edge(double x0, double y0, double x1, double y1, const std::array<double, 3>& w, int row_begin, int row_end);
-  double* cell(int col, int row) { return &acc_[3 * (std::size_t(row) * stride_ + std::size_t(col))]; }
+  // A pixel's red, green, blue and a lane of padding: one aligned vector (two on SSE2), so a row
+  // step adds two pixels with two vector operations instead of six scalar ones.
+  using Px = double __attribute__((vector_size(32)));
+  Px* row_of(int row) { return static_cast<Px*>(acc_.data()) + std::size_t(row) * stride_; }
+  const Px* row_of(int row) const { return static_cast<const Px*>(acc_.data()) + std::size_t(row) * stride_; }
   int width_, height_;
   std::size_t stride_; // width + 1: column `width` absorbs what lies right of the frame
   PageBuffer acc_;
