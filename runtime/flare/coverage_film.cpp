@@ -24,11 +24,76 @@ int positive(int n) {
   if (n <= 0) throw std::invalid_argument("CoverageFilm: size must be positive");
   return n;
 }
+
+// Pixels per row in memory: width + 1, padded so that rows 1 to 8 apart lie at least 14 pixels
+// apart modulo 4 KB. An edge walks down a column; were consecutive rows 4 KB apart modulo a
+// pixel or two, each row's load would wait on the previous row's store (4K aliasing).
+std::size_t row_stride(int width) {
+  const std::size_t s = std::size_t(width) + 1;
+  return s + (14 + 128 - s % 128) % 128;
+}
 } // namespace
 
 CoverageFilm::CoverageFilm(int width, int height)
-    : width_(positive(width)), height_(positive(height)), stride_(std::size_t(width) + 1),
+    : width_(positive(width)), height_(positive(height)), stride_(row_stride(width)),
       acc_(stride_ * std::size_t(height) * sizeof(Px)) {}
+
+namespace {
+
+using Px = CoverageFilm::Px;
+
+// One row of an edge: it enters the row at x = xa and leaves at xb, spanning height d (signed).
+[[gnu::always_inline]] inline void add_row(Px* row, int width, double d, double xa, double xb, const Px& w) {
+  const double lo = std::min(xa, xb), hi = std::max(xa, xb);
+  const double flo = std::floor(lo);
+  if (flo == std::floor(hi)) { // within one column (the common case): c = d (i + 1 - mean x)
+    if (flo >= width) return;
+    if (flo < 0) {
+      row[0] += d * w;
+      return;
+    }
+    const int i = static_cast<int>(flo);
+    const double c = d * (flo + 1.0 - 0.5 * (xa + xb));
+    row[i] += c * w;
+    row[i + 1] += (d - c) * w;
+    return;
+  }
+  // Pixels left of `first` are not reached (c = 0); from `last` on, c = d. In between, with
+  // k = d / (hi - lo) the height per unit of x: c = k (f + 1 - lo)² / 2 at f = floor(lo),
+  // k (i - lo + 1/2) for f < i < floor(hi), d - k u² / 2 at floor(hi) (u = hi - floor(hi)): the
+  // integral of the clamp in closed form. Along the ramp consecutive pixels differ by k, so a
+  // long span costs one vector add per pixel. (f and g clamped to the frame's columns: beyond
+  // them the cases are the same.)
+  const double cols = width;
+  const int f = static_cast<int>(std::clamp(flo, -1.0, cols));
+  const int g = static_cast<int>(std::clamp(std::floor(hi), -1.0, cols));
+  const int first = std::max(f, 0);
+  const int last = std::clamp(g + 1, first, width);
+  if (first >= width) return; // entirely right of the frame
+  const double k = d / (hi - lo);
+  double prev = 0.0;
+  int i = first;
+  if (i == f && i < last) { // the pixel where the edge enters
+    prev = 0.5 * k * (f + 1 - lo) * (f + 1 - lo);
+    row[i++] += prev * w;
+  }
+  const int ramp_end = std::min(g, last);
+  if (i < ramp_end) {
+    const double c = k * (i - lo + 0.5);
+    row[i++] += (c - prev) * w;
+    const Px kw = k * w;
+    for (; i < ramp_end; ++i) row[i] += kw;
+    prev = k * (ramp_end - 1 - lo + 0.5);
+  }
+  if (i < last) { // the pixel where it leaves
+    const double u = hi - g, c = d - 0.5 * k * u * u;
+    row[i] += (c - prev) * w;
+    prev = c;
+  }
+  row[last] += (d - prev) * w;
+}
+
+} // namespace
 
 POLYC_FILM_CLONES void CoverageFilm::add_edge(double x0, double y0, double x1, double y1,
                                               const std::array<double, 3>& weight, int row_begin, int row_end) {
@@ -44,57 +109,7 @@ POLYC_FILM_CLONES void CoverageFilm::add_edge(double x0, double y0, double x1, d
   const Px w = {weight[0], weight[1], weight[2], 0.0};
   for (int r = ra; r < rb; ++r) {
     const double ya = std::max(y0, double(r)), yb = std::min(y1, double(r + 1));
-    if (!(yb > ya)) continue;
-    const double d = sign * (yb - ya);
-    const double xa = x0 + (ya - y0) * slope, xb = x0 + (yb - y0) * slope;
-    const double lo = std::min(xa, xb), hi = std::max(xa, xb);
-    const double flo = std::floor(lo);
-    Px* row = row_of(r);
-    if (flo == std::floor(hi)) { // within one column (the common case): c = d (i + 1 - mean x)
-      if (flo >= width_) continue;
-      if (flo < 0) {
-        row[0] += d * w;
-        continue;
-      }
-      const int i = static_cast<int>(flo);
-      const double c = d * (flo + 1.0 - 0.5 * (xa + xb));
-      row[i] += c * w;
-      row[i + 1] += (d - c) * w;
-      continue;
-    }
-    // Pixels left of `first` are not reached (c = 0); from `last` on, c = d. In between, with
-    // k = d / (hi - lo) the height per unit of x: c = k (f + 1 - lo)² / 2 at f = floor(lo),
-    // k (i - lo + 1/2) for f < i < floor(hi), d - k u² / 2 at floor(hi) (u = hi - floor(hi)): the
-    // integral of the clamp in closed form. Along the ramp consecutive pixels differ by k, so a
-    // long span costs one vector add per pixel. (f and g clamped to the frame's columns: beyond
-    // them the cases are the same.)
-    const double cols = width_;
-    const int f = static_cast<int>(std::clamp(flo, -1.0, cols));
-    const int g = static_cast<int>(std::clamp(std::floor(hi), -1.0, cols));
-    const int first = std::max(f, 0);
-    const int last = std::clamp(g + 1, first, width_);
-    if (first >= width_) continue; // entirely right of the frame
-    const double k = d / (hi - lo);
-    double prev = 0.0;
-    int i = first;
-    if (i == f && i < last) { // the pixel where the edge enters
-      prev = 0.5 * k * (f + 1 - lo) * (f + 1 - lo);
-      row[i++] += prev * w;
-    }
-    const int ramp_end = std::min(g, last);
-    if (i < ramp_end) {
-      const double c = k * (i - lo + 0.5);
-      row[i++] += (c - prev) * w;
-      const Px kw = k * w;
-      for (; i < ramp_end; ++i) row[i] += kw;
-      prev = k * (ramp_end - 1 - lo + 0.5);
-    }
-    if (i < last) { // the pixel where it leaves
-      const double u = hi - g, c = d - 0.5 * k * u * u;
-      row[i] += (c - prev) * w;
-      prev = c;
-    }
-    row[last] += (d - prev) * w;
+    if (yb > ya) add_row(row_of(r), width_, sign * (yb - ya), x0 + (ya - y0) * slope, x0 + (yb - y0) * slope, w);
   }
 }
 

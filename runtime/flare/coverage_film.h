@@ -14,6 +14,10 @@ namespace polyc::flare {
 
 class CoverageFilm {
 public:
+  // A pixel's red, green, blue and a lane of padding: one aligned vector (two on SSE2), so a row
+  // step adds two pixels with two vector operations instead of six scalar ones.
+  using Px = double __attribute__((vector_size(32)));
+
   CoverageFilm(int width, int height);
 
   int width() const { return width_; }
@@ -39,9 +43,6 @@ public:
 
 private:
   void add_edge(double x0, double y0, double x1, double y1, const std::array<double, 3>& w, int row_begin, int row_end);
-  // A pixel's red, green, blue and a lane of padding: one aligned vector (two on SSE2), so a row
-  // step adds two pixels with two vector operations instead of six scalar ones.
-  using Px = double __attribute__((vector_size(32)));
   Px* row_of(int row) { return static_cast<Px*>(acc_.data()) + std::size_t(row) * stride_; }
   const Px* row_of(int row) const { return static_cast<const Px*>(acc_.data()) + std::size_t(row) * stride_; }
   int width_, height_;

@@ -677,16 +677,24 @@ RenderResult render_raster(const PathEvaluator& lens, const RenderSettings& rs, 
           const int s1 = std::min(subs - 1, int((std::min(y1, float(row1 - 1)) - row0) / sub_rows));
           for (int s = s0; s <= s1; ++s) bins[std::size_t(s)].push_back(ref);
         };
-        for (std::size_t k = 0; k < count; ++k) {
-          if (std::size_t(slots[k].level) != l) continue;
-          const ItemResult& res = slots[k];
-          for (std::size_t i = 0; i < res.polys.size(); ++i)
-            bin(res.polys[i].y0, res.polys[i].y1, {std::uint32_t(k), std::uint32_t(i), true});
-          for (std::size_t i = 0; i < res.edges.size(); ++i) {
-            const Edge& e = res.edges[i];
-            if (std::min(e.x0, e.x1) < c.width())
-              bin(std::min(e.y0, e.y1), std::max(e.y0, e.y1), {std::uint32_t(k), std::uint32_t(i), false});
-          }
+        // The wavelengths of one path (consecutive items) draw nearly the same shapes: taken shape
+        // by shape across them, each shape finds the film rows of the one before it in cache.
+        for (std::size_t k0 = 0, k1; k0 < count; k0 = k1) {
+          std::size_t polys = 0, edges = 0;
+          for (k1 = k0; k1 < count && items[begin + k1].plan == items[begin + k0].plan; ++k1)
+            if (std::size_t(slots[k1].level) == l)
+              polys = std::max(polys, slots[k1].polys.size()), edges = std::max(edges, slots[k1].edges.size());
+          for (std::size_t i = 0; i < polys; ++i)
+            for (std::size_t k = k0; k < k1; ++k)
+              if (std::size_t(slots[k].level) == l && i < slots[k].polys.size())
+                bin(slots[k].polys[i].y0, slots[k].polys[i].y1, {std::uint32_t(k), std::uint32_t(i), true});
+          for (std::size_t i = 0; i < edges; ++i)
+            for (std::size_t k = k0; k < k1; ++k) {
+              if (std::size_t(slots[k].level) != l || i >= slots[k].edges.size()) continue;
+              const Edge& e = slots[k].edges[i];
+              if (std::min(e.x0, e.x1) < c.width())
+                bin(std::min(e.y0, e.y1), std::max(e.y0, e.y1), {std::uint32_t(k), std::uint32_t(i), false});
+            }
         }
         for (int s = 0; s < subs; ++s) {
           const int r0 = row0 + s * sub_rows, r1 = std::min(row1, r0 + sub_rows);

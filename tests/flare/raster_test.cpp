@@ -107,6 +107,30 @@ private:
 
 } // namespace
 
+namespace {
+
+// The fraction of pixel (i, j) inside the convex polygon poly[0..2n), from kSub² points per pixel.
+double point_coverage(const float* poly, int n, int i, int j) {
+  auto inside = [&](double x, double y) {
+    double s = 0;
+    for (int k = 0; k < n; ++k) {
+      const int m = (k + 1) % n;
+      const double c = (poly[2 * m] - poly[2 * k]) * (y - poly[2 * k + 1]) -
+                       (poly[2 * m + 1] - poly[2 * k + 1]) * (x - poly[2 * k]);
+      if (k == 0) s = c;
+      else if ((c > 0) != (s > 0)) return false;
+    }
+    return true;
+  };
+  constexpr int kSub = 256;
+  int hits = 0;
+  for (int b = 0; b < kSub; ++b)
+    for (int a = 0; a < kSub; ++a) hits += inside(i + (a + 0.5) / kSub, j + (b + 0.5) / kSub);
+  return double(hits) / (kSub * kSub);
+}
+
+} // namespace
+
 TEST_CASE("Coverage film: shallow edges span many pixels of a row exactly; bands add up bit for bit", "[raster]") {
   // A thin triangle whose long edges cross up to 9 pixels within one row (the closed-form ramp),
   // partly left of the frame, against supersampled point coverage (256² points per pixel).
@@ -115,26 +139,9 @@ TEST_CASE("Coverage film: shallow edges span many pixels of a row exactly; bands
   CoverageFilm film(16, 6);
   film.add_polygon(tri, 3, {area, 0, 0}, 0, 6);
   const Image im = film.resolve();
-  auto inside = [&](double x, double y) {
-    double s = 0;
-    for (int k = 0; k < 3; ++k) {
-      const int m = (k + 1) % 3;
-      const double c = (tri[2 * m] - tri[2 * k]) * (y - tri[2 * k + 1]) -
-                       (tri[2 * m + 1] - tri[2 * k + 1]) * (x - tri[2 * k]);
-      if (k == 0) s = c;
-      else if ((c > 0) != (s > 0)) return false;
-    }
-    return true;
-  };
-  constexpr int kSub = 256;
   double worst = 0;
   for (int j = 0; j < 6; ++j)
-    for (int i = 0; i < 16; ++i) {
-      int hits = 0;
-      for (int b = 0; b < kSub; ++b)
-        for (int a = 0; a < kSub; ++a) hits += inside(i + (a + 0.5) / kSub, j + (b + 0.5) / kSub);
-      worst = std::max(worst, std::abs(im.pixel(i, j)[0] - double(hits) / (kSub * kSub)));
-    }
+    for (int i = 0; i < 16; ++i) worst = std::max(worst, std::abs(im.pixel(i, j)[0] - point_coverage(tri, 3, i, j)));
   CHECK(worst < 2e-3); // the supersampling's own error: an edge crosses at most ~2 · 256 points
   // Drawn band by band (as the rasterizer's threads and sub-bands do), the same bits.
   CoverageFilm banded(16, 6);
@@ -150,6 +157,38 @@ TEST_CASE("Coverage film: shallow edges span many pixels of a row exactly; bands
   CHECK(wim.pixel(0, 0)[0] == Approx(0.0).margin(1e-9));
   CHECK(wim.pixel(5, 4)[0] == Approx(1.0).margin(1e-6));
   CHECK(wim.pixel(15, 5)[0] == Approx(1.0).margin(1e-6));
+}
+
+TEST_CASE("Coverage film: steep edges over many rows give exact coverage in any bands", "[raster]") {
+  // Quads whose long edges are steeper than 45° (slopes 0, ±0.1 .. ±0.9 pixels per row: rows within
+  // one column and across two), one touching the right border and one crossing the left, against
+  // supersampled coverage; then drawn in bands of 1 to 7 rows.
+  const std::vector<std::vector<float>> quads = {
+      {1.3f, 0.4f, 2.9f, 0.4f, 2.9f, 22.7f, 1.3f, 22.7f},      // vertical
+      {4.2f, 1.5f, 5.6f, 1.1f, 7.4f, 21.3f, 5.3f, 22.9f},      // slopes 0.09, 0.08
+      {10.5f, 2.2f, 11.8f, 2.2f, 9.1f, 20.6f, 7.9f, 21.0f},    // -0.15, -0.2
+      {2.1f, 3.3f, 4.0f, 3.0f, 11.9f, 12.1f, 10.2f, 13.0f},    // 0.9
+      {10.6f, 5.0f, 11.7f, 5.5f, 11.95f, 23.5f, 10.9f, 23.2f}, // at the right border
+      {-3.5f, 6.1f, 0.8f, 6.1f, 1.6f, 19.9f, -2.7f, 19.9f},    // across the left border
+  };
+  CoverageFilm film(12, 24);
+  for (const auto& q : quads) film.add_polygon(q.data(), 4, {std::abs(polygon_area(q.data(), 4)), 0, 0}, 0, 24);
+  const Image im = film.resolve();
+  double worst = 0;
+  for (int j = 0; j < 24; ++j)
+    for (int i = 0; i < 12; ++i) {
+      double expect = 0;
+      for (const auto& q : quads) expect += point_coverage(q.data(), 4, i, j);
+      worst = std::max(worst, std::abs(im.pixel(i, j)[0] - expect));
+    }
+  CHECK(worst < 4e-3); // two overlapping quads' supersampling errors at most
+  for (int band = 1; band <= 7; ++band) {
+    CoverageFilm banded(12, 24);
+    for (int r = 0; r < 24; r += band)
+      for (const auto& q : quads)
+        banded.add_polygon(q.data(), 4, {std::abs(polygon_area(q.data(), 4)), 0, 0}, r, std::min(24, r + band));
+    CHECK(banded.resolve().data() == im.data());
+  }
 }
 
 TEST_CASE("Coverage film: every pixel gets its exact share of a polygon's area", "[raster]") {
