@@ -152,7 +152,12 @@ void CoverageFilm::add_point(double px, double py, const std::array<double, 3>& 
 
 Image CoverageFilm::resolve() const {
   Image out(width_, height_);
-  for (int j = 0; j < height_; ++j) {
+  resolve_rows(out, 0, height_);
+  return out;
+}
+
+void CoverageFilm::resolve_rows(Image& out, int row_begin, int row_end) const {
+  for (int j = std::max(row_begin, 0); j < std::min(row_end, height_); ++j) {
     const Px* row = row_of(j);
     Px run = {0, 0, 0, 0};
     for (int i = 0; i < width_; ++i) {
@@ -161,7 +166,6 @@ Image CoverageFilm::resolve() const {
       p[0] = run[0], p[1] = run[1], p[2] = run[2];
     }
   }
-  return out;
 }
 
 double polygon_area(const float* xy, int n) {

@@ -40,6 +40,8 @@ public:
   void add_point(double px, double py, const std::array<double, 3>& value, int row_begin, int row_end);
 
   Image resolve() const;
+  // Rows [row_begin, row_end) of resolve() into `out` (the film's size), so threads can share it.
+  void resolve_rows(Image& out, int row_begin, int row_end) const;
 
 private:
   void add_edge(double x0, double y0, double x1, double y1, const std::array<double, 3>& w, int row_begin, int row_end);

@@ -176,7 +176,7 @@ Image SplatPyramid::resolve() const {
   return out;
 }
 
-void add_upsampled(Image& out, const Image& c, int r) {
+void add_upsampled(Image& out, const Image& c, int r, int row_begin, int row_end) {
   // Gather form of a tent scatter of radius r: base pixel centre i + 0.5 lies at
   // t = (i + 0.5) / r - 0.5 in coarse pixel units, between coarse pixels floor(t) and
   // floor(t) + 1 with weights (1 - f, f). Each coarse pixel's weights are normalized over the
@@ -200,7 +200,8 @@ void add_upsampled(Image& out, const Image& c, int r) {
     return a;
   };
   const Axis ax = axis(out.width(), c.width()), ay = axis(out.height(), c.height());
-  for (int j = 0; j < out.height(); ++j)
+  if (row_end < 0) row_end = out.height();
+  for (int j = std::max(row_begin, 0); j < std::min(row_end, out.height()); ++j)
     for (int i = 0; i < out.width(); ++i) {
       double* o = out.pixel(i, j);
       for (int dy = 0; dy < 2; ++dy) {

@@ -67,7 +67,8 @@ private:
 
 // Adds `coarse` (pixels r base pixels wide, values per pixel) to `out`, spread by an
 // energy-conserving tent of radius r: each coarse pixel's value is kept exactly, frame edges too.
-void add_upsampled(Image& out, const Image& coarse, int r);
+// Only rows [row_begin, row_end) of `out` (row_end < 0: to the last), so threads can share it.
+void add_upsampled(Image& out, const Image& coarse, int r, int row_begin = 0, int row_end = -1);
 
 // An Image with coarser levels for wide splats. A splat of radius r (base pixels) goes to level
 // L = floor(log2(r / 2)) (at most kLevels - 1), whose pixels are 2^L base pixels wide, so that

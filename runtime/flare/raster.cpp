@@ -725,8 +725,15 @@ RenderResult render_raster(const PathEvaluator& lens, const RenderSettings& rs, 
     }
   }
   const double cpu2 = process_cpu_seconds();
-  result.image = cover[0].resolve();
-  for (std::size_t l = 1; l < cover.size(); ++l) add_upsampled(result.image, cover[l].resolve(), 1 << l);
+  std::vector<Image> coarse_images;
+  for (std::size_t l = 1; l < cover.size(); ++l) coarse_images.push_back(cover[l].resolve());
+  result.image = Image(film.width, film.height);
+  pool.run(std::size_t(bands), [&](std::size_t b, int) {
+    const int row0 = int(std::int64_t(b) * film.height / bands), row1 = int(std::int64_t(b + 1) * film.height / bands);
+    cover[0].resolve_rows(result.image, row0, row1);
+    for (std::size_t l = 1; l < cover.size(); ++l)
+      add_upsampled(result.image, coarse_images[l - 1], 1 << l, row0, row1);
+  });
   result.raster_cpu.resolve = process_cpu_seconds() - cpu2;
   result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return result;
