@@ -183,7 +183,13 @@ struct ItemResult {
   double peak = 0;      // the largest illuminance one of its polygons puts on a pixel, lux
   int level = 0;        // coarse film level it is drawn into (pixels 2^level wide)
   bool culled = false;  // below RenderSettings::raster_cull: not drawn
+  // Its shapes by drawing band, found while the items are rasterized (so that no band scans the
+  // others' shapes): band b draws band_shapes[band_begin[b] .. band_begin[b + 1]), in shape order
+  // (polygons, then edges), each as its index | kEdgeBit for an edge.
+  std::vector<std::uint32_t> band_begin, band_shapes;
 };
+
+constexpr std::uint32_t kEdgeBit = 1u << 31;
 
 // A polygon or edge of a round's item, binned into the sub-band that draws it.
 struct DrawRef {
@@ -612,6 +618,40 @@ RenderResult render_raster(const PathEvaluator& lens, const RenderSettings& rs, 
   };
   const double pixel_area = film.pixel_area_mm2();
   const int bands = 4 * pool.size();
+  // The rows [row0, row1) of band b at a level of `height` rows.
+  auto band_rows = [&](int b, int height) {
+    return std::pair{int(std::int64_t(b) * height / bands), int(std::int64_t(b + 1) * height / bands)};
+  };
+  // Lists each shape in the bands whose rows it spans (y1 >= row0 and y0 < row1: a run of bands),
+  // an edge wholly right of the frame in none.
+  auto bucket = [&](ItemResult& res) {
+    const int height = (film.height + (1 << res.level) - 1) >> res.level;
+    const float width = float((film.width + (1 << res.level) - 1) >> res.level);
+    std::vector<float> row0(static_cast<std::size_t>(bands));
+    for (int b = 0; b < bands; ++b) row0[std::size_t(b)] = float(band_rows(b, height).first);
+    auto span = [&](float y0, float y1) { // bands [b0, b1): row1(b) = row0(b + 1) > y0, row0(b) <= y1
+      const int b0 = int(std::upper_bound(row0.begin() + 1, row0.end(), y0) - row0.begin()) - 1;
+      const int b1 = y0 < float(height) ? int(std::upper_bound(row0.begin(), row0.end(), y1) - row0.begin()) : 0;
+      return std::pair{b0, std::max(b0, b1)};
+    };
+    std::vector<std::pair<int, int>> spans;
+    spans.reserve(res.polys.size() + res.edges.size());
+    for (const Poly& p : res.polys) spans.push_back(span(p.y0, p.y1));
+    for (const Edge& e : res.edges)
+      spans.push_back(std::min(e.x0, e.x1) < width ? span(std::min(e.y0, e.y1), std::max(e.y0, e.y1))
+                                                   : std::pair{0, 0});
+    res.band_begin.assign(std::size_t(bands) + 1, 0);
+    for (const auto& [b0, b1] : spans)
+      for (int b = b0; b < b1; ++b) ++res.band_begin[std::size_t(b) + 1];
+    for (int b = 0; b < bands; ++b) res.band_begin[std::size_t(b) + 1] += res.band_begin[std::size_t(b)];
+    res.band_shapes.resize(res.band_begin.back());
+    std::vector<std::uint32_t> next(res.band_begin.begin(), res.band_begin.end() - 1);
+    for (std::size_t i = 0; i < spans.size(); ++i) {
+      const std::uint32_t ref = i < res.polys.size() ? std::uint32_t(i)
+                                                     : (std::uint32_t(i - res.polys.size()) | kEdgeBit);
+      for (int b = spans[i].first; b < spans[i].second; ++b) res.band_shapes[next[std::size_t(b)]++] = ref;
+    }
+  };
 
   auto run_item = [&](const Item& it, ItemResult& res, Buffers& buf) {
     res = ItemResult{};
@@ -651,6 +691,7 @@ RenderResult render_raster(const PathEvaluator& lens, const RenderSettings& rs, 
         slots[k].edges.clear();
       }
       place(slots[k], item_lambdas(it.plan));
+      bucket(slots[k]);
     });
     const double cpu1 = process_cpu_seconds();
     result.raster_cpu.grids += cpu1 - cpu0;
@@ -664,8 +705,7 @@ RenderResult render_raster(const PathEvaluator& lens, const RenderSettings& rs, 
       thread_local std::vector<std::vector<DrawRef>> bins;
       for (std::size_t l = 0; l < cover.size(); ++l) {
         CoverageFilm& c = cover[l];
-        const int row0 = int(std::int64_t(b) * c.height() / bands),
-                  row1 = int(std::int64_t(b + 1) * c.height() / bands);
+        const auto [row0, row1] = band_rows(int(b), c.height());
         const int sub_rows = std::max(4, int(kSubBandBytes / c.row_bytes()));
         const int subs = std::max(1, (row1 - row0 + sub_rows - 1) / sub_rows);
         if (bins.size() < std::size_t(subs)) bins.resize(std::size_t(subs));
@@ -677,24 +717,18 @@ RenderResult render_raster(const PathEvaluator& lens, const RenderSettings& rs, 
           const int s1 = std::min(subs - 1, int((std::min(y1, float(row1 - 1)) - row0) / sub_rows));
           for (int s = s0; s <= s1; ++s) bins[std::size_t(s)].push_back(ref);
         };
-        // The wavelengths of one path (consecutive items) draw nearly the same shapes: taken shape
-        // by shape across them, each shape finds the film rows of the one before it in cache.
-        for (std::size_t k0 = 0, k1; k0 < count; k0 = k1) {
-          std::size_t polys = 0, edges = 0;
-          for (k1 = k0; k1 < count && items[begin + k1].plan == items[begin + k0].plan; ++k1)
-            if (std::size_t(slots[k1].level) == l)
-              polys = std::max(polys, slots[k1].polys.size()), edges = std::max(edges, slots[k1].edges.size());
-          for (std::size_t i = 0; i < polys; ++i)
-            for (std::size_t k = k0; k < k1; ++k)
-              if (std::size_t(slots[k].level) == l && i < slots[k].polys.size())
-                bin(slots[k].polys[i].y0, slots[k].polys[i].y1, {std::uint32_t(k), std::uint32_t(i), true});
-          for (std::size_t i = 0; i < edges; ++i)
-            for (std::size_t k = k0; k < k1; ++k) {
-              if (std::size_t(slots[k].level) != l || i >= slots[k].edges.size()) continue;
-              const Edge& e = slots[k].edges[i];
-              if (std::min(e.x0, e.x1) < c.width())
-                bin(std::min(e.y0, e.y1), std::max(e.y0, e.y1), {std::uint32_t(k), std::uint32_t(i), false});
+        for (std::size_t k = 0; k < count; ++k) {
+          const ItemResult& res = slots[k];
+          if (std::size_t(res.level) != l || res.band_begin.empty()) continue;
+          for (std::uint32_t q = res.band_begin[b]; q < res.band_begin[b + 1]; ++q) {
+            const std::uint32_t ref = res.band_shapes[q], i = ref & ~kEdgeBit;
+            if (ref & kEdgeBit) {
+              const Edge& e = res.edges[i];
+              bin(std::min(e.y0, e.y1), std::max(e.y0, e.y1), {std::uint32_t(k), i, false});
+            } else {
+              bin(res.polys[i].y0, res.polys[i].y1, {std::uint32_t(k), i, true});
             }
+          }
         }
         for (int s = 0; s < subs; ++s) {
           const int r0 = row0 + s * sub_rows, r1 = std::min(row1, r0 + sub_rows);
