@@ -16,7 +16,8 @@ class CoverageFilm {
 public:
   // A pixel's red, green, blue and a lane of padding: one aligned vector (two on SSE2), so a row
   // step adds two pixels with two vector operations instead of six scalar ones.
-  using Px = double __attribute__((vector_size(32)));
+  // (Aligned to 32 bytes on every target: the baseline would give it 16, the x86-64-v3 clone 32.)
+  using Px = double __attribute__((vector_size(32), aligned(32)));
 
   CoverageFilm(int width, int height);
 
