@@ -137,8 +137,12 @@ struct ItemResult {
   double peak = 0;      // the largest illuminance one of its polygons puts on a pixel, lux
   int level = 0;        // coarse film level it is drawn into (pixels 2^level wide)
   bool culled = false;  // below RenderSettings::raster_cull: not drawn
+  // Its shapes by drawing band, found while the items are rasterized (so that no band scans the
+  // others' shapes): band b draws band_shapes[band_begin[b] .. band_begin[b + 1]), in shape order
+  // (polygons, then edges), each as its index | kEdgeBit for an edge.
+  std::vector<std::uint32_t> band_begin, band_shapes;
 
-  // Empty again, keeping the buffers' capacity (a slot serves one item per round).
+  // Empty again, keeping the shape buffers' capacity (a slot serves one item per round).
   void reset() {
     std::vector<float> keep_xy = std::move(xy);
     std::vector<Poly> keep_polys = std::move(polys);
@@ -148,6 +152,8 @@ struct ItemResult {
     xy.clear(), polys.clear(), edges.clear();
   }
 };
+
+constexpr std::uint32_t kEdgeBit = 1u << 31;
 
 // A polygon or edge of a round's item, binned into the sub-band that draws it.
 struct DrawRef {
@@ -626,6 +632,40 @@ RenderResult render_raster(const PathEvaluator& lens, const RenderSettings& rs, 
   };
   const double pixel_area = film.pixel_area_mm2();
   const int bands = 4 * pool.size();
+  // The rows [row0, row1) of band b at a level of `height` rows.
+  auto band_rows = [&](int b, int height) {
+    return std::pair{int(std::int64_t(b) * height / bands), int(std::int64_t(b + 1) * height / bands)};
+  };
+  // Lists each shape in the bands whose rows it spans (y1 >= row0 and y0 < row1: a run of bands),
+  // an edge wholly right of the frame in none.
+  auto bucket = [&](ItemResult& res) {
+    const int height = (film.height + (1 << res.level) - 1) >> res.level;
+    const float width = float((film.width + (1 << res.level) - 1) >> res.level);
+    std::vector<float> row0(static_cast<std::size_t>(bands));
+    for (int b = 0; b < bands; ++b) row0[std::size_t(b)] = float(band_rows(b, height).first);
+    auto span = [&](float y0, float y1) { // bands [b0, b1): row1(b) = row0(b + 1) > y0, row0(b) <= y1
+      const int b0 = int(std::upper_bound(row0.begin() + 1, row0.end(), y0) - row0.begin()) - 1;
+      const int b1 = y0 < float(height) ? int(std::upper_bound(row0.begin(), row0.end(), y1) - row0.begin()) : 0;
+      return std::pair{b0, std::max(b0, b1)};
+    };
+    std::vector<std::pair<int, int>> spans;
+    spans.reserve(res.polys.size() + res.edges.size());
+    for (const Poly& p : res.polys) spans.push_back(span(p.y0, p.y1));
+    for (const Edge& e : res.edges)
+      spans.push_back(std::min(e.x0, e.x1) < width ? span(std::min(e.y0, e.y1), std::max(e.y0, e.y1))
+                                                   : std::pair{0, 0});
+    res.band_begin.assign(std::size_t(bands) + 1, 0);
+    for (const auto& [b0, b1] : spans)
+      for (int b = b0; b < b1; ++b) ++res.band_begin[std::size_t(b) + 1];
+    for (int b = 0; b < bands; ++b) res.band_begin[std::size_t(b) + 1] += res.band_begin[std::size_t(b)];
+    res.band_shapes.resize(res.band_begin.back());
+    std::vector<std::uint32_t> next(res.band_begin.begin(), res.band_begin.end() - 1);
+    for (std::size_t i = 0; i < spans.size(); ++i) {
+      const std::uint32_t ref = i < res.polys.size() ? std::uint32_t(i)
+                                                     : (std::uint32_t(i - res.polys.size()) | kEdgeBit);
+      for (int b = spans[i].first; b < spans[i].second; ++b) res.band_shapes[next[std::size_t(b)]++] = ref;
+    }
+  };
 
   // Each path's entrance disc as a Region (256 half-planes), once for all its wavelengths.
   std::vector<Region> discs(result.paths.size());
@@ -687,6 +727,7 @@ RenderResult render_raster(const PathEvaluator& lens, const RenderSettings& rs, 
         slots[k].edges.clear();
       }
       place(slots[k], item_lambdas(it.plan));
+      bucket(slots[k]);
     });
     const double cpu1 = process_cpu_seconds();
     result.raster_cpu.grids += cpu1 - cpu0;
@@ -700,8 +741,7 @@ RenderResult render_raster(const PathEvaluator& lens, const RenderSettings& rs, 
       thread_local std::vector<std::vector<DrawRef>> bins;
       for (std::size_t l = 0; l < cover.size(); ++l) {
         CoverageFilm& c = cover[l];
-        const int row0 = int(std::int64_t(b) * c.height() / bands),
-                  row1 = int(std::int64_t(b + 1) * c.height() / bands);
+        const auto [row0, row1] = band_rows(int(b), c.height());
         const int sub_rows = std::max(4, int(kSubBandBytes / c.row_bytes()));
         const int subs = std::max(1, (row1 - row0 + sub_rows - 1) / sub_rows);
         if (bins.size() < std::size_t(subs)) bins.resize(std::size_t(subs));
@@ -714,14 +754,16 @@ RenderResult render_raster(const PathEvaluator& lens, const RenderSettings& rs, 
           for (int s = s0; s <= s1; ++s) bins[std::size_t(s)].push_back(ref);
         };
         for (std::size_t k = 0; k < count; ++k) {
-          if (std::size_t(slots[k].level) != l) continue;
           const ItemResult& res = slots[k];
-          for (std::size_t i = 0; i < res.polys.size(); ++i)
-            bin(res.polys[i].y0, res.polys[i].y1, {std::uint32_t(k), std::uint32_t(i), true});
-          for (std::size_t i = 0; i < res.edges.size(); ++i) {
-            const Edge& e = res.edges[i];
-            if (std::min(e.x0, e.x1) < c.width())
-              bin(std::min(e.y0, e.y1), std::max(e.y0, e.y1), {std::uint32_t(k), std::uint32_t(i), false});
+          if (std::size_t(res.level) != l || res.band_begin.empty()) continue;
+          for (std::uint32_t q = res.band_begin[b]; q < res.band_begin[b + 1]; ++q) {
+            const std::uint32_t ref = res.band_shapes[q], i = ref & ~kEdgeBit;
+            if (ref & kEdgeBit) {
+              const Edge& e = res.edges[i];
+              bin(std::min(e.y0, e.y1), std::max(e.y0, e.y1), {std::uint32_t(k), i, false});
+            } else {
+              bin(res.polys[i].y0, res.polys[i].y1, {std::uint32_t(k), i, true});
+            }
           }
         }
         for (int s = 0; s < subs; ++s) {
@@ -753,8 +795,15 @@ RenderResult render_raster(const PathEvaluator& lens, const RenderSettings& rs, 
     }
   }
   const double cpu2 = process_cpu_seconds();
-  result.image = cover[0].resolve();
-  for (std::size_t l = 1; l < cover.size(); ++l) add_upsampled(result.image, cover[l].resolve(), 1 << l);
+  std::vector<Image> coarse_images;
+  for (std::size_t l = 1; l < cover.size(); ++l) coarse_images.push_back(cover[l].resolve());
+  result.image = Image(film.width, film.height);
+  pool.run(std::size_t(bands), [&](std::size_t b, int) {
+    const int row0 = int(std::int64_t(b) * film.height / bands), row1 = int(std::int64_t(b + 1) * film.height / bands);
+    cover[0].resolve_rows(result.image, row0, row1);
+    for (std::size_t l = 1; l < cover.size(); ++l)
+      add_upsampled(result.image, coarse_images[l - 1], 1 << l, row0, row1);
+  });
   result.raster_cpu.resolve = process_cpu_seconds() - cpu2;
   result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return result;
