@@ -32,13 +32,6 @@ std::size_t row_stride(int width) {
   const std::size_t s = std::size_t(width) + 1;
   return s + (14 + 128 - s % 128) % 128;
 }
-} // namespace
-
-CoverageFilm::CoverageFilm(int width, int height)
-    : width_(positive(width)), height_(positive(height)), stride_(row_stride(width)),
-      acc_(stride_ * std::size_t(height) * sizeof(Px)) {}
-
-namespace {
 
 using Px = CoverageFilm::Px;
 
@@ -94,6 +87,10 @@ using Px = CoverageFilm::Px;
 }
 
 } // namespace
+
+CoverageFilm::CoverageFilm(int width, int height)
+    : width_(positive(width)), height_(positive(height)), stride_(row_stride(width)),
+      acc_(stride_ * std::size_t(height) * sizeof(Px)) {}
 
 POLYC_FILM_CLONES void CoverageFilm::add_edge(double x0, double y0, double x1, double y1,
                                               const std::array<double, 3>& weight, int row_begin, int row_end) {

@@ -49,7 +49,8 @@ private:
   Px* row_of(int row) { return static_cast<Px*>(acc_.data()) + std::size_t(row) * stride_; }
   const Px* row_of(int row) const { return static_cast<const Px*>(acc_.data()) + std::size_t(row) * stride_; }
   int width_, height_;
-  std::size_t stride_; // width + 1: column `width` absorbs what lies right of the frame
+  std::size_t stride_; // pixels per row in memory: width + 1 (column `width` absorbs what lies
+                       // right of the frame), padded against 4 KB aliasing (row_stride)
   PageBuffer acc_;
 };
 

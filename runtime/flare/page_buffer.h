@@ -1,8 +1,8 @@
-// Zeroed memory in its own anonymous mapping, on transparent huge pages where the
-// kernel offers them (Linux madvise mode, the Debian default). The coverage film's rows are
-// 46 KB apart at 1920 pixels, so an edge walking down a column touches a new 4 KB page every row;
-// on 2 MB pages a 4 MB sub-band of film takes two TLB entries instead of a thousand.
-// docs/BENCHMARKS.md, "Huge pages for the film".
+// Zeroed memory in its own anonymous mapping, on transparent huge pages where the kernel offers
+// them (Linux madvise mode, the Debian default). For the coverage film: fresh pages need no
+// memset, and its rows (62 KB apart at 1920 pixels) sit on a few 2 MB pages instead of a new
+// 4 KB page per row an edge walks down. docs/BENCHMARKS.md, "Film layout, cloned row step,
+// per-band lists" (a few per cent).
 #pragma once
 #include <cstddef>
 
