@@ -142,14 +142,16 @@ struct ItemResult {
   // (polygons, then edges), each as its index | kEdgeBit for an edge.
   std::vector<std::uint32_t> band_begin, band_shapes;
 
-  // Empty again, keeping the shape buffers' capacity (a slot serves one item per round).
+  // Empty again, keeping the buffers' capacity (a slot serves one item per round).
   void reset() {
     std::vector<float> keep_xy = std::move(xy);
     std::vector<Poly> keep_polys = std::move(polys);
     std::vector<Edge> keep_edges = std::move(edges);
+    std::vector<std::uint32_t> keep_begin = std::move(band_begin), keep_shapes = std::move(band_shapes);
     *this = ItemResult{};
     xy = std::move(keep_xy), polys = std::move(keep_polys), edges = std::move(keep_edges);
-    xy.clear(), polys.clear(), edges.clear();
+    band_begin = std::move(keep_begin), band_shapes = std::move(keep_shapes);
+    xy.clear(), polys.clear(), edges.clear(), band_begin.clear(), band_shapes.clear();
   }
 };
 
@@ -612,9 +614,10 @@ RenderResult render_raster(const PathEvaluator& lens, const RenderSettings& rs, 
   const bool coarse = rs.raster_coarse_px > 0;
   const double coarse_peak = std::max(rs.raster_coarse_peak, 0.0) * light.illuminance_lux;
   std::vector<CoverageFilm> cover; // level 0, and the coarse levels once an item needs them
+  auto level_size = [](int n, int level) { return (n + (1 << level) - 1) >> level; }; // pixels 2^level wide
   auto add_level = [&] {
     const int l = int(cover.size());
-    cover.emplace_back((film.width + (1 << l) - 1) >> l, (film.height + (1 << l) - 1) >> l);
+    cover.emplace_back(level_size(film.width, l), level_size(film.height, l));
   };
   add_level();
   // The level of an item: by its polygons' mean area on the film, if it is dim enough (its
@@ -639,8 +642,8 @@ RenderResult render_raster(const PathEvaluator& lens, const RenderSettings& rs, 
   // Lists each shape in the bands whose rows it spans (y1 >= row0 and y0 < row1: a run of bands),
   // an edge wholly right of the frame in none.
   auto bucket = [&](ItemResult& res) {
-    const int height = (film.height + (1 << res.level) - 1) >> res.level;
-    const float width = float((film.width + (1 << res.level) - 1) >> res.level);
+    const int height = level_size(film.height, res.level);
+    const float width = float(level_size(film.width, res.level));
     std::vector<float> row0(static_cast<std::size_t>(bands));
     for (int b = 0; b < bands; ++b) row0[std::size_t(b)] = float(band_rows(b, height).first);
     auto span = [&](float y0, float y1) { // bands [b0, b1): row1(b) = row0(b + 1) > y0, row0(b) <= y1
@@ -682,11 +685,11 @@ RenderResult render_raster(const PathEvaluator& lens, const RenderSettings& rs, 
   // on the wavelength, 0..lambdas-1 for one wavelength per equal-energy part of the spectrum, at
   // its middle, carrying the part's mean colour (so the colours sum to the spectrum's exactly,
   // whatever the count). The same for every path: made once.
-  struct Band {
+  struct SpectralPart {
     double nm, y;
     std::array<double, 3> rgb;
   };
-  std::vector<Band> band_of(std::size_t(lambdas) + 1);
+  std::vector<SpectralPart> parts(std::size_t(lambdas) + 1);
   for (int l = 0; l <= lambdas; ++l) {
     double nm = spectral.midpoint_nm(), y = spectral.fixed_y(), k = 1;
     std::array<double, 3> rgb = spectral.fixed_rgb();
@@ -701,7 +704,7 @@ RenderResult render_raster(const PathEvaluator& lens, const RenderSettings& rs, 
       k = lambdas;
     }
     for (double& c : rgb) c /= k * pixel_area;
-    band_of[std::size_t(l)] = {nm, y / k, rgb};
+    parts[std::size_t(l)] = {nm, y / k, rgb};
   }
 
   auto run_item = [&](const Item& it, ItemResult& res, Buffers& buf) {
@@ -709,8 +712,8 @@ RenderResult render_raster(const PathEvaluator& lens, const RenderSettings& rs, 
     const PathStats& st = result.paths[it.plan];
     const PathInfo& info = lens.path(st.path);
     const Region& disc = discs[it.plan];
-    const Band& b = band_of[std::size_t(info.uses_wavelength ? it.lambda : lambdas)];
-    ItemRasterizer(lens, rs, light, st, disc, iris, info.stop_passes, info.margins, b.nm, b.rgb, b.y, buf, res).run();
+    const SpectralPart& p = parts[std::size_t(info.uses_wavelength ? it.lambda : lambdas)];
+    ItemRasterizer(lens, rs, light, st, disc, iris, info.stop_passes, info.margins, p.nm, p.rgb, p.y, buf, res).run();
   };
 
   for (std::size_t begin = 0; begin < items.size(); begin += round) {
@@ -755,7 +758,7 @@ RenderResult render_raster(const PathEvaluator& lens, const RenderSettings& rs, 
         };
         for (std::size_t k = 0; k < count; ++k) {
           const ItemResult& res = slots[k];
-          if (std::size_t(res.level) != l || res.band_begin.empty()) continue;
+          if (std::size_t(res.level) != l) continue;
           for (std::uint32_t q = res.band_begin[b]; q < res.band_begin[b + 1]; ++q) {
             const std::uint32_t ref = res.band_shapes[q], i = ref & ~kEdgeBit;
             if (ref & kEdgeBit) {
@@ -799,7 +802,7 @@ RenderResult render_raster(const PathEvaluator& lens, const RenderSettings& rs, 
   for (std::size_t l = 1; l < cover.size(); ++l) coarse_images.push_back(cover[l].resolve());
   result.image = Image(film.width, film.height);
   pool.run(std::size_t(bands), [&](std::size_t b, int) {
-    const int row0 = int(std::int64_t(b) * film.height / bands), row1 = int(std::int64_t(b + 1) * film.height / bands);
+    const auto [row0, row1] = band_rows(int(b), film.height);
     cover[0].resolve_rows(result.image, row0, row1);
     for (std::size_t l = 1; l < cover.size(); ++l)
       add_upsampled(result.image, coarse_images[l - 1], 1 << l, row0, row1);
