@@ -97,9 +97,12 @@ void counted_loop(llvm::IRBuilder<>& b, llvm::Function* f, const std::string& na
 // and coefficients stay hot in the op cache and L1). Two buffers: while chunk c runs on one, its
 // vector loop broadcasts the next chunk's coefficients into the other, a slice per ray vector, so
 // that those loads and stores overlap the multiply-adds instead of idling the FMA pipes between
-// the chunks; the normalization runs in the first chunk's loop, the stores of the sums in the last
-// (Zen 3, both shapes timed interleaved in one process: about 2 % faster at image degrees 5, 7).
-// The last partial vector goes through the kernel itself on zero-padded staging buffers.
+// the chunks; the normalization runs in the first chunk's loop (Zen 3, both shapes timed
+// interleaved in one process: about 2 % faster at image degrees 5, 7). The first chunk starts the
+// sums from the constant terms and the last stores them to the outputs itself, sparing the tile
+// loop a store and two loads per sum and ray vector (1-3 % at degree 5: these kernels are bound by
+// the vector loads and stores beside their multiply-adds). The last partial vector goes through
+// the kernel itself on zero-padded staging buffers.
 void emit_tiled_kernel(llvm::Function* f, const TargetDescription& t, const KernelSpec& k, const KernelBody& body,
                        const std::vector<NodeRange>& chunks) {
   llvm::Module& m = *f->getParent();
@@ -135,7 +138,7 @@ void emit_tiled_kernel(llvm::Function* f, const TargetDescription& t, const Kern
   std::vector<std::vector<std::size_t>> terms;
   std::size_t most = 1;
   for (const NodeRange& r : chunks) {
-    terms.push_back(body.chunk_terms(r));
+    terms.push_back(body.chunk_terms(r, terms.empty()));
     most = std::max(most, terms.back().size());
   }
   llvm::Value* u_mem = stack(lane, kTileVectors * n_in, "u.tile", lane_align);
@@ -207,33 +210,22 @@ void emit_tiled_kernel(llvm::Function* f, const TargetDescription& t, const Kern
     const std::size_t n_next = terms[following].size();
     // Entries per vector: the next chunk's broadcast spread evenly over this tile's vectors.
     llvm::Value* per = b.CreateUDiv(b.CreateAdd(b.getInt64(n_next), b.CreateSub(nv, b.getInt64(1))), nv);
-    llvm::Function* fn = body.declare_chunk_function(m, chunk_symbol(k, c));
+    llvm::Function* fn = body.declare_chunk_function(m, chunk_symbol(k, c), true);
     vector_loop("chunk." + std::to_string(c), [&](llvm::Value* v) {
       llvm::Value* u_v = b.CreateInBoundsGEP(lane, u_mem, b.CreateMul(v, b.getInt64(n_in)));
       llvm::Value* s_v = b.CreateInBoundsGEP(lane, slot_mem, b.CreateMul(v, b.getInt64(n_slots)));
+      llvm::Value* r = ray(v);
       if (c == 0) {
-        llvm::Value* r = ray(v);
         std::vector<llvm::Value*> physical;
         for (int i = 0; i < n_in; ++i)
           physical.push_back(b.CreateAlignedLoad(lane, b.CreateInBoundsGEP(T, in_ptr[i], r), elem_align));
         std::vector<llvm::Value*> u = body.normalize(b, physical, source);
         for (int i = 0; i < n_in; ++i)
           b.CreateAlignedStore(u[i], b.CreateConstInBoundsGEP1_64(lane, u_v, i), lane_align);
-        std::vector<llvm::Value*> slots = body.start(b, table);
-        for (std::size_t s = 0; s < n_slots; ++s)
-          b.CreateAlignedStore(slots[s], b.CreateConstInBoundsGEP1_64(lane, s_v, s), lane_align);
       }
-      llvm::CallInst* call = b.CreateCall(fn, {u_v, s_v, cur});
+      // The first chunk starts the sums from the constant terms, the last stores them to `outputs`.
+      llvm::CallInst* call = b.CreateCall(fn, {u_v, s_v, cur, outputs, r});
       call->setCallingConv(fn->getCallingConv());
-      if (c + 1 == n_chunks) {
-        llvm::Value* r = ray(v);
-        std::vector<llvm::Value*> slots;
-        for (std::size_t s = 0; s < n_slots; ++s)
-          slots.push_back(b.CreateAlignedLoad(lane, b.CreateConstInBoundsGEP1_64(lane, s_v, s), lane_align));
-        std::vector<llvm::Value*> results = body.finish(b, slots);
-        for (int o = 0; o < n_out; ++o)
-          b.CreateAlignedStore(results[o], b.CreateInBoundsGEP(T, out_ptr[o], r), elem_align);
-      }
       llvm::Value* lo = b.CreateMul(v, per);
       llvm::Value* hi = b.CreateAdd(lo, per);
       hi = b.CreateSelect(b.CreateICmpULT(hi, b.getInt64(n_next)), hi, b.getInt64(n_next));

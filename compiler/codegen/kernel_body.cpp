@@ -266,12 +266,14 @@ std::vector<llvm::Value*> KernelBody::evaluate(llvm::IRBuilder<>& b, llvm::Modul
   return finish(b, slots);
 }
 
-llvm::Function* KernelBody::declare_chunk_function(llvm::Module& m, const std::string& name) const {
+llvm::Function* KernelBody::declare_chunk_function(llvm::Module& m, const std::string& name, bool tiled) const {
   if (llvm::Function* f = m.getFunction(name)) return f;
   llvm::LLVMContext& ctx = m.getContext();
   llvm::Type* ptr = llvm::PointerType::get(ctx, 0);
   llvm::Type* table = llvm::PointerType::get(ctx, target_.pointer_address_space);
-  auto* type = llvm::FunctionType::get(llvm::Type::getVoidTy(ctx), {ptr, ptr, table}, false);
+  std::vector<llvm::Type*> params{ptr, ptr, table};
+  if (tiled) params = {ptr, ptr, ptr, ptr, llvm::Type::getInt64Ty(ctx)};
+  auto* type = llvm::FunctionType::get(llvm::Type::getVoidTy(ctx), params, false);
   llvm::Function* f = llvm::Function::Create(type, llvm::Function::ExternalLinkage, name, m);
   f->setCallingConv(helper_calling_convention(target_));
   f->setVisibility(llvm::GlobalValue::HiddenVisibility);
@@ -280,11 +282,13 @@ llvm::Function* KernelBody::declare_chunk_function(llvm::Module& m, const std::s
   return f;
 }
 
-std::vector<std::size_t> KernelBody::chunk_terms(NodeRange range) const {
+std::vector<std::size_t> KernelBody::chunk_terms(NodeRange range, bool constants) const {
   const auto& nodes = kernel_.tree.nodes();
   const auto& order = kernel_.tree.emission_order();
   const std::size_t header = 2 * static_cast<std::size_t>(kernel_.pattern.num_inputs);
   std::vector<std::size_t> terms;
+  if (constants)
+    for (const MonomialNode::Use& use : nodes[0].uses) terms.push_back(header + use.term);
   for (std::size_t k = range.first; k < range.second; ++k)
     if (order[k] != 0)
       for (const MonomialNode::Use& use : nodes[order[k]].uses) terms.push_back(header + use.term);
@@ -312,7 +316,7 @@ private:
 } // namespace
 
 llvm::Function* KernelBody::emit_chunk_function(llvm::Module& m, const std::string& name, NodeRange range,
-                                                std::span<const double> folded_table, bool expanded_table) const {
+                                                std::span<const double> folded_table) const {
   llvm::Function* f = declare_chunk_function(m, name);
   llvm::LLVMContext& ctx = m.getContext();
   llvm::IRBuilder<> b(llvm::BasicBlock::Create(ctx, "entry", f));
@@ -327,13 +331,47 @@ llvm::Function* KernelBody::emit_chunk_function(llvm::Module& m, const std::stri
     slots.push_back(b.CreateAlignedLoad(lane, b.CreateConstInBoundsGEP1_64(lane, slot_mem, s), align));
   TableCoefficients table(target_, f->getArg(2));
   FoldedCoefficients folded(target_, folded_table);
-  ChunkVectors vectors(lane, f->getArg(2), align, expanded_table ? chunk_terms(range) : std::vector<std::size_t>{});
-  CoefficientSource& c = kernel_.folded   ? static_cast<CoefficientSource&>(folded)
-                         : expanded_table ? static_cast<CoefficientSource&>(vectors)
-                                          : table;
+  CoefficientSource& c = kernel_.folded ? static_cast<CoefficientSource&>(folded) : table;
   accumulate(b, u, range, c, slots);
   for (std::size_t s = 0; s < slots.size(); ++s)
     b.CreateAlignedStore(slots[s], b.CreateConstInBoundsGEP1_64(lane, slot_mem, s), align);
+  b.CreateRetVoid();
+  return f;
+}
+
+llvm::Function* KernelBody::emit_tiled_chunk_function(llvm::Module& m, const std::string& name, NodeRange range,
+                                                      bool first, bool last) const {
+  llvm::Function* f = declare_chunk_function(m, name, true);
+  llvm::LLVMContext& ctx = m.getContext();
+  llvm::IRBuilder<> b(llvm::BasicBlock::Create(ctx, "entry", f));
+  llvm::Type* lane = lane_type(ctx, target_);
+  llvm::Type* ptr = llvm::PointerType::get(ctx, 0);
+  llvm::Align align(scalar_bytes(target_.precision) * std::max(1u, target_.vector_width));
+  llvm::Value* u_mem = f->getArg(0);
+  llvm::Value* slot_mem = f->getArg(1);
+  ChunkVectors c(lane, f->getArg(2), align, chunk_terms(range, first));
+  std::vector<llvm::Value*> u, slots;
+  for (int i = 0; i < kernel_.pattern.num_inputs; ++i)
+    u.push_back(b.CreateAlignedLoad(lane, b.CreateConstInBoundsGEP1_64(lane, u_mem, i), align));
+  if (first) {
+    slots = start(b, c);
+  } else {
+    for (std::size_t s = 0; s < num_accumulator_slots(); ++s)
+      slots.push_back(b.CreateAlignedLoad(lane, b.CreateConstInBoundsGEP1_64(lane, slot_mem, s), align));
+  }
+  accumulate(b, u, range, c, slots);
+  if (last) {
+    const std::vector<llvm::Value*> results = finish(b, slots);
+    llvm::Type* t = scalar_type(ctx, target_.precision);
+    for (std::size_t o = 0; o < results.size(); ++o) {
+      llvm::Value* out = b.CreateAlignedLoad(ptr, b.CreateConstInBoundsGEP1_64(ptr, f->getArg(3), o), llvm::Align(8));
+      b.CreateAlignedStore(results[o], b.CreateInBoundsGEP(t, out, f->getArg(4)),
+                           llvm::Align(scalar_bytes(target_.precision)));
+    }
+  } else {
+    for (std::size_t s = 0; s < slots.size(); ++s)
+      b.CreateAlignedStore(slots[s], b.CreateConstInBoundsGEP1_64(lane, slot_mem, s), align);
+  }
   b.CreateRetVoid();
   return f;
 }

@@ -105,14 +105,20 @@ public:
 
   // A chunk as its own function: void name(ptr u, ptr slots, ptr table), reading the normalized
   // inputs and the slots from memory and storing the slots back. Internal calling convention.
-  // With `expanded_table` the third argument points to the chunk's coefficients as vectors, in
-  // the order of chunk_terms(range) (the tiled CPU kernel broadcasts them once per tile).
   llvm::Function* emit_chunk_function(llvm::Module& m, const std::string& name, NodeRange range,
-                                      std::span<const double> folded_table, bool expanded_table = false) const;
-  // Table indices of the terms of `range`, in the order accumulate() reads them.
-  std::vector<std::size_t> chunk_terms(NodeRange range) const;
+                                      std::span<const double> folded_table) const;
+  // A chunk of the tiled CPU kernel: void name(ptr u, ptr slots, ptr vectors, ptr outputs, i64 ray),
+  // its coefficients as vectors in the order of chunk_terms(range, first) (broadcast once per
+  // tile). The first chunk starts the slots from the constant terms instead of reading them, the
+  // last stores the sums to the output arrays at `ray` instead of the slots: fewer loads and
+  // stores per ray vector, the limit of these kernels on Zen 3 (docs/BENCHMARKS.md, fifth pass).
+  llvm::Function* emit_tiled_chunk_function(llvm::Module& m, const std::string& name, NodeRange range, bool first,
+                                            bool last) const;
+  // Table indices of the terms of `range`, in the order accumulate() reads them; with
+  // `constants`, the constant terms first (in the order start() reads them).
+  std::vector<std::size_t> chunk_terms(NodeRange range, bool constants = false) const;
   // The declaration (or definition) of a chunk function in `m`, for callers in other modules.
-  llvm::Function* declare_chunk_function(llvm::Module& m, const std::string& name) const;
+  llvm::Function* declare_chunk_function(llvm::Module& m, const std::string& name, bool tiled = false) const;
 
   // Multiply-add in the target's chosen form.
   llvm::Value* multiply_add(llvm::IRBuilder<>& b, llvm::Value* x, llvm::Value* y, llvm::Value* z) const;

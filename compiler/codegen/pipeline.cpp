@@ -231,7 +231,10 @@ std::vector<Pipeline::Item> Pipeline::items(bool typed_tables) const {
       for (std::size_t c = 0; c < chunks.size(); ++c)
         items.push_back({body_cost / chunks.size() + 8, [&k, t, c, chunks, folded, tiled](llvm::Module& m) {
                            KernelBody b(t, k, k.accumulators);
-                           b.emit_chunk_function(m, chunk_symbol(k, c), chunks[c], folded, tiled);
+                           if (tiled)
+                             b.emit_tiled_chunk_function(m, chunk_symbol(k, c), chunks[c], c == 0,
+                                                         c + 1 == chunks.size());
+                           else b.emit_chunk_function(m, chunk_symbol(k, c), chunks[c], folded);
                          }});
   }
   return items;
