@@ -16,6 +16,20 @@ std::string monomial_name(const MonomialNode& node, int num_inputs) {
   for (int v = 0; v < num_inputs; ++v) name += "0123456789abcdef"[node.exponents[v] & 15];
   return name;
 }
+
+// `n` consecutive <W x T> values from `mem`, and their stores back (u and the slots in memory).
+std::vector<llvm::Value*> load_lanes(llvm::IRBuilder<>& b, llvm::Type* lane, llvm::Value* mem, std::size_t n,
+                                     llvm::Align align) {
+  std::vector<llvm::Value*> values;
+  for (std::size_t i = 0; i < n; ++i)
+    values.push_back(b.CreateAlignedLoad(lane, b.CreateConstInBoundsGEP1_64(lane, mem, i), align));
+  return values;
+}
+void store_lanes(llvm::IRBuilder<>& b, llvm::Type* lane, const std::vector<llvm::Value*>& values, llvm::Value* mem,
+                 llvm::Align align) {
+  for (std::size_t i = 0; i < values.size(); ++i)
+    b.CreateAlignedStore(values[i], b.CreateConstInBoundsGEP1_64(lane, mem, i), align);
+}
 } // namespace
 
 llvm::Type* scalar_type(llvm::LLVMContext& ctx, Precision p) {
@@ -252,18 +266,14 @@ std::vector<llvm::Value*> KernelBody::evaluate(llvm::IRBuilder<>& b, llvm::Modul
   }
   llvm::Type* lane = lane_type(m.getContext(), target_);
   const llvm::Align align(scalar_bytes(target_.precision) * std::max(1u, target_.vector_width));
-  for (std::size_t v = 0; v < u.size(); ++v)
-    b.CreateAlignedStore(u[v], b.CreateConstInBoundsGEP1_64(lane, u_mem, v), align);
-  for (std::size_t s = 0; s < slots.size(); ++s)
-    b.CreateAlignedStore(slots[s], b.CreateConstInBoundsGEP1_64(lane, slot_mem, s), align);
+  store_lanes(b, lane, u, u_mem, align);
+  store_lanes(b, lane, slots, slot_mem, align);
   for (std::size_t k = 0; k < chunks.size(); ++k) {
     llvm::Function* chunk = declare_chunk_function(m, chunk_symbol(kernel_, k));
     llvm::CallInst* call = b.CreateCall(chunk, {u_mem, slot_mem, table});
     call->setCallingConv(chunk->getCallingConv());
   }
-  for (std::size_t s = 0; s < slots.size(); ++s)
-    slots[s] = b.CreateAlignedLoad(lane, b.CreateConstInBoundsGEP1_64(lane, slot_mem, s), align);
-  return finish(b, slots);
+  return finish(b, load_lanes(b, lane, slot_mem, slots.size(), align));
 }
 
 llvm::Function* KernelBody::declare_chunk_function(llvm::Module& m, const std::string& name, bool tiled) const {
@@ -324,17 +334,13 @@ llvm::Function* KernelBody::emit_chunk_function(llvm::Module& m, const std::stri
   llvm::Align align(scalar_bytes(target_.precision) * std::max(1u, target_.vector_width));
   llvm::Value* u_mem = f->getArg(0);
   llvm::Value* slot_mem = f->getArg(1);
-  std::vector<llvm::Value*> u, slots;
-  for (int i = 0; i < kernel_.pattern.num_inputs; ++i)
-    u.push_back(b.CreateAlignedLoad(lane, b.CreateConstInBoundsGEP1_64(lane, u_mem, i), align));
-  for (std::size_t s = 0; s < num_accumulator_slots(); ++s)
-    slots.push_back(b.CreateAlignedLoad(lane, b.CreateConstInBoundsGEP1_64(lane, slot_mem, s), align));
+  const std::vector<llvm::Value*> u = load_lanes(b, lane, u_mem, kernel_.pattern.num_inputs, align);
+  std::vector<llvm::Value*> slots = load_lanes(b, lane, slot_mem, num_accumulator_slots(), align);
   TableCoefficients table(target_, f->getArg(2));
   FoldedCoefficients folded(target_, folded_table);
   CoefficientSource& c = kernel_.folded ? static_cast<CoefficientSource&>(folded) : table;
   accumulate(b, u, range, c, slots);
-  for (std::size_t s = 0; s < slots.size(); ++s)
-    b.CreateAlignedStore(slots[s], b.CreateConstInBoundsGEP1_64(lane, slot_mem, s), align);
+  store_lanes(b, lane, slots, slot_mem, align);
   b.CreateRetVoid();
   return f;
 }
@@ -350,15 +356,8 @@ llvm::Function* KernelBody::emit_tiled_chunk_function(llvm::Module& m, const std
   llvm::Value* u_mem = f->getArg(0);
   llvm::Value* slot_mem = f->getArg(1);
   ChunkVectors c(lane, f->getArg(2), align, chunk_terms(range, first));
-  std::vector<llvm::Value*> u, slots;
-  for (int i = 0; i < kernel_.pattern.num_inputs; ++i)
-    u.push_back(b.CreateAlignedLoad(lane, b.CreateConstInBoundsGEP1_64(lane, u_mem, i), align));
-  if (first) {
-    slots = start(b, c);
-  } else {
-    for (std::size_t s = 0; s < num_accumulator_slots(); ++s)
-      slots.push_back(b.CreateAlignedLoad(lane, b.CreateConstInBoundsGEP1_64(lane, slot_mem, s), align));
-  }
+  const std::vector<llvm::Value*> u = load_lanes(b, lane, u_mem, kernel_.pattern.num_inputs, align);
+  std::vector<llvm::Value*> slots = first ? start(b, c) : load_lanes(b, lane, slot_mem, num_accumulator_slots(), align);
   accumulate(b, u, range, c, slots);
   if (last) {
     const std::vector<llvm::Value*> results = finish(b, slots);
@@ -369,8 +368,7 @@ llvm::Function* KernelBody::emit_tiled_chunk_function(llvm::Module& m, const std
                            llvm::Align(scalar_bytes(target_.precision)));
     }
   } else {
-    for (std::size_t s = 0; s < slots.size(); ++s)
-      b.CreateAlignedStore(slots[s], b.CreateConstInBoundsGEP1_64(lane, slot_mem, s), align);
+    store_lanes(b, lane, slots, slot_mem, align);
   }
   b.CreateRetVoid();
   return f;
