@@ -99,9 +99,9 @@ void counted_loop(llvm::IRBuilder<>& b, llvm::Function* f, const std::string& na
 // that those loads and stores overlap the multiply-adds instead of idling the FMA pipes between
 // the chunks; the normalization runs in the first chunk's loop (Zen 3, both shapes timed
 // interleaved in one process: about 2 % faster at image degrees 5, 7). The first chunk starts the
-// sums from the constant terms and the last stores them to the outputs itself, sparing the tile
-// loop a store and two loads per sum and ray vector (1-3 % at degree 5: these kernels are bound by
-// the vector loads and stores beside their multiply-adds). The last partial vector goes through
+// sums from the constant terms and the last stores them to the outputs itself, sparing two loads
+// and two stores per sum and ray vector (1-3 % at degree 5: these kernels are bound by the vector
+// loads and stores beside their multiply-adds). The last partial vector goes through
 // the kernel itself on zero-padded staging buffers.
 void emit_tiled_kernel(llvm::Function* f, const TargetDescription& t, const KernelSpec& k, const KernelBody& body,
                        const std::vector<NodeRange>& chunks) {
