@@ -62,7 +62,7 @@ struct Args {
   double refine_px = 1024;
   int grid = 128, raster_lambdas = 8, max_refine = 8;
   double cell_px = 0, raster_budget = 3e6;
-  int raster_min_grid = 16;
+  int raster_min_grid = 8;
   double coarse_film = RenderSettings{}.raster_coarse_px, coarse_peak = RenderSettings{}.raster_coarse_peak, cull = 0;
   std::string ghosts = "all", filter = "tent:1", device = "cpu", backend = "jit", stats_csv, band = "380,780", fit;
   double light_distance = 0, illuminance = 1.0, exposure = 0, iris_radius = 0, iris_rotation = NAN;
