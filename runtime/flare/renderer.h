@@ -38,7 +38,7 @@ struct RenderSettings {
   // cells, each path's grid shrinks by its share of the pilot flux, to no fewer than
   // raster_min_grid cells a side; 0: no budget.
   double raster_budget = 3e6; // just above the tessar's 21 ghosts × 8 λ × 128²
-  int raster_min_grid = 8; // 16 was 12 % less accurate on the anamorphic (docs/BENCHMARKS.md)
+  int raster_min_grid = 8;    // 16 was 12 % less accurate on the anamorphic (docs/BENCHMARKS.md)
   // Coarse film: a path and wavelength whose cells are on average at least this many pixels a
   // side on the film, and whose brightest pixel (times the path's wavelength count) stays below
   // raster_coarse_peak × the light's illuminance, is drawn into a film of 2× coarser pixels (at
