@@ -165,11 +165,13 @@ void CoverageFilm::resolve_rows(Image& out, int row_begin, int row_end) const {
   }
 }
 
-std::size_t clip_half_plane(const double* xy, const double* f, std::size_t n, double* o) {
+namespace {
+// The Sutherland–Hodgman step with f(k) = a·x + b·y + c of vertex k, however it is found.
+template <class F> std::size_t clip_by(const double* xy, std::size_t n, double* o, F f) {
   std::size_t len = 0;
   for (std::size_t k = 0; k < n; ++k) {
     const std::size_t m = k + 1 == n ? 0 : k + 1;
-    const double px = xy[2 * k], py = xy[2 * k + 1], fp = f[k], fq = f[m];
+    const double px = xy[2 * k], py = xy[2 * k + 1], fp = f(k), fq = f(m);
     if (fp <= 0) o[len++] = px, o[len++] = py;
     if ((fp <= 0) != (fq <= 0)) {
       const double qx = xy[2 * m], qy = xy[2 * m + 1], t = fp / (fp - fq);
@@ -178,11 +180,14 @@ std::size_t clip_half_plane(const double* xy, const double* f, std::size_t n, do
   }
   return len / 2;
 }
+} // namespace
+
+std::size_t clip_half_plane(const double* xy, const double* f, std::size_t n, double* out) {
+  return clip_by(xy, n, out, [f](std::size_t k) { return f[k]; });
+}
 
 std::size_t clip_half_plane(const double* xy, std::size_t n, double* out, double a, double b, double c) {
-  std::vector<double> f(n);
-  for (std::size_t k = 0; k < n; ++k) f[k] = a * xy[2 * k] + b * xy[2 * k + 1] + c;
-  return clip_half_plane(xy, f.data(), n, out);
+  return clip_by(xy, n, out, [&](std::size_t k) { return a * xy[2 * k] + b * xy[2 * k + 1] + c; });
 }
 
 void clip_half_plane(std::vector<double>& xy, double a, double b, double c) {

@@ -108,5 +108,4 @@ PlaneSet common_planes(const Region& r, const std::vector<VertexSide>& side, con
   return set;
 }
 
-
 } // namespace polyc::flare
