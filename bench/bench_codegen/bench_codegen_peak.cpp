@@ -9,8 +9,6 @@
 namespace polyc::bench {
 
 namespace {
-constexpr long kIterations = 20'000'000;
-
 __attribute__((target("avx2,fma"))) float ymm_loop(long n, float seed) {
   __m256 a[12];
   for (int i = 0; i < 12; ++i) a[i] = _mm256_set1_ps(seed + i);
@@ -38,16 +36,16 @@ __attribute__((target("avx512f"))) float zmm_loop(long n, float seed) {
 volatile float sink;
 } // namespace
 
-double fma_per_ns_ymm() {
+double fma_per_ns_ymm(long iterations, int reps) {
   if (!__builtin_cpu_supports("fma")) return 0;
-  double t = best_cpu(3, [] { sink = ymm_loop(kIterations, sink); });
-  return 12.0 * kIterations / (t * 1e9);
+  double t = best_cpu(reps, [&] { sink = ymm_loop(iterations, sink); });
+  return 12.0 * static_cast<double>(iterations) / (t * 1e9);
 }
 
-double fma_per_ns_zmm() {
+double fma_per_ns_zmm(long iterations, int reps) {
   if (!__builtin_cpu_supports("avx512f")) return 0;
-  double t = best_cpu(3, [] { sink = zmm_loop(kIterations, sink); });
-  return 12.0 * kIterations / (t * 1e9);
+  double t = best_cpu(reps, [&] { sink = zmm_loop(iterations, sink); });
+  return 12.0 * static_cast<double>(iterations) / (t * 1e9);
 }
 
 } // namespace polyc::bench

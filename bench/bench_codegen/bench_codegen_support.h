@@ -69,8 +69,9 @@ inline bool have_program(const std::string& name) {
 }
 
 // FMA instructions per nanosecond on one core, 256-bit (ymm) and 512-bit (zmm) operands:
-// 12 independent chains, enough to cover latency x pipes.
-double fma_per_ns_ymm();
-double fma_per_ns_zmm();
+// 12 independent chains, enough to cover latency x pipes; the best of `reps` runs of 12 x
+// `iterations` multiply-adds (zmm: 0 where the host has no AVX-512F).
+double fma_per_ns_ymm(long iterations = 20'000'000, int reps = 3);
+double fma_per_ns_zmm(long iterations = 20'000'000, int reps = 3);
 
 } // namespace polyc::bench

@@ -95,10 +95,25 @@ struct Buffers {
   }
 };
 
-// ns per ray of fn on one core: best of 41 CPU-time runs of ~2 ms (the machine is shared; the
-// best run is the one least disturbed: runs shorter than the scheduler's time slice of the other
-// engineers' processes, which refill L1 and the op cache after each switch).
-template <class F> double ns_per_ray(F&& fn) {
+struct Peak {
+  double ymm = 0, zmm = 0; // FMA instructions per ns
+};
+
+// A kernel's time per ray and the FMA peak measured between its runs: the clock of a shared or
+// turbo machine drifts, and a peak measured minutes before can put a row above 100 %.
+struct Timing {
+  double ns = 0;
+  Peak peak;
+  // Vector FMAs per ns and float FLOPs per ns of the registers `float_lanes` wide.
+  double rate(unsigned float_lanes) const { return float_lanes >= 16 ? peak.zmm : peak.ymm; }
+  double gflops(unsigned float_lanes) const { return float_lanes >= 16 ? peak.zmm * 32 : peak.ymm * 16; }
+};
+
+// fn on one core: best of 41 CPU-time runs of ~2 ms (the machine is shared; the best run is the
+// one least disturbed: runs shorter than the scheduler's time slice of the other engineers'
+// processes, which refill L1 and the op cache after each switch), each run followed by a peak
+// sample of ~0.5 ms, the best of which is the row's peak.
+template <class F> Timing time_per_ray(F&& fn) {
   int reps = 1;
   for (double t = 0; t < 0.002; reps *= 2) {
     double t0 = thread_cpu_s();
@@ -106,15 +121,19 @@ template <class F> double ns_per_ray(F&& fn) {
     t = thread_cpu_s() - t0;
     if (t >= 0.002) break;
   }
-  double best = best_cpu(41, [&] {
+  constexpr long kPeakIterations = 250'000; // 3 M multiply-adds
+  double best = 1e300;
+  Timing timing;
+  for (int run = 0; run < 41; ++run) {
+    double t0 = thread_cpu_s();
     for (int r = 0; r < reps; ++r) fn();
-  });
-  return best * 1e9 / (static_cast<double>(reps) * kBatch);
+    best = std::min(best, thread_cpu_s() - t0);
+    timing.peak.ymm = std::max(timing.peak.ymm, fma_per_ns_ymm(kPeakIterations, 1));
+    if (config.zmm) timing.peak.zmm = std::max(timing.peak.zmm, fma_per_ns_zmm(kPeakIterations, 1));
+  }
+  timing.ns = best * 1e9 / (static_cast<double>(reps) * kBatch);
+  return timing;
 }
-
-struct Peak {
-  double ymm = 0, zmm = 0; // FMA instructions per ns
-};
 
 // Vector operations on the FMA pipes per ray: normalization, products, multiply-adds.
 double fma_ops_per_ray(const polyc_kernel& k, unsigned lanes) {
@@ -124,9 +143,10 @@ double fma_ops_per_ray(const polyc_kernel& k, unsigned lanes) {
 }
 
 // `bits`: vector register width used (0: unknown, scalar or compiler-chosen).
-void row(const char* variant, unsigned lanes, unsigned bits, double ns, double flops, const Peak& peak,
-         double limit_ns) {
-  double peak_gflops = (bits >= 512 ? peak.zmm * 32 : peak.ymm * 16); // float FLOP/s
+// `limit_ops`: vector operations per ray on the FMA pipes, timed at the row's own peak.
+void row(const char* variant, unsigned lanes, unsigned bits, const Timing& t, double flops, double limit_ops) {
+  const double ns = t.ns, limit_ns = limit_ops / t.rate(bits / 32);
+  double peak_gflops = t.gflops(bits / 32); // float FLOP/ns
   if (std::strstr(variant, "double")) peak_gflops /= 2;
   double gflops = flops / ns;
   std::string l = lanes ? std::to_string(lanes) + " × " + std::to_string(bits) + " bit" : "compiler";
@@ -152,7 +172,7 @@ CModule load_c(const std::string& so) {
   return m;
 }
 
-void ghost_table(const Peak& peak, bool quick) {
+void ghost_table(bool quick) {
   std::vector<poly::PolySystem> one = testing::ghost_family(1, {5, 3, 9}, 2012);
   const poly::PolySystem& s = one[0];
   std::printf("\n### One ghost: degree 3, 5 inputs, 9 outputs, %d terms\n\n", s.total_terms());
@@ -162,7 +182,7 @@ void ghost_table(const Peak& peak, bool quick) {
       "| variant | lanes | ns/ray | Mrays/s/core | FLOPs/ray | GFLOP/s | of FMA peak | FMA-limit ns/ray | ratio |\n");
   std::printf("|---|---|---|---|---|---|---|---|---|\n");
 
-  double limit8 = 0, flops_ref = 0;
+  double ops8 = 0, flops_ref = 0; // the 8-lane float JIT kernel's, which the C rows compile too
   struct Jit {
     const char* name;
     codegen::Precision p;
@@ -195,27 +215,25 @@ void ghost_table(const Peak& peak, bool quick) {
     const polyc_kernel& k = m.kernel_of(path);
     bool f64 = j.p == codegen::Precision::f64;
     Buffers b(s, f64);
-    double ns = ns_per_ray([&] { path.eval(b.in.data(), b.out.data(), kBatch, path.table); });
+    Timing t = time_per_ray([&] { path.eval(b.in.data(), b.out.data(), kBatch, path.table); });
     unsigned float_lanes = f64 ? j.w * 2 : j.w; // register width in float lanes
-    double rate = float_lanes >= 16 ? peak.zmm : peak.ymm;
-    double limit = fma_ops_per_ray(k, j.w) / rate;
     if (!f64 && j.w == 8 && j.shape == codegen::CodeShape::shared_tables)
-      limit8 = limit, flops_ref = path.flops_per_ray;
-    row(j.name, j.w, float_lanes * 32, ns, path.flops_per_ray, peak, limit);
+      ops8 = fma_ops_per_ray(k, j.w), flops_ref = path.flops_per_ray;
+    row(j.name, j.w, float_lanes * 32, t, path.flops_per_ray, fma_ops_per_ray(k, j.w));
   }
 
   // Interpreted reference: poly::evaluate per ray (double).
   {
     Buffers b(s, true);
     std::vector<double> p(5), out(9);
-    double ns = ns_per_ray([&] {
+    Timing t = time_per_ray([&] {
       for (std::size_t r = 0; r < kBatch; ++r) {
         for (int v = 0; v < 5; ++v) p[v] = b.in_d[v][r];
         poly::evaluate(s, p.data(), out.data());
         b.out_d[0][r] = out[0];
       }
     });
-    row("interpreted (poly::evaluate, double)", 1, 64, ns, flops_ref, peak, limit8);
+    row("interpreted (poly::evaluate, double)", 1, 64, t, flops_ref, ops8);
   }
 
   // The source path: the same kernels as C, compiled by clang-15 and gcc.
@@ -247,17 +265,17 @@ void ghost_table(const Peak& peak, bool quick) {
     Buffers b(s, false);
     polyc_kernel_fn fn = cm.kernels[cm.path_kernel[0]];
     const void* table = cm.tables[0];
-    double ns = ns_per_ray([&] { fn(b.in.data(), b.out.data(), kBatch, table); });
+    Timing t = time_per_ray([&] { fn(b.in.data(), b.out.data(), kBatch, table); });
     std::string name = std::string("C ") + (cc.shape == codegen::CodeShape::folded_constants ? "constants" : "tables") +
                        " float, " + cc.compiler + " " + flags;
-    row(name.c_str(), 0, 256, ns, flops_ref, peak, limit8);
+    row(name.c_str(), 0, 256, t, flops_ref, ops8);
     dlclose(cm.handle);
   }
 }
 
 // Many ghosts on the same batch of rays: path after path through eval, and all at once through
 // eval_paths (monomials once per ray, then the coefficient tables times the monomial vector).
-void family_table(const Peak& peak) {
+void family_table() {
   auto ghosts = testing::ghost_family(861, {5, 3, 9}, 42);
   std::printf("\n### All 861 ghosts (degree 3) on the same rays, table-driven, float\n\n");
   std::printf(
@@ -278,19 +296,18 @@ void family_table(const Peak& peak) {
       // Every path writes into the same 9 output arrays (the bench only times them).
       std::vector<void*> outs;
       for (std::size_t p = 0; p < all.size(); ++p) outs.insert(outs.end(), b.out.begin(), b.out.end());
-      double ns;
+      Timing t;
       if (block == 0)
-        ns = ns_per_ray([&] {
-               for (const polyc_path& p : m.paths()) p.eval(b.in.data(), b.out.data(), kBatch, p.table);
-             }) /
-             m.paths().size();
-      else ns = ns_per_ray([&] { m.eval_paths(all, b.in.data(), outs.data(), kBatch); }) / m.paths().size();
+        t = time_per_ray([&] {
+          for (const polyc_path& p : m.paths()) p.eval(b.in.data(), b.out.data(), kBatch, p.table);
+        });
+      else t = time_per_ray([&] { m.eval_paths(all, b.in.data(), outs.data(), kBatch); });
+      const double ns = t.ns / static_cast<double>(m.paths().size());
       // Per path, eval_paths spends only the multiply-adds; the products are shared.
       const polyc_kernel& k = m.kernel_of(m.paths()[0]);
       double flops = block == 0 ? m.paths()[0].flops_per_ray : 2.0 * k.num_terms;
-      double peak_gflops = w >= 16 ? peak.zmm * 32 : peak.ymm * 16;
       std::printf("| %u | %s | %s | %.2f | %.1f | %.0f | %.0f %% |\n", w, block ? "eval_paths" : "eval, path by path",
-                  block ? std::to_string(block).c_str() : "–", ns, 1e3 / ns, flops, 100 * flops / ns / peak_gflops);
+                  block ? std::to_string(block).c_str() : "–", ns, 1e3 / ns, flops, 100 * flops / ns / t.gflops(w));
       std::fflush(stdout);
       if (block == 64) {
         // The same module with the 9 output arrays moved to 8 offsets mod 4 KiB (each 16 KiB
@@ -299,16 +316,18 @@ void family_table(const Peak& peak) {
         // made whole runs of this row read slow.
         std::vector<float> arena(9 * 4096 + 1024 + kBatch);
         const auto page = (reinterpret_cast<std::uintptr_t>(arena.data()) + 4095) & ~std::uintptr_t{4095};
-        double lo = 1e300, hi = 0;
+        double lo = 1e300, hi = 0, pct_lo = 1e300, pct_hi = 0;
         for (std::size_t off = 0; off < 4096; off += 512) {
           std::vector<void*> moved;
           for (std::size_t p = 0; p < all.size(); ++p)
             for (int o = 0; o < 9; ++o) moved.push_back(reinterpret_cast<float*>(page + off) + o * 4096);
-          double t = ns_per_ray([&] { m.eval_paths(all, b.in.data(), moved.data(), kBatch); }) / m.paths().size();
-          lo = std::min(lo, t), hi = std::max(hi, t);
+          Timing at = time_per_ray([&] { m.eval_paths(all, b.in.data(), moved.data(), kBatch); });
+          const double ns_at = at.ns / static_cast<double>(m.paths().size()), pct = 100 * flops / ns_at / at.gflops(w);
+          lo = std::min(lo, ns_at), hi = std::max(hi, ns_at);
+          pct_lo = std::min(pct_lo, pct), pct_hi = std::max(pct_hi, pct);
         }
         std::printf("| %u | eval_paths, outputs at 8 offsets mod 4 KiB | %u | %.2f–%.2f | | %.0f | %.0f–%.0f %% |\n", w,
-                    block, lo, hi, flops, 100 * flops / hi / peak_gflops, 100 * flops / lo / peak_gflops);
+                    block, lo, hi, flops, pct_lo, pct_hi);
         std::fflush(stdout);
       }
     }
@@ -316,7 +335,7 @@ void family_table(const Peak& peak) {
 }
 
 // Image paths of higher degree (6 inputs with zoom), one system each.
-void image_table(const Peak& peak) {
+void image_table() {
   std::printf("\n### Image paths (6 inputs, 9 outputs), float, JIT tables vs interpreted\n\n");
   std::printf(
       "Products count 1 FLOP and multiply-adds 2, so even the FMA limit (every vector operation at the measured FMA rate) is below 100 %% of the FLOP peak: its column says how far.\n\n");
@@ -329,20 +348,21 @@ void image_table(const Peak& peak) {
     emit_asm(one, o, "image_degree" + std::to_string(degree));
     const polyc_path& path = m.paths()[0];
     Buffers b(one[0], false);
-    double ns = ns_per_ray([&] { path.eval(b.in.data(), b.out.data(), kBatch, path.table); });
+    const Timing t = time_per_ray([&] { path.eval(b.in.data(), b.out.data(), kBatch, path.table); });
+    const double ns = t.ns;
     std::vector<double> p(6), out(9);
-    double ns_ref = ns_per_ray([&] {
+    double ns_ref = time_per_ray([&] {
                       for (std::size_t r = 0; r < kBatch; r += 8) {
                         for (int v = 0; v < 6; ++v) p[v] = b.in_d[v][r];
                         poly::evaluate(one[0], p.data(), out.data());
                         b.out_d[0][r] = out[0];
                       }
-                    }) *
+                    }).ns *
                     8;
     unsigned lanes = m.info().vector_width;
-    double peak_gflops = lanes >= 16 ? peak.zmm * 32 : peak.ymm * 16;
+    const double peak_gflops = t.gflops(lanes);
     // The FMA limit as in the ghost table: normalization, products and multiply-adds at the FMA rate.
-    double limit = fma_ops_per_ray(m.kernel_of(path), lanes) / (lanes >= 16 ? peak.zmm : peak.ymm);
+    const double ops = fma_ops_per_ray(m.kernel_of(path), lanes), limit = ops / t.rate(lanes);
     std::printf("| %d | %d | %u | %u | %u | %.2f | %.0f %% | %.2f (%.0f %%) | %.2f× | %.0f | %.0f× |\n", degree,
                 one[0].total_terms(), m.kernel_of(path).num_monomials, path.flops_per_ray, lanes, ns,
                 100 * path.flops_per_ray / ns / peak_gflops, limit, 100 * path.flops_per_ray / limit / peak_gflops,
@@ -359,9 +379,10 @@ void image_table(const Peak& peak) {
         if (!cm.kernels) continue;
         polyc_kernel_fn fn = cm.kernels[cm.path_kernel[0]];
         const void* table = cm.tables[0];
-        double c_ns = ns_per_ray([&] { fn(b.in.data(), b.out.data(), kBatch, table); });
+        const Timing c = time_per_ray([&] { fn(b.in.data(), b.out.data(), kBatch, table); });
         std::printf("| %d | C tables, %s %s | | | | %.2f | %.0f %% | | %.2f× | | JIT %.2f× faster |\n", degree, cc,
-                    flags.c_str(), c_ns, 100 * path.flops_per_ray / c_ns / peak_gflops, c_ns / limit, c_ns / ns);
+                    flags.c_str(), c.ns, 100 * path.flops_per_ray / c.ns / c.gflops(lanes),
+                    c.ns / (ops / c.rate(lanes)), c.ns / ns);
         std::fflush(stdout);
         dlclose(cm.handle);
       }
@@ -370,7 +391,7 @@ void image_table(const Peak& peak) {
 
 // Bundled lenses through the paths stage: the image path and ghosts, JIT (float, tables) vs the
 // interpreted polynomial vs the exact tracer of the same path (compiler/optics via paths).
-void lens_table(const Peak& peak) {
+void lens_table() {
   std::printf("\n### Bundled lenses, degree 3, wavelength varying (paths stage systems)\n\n");
   std::printf(
       "| lens | path | terms | FLOPs/ray | JIT ns/ray | of FMA peak | interpreted ns/ray | exact tracer ns/ray | JIT vs exact |\n");
@@ -391,28 +412,29 @@ void lens_table(const Peak& peak) {
         const poly::PolySystem& s = model.systems[p];
         const polyc_path& path = m.paths()[p];
         Buffers b(s, false);
-        double ns = ns_per_ray([&] { path.eval(b.in.data(), b.out.data(), kBatch, path.table); });
+        const Timing t = time_per_ray([&] { path.eval(b.in.data(), b.out.data(), kBatch, path.table); });
+        const double ns = t.ns;
         std::vector<double> phys(s.inputs.size()), out(s.outputs.size());
-        double interp = ns_per_ray([&] {
+        double interp = time_per_ray([&] {
                           for (std::size_t r = 0; r < kBatch; r += 4) {
                             for (std::size_t v = 0; v < phys.size(); ++v) phys[v] = b.in_d[v][r];
                             poly::evaluate(s, phys.data(), out.data());
                           }
-                        }) *
+                        }).ns *
                         4;
-        double exact = ns_per_ray(
-                           [&] {
-          for (std::size_t r = 0; r < kBatch; r += 16) {
-            for (std::size_t v = 0; v < phys.size(); ++v) phys[v] = b.in_d[v][r];
-            volatile auto e = paths::exact_outputs(model.paths[p], model.setup, phys.data()).values.size();
-            (void)e;
-          }
-        }) * 16;
+        double exact = time_per_ray([&] {
+                         for (std::size_t r = 0; r < kBatch; r += 16) {
+                           for (std::size_t v = 0; v < phys.size(); ++v) phys[v] = b.in_d[v][r];
+                           volatile auto e =
+                               paths::exact_outputs(model.paths[p], model.setup, phys.data()).values.size();
+                           (void)e;
+                         }
+                       }).ns *
+                       16;
         unsigned lanes = m.info().vector_width;
-        double peak_gflops = lanes >= 16 ? peak.zmm * 32 : peak.ymm * 16;
         std::printf("| %s | %s | %d | %u | %.2f | %.0f %% | %.0f | %.0f | %.0f× |\n", name, s.name.c_str(),
-                    s.total_terms(), path.flops_per_ray, ns, 100 * path.flops_per_ray / ns / peak_gflops, interp, exact,
-                    exact / ns);
+                    s.total_terms(), path.flops_per_ray, ns, 100 * path.flops_per_ray / ns / t.gflops(lanes), interp,
+                    exact, exact / ns);
         std::fflush(stdout);
       }
     } catch (const std::exception& e) {
@@ -474,11 +496,13 @@ int main(int argc, char** argv) {
     std::printf("FMA peak of one core: %.2f ymm FMA/ns (%.1f float GFLOP/s); no AVX-512 on this target: 512-bit rows "
                 "skipped\n",
                 peak.ymm, peak.ymm * 16);
-  if (section.empty() || section == "ghost") ghost_table(peak, quick);
+  std::printf("Every row's percentage and ratio use the peak measured between that row's own runs (the best of 41 "
+              "samples of 3 M multiply-adds).\n");
+  if (section.empty() || section == "ghost") ghost_table(quick);
   if (!quick) {
-    if (section.empty() || section == "family") family_table(peak);
-    if (section.empty() || section == "image") image_table(peak);
-    if (section.empty() || section == "lens") lens_table(peak);
+    if (section.empty() || section == "family") family_table();
+    if (section.empty() || section == "image") image_table();
+    if (section.empty() || section == "lens") lens_table();
   }
   return 0;
 }
