@@ -19,6 +19,7 @@
 
 #include <cstring>
 #include <fstream>
+#include <functional>
 #include <vector>
 
 using namespace polyc;
@@ -109,31 +110,39 @@ struct Timing {
   double gflops(unsigned float_lanes) const { return float_lanes >= 16 ? peak.zmm * 32 : peak.ymm * 16; }
 };
 
-// fn on one core: best of 41 CPU-time runs of ~2 ms (the machine is shared; the best run is the
-// one least disturbed: runs shorter than the scheduler's time slice of the other engineers'
-// processes, which refill L1 and the op cache after each switch), each run followed by a peak
-// sample of ~0.5 ms, the best of which is the row's peak.
-template <class F> Timing time_per_ray(F&& fn) {
-  int reps = 1;
-  for (double t = 0; t < 0.002; reps *= 2) {
-    double t0 = thread_cpu_s();
-    for (int r = 0; r < reps; ++r) fn();
-    t = thread_cpu_s() - t0;
-    if (t >= 0.002) break;
-  }
+// fns on one core, round robin: best of 41 CPU-time runs of ~2 ms each (the machine is shared;
+// the best run is the one least disturbed: runs shorter than the scheduler's time slice of the
+// other engineers' processes, which refill L1 and the op cache after each switch), each round
+// followed by a peak sample of ~0.5 ms, the best of which is every fn's peak. Round robin, so
+// that a disturbed stretch of time is not taken for a difference between the fns.
+std::vector<Timing> time_round_robin(const std::vector<std::function<void()>>& fns) {
+  std::vector<int> reps(fns.size(), 1);
+  for (std::size_t f = 0; f < fns.size(); ++f)
+    for (double t = 0; t < 0.002; reps[f] *= 2) {
+      double t0 = thread_cpu_s();
+      for (int r = 0; r < reps[f]; ++r) fns[f]();
+      t = thread_cpu_s() - t0;
+      if (t >= 0.002) break;
+    }
   constexpr long kPeakIterations = 250'000; // 3 M multiply-adds
-  double best = 1e300;
-  Timing timing;
+  std::vector<double> best(fns.size(), 1e300);
+  Peak peak;
   for (int run = 0; run < 41; ++run) {
-    double t0 = thread_cpu_s();
-    for (int r = 0; r < reps; ++r) fn();
-    best = std::min(best, thread_cpu_s() - t0);
-    timing.peak.ymm = std::max(timing.peak.ymm, fma_per_ns_ymm(kPeakIterations, 1));
-    if (config.zmm) timing.peak.zmm = std::max(timing.peak.zmm, fma_per_ns_zmm(kPeakIterations, 1));
+    for (std::size_t f = 0; f < fns.size(); ++f) {
+      double t0 = thread_cpu_s();
+      for (int r = 0; r < reps[f]; ++r) fns[f]();
+      best[f] = std::min(best[f], thread_cpu_s() - t0);
+    }
+    peak.ymm = std::max(peak.ymm, fma_per_ns_ymm(kPeakIterations, 1));
+    if (config.zmm) peak.zmm = std::max(peak.zmm, fma_per_ns_zmm(kPeakIterations, 1));
   }
-  timing.ns = best * 1e9 / (static_cast<double>(reps) * kBatch);
-  return timing;
+  std::vector<Timing> timings;
+  for (std::size_t f = 0; f < fns.size(); ++f)
+    timings.push_back({best[f] * 1e9 / (static_cast<double>(reps[f]) * kBatch), peak});
+  return timings;
 }
+
+template <class F> Timing time_per_ray(F&& fn) { return time_round_robin({std::function<void()>(fn)})[0]; }
 
 // Vector operations on the FMA pipes per ray: normalization, products, multiply-adds.
 double fma_ops_per_ray(const polyc_kernel& k, unsigned lanes) {
@@ -311,17 +320,21 @@ void family_table() {
       std::fflush(stdout);
       if (block == 64) {
         // The same module with the 9 output arrays moved to 8 offsets mod 4 KiB (each 16 KiB
-        // apart): the kernel's speed depends on where the buffers it shares lie (one process,
-        // one module: 3.3-3.5 ns at some offsets, 4.2-5.5 at others on Zen 3), which is what
-        // made whole runs of this row read slow.
+        // apart), timed round robin: one offset after the other, a disturbed stretch of the run
+        // read as a slow layout (3.3-5.5 ns over the offsets on Zen 3; round robin 3.66-3.80).
         std::vector<float> arena(9 * 4096 + 1024 + kBatch);
         const auto page = (reinterpret_cast<std::uintptr_t>(arena.data()) + 4095) & ~std::uintptr_t{4095};
-        double lo = 1e300, hi = 0, pct_lo = 1e300, pct_hi = 0;
+        std::vector<std::vector<void*>> layouts;
         for (std::size_t off = 0; off < 4096; off += 512) {
-          std::vector<void*> moved;
+          layouts.emplace_back();
           for (std::size_t p = 0; p < all.size(); ++p)
-            for (int o = 0; o < 9; ++o) moved.push_back(reinterpret_cast<float*>(page + off) + o * 4096);
-          Timing at = time_per_ray([&] { m.eval_paths(all, b.in.data(), moved.data(), kBatch); });
+            for (int o = 0; o < 9; ++o) layouts.back().push_back(reinterpret_cast<float*>(page + off) + o * 4096);
+        }
+        std::vector<std::function<void()>> fns;
+        for (const std::vector<void*>& moved : layouts)
+          fns.push_back([&] { m.eval_paths(all, b.in.data(), moved.data(), kBatch); });
+        double lo = 1e300, hi = 0, pct_lo = 1e300, pct_hi = 0;
+        for (const Timing& at : time_round_robin(fns)) {
           const double ns_at = at.ns / static_cast<double>(m.paths().size()), pct = 100 * flops / ns_at / at.gflops(w);
           lo = std::min(lo, ns_at), hi = std::max(hi, ns_at);
           pct_lo = std::min(pct_lo, pct), pct_hi = std::max(pct_hi, pct);
