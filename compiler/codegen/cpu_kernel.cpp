@@ -97,8 +97,9 @@ void counted_loop(llvm::IRBuilder<>& b, llvm::Function* f, const std::string& na
 // and coefficients stay hot in the op cache and L1). Two buffers: while chunk c runs on one, its
 // vector loop broadcasts the next chunk's coefficients into the other, a slice per ray vector, so
 // that those loads and stores overlap the multiply-adds instead of idling the FMA pipes between
-// the chunks; the normalization runs in the first chunk's loop (Zen 3, both shapes timed
-// interleaved in one process: about 2 % faster at image degrees 5, 7). The first chunk starts the
+// the chunks (the last tile of a call skips the next tile's first chunk); the normalization runs
+// in the first chunk's loop (Zen 3, both shapes timed interleaved in one process: about 2 %
+// faster at image degrees 5, 7). The first chunk starts the
 // sums from the constant terms and the last stores them to the outputs itself, sparing two loads
 // and two stores per sum and ray vector (1-3 % at degree 5: these kernels are bound by the vector
 // loads and stores beside their multiply-adds). The last partial vector goes through
@@ -201,15 +202,18 @@ void emit_tiled_kernel(llvm::Function* f, const TargetDescription& t, const Kern
   llvm::Value* left = b.CreateUDiv(b.CreateSub(full, base), b.getInt64(W));
   nv = b.CreateSelect(b.CreateICmpULT(left, b.getInt64(kTileVectors)), left, b.getInt64(kTileVectors), "nv");
   auto ray = [&](llvm::Value* v) { return b.CreateAdd(base, b.CreateMul(v, b.getInt64(W))); };
+  llvm::Value* next = b.CreateAdd(base, b.getInt64(static_cast<std::uint64_t>(kTileVectors) * W), "next");
+  llvm::Value* more = b.CreateICmpULT(next, full, "more"); // another tile follows this one
   llvm::Value* p = parity;
   const std::size_t n_chunks = chunks.size();
   for (std::size_t c = 0; c < n_chunks; ++c) {
     llvm::Value* cur = b.CreateSelect(p, vectors_b, vectors);
     llvm::Value* other = b.CreateSelect(p, vectors, vectors_b);
-    const std::size_t following = (c + 1) % n_chunks; // chunk 0 again for the next tile
-    const std::size_t n_next = terms[following].size();
+    const std::size_t following = (c + 1) % n_chunks; // chunk 0 again for the next tile, if any
+    llvm::Value* n_next = b.getInt64(terms[following].size());
+    if (following == 0) n_next = b.CreateSelect(more, n_next, b.getInt64(0));
     // Entries per vector: the next chunk's broadcast spread evenly over this tile's vectors.
-    llvm::Value* per = b.CreateUDiv(b.CreateAdd(b.getInt64(n_next), b.CreateSub(nv, b.getInt64(1))), nv);
+    llvm::Value* per = b.CreateUDiv(b.CreateAdd(n_next, b.CreateSub(nv, b.getInt64(1))), nv);
     llvm::Function* fn = body.declare_chunk_function(m, chunk_symbol(k, c), true);
     vector_loop("chunk." + std::to_string(c), [&](llvm::Value* v) {
       llvm::Value* u_v = b.CreateInBoundsGEP(lane, u_mem, b.CreateMul(v, b.getInt64(n_in)));
@@ -228,15 +232,14 @@ void emit_tiled_kernel(llvm::Function* f, const TargetDescription& t, const Kern
       call->setCallingConv(fn->getCallingConv());
       llvm::Value* lo = b.CreateMul(v, per);
       llvm::Value* hi = b.CreateAdd(lo, per);
-      hi = b.CreateSelect(b.CreateICmpULT(hi, b.getInt64(n_next)), hi, b.getInt64(n_next));
+      hi = b.CreateSelect(b.CreateICmpULT(hi, n_next), hi, n_next);
       broadcast(following, other, lo, hi, "expand." + std::to_string(following));
     });
     p = b.CreateNot(p);
   }
-  llvm::Value* next = b.CreateAdd(base, b.getInt64(static_cast<std::uint64_t>(kTileVectors) * W));
   base->addIncoming(next, b.GetInsertBlock());
   parity->addIncoming(p, b.GetInsertBlock());
-  b.CreateCondBr(b.CreateICmpULT(next, full), tile, after);
+  b.CreateCondBr(more, tile, after);
 
   // tiles.done: the count % W last rays, zero-padded, through this kernel with count = W.
   b.SetInsertPoint(after);
