@@ -102,8 +102,8 @@ void counted_loop(llvm::IRBuilder<>& b, llvm::Function* f, const std::string& na
 // faster at image degrees 5, 7). The first chunk starts the
 // sums from the constant terms and the last stores them to the outputs itself, sparing two loads
 // and two stores per sum and ray vector (1-3 % at degree 5: these kernels are bound by the vector
-// loads and stores beside their multiply-adds). The last partial vector goes through
-// the kernel itself on zero-padded staging buffers.
+// loads and stores beside their multiply-adds). The count % W last rays run as one more vector of
+// the last tile, zero-padded in staging buffers.
 void emit_tiled_kernel(llvm::Function* f, const TargetDescription& t, const KernelSpec& k, const KernelBody& body,
                        const std::vector<NodeRange>& chunks) {
   llvm::Module& m = *f->getParent();
@@ -150,12 +150,20 @@ void emit_tiled_kernel(llvm::Function* f, const TargetDescription& t, const Kern
   std::vector<llvm::Value*> header;
   for (int i = 0; i < 2 * n_in; ++i) header.push_back(table.get(b, i));
   PrefetchedHeader source(header, table);
+  // The tiles run the full vectors and, when count % W rays are left, one more: those rays
+  // zero-padded in staging vectors, whose outputs are copied out after the tiles.
   llvm::Value* full = b.CreateAnd(count, b.getInt64(~static_cast<std::uint64_t>(W - 1)), "full");
-  llvm::BasicBlock* entry = b.GetInsertBlock();
+  llvm::Value* rem = b.CreateSub(count, full, "rem");
+  llvm::Value* padded = b.CreateAdd(
+      full, b.CreateSelect(b.CreateICmpEQ(rem, b.getInt64(0)), b.getInt64(0), b.getInt64(W)), "padded");
+  llvm::Value* in_stage = stack(lane, n_in, "in.stage", lane_align);
+  llvm::Value* out_stage = stack(lane, n_out, "out.stage", lane_align);
+  llvm::Value* out_list = stack(ptr, n_out, "out.list", llvm::Align(8));
   llvm::BasicBlock* prologue = block("prologue");
   llvm::BasicBlock* tile = block("tile");
   llvm::BasicBlock* after = block("tiles.done");
-  b.CreateCondBr(b.CreateICmpEQ(full, b.getInt64(0)), after, prologue);
+  llvm::BasicBlock* exit = block("exit");
+  b.CreateCondBr(b.CreateICmpEQ(padded, b.getInt64(0)), exit, prologue);
 
   // A loop v = 0 .. nv over the vectors of the tile; `emit` fills its body.
   llvm::Value* nv = nullptr;
@@ -189,8 +197,33 @@ void emit_tiled_kernel(llvm::Function* f, const TargetDescription& t, const Kern
     b.CreateCondBr(b.CreateICmpULT(j1, hi), loop, done);
     b.SetInsertPoint(done);
   };
-  // prologue: the first chunk's coefficients for the first tile.
+  // prologue: the staged last rays, and the first chunk's coefficients for the first tile.
   b.SetInsertPoint(prologue);
+  for (int i = 0; i < n_in; ++i)
+    b.CreateAlignedStore(llvm::ConstantFP::get(lane, 0.0), b.CreateConstInBoundsGEP1_64(lane, in_stage, i), lane_align);
+  for (int o = 0; o < n_out; ++o)
+    b.CreateAlignedStore(b.CreateConstInBoundsGEP1_64(lane, out_stage, o),
+                         b.CreateConstInBoundsGEP1_64(ptr, out_list, o), llvm::Align(8));
+  // Rays [full, full + rem) of the caller's arrays to the staging vectors (`in`) or back
+  // (nothing when rem is 0).
+  auto stage = [&](const std::string& name, bool in) {
+    llvm::BasicBlock* copy = block(name);
+    llvm::BasicBlock* done = block(name + ".done");
+    b.CreateCondBr(b.CreateICmpEQ(rem, b.getInt64(0)), done, copy);
+    b.SetInsertPoint(copy);
+    counted_loop(b, f, name + ".ray", "j", rem, [&](llvm::Value* j) {
+      llvm::Value* r = b.CreateAdd(full, j);
+      for (int a = 0; a < (in ? n_in : n_out); ++a) {
+        llvm::Value* user = b.CreateInBoundsGEP(T, in ? in_ptr[a] : out_ptr[a], r);
+        llvm::Value* staged = b.CreateInBoundsGEP(T, b.CreateConstInBoundsGEP1_64(lane, in ? in_stage : out_stage, a),
+                                                  j);
+        b.CreateAlignedStore(b.CreateAlignedLoad(T, in ? user : staged, elem_align), in ? staged : user, elem_align);
+      }
+    });
+    b.CreateBr(done);
+    b.SetInsertPoint(done);
+  };
+  stage("stage.in", true);
   broadcast(0, vectors, b.getInt64(0), b.getInt64(terms[0].size()), "expand.first");
   llvm::BasicBlock* ready = b.GetInsertBlock();
   b.CreateBr(tile);
@@ -199,11 +232,11 @@ void emit_tiled_kernel(llvm::Function* f, const TargetDescription& t, const Kern
   base->addIncoming(b.getInt64(0), ready);
   llvm::PHINode* parity = b.CreatePHI(b.getInt1Ty(), 2, "parity");
   parity->addIncoming(b.getFalse(), ready);
-  llvm::Value* left = b.CreateUDiv(b.CreateSub(full, base), b.getInt64(W));
+  llvm::Value* left = b.CreateUDiv(b.CreateSub(padded, base), b.getInt64(W));
   nv = b.CreateSelect(b.CreateICmpULT(left, b.getInt64(kTileVectors)), left, b.getInt64(kTileVectors), "nv");
   auto ray = [&](llvm::Value* v) { return b.CreateAdd(base, b.CreateMul(v, b.getInt64(W))); };
   llvm::Value* next = b.CreateAdd(base, b.getInt64(static_cast<std::uint64_t>(kTileVectors) * W), "next");
-  llvm::Value* more = b.CreateICmpULT(next, full, "more"); // another tile follows this one
+  llvm::Value* more = b.CreateICmpULT(next, padded, "more"); // another tile follows this one
   llvm::Value* p = parity;
   const std::size_t n_chunks = chunks.size();
   for (std::size_t c = 0; c < n_chunks; ++c) {
@@ -219,16 +252,21 @@ void emit_tiled_kernel(llvm::Function* f, const TargetDescription& t, const Kern
       llvm::Value* u_v = b.CreateInBoundsGEP(lane, u_mem, b.CreateMul(v, b.getInt64(n_in)));
       llvm::Value* s_v = b.CreateInBoundsGEP(lane, slot_mem, b.CreateMul(v, b.getInt64(n_slots)));
       llvm::Value* r = ray(v);
+      llvm::Value* staged = b.CreateICmpEQ(r, full); // the zero-padded last rays
       if (c == 0) {
         std::vector<llvm::Value*> physical;
-        for (int i = 0; i < n_in; ++i)
-          physical.push_back(b.CreateAlignedLoad(lane, b.CreateInBoundsGEP(T, in_ptr[i], r), elem_align));
+        for (int i = 0; i < n_in; ++i) {
+          llvm::Value* src = b.CreateSelect(staged, b.CreateConstInBoundsGEP1_64(lane, in_stage, i),
+                                            b.CreateInBoundsGEP(T, in_ptr[i], r));
+          physical.push_back(b.CreateAlignedLoad(lane, src, elem_align));
+        }
         std::vector<llvm::Value*> u = body.normalize(b, physical, source);
         for (int i = 0; i < n_in; ++i)
           b.CreateAlignedStore(u[i], b.CreateConstInBoundsGEP1_64(lane, u_v, i), lane_align);
       }
       // The first chunk starts the sums from the constant terms, the last stores them to `outputs`.
-      llvm::CallInst* call = b.CreateCall(fn, {u_v, s_v, cur, outputs, r});
+      llvm::CallInst* call = b.CreateCall(
+          fn, {u_v, s_v, cur, b.CreateSelect(staged, out_list, outputs), b.CreateSelect(staged, b.getInt64(0), r)});
       call->setCallingConv(fn->getCallingConv());
       llvm::Value* lo = b.CreateMul(v, per);
       llvm::Value* hi = b.CreateAdd(lo, per);
@@ -241,55 +279,10 @@ void emit_tiled_kernel(llvm::Function* f, const TargetDescription& t, const Kern
   parity->addIncoming(p, b.GetInsertBlock());
   b.CreateCondBr(more, tile, after);
 
-  // tiles.done: the count % W last rays, zero-padded, through this kernel with count = W.
+  // tiles.done: the staged rays' outputs to the caller's arrays.
   b.SetInsertPoint(after);
-  llvm::Value* rem = b.CreateSub(count, full, "rem");
-  llvm::BasicBlock* tail = block("tail");
-  llvm::BasicBlock* exit = block("exit");
-  b.CreateCondBr(b.CreateICmpEQ(rem, b.getInt64(0)), exit, tail);
-  b.SetInsertPoint(tail);
-  {
-    // The staging allocas live in the entry block (static stack frame).
-    llvm::IRBuilder<> eb(&entry->front());
-    auto entry_stack = [&](llvm::Type* type, std::size_t n, const char* name, llvm::Align align) {
-      llvm::AllocaInst* a = eb.CreateAlloca(type, eb.getInt32(static_cast<unsigned>(n)), name);
-      a->setAlignment(align);
-      return a;
-    };
-    llvm::Value* in_stage = entry_stack(lane, n_in, "in.stage", lane_align);
-    llvm::Value* out_stage = entry_stack(lane, n_out, "out.stage", lane_align);
-    llvm::Value* in_list = entry_stack(ptr, n_in, "in.list", llvm::Align(8));
-    llvm::Value* out_list = entry_stack(ptr, n_out, "out.list", llvm::Align(8));
-    for (int i = 0; i < n_in; ++i) {
-      llvm::Value* buf = b.CreateConstInBoundsGEP1_64(lane, in_stage, i);
-      b.CreateAlignedStore(llvm::ConstantFP::get(lane, 0.0), buf, lane_align);
-      b.CreateAlignedStore(buf, b.CreateConstInBoundsGEP1_64(ptr, in_list, i), llvm::Align(8));
-    }
-    for (int o = 0; o < n_out; ++o)
-      b.CreateAlignedStore(b.CreateConstInBoundsGEP1_64(lane, out_stage, o),
-                           b.CreateConstInBoundsGEP1_64(ptr, out_list, o), llvm::Align(8));
-    auto copy = [&](const std::string& name, const std::function<void(llvm::Value*)>& emit) {
-      counted_loop(b, f, name, "j", rem, emit);
-    };
-    copy("tail.in", [&](llvm::Value* j) {
-      llvm::Value* r = b.CreateAdd(full, j);
-      for (int i = 0; i < n_in; ++i) {
-        llvm::Value* v = b.CreateAlignedLoad(T, b.CreateInBoundsGEP(T, in_ptr[i], r), elem_align);
-        llvm::Value* buf = b.CreateConstInBoundsGEP1_64(lane, in_stage, i);
-        b.CreateAlignedStore(v, b.CreateInBoundsGEP(T, buf, j), elem_align);
-      }
-    });
-    b.CreateCall(f, {in_list, out_list, b.getInt64(W), table_arg});
-    copy("tail.out", [&](llvm::Value* j) {
-      llvm::Value* r = b.CreateAdd(full, j);
-      for (int o = 0; o < n_out; ++o) {
-        llvm::Value* buf = b.CreateConstInBoundsGEP1_64(lane, out_stage, o);
-        llvm::Value* v = b.CreateAlignedLoad(T, b.CreateInBoundsGEP(T, buf, j), elem_align);
-        b.CreateAlignedStore(v, b.CreateInBoundsGEP(T, out_ptr[o], r), elem_align);
-      }
-    });
-    b.CreateBr(exit);
-  }
+  stage("stage.out", false);
+  b.CreateBr(exit);
   b.SetInsertPoint(exit);
   b.CreateRetVoid();
 }
