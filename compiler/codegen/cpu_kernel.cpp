@@ -92,7 +92,7 @@ void counted_loop(llvm::IRBuilder<>& b, llvm::Function* f, const std::string& na
   b.SetInsertPoint(done);
 }
 
-// The tiled form of a chunked kernel: per tile of kTileVectors full vectors, each chunk run on
+// The tiled form of a chunked kernel: per tile of kTileVectors ray vectors, each chunk run on
 // every vector of the tile with its coefficients broadcast once into a buffer of vectors (its code
 // and coefficients stay hot in the op cache and L1). Two buffers: while chunk c runs on one, its
 // vector loop broadcasts the next chunk's coefficients into the other, a slice per ray vector, so
