@@ -11,8 +11,8 @@
 
 namespace polyc::codegen {
 
-llvm::Function* declare_cpu_kernel(llvm::Module& m, const KernelSpec& k) {
-  std::string name = kernel_symbol(k);
+namespace {
+llvm::Function* declare_kernel_function(llvm::Module& m, const std::string& name) {
   if (llvm::Function* f = m.getFunction(name)) return f;
   llvm::LLVMContext& ctx = m.getContext();
   llvm::Type* ptr = llvm::PointerType::get(ctx, 0);
@@ -21,6 +21,28 @@ llvm::Function* declare_cpu_kernel(llvm::Module& m, const KernelSpec& k) {
   f->setVisibility(llvm::GlobalValue::HiddenVisibility); // reached through the descriptor only
   f->addFnAttr(llvm::Attribute::NoUnwind);
   return f;
+}
+
+// Calls of fewer than kDirectVectors ray vectors to `direct` (when there is one); the builder
+// goes on in the block for the others.
+void hand_small_calls(llvm::IRBuilder<>& b, llvm::Function* f, llvm::Function* direct, unsigned W) {
+  if (!direct) return;
+  llvm::LLVMContext& ctx = b.getContext();
+  llvm::BasicBlock* small = llvm::BasicBlock::Create(ctx, "small", f);
+  llvm::BasicBlock* large = llvm::BasicBlock::Create(ctx, "large", f);
+  b.CreateCondBr(b.CreateICmpULT(f->getArg(2), b.getInt64(static_cast<std::uint64_t>(kDirectVectors) * W)), small,
+                 large);
+  b.SetInsertPoint(small);
+  b.CreateCall(direct, {f->getArg(0), f->getArg(1), f->getArg(2), f->getArg(3)});
+  b.CreateRetVoid();
+  b.SetInsertPoint(large);
+}
+
+std::string direct_symbol(const KernelSpec& k) { return kernel_symbol(k) + kDirectSuffix; }
+} // namespace
+
+llvm::Function* declare_cpu_kernel(llvm::Module& m, const KernelSpec& k) {
+  return declare_kernel_function(m, kernel_symbol(k));
 }
 
 namespace {
@@ -105,7 +127,7 @@ void counted_loop(llvm::IRBuilder<>& b, llvm::Function* f, const std::string& na
 // loads and stores beside their multiply-adds). The count % W last rays run as one more vector of
 // the last tile, zero-padded in staging buffers.
 void emit_tiled_kernel(llvm::Function* f, const TargetDescription& t, const KernelSpec& k, const KernelBody& body,
-                       const std::vector<NodeRange>& chunks) {
+                       const std::vector<NodeRange>& chunks, llvm::Function* direct) {
   llvm::Module& m = *f->getParent();
   llvm::LLVMContext& ctx = m.getContext();
   const unsigned W = t.vector_width;
@@ -163,6 +185,7 @@ void emit_tiled_kernel(llvm::Function* f, const TargetDescription& t, const Kern
   llvm::BasicBlock* tile = block("tile");
   llvm::BasicBlock* after = block("tiles.done");
   llvm::BasicBlock* exit = block("exit");
+  hand_small_calls(b, f, direct, W);
   b.CreateCondBr(b.CreateICmpEQ(padded, b.getInt64(0)), exit, prologue);
 
   // A loop v = 0 .. nv over the vectors of the tile; `emit` fills its body.
@@ -288,20 +311,23 @@ void emit_tiled_kernel(llvm::Function* f, const TargetDescription& t, const Kern
 }
 } // namespace
 
+bool has_direct_form(const TargetDescription& t, const KernelSpec& k, std::size_t num_chunks, bool small_calls) {
+  return small_calls && tiles_chunks(t, k, num_chunks);
+}
+
 bool expands_table(const TargetDescription& t, const KernelSpec& k, std::size_t num_chunks) {
   const std::size_t lane_bytes = scalar_bytes(t.precision) * std::max(1u, t.vector_width);
   return !t.broadcast_operands && !k.folded && t.vector_width > 1 && num_chunks <= 1 &&
          table_entries(k) * lane_bytes <= kExpandedTableBytes;
 }
 
-llvm::Function* emit_cpu_kernel(llvm::Module& m, const TargetDescription& t, const KernelSpec& k,
-                                const KernelBody& body, const std::vector<NodeRange>& chunks,
-                                std::span<const double> folded_table) {
-  llvm::Function* f = declare_cpu_kernel(m, k);
-  if (tiles_chunks(t, k, chunks.size())) {
-    emit_tiled_kernel(f, t, k, body, chunks);
-    return f;
-  }
+namespace {
+// The ray loop around the body: vectors straight from the caller's arrays, the last partial one
+// through staging vectors; with `expand`, the table broadcast into vectors first.
+void emit_loop_kernel(llvm::Function* f, const TargetDescription& t, const KernelSpec& k, const KernelBody& body,
+                      const std::vector<NodeRange>& chunks, std::span<const double> folded_table, bool expand,
+                      llvm::Function* direct, const std::string& chunk_suffix) {
+  llvm::Module& m = *f->getParent();
   llvm::LLVMContext& ctx = m.getContext();
   const unsigned W = std::max(1u, t.vector_width);
   const int n_in = k.pattern.num_inputs;
@@ -357,7 +383,6 @@ llvm::Function* emit_cpu_kernel(llvm::Module& m, const TargetDescription& t, con
   }
   TableCoefficients table(t, table_arg);
   FoldedCoefficients folded(t, folded_table);
-  const bool expand = expands_table(t, k, chunks.size());
   llvm::AllocaInst* vectors = nullptr;
   if (expand) {
     vectors = b.CreateAlloca(lane, b.getInt32(static_cast<unsigned>(table_entries(k))), "table.vectors");
@@ -372,7 +397,8 @@ llvm::Function* emit_cpu_kernel(llvm::Module& m, const TargetDescription& t, con
   std::vector<llvm::Value*> header;
   for (int i = 0; i < 2 * n_in; ++i) header.push_back(header_source.get(b, i));
   PrefetchedHeader source(header, terms);
-  llvm::BasicBlock* pre_head = entry;
+  hand_small_calls(b, f, direct, W);
+  llvm::BasicBlock* pre_head = b.GetInsertBlock();
   if (expand) {
     // expand: once per call, every table entry broadcast into a vector (an IR loop, so the
     // compile time does not grow with the terms).
@@ -380,7 +406,7 @@ llvm::Function* emit_cpu_kernel(llvm::Module& m, const TargetDescription& t, con
     b.CreateCondBr(b.CreateICmpEQ(count, b.getInt64(0)), exit, loop);
     b.SetInsertPoint(loop);
     llvm::PHINode* j = b.CreatePHI(i64, 2, "j");
-    j->addIncoming(b.getInt64(0), entry);
+    j->addIncoming(b.getInt64(0), pre_head);
     llvm::Value* v = b.CreateAlignedLoad(T, b.CreateInBoundsGEP(T, table_arg, j), elem_align);
     b.CreateAlignedStore(b.CreateVectorSplat(W, v), b.CreateInBoundsGEP(lane, vectors, j), lane_align);
     llvm::Value* j1 = b.CreateAdd(j, b.getInt64(1));
@@ -451,7 +477,8 @@ llvm::Function* emit_cpu_kernel(llvm::Module& m, const TargetDescription& t, con
   }
   std::vector<llvm::Value*> physical;
   for (int k2 = 0; k2 < n_in; ++k2) physical.push_back(b.CreateAlignedLoad(lane, src[k2], elem_align));
-  const std::vector<llvm::Value*> results = body.evaluate(b, m, physical, source, chunks, u_mem, slot_mem, table_arg);
+  const std::vector<llvm::Value*> results = body.evaluate(b, m, physical, source, chunks, u_mem, slot_mem, table_arg,
+                                                          chunk_suffix);
   for (int o = 0; o < n_out; ++o) b.CreateAlignedStore(results[o], dst[o], elem_align);
   if (W > 1) b.CreateCondBr(is_tail, tail_out, latch);
   else b.CreateBr(latch);
@@ -481,6 +508,25 @@ llvm::Function* emit_cpu_kernel(llvm::Module& m, const TargetDescription& t, con
 
   b.SetInsertPoint(exit);
   b.CreateRetVoid();
+}
+} // namespace
+
+llvm::Function* emit_cpu_kernel(llvm::Module& m, const TargetDescription& t, const KernelSpec& k,
+                                const KernelBody& body, const std::vector<NodeRange>& chunks,
+                                std::span<const double> folded_table, bool small_calls) {
+  llvm::Function* f = declare_cpu_kernel(m, k);
+  llvm::Function* direct = has_direct_form(t, k, chunks.size(), small_calls)
+                               ? declare_kernel_function(m, direct_symbol(k))
+                               : nullptr;
+  if (tiles_chunks(t, k, chunks.size())) emit_tiled_kernel(f, t, k, body, chunks, direct);
+  else emit_loop_kernel(f, t, k, body, chunks, folded_table, expands_table(t, k, chunks.size()), direct, "");
+  return f;
+}
+
+llvm::Function* emit_cpu_direct_kernel(llvm::Module& m, const TargetDescription& t, const KernelSpec& k,
+                                       const KernelBody& body, const std::vector<NodeRange>& chunks) {
+  llvm::Function* f = declare_kernel_function(m, direct_symbol(k));
+  emit_loop_kernel(f, t, k, body, chunks, {}, false, nullptr, chunks.size() > 1 ? kDirectSuffix : "");
   return f;
 }
 

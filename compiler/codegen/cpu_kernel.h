@@ -16,7 +16,7 @@ namespace polyc::codegen {
 // wherever emit_chunk_function put them).
 llvm::Function* emit_cpu_kernel(llvm::Module& m, const TargetDescription& t, const KernelSpec& k,
                                 const KernelBody& body, const std::vector<NodeRange>& chunks,
-                                std::span<const double> folded_table);
+                                std::span<const double> folded_table, bool small_calls = false);
 
 // Entries of a kernel's coefficient table: the normalization header, then one per pattern term.
 std::size_t table_entries(const KernelSpec& k);
@@ -39,6 +39,17 @@ unsigned function_ops(const TargetDescription& t, unsigned max_function_ops);
 
 // Declaration of a kernel entry in a module that only refers to it (the descriptor).
 llvm::Function* declare_cpu_kernel(llvm::Module& m, const KernelSpec& k);
+
+// Whether a kernel hands small calls to a direct form (Options::small_calls): a tiled kernel sets
+// up a vector per coefficient for every tile, which for a few rays costs more than the rays; a
+// call of fewer than kDirectVectors ray vectors goes to <kernel>.direct instead, the same loop
+// with each coefficient broadcast at its multiply-add, through the chunks' direct forms
+// (chunk_symbol + kDirectSuffix). Same operations in the same order, so the same bits.
+bool has_direct_form(const TargetDescription& t, const KernelSpec& k, std::size_t num_chunks, bool small_calls);
+constexpr unsigned kDirectVectors = 4; // Zen 3: direct ahead below 4-5 vectors, behind from 5-7
+inline constexpr const char* kDirectSuffix = ".direct";
+llvm::Function* emit_cpu_direct_kernel(llvm::Module& m, const TargetDescription& t, const KernelSpec& k,
+                                       const KernelBody& body, const std::vector<NodeRange>& chunks);
 
 // void <kernel>.paths(ptr inputs, ptr outputs, i64 count, ptr tables, i64 num_paths): the
 // polyc_paths_fn of the ABI. Per vector of rays, the monomials of a block (at most

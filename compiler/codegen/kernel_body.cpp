@@ -257,7 +257,8 @@ std::string chunk_symbol(const KernelSpec& k, std::size_t chunk) {
 std::vector<llvm::Value*> KernelBody::evaluate(llvm::IRBuilder<>& b, llvm::Module& m,
                                                std::span<llvm::Value* const> physical, CoefficientSource& c,
                                                const std::vector<NodeRange>& chunks, llvm::Value* u_mem,
-                                               llvm::Value* slot_mem, llvm::Value* table) const {
+                                               llvm::Value* slot_mem, llvm::Value* table,
+                                               const std::string& chunk_suffix) const {
   std::vector<llvm::Value*> u = normalize(b, physical, c);
   std::vector<llvm::Value*> slots = start(b, c);
   if (chunks.size() <= 1) {
@@ -269,7 +270,7 @@ std::vector<llvm::Value*> KernelBody::evaluate(llvm::IRBuilder<>& b, llvm::Modul
   store_lanes(b, lane, u, u_mem, align);
   store_lanes(b, lane, slots, slot_mem, align);
   for (std::size_t k = 0; k < chunks.size(); ++k) {
-    llvm::Function* chunk = declare_chunk_function(m, chunk_symbol(kernel_, k));
+    llvm::Function* chunk = declare_chunk_function(m, chunk_symbol(kernel_, k) + chunk_suffix);
     llvm::CallInst* call = b.CreateCall(chunk, {u_mem, slot_mem, table});
     call->setCallingConv(chunk->getCallingConv());
   }

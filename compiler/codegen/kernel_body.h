@@ -92,10 +92,12 @@ public:
   // The outputs for one vector of rays from their physical inputs: normalize, then the monomial
   // tree inline (one chunk) or through the chunk functions, with u and the slots spilled to
   // u_mem / slot_mem (arrays of <W x T> the caller allocates; `table` is passed to the chunks),
-  // then the sums. What the CPU loop and the OpenCL work item share.
+  // then the sums. What the CPU loop and the OpenCL work item share. The chunk functions are
+  // chunk_symbol(kernel, k) + `chunk_suffix`.
   std::vector<llvm::Value*> evaluate(llvm::IRBuilder<>& b, llvm::Module& m, std::span<llvm::Value* const> physical,
                                      CoefficientSource& c, const std::vector<NodeRange>& chunks, llvm::Value* u_mem,
-                                     llvm::Value* slot_mem, llvm::Value* table) const;
+                                     llvm::Value* slot_mem, llvm::Value* table,
+                                     const std::string& chunk_suffix = "") const;
 
   // Sum the partial accumulators of each output.
   std::vector<llvm::Value*> finish(llvm::IRBuilder<>& b, const std::vector<llvm::Value*>& slots) const;

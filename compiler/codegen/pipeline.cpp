@@ -191,6 +191,10 @@ std::string Pipeline::describe_plan() const {
                  ? ", tiled: each function over " + std::to_string(kTileVectors) +
                        " ray vectors, its coefficients broadcast per tile"
                  : "") +
+            (has_direct_form(target_.description, k, functions, options_.small_calls)
+                 ? ", calls of fewer than " + std::to_string(kDirectVectors) +
+                       " ray vectors direct (each coefficient broadcast at its multiply-add)"
+                 : "") +
             "\n";
   }
   return text;
@@ -218,10 +222,16 @@ std::vector<Pipeline::Item> Pipeline::items(bool typed_tables) const {
     std::size_t body_cost = k.tree.multiplies() + 2 * k.pattern.num_terms();
     std::size_t wrapper_cost = 40 + 4 * (k.pattern.num_inputs + k.pattern.outputs.size());
     if (chunks.size() == 1) wrapper_cost += body_cost;
-    items.push_back({wrapper_cost, [&k, t, chunks, folded](llvm::Module& m) {
+    const bool direct = has_direct_form(t, k, chunks.size(), options_.small_calls);
+    items.push_back({wrapper_cost, [&k, t, chunks, folded, direct](llvm::Module& m) {
                        KernelBody b(t, k, k.accumulators);
-                       emit_cpu_kernel(m, t, k, b, chunks, folded);
+                       emit_cpu_kernel(m, t, k, b, chunks, folded, direct);
                      }});
+    if (direct)
+      items.push_back({wrapper_cost, [&k, t, chunks](llvm::Module& m) {
+                         KernelBody b(t, k, k.accumulators);
+                         emit_cpu_direct_kernel(m, t, k, b, chunks);
+                       }});
     if (k.multi_path)
       items.push_back({wrapper_cost, [&k, t, this](llvm::Module& m) {
                          KernelBody b(t, k, k.accumulators);
@@ -229,12 +239,12 @@ std::vector<Pipeline::Item> Pipeline::items(bool typed_tables) const {
                        }});
     if (chunks.size() > 1)
       for (std::size_t c = 0; c < chunks.size(); ++c)
-        items.push_back({body_cost / chunks.size() + 8, [&k, t, c, chunks, folded, tiled](llvm::Module& m) {
-                           KernelBody b(t, k, k.accumulators);
-                           if (tiled)
-                             b.emit_tiled_chunk_function(m, chunk_symbol(k, c), chunks[c], c == 0,
-                                                         c + 1 == chunks.size());
-                           else b.emit_chunk_function(m, chunk_symbol(k, c), chunks[c], folded);
+        items.push_back({(direct ? 2 : 1) * body_cost / chunks.size() + 8,
+                         [&k, t, c, chunks, folded, tiled, direct](llvm::Module& m) {
+          KernelBody b(t, k, k.accumulators);
+          if (tiled) b.emit_tiled_chunk_function(m, chunk_symbol(k, c), chunks[c], c == 0, c + 1 == chunks.size());
+          else b.emit_chunk_function(m, chunk_symbol(k, c), chunks[c], folded);
+          if (direct) b.emit_chunk_function(m, chunk_symbol(k, c) + kDirectSuffix, chunks[c], {});
                          }});
   }
   return items;

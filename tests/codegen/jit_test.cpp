@@ -415,33 +415,51 @@ TEST_CASE("16-register shapes give the same bits as the scalar kernel", "[codege
   }
 }
 
-TEST_CASE("tiled kernels take any count: the last rays run zero-padded in the last tile", "[codegen][jit][avx2]") {
+TEST_CASE("16-register kernels take any count with the scalar kernel's bits", "[codegen][jit][avx2]") {
+  // A tiled call runs its last rays zero-padded as one more vector of the last tile; with
+  // small_calls, calls of fewer than 4 ray vectors go to the direct form (each coefficient
+  // broadcast at its multiply-add) instead.
   if (!__builtin_cpu_supports("avx2") || !__builtin_cpu_supports("fma")) return; // AVX2 code cannot run here
-  const std::vector<poly::PolySystem> systems{testing::optics_system({6, 5, 9}, 5, "image")};
-  Options wide = options(Precision::f32);
-  wide.features = "+avx2,+fma,-avx512f";
-  Options scalar = wide;
-  scalar.vector_width = 1;
-  runtime::Module mw = compile_jit(systems, wide);
-  runtime::Module ms = compile_jit(systems, scalar);
-  REQUIRE(mw.info().vector_width == 8);
-  // Rays left over alone (1, 7), beside full vectors in one tile (9), none left (8, 512), alone in
-  // a tile after full ones (517 = 64 vectors + 5), after two tiles (1029).
-  for (std::size_t n : {1u, 7u, 8u, 9u, 512u, 517u, 1029u}) {
-    INFO(n << " rays");
-    auto rays = testing::random_rays(systems[0], n, 1000 + n);
-    auto got = testing::run_path<float>(mw, mw.paths()[0], rays); // throws if it writes past n
-    auto want = testing::run_path<float>(ms, ms.paths()[0], rays);
-    std::size_t equal = 0;
-    for (std::size_t o = 0; o < 9; ++o)
-      for (std::size_t r = 0; r < n; ++r) equal += got[o][r] == want[o][r];
-    CHECK(equal == 9 * n);
+  struct Case {
+    std::vector<poly::PolySystem> systems;
+    bool small_calls;
+  };
+  const Case cases[] = {
+      {testing::ghost_family(2, {5, 3, 9}, 78, 0.3), false},    // table broadcast per call
+      {{testing::optics_system({6, 5, 9}, 5, "image")}, false}, // tiled chunks
+      {{testing::optics_system({6, 5, 9}, 5, "image")}, true},  // and their direct form
+  };
+  for (const Case& c : cases) {
+    const std::vector<poly::PolySystem>& systems = c.systems;
+    Options wide = options(Precision::f32);
+    wide.features = "+avx2,+fma,-avx512f";
+    wide.small_calls = c.small_calls;
+    Options scalar = wide;
+    scalar.vector_width = 1;
+    runtime::Module mw = compile_jit(systems, wide);
+    runtime::Module ms = compile_jit(systems, scalar);
+    REQUIRE(mw.info().vector_width == 8);
+    const bool direct = describe_plan(systems, wide).find("fewer than 4 ray vectors direct") != std::string::npos;
+    CHECK(direct == c.small_calls);
+    // 1, 7, 8, 9, 31 rays: direct with small_calls; from 32 the table broadcast, with rays left
+    // over beside full vectors (517 = 64 vectors + 5: alone in a second tile; 1029: in a third)
+    // or none (512).
+    for (std::size_t n : {1u, 7u, 8u, 9u, 31u, 32u, 63u, 71u, 512u, 517u, 1029u}) {
+      INFO(systems.size() << " paths, " << n << " rays" << (c.small_calls ? ", small_calls" : ""));
+      auto rays = testing::random_rays(systems[0], n, 1000 + n);
+      auto got = testing::run_path<float>(mw, mw.paths()[0], rays); // throws if it writes past n
+      auto want = testing::run_path<float>(ms, ms.paths()[0], rays);
+      std::size_t equal = 0;
+      for (std::size_t o = 0; o < 9; ++o)
+        for (std::size_t r = 0; r < n; ++r) equal += got[o][r] == want[o][r];
+      CHECK(equal == 9 * n);
+    }
+    // No rays: nothing read, nothing written.
+    std::vector<float> guard(9, -12345.0f);
+    std::vector<float*> outs;
+    for (float& g : guard) outs.push_back(&g);
+    std::vector<const float*> ins(systems[0].inputs.size(), nullptr);
+    mw.eval(mw.paths()[0], ins.data(), outs.data(), 0);
+    for (float g : guard) CHECK(g == -12345.0f);
   }
-  // No rays: nothing read, nothing written.
-  std::vector<float> guard(9, -12345.0f);
-  std::vector<float*> outs;
-  for (float& g : guard) outs.push_back(&g);
-  std::vector<const float*> ins(6, nullptr);
-  mw.eval(mw.paths()[0], ins.data(), outs.data(), 0);
-  for (float g : guard) CHECK(g == -12345.0f);
 }

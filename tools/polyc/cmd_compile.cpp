@@ -34,7 +34,7 @@ struct CompileArgs {
   int opt = 2, ir_passes = 0, degree = -1, jacobian_order = 0, max_error_rays = 256;
   unsigned width = 0, threads = 2, max_ops = 2500;
   double union_slack = 0.25, max_error_domain = 1.0, camera_focus_shift = 0.0, camera_focus_range = 0.0;
-  bool header = false, quiet = false, fast_isel = false, camera = false;
+  bool header = false, quiet = false, fast_isel = false, camera = false, small_calls = false;
   std::string camera_front = "auto", camera_domain = "auto";
   int camera_aperture_degree = 0, camera_fit_degree = 11;
   std::size_t camera_fit_flops = 0;
@@ -105,6 +105,10 @@ void add_compile_options(CLI::App& sub, CompileArgs& a) {
   sub.add_option("--name", a.name, "module name (default: the output's stem)");
   sub.add_option("--linker", a.linker, "compiler driver that links the .so")->capture_default_str();
   sub.add_flag("--fast-isel", a.fast_isel, "FastISel instead of SelectionDAG");
+  sub.add_flag(
+      "--small-calls", a.small_calls,
+      "also a direct form of the large (tiled) AVX2 kernels for calls of fewer than 4 ray vectors, e.g. a "
+      "camera called per ray: calls of 1-8 rays 2.0-2.8x faster, about 1.7x the machine-code time of those kernels");
   cli::add_stage_hook_options(sub, a.hook, true);
   sub.add_option("--max-error", a.max_error,
                  "choose per path the lowest degree (up to --degree, default 9) and the precision whose "
@@ -244,6 +248,7 @@ codegen::Options codegen_options(const CompileArgs& a, const std::string& output
   o.opt_level = a.opt;
   o.ir_opt_level = a.ir_passes;
   o.fast_isel = a.fast_isel;
+  o.small_calls = a.small_calls;
   o.threads = std::max(1u, a.threads);
   o.cpu = a.cpu;
   o.features = a.features;
