@@ -50,9 +50,10 @@ struct Options {
   // accumulated in registers and stored once, the monomials reloaded from the stack.
   bool multi_path = true;
   unsigned block_monomials = 64;
-  // Also compile a direct form of the tiled kernels (AVX2, large paths), which takes the calls of
-  // fewer than 4 ray vectors: calls of 1-8 rays 2.0-2.8x faster (a camera called per ray), for
-  // about 1.7x the machine-code time of those kernels (docs/BENCHMARKS.md, sixth pass).
+  // Also compile a direct form of the kernels that set up their coefficients as vectors per call
+  // (AVX2: tiled or table-broadcasting), which takes the calls of fewer than 4 ray vectors: calls
+  // of 1-8 rays 1.7-2.8x faster (a camera called per ray), for about 1.5-1.8x the machine-code
+  // time of those kernels (docs/BENCHMARKS.md, sixth pass).
   bool small_calls = false;
   std::string module_name = "polyc";
   std::function<void(std::size_t done, std::size_t total)> progress; // called from workers

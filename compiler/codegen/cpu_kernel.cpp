@@ -312,7 +312,7 @@ void emit_tiled_kernel(llvm::Function* f, const TargetDescription& t, const Kern
 } // namespace
 
 bool has_direct_form(const TargetDescription& t, const KernelSpec& k, std::size_t num_chunks, bool small_calls) {
-  return small_calls && tiles_chunks(t, k, num_chunks);
+  return small_calls && (tiles_chunks(t, k, num_chunks) || expands_table(t, k, num_chunks));
 }
 
 bool expands_table(const TargetDescription& t, const KernelSpec& k, std::size_t num_chunks) {

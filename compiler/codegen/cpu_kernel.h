@@ -40,11 +40,12 @@ unsigned function_ops(const TargetDescription& t, unsigned max_function_ops);
 // Declaration of a kernel entry in a module that only refers to it (the descriptor).
 llvm::Function* declare_cpu_kernel(llvm::Module& m, const KernelSpec& k);
 
-// Whether a kernel hands small calls to a direct form (Options::small_calls): a tiled kernel sets
-// up a vector per coefficient for every tile, which for a few rays costs more than the rays; a
-// call of fewer than kDirectVectors ray vectors goes to <kernel>.direct instead, the same loop
-// with each coefficient broadcast at its multiply-add, through the chunks' direct forms
-// (chunk_symbol + kDirectSuffix). Same operations in the same order, so the same bits.
+// Whether a kernel hands small calls to a direct form (Options::small_calls): a tiled or
+// table-broadcasting kernel sets up a vector per coefficient for every tile or call, which for a
+// few rays costs more than the rays; a call of fewer than kDirectVectors ray vectors goes to
+// <kernel>.direct instead, the same loop with each coefficient broadcast at its multiply-add
+// (chunked: through the chunks' direct forms, chunk_symbol + kDirectSuffix). Same operations in
+// the same order, so the same bits.
 bool has_direct_form(const TargetDescription& t, const KernelSpec& k, std::size_t num_chunks, bool small_calls);
 constexpr unsigned kDirectVectors = 4; // Zen 3: direct ahead below 4-5 vectors, behind from 5-7
 inline constexpr const char* kDirectSuffix = ".direct";

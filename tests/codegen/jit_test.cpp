@@ -426,6 +426,7 @@ TEST_CASE("16-register kernels take any count with the scalar kernel's bits", "[
   };
   const Case cases[] = {
       {testing::ghost_family(2, {5, 3, 9}, 78, 0.3), false},    // table broadcast per call
+      {testing::ghost_family(2, {5, 3, 9}, 78, 0.3), true},     // and its direct form
       {{testing::optics_system({6, 5, 9}, 5, "image")}, false}, // tiled chunks
       {{testing::optics_system({6, 5, 9}, 5, "image")}, true},  // and their direct form
   };

@@ -107,8 +107,8 @@ void add_compile_options(CLI::App& sub, CompileArgs& a) {
   sub.add_flag("--fast-isel", a.fast_isel, "FastISel instead of SelectionDAG");
   sub.add_flag(
       "--small-calls", a.small_calls,
-      "also a direct form of the large (tiled) AVX2 kernels for calls of fewer than 4 ray vectors, e.g. a "
-      "camera called per ray: calls of 1-8 rays 2.0-2.8x faster, about 1.7x the machine-code time of those kernels");
+      "also a direct form of the AVX2 kernels for calls of fewer than 4 ray vectors, e.g. a camera called per ray: "
+      "calls of 1-8 rays 1.7-2.8x faster, for about 1.5-1.8x the machine-code time");
   cli::add_stage_hook_options(sub, a.hook, true);
   sub.add_option("--max-error", a.max_error,
                  "choose per path the lowest degree (up to --degree, default 9) and the precision whose "
