@@ -222,18 +222,21 @@ void emit_tiled_kernel(llvm::Function* f, const TargetDescription& t, const Kern
   };
   // prologue: the staged last rays, and the first chunk's coefficients for the first tile.
   b.SetInsertPoint(prologue);
-  for (int i = 0; i < n_in; ++i)
-    b.CreateAlignedStore(llvm::ConstantFP::get(lane, 0.0), b.CreateConstInBoundsGEP1_64(lane, in_stage, i), lane_align);
-  for (int o = 0; o < n_out; ++o)
-    b.CreateAlignedStore(b.CreateConstInBoundsGEP1_64(lane, out_stage, o),
-                         b.CreateConstInBoundsGEP1_64(ptr, out_list, o), llvm::Align(8));
-  // Rays [full, full + rem) of the caller's arrays to the staging vectors (`in`) or back
+  // Rays [full, full + rem) of the caller's arrays to the zeroed staging vectors (`in`) or back
   // (nothing when rem is 0).
   auto stage = [&](const std::string& name, bool in) {
     llvm::BasicBlock* copy = block(name);
     llvm::BasicBlock* done = block(name + ".done");
     b.CreateCondBr(b.CreateICmpEQ(rem, b.getInt64(0)), done, copy);
     b.SetInsertPoint(copy);
+    if (in) {
+      for (int i = 0; i < n_in; ++i)
+        b.CreateAlignedStore(llvm::ConstantFP::get(lane, 0.0), b.CreateConstInBoundsGEP1_64(lane, in_stage, i),
+                             lane_align);
+      for (int o = 0; o < n_out; ++o)
+        b.CreateAlignedStore(b.CreateConstInBoundsGEP1_64(lane, out_stage, o),
+                             b.CreateConstInBoundsGEP1_64(ptr, out_list, o), llvm::Align(8));
+    }
     counted_loop(b, f, name + ".ray", "j", rem, [&](llvm::Value* j) {
       llvm::Value* r = b.CreateAdd(full, j);
       for (int a = 0; a < (in ? n_in : n_out); ++a) {
