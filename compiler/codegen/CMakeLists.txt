@@ -7,6 +7,7 @@ add_library(polyc_codegen STATIC
   cpu_kernel.cpp
   derivatives.cpp
   descriptor.cpp
+  horner_forest.cpp
   jit.cpp
   kernel_body.cpp
   kernel_plan.cpp

@@ -26,6 +26,12 @@ enum class CodeShape {
   folded_constants, // one function per path, coefficients folded in as constants
 };
 
+// How kernels walk their terms (KernelSpec::walk): `automatic` nests them Horner-fashion in the
+// kernels that are tiled on targets without broadcast operands (AVX2: 16 vector registers), where
+// it is fewer operations and fits the registers (image path degree 5/7: about 0.9/0.85 of the
+// time, docs/BENCHMARKS.md, seventh pass), and walks the shared monomial tree elsewhere.
+enum class WalkChoice { automatic, monomials, horner };
+
 struct Options {
   Precision precision = Precision::f32;
   CodeShape shape = CodeShape::shared_tables;
@@ -55,6 +61,7 @@ struct Options {
   // of 1-8 rays 1.7-2.8x faster (a camera called per ray), for about 1.5-1.8x the machine-code
   // time of those kernels (docs/BENCHMARKS.md, sixth pass).
   bool small_calls = false;
+  WalkChoice walk = WalkChoice::automatic;
   std::string module_name = "polyc";
   std::function<void(std::size_t done, std::size_t total)> progress; // called from workers
 };

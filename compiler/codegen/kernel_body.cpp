@@ -104,8 +104,69 @@ std::vector<llvm::Value*> KernelBody::start(llvm::IRBuilder<>& b, CoefficientSou
   return slots;
 }
 
+std::size_t KernelBody::walk_length() const {
+  return kernel_.walk == Walk::horner ? kernel_.horner.units().size() : kernel_.tree.emission_order().size();
+}
+
+llvm::Value* KernelBody::horner_value(llvm::IRBuilder<>& b, std::span<llvm::Value* const> u, int id,
+                                      CoefficientSource& c) const {
+  const auto& nodes = kernel_.horner.nodes();
+  const HornerNode& node = nodes[static_cast<std::size_t>(id)];
+  const std::size_t header = 2 * static_cast<std::size_t>(kernel_.pattern.num_inputs);
+  if (node.children.empty()) return c.get(b, header + static_cast<std::size_t>(node.term));
+  llvm::Value* value = nullptr;
+  auto fold = [&](int child) {
+    const HornerNode& ch = nodes[static_cast<std::size_t>(child)];
+    llvm::Value* v = horner_value(b, u, child, c);
+    llvm::Value* x = u[static_cast<std::size_t>(ch.variable)];
+    if (value) value = multiply_add(b, x, v, value);
+    else if (node.term >= 0) value = multiply_add(b, x, v, c.get(b, header + static_cast<std::size_t>(node.term)));
+    else value = b.CreateFMul(x, v);
+  };
+  // Subtrees first, then the leaves: a leaf's coefficient is a memory operand of its multiply-add.
+  for (int child : node.children)
+    if (!nodes[static_cast<std::size_t>(child)].children.empty()) fold(child);
+  for (int child : node.children)
+    if (nodes[static_cast<std::size_t>(child)].children.empty()) fold(child);
+  return value;
+}
+
+llvm::Value* KernelBody::horner_unit(llvm::IRBuilder<>& b, std::span<llvm::Value* const> u, const HornerUnit& unit,
+                                     CoefficientSource& c, Products& products, llvm::Value* sum) const {
+  const HornerNode& node = kernel_.horner.nodes()[static_cast<std::size_t>(unit.node)];
+  const std::size_t header = 2 * static_cast<std::size_t>(kernel_.pattern.num_inputs);
+  llvm::Value* value = unit.own_term_only ? c.get(b, header + static_cast<std::size_t>(node.term))
+                                          : horner_value(b, u, unit.node, c);
+  // The unit's monomial: for the roots' children an input; deeper (split subtrees) a product,
+  // formed innermost variable last and shared within the range.
+  const std::vector<int>& order = kernel_.horner.variable_order();
+  auto monomial = [&](auto&& self, const poly::Exponents& e) -> llvm::Value* {
+    int last = -1, degree = 0;
+    for (int v : order)
+      if (e[static_cast<std::size_t>(v)] > 0) last = v, degree += e[static_cast<std::size_t>(v)];
+    if (degree == 1) return u[static_cast<std::size_t>(last)];
+    for (const auto& [have, m] : products)
+      if (have == e) return m;
+    poly::Exponents p = e;
+    --p[static_cast<std::size_t>(last)];
+    llvm::Value* m = b.CreateFMul(self(self, p), u[static_cast<std::size_t>(last)]);
+    products.emplace_back(e, m);
+    return m;
+  };
+  return multiply_add(b, monomial(monomial, node.exponents), value, sum);
+}
+
 void KernelBody::accumulate(llvm::IRBuilder<>& b, std::span<llvm::Value* const> u, NodeRange range,
                             CoefficientSource& c, std::vector<llvm::Value*>& slots) const {
+  if (kernel_.walk == Walk::horner) {
+    Products products;
+    for (std::size_t k = range.first; k < range.second; ++k) {
+      const HornerUnit& unit = kernel_.horner.units()[k];
+      llvm::Value*& sum = slots[static_cast<std::size_t>(unit.output) * accumulators_];
+      sum = horner_unit(b, u, unit, c, products, sum);
+    }
+    return;
+  }
   const auto& nodes = kernel_.tree.nodes();
   const auto& order = kernel_.tree.emission_order();
   const std::size_t header = 2 * static_cast<std::size_t>(kernel_.pattern.num_inputs);
@@ -230,6 +291,25 @@ std::vector<llvm::Value*> KernelBody::finish(llvm::IRBuilder<>& b, const std::ve
 }
 
 std::vector<NodeRange> KernelBody::chunks(unsigned max_ops) const {
+  if (kernel_.walk == Walk::horner) {
+    const auto& units = kernel_.horner.units();
+    std::vector<NodeRange> ranges;
+    std::size_t begin = 0, ops = 0;
+    for (std::size_t k = 0; k < units.size(); ++k) {
+      // A multiply-add and (at most) a coefficient load per node, and the monomial's products.
+      const HornerNode& node = kernel_.horner.nodes()[static_cast<std::size_t>(units[k].node)];
+      const std::size_t cost =
+          kernel_.horner.unit_operations(units[k]) + (units[k].own_term_only ? 1 : static_cast<std::size_t>(node.size));
+      if (ops > 0 && ops + cost > max_ops) {
+        ranges.push_back({begin, k});
+        begin = k;
+        ops = 0;
+      }
+      ops += cost;
+    }
+    ranges.push_back({begin, units.size()});
+    return ranges;
+  }
   const auto& nodes = kernel_.tree.nodes();
   const auto& order = kernel_.tree.emission_order();
   std::vector<NodeRange> ranges;
@@ -262,7 +342,7 @@ std::vector<llvm::Value*> KernelBody::evaluate(llvm::IRBuilder<>& b, llvm::Modul
   std::vector<llvm::Value*> u = normalize(b, physical, c);
   std::vector<llvm::Value*> slots = start(b, c);
   if (chunks.size() <= 1) {
-    accumulate(b, u, {0, kernel_.tree.emission_order().size()}, c, slots);
+    accumulate(b, u, {0, walk_length()}, c, slots);
     return finish(b, slots);
   }
   llvm::Type* lane = lane_type(m.getContext(), target_);
@@ -300,6 +380,32 @@ std::vector<std::size_t> KernelBody::chunk_terms(NodeRange range, bool constants
   std::vector<std::size_t> terms;
   if (constants)
     for (const MonomialNode::Use& use : nodes[0].uses) terms.push_back(header + use.term);
+  if (kernel_.walk == Walk::horner) {
+    const auto& hn = kernel_.horner.nodes();
+    // The order horner_value() reads them in: a node's own term at its first fold.
+    auto visit = [&](auto&& self, int id) -> void {
+      const HornerNode& node = hn[static_cast<std::size_t>(id)];
+      if (node.children.empty()) {
+        terms.push_back(header + static_cast<std::size_t>(node.term));
+        return;
+      }
+      bool folded = false;
+      for (bool leaves : {false, true})
+        for (int child : node.children) {
+          if (hn[static_cast<std::size_t>(child)].children.empty() != leaves) continue;
+          self(self, child);
+          if (!folded && node.term >= 0) terms.push_back(header + static_cast<std::size_t>(node.term));
+          folded = true;
+        }
+    };
+    for (std::size_t k = range.first; k < range.second; ++k) {
+      const HornerUnit& unit = kernel_.horner.units()[k];
+      if (unit.own_term_only)
+        terms.push_back(header + static_cast<std::size_t>(hn[static_cast<std::size_t>(unit.node)].term));
+      else visit(visit, unit.node);
+    }
+    return terms;
+  }
   for (std::size_t k = range.first; k < range.second; ++k)
     if (order[k] != 0)
       for (const MonomialNode::Use& use : nodes[order[k]].uses) terms.push_back(header + use.term);
@@ -351,6 +457,10 @@ llvm::Function* KernelBody::emit_tiled_chunk_function(llvm::Module& m, const std
   llvm::Function* f = declare_chunk_function(m, name, true);
   llvm::LLVMContext& ctx = m.getContext();
   llvm::IRBuilder<> b(llvm::BasicBlock::Create(ctx, "entry", f));
+  if (kernel_.walk == Walk::horner) {
+    emit_tiled_horner_chunk(b, f, range, first, last);
+    return f;
+  }
   llvm::Type* lane = lane_type(ctx, target_);
   llvm::Type* ptr = llvm::PointerType::get(ctx, 0);
   llvm::Align align(scalar_bytes(target_.precision) * std::max(1u, target_.vector_width));
@@ -373,6 +483,51 @@ llvm::Function* KernelBody::emit_tiled_chunk_function(llvm::Module& m, const std
   }
   b.CreateRetVoid();
   return f;
+}
+
+// Horner units come output by output, so each output's sum is loaded (or started from its
+// constant term) just before its first unit of the chunk and stored just after its last: only the
+// sums being added to are live, next to the inputs and the open nodes' values.
+void KernelBody::emit_tiled_horner_chunk(llvm::IRBuilder<>& b, llvm::Function* f, NodeRange range, bool first,
+                                         bool last) const {
+  llvm::LLVMContext& ctx = b.getContext();
+  llvm::Type* lane = lane_type(ctx, target_);
+  llvm::Type* ptr = llvm::PointerType::get(ctx, 0);
+  llvm::Type* t = scalar_type(ctx, target_.precision);
+  llvm::Align align(scalar_bytes(target_.precision) * std::max(1u, target_.vector_width));
+  llvm::Value* slot_mem = f->getArg(1);
+  ChunkVectors c(lane, f->getArg(2), align, chunk_terms(range, first));
+  const std::vector<llvm::Value*> u = load_lanes(b, lane, f->getArg(0), kernel_.pattern.num_inputs, align);
+  const auto& units = kernel_.horner.units();
+  const std::size_t n_out = kernel_.pattern.outputs.size();
+  const std::size_t header = 2 * static_cast<std::size_t>(kernel_.pattern.num_inputs);
+  std::vector<std::size_t> final_unit(n_out, range.second);
+  for (std::size_t k = range.first; k < range.second; ++k) final_unit[static_cast<std::size_t>(units[k].output)] = k;
+  auto open = [&](std::size_t o) -> llvm::Value* {
+    if (!first) return b.CreateAlignedLoad(lane, b.CreateConstInBoundsGEP1_64(lane, slot_mem, o), align);
+    const int term = kernel_.horner.nodes()[static_cast<std::size_t>(kernel_.horner.roots()[o])].term;
+    return term >= 0 ? c.get(b, header + static_cast<std::size_t>(term)) : llvm::ConstantFP::get(lane, 0.0);
+  };
+  auto close = [&](std::size_t o, llvm::Value* sum) {
+    if (!last) {
+      b.CreateAlignedStore(sum, b.CreateConstInBoundsGEP1_64(lane, slot_mem, o), align);
+      return;
+    }
+    llvm::Value* out = b.CreateAlignedLoad(ptr, b.CreateConstInBoundsGEP1_64(ptr, f->getArg(3), o), llvm::Align(8));
+    b.CreateAlignedStore(sum, b.CreateInBoundsGEP(t, out, f->getArg(4)), llvm::Align(scalar_bytes(target_.precision)));
+  };
+  std::vector<llvm::Value*> sums(n_out, nullptr);
+  Products products;
+  for (std::size_t k = range.first; k < range.second; ++k) {
+    const std::size_t o = static_cast<std::size_t>(units[k].output);
+    if (!sums[o]) sums[o] = open(o);
+    sums[o] = horner_unit(b, u, units[k], c, products, sums[o]);
+    if (k == final_unit[o]) close(o, sums[o]);
+  }
+  // Outputs this chunk does not add to: the first starts their slots, the last writes them out.
+  for (std::size_t o = 0; o < n_out; ++o)
+    if (!sums[o] && (first || last)) close(o, open(o));
+  b.CreateRetVoid();
 }
 
 } // namespace polyc::codegen

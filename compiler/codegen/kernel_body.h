@@ -49,7 +49,7 @@ private:
   std::span<const double> table_;
 };
 
-// A contiguous range [begin, end) of the tree's emission order (MonomialTree::emission_order).
+// A contiguous range [begin, end) of a kernel's walk (KernelBody::walk_length).
 using NodeRange = std::pair<std::size_t, std::size_t>;
 
 // Symbols: the kernel entry and its chunk functions (shared by the CPU and OpenCL forms).
@@ -69,8 +69,12 @@ public:
                                       CoefficientSource& c) const;
   // Accumulator slots (output-major, `accumulators()` per output) holding the constant terms.
   std::vector<llvm::Value*> start(llvm::IRBuilder<>& b, CoefficientSource& c) const;
-  // Multiply-add every term of the monomials in `range` into the slots. Ancestors of the first
-  // node are recomputed, so ranges can be emitted in separate functions.
+  // Positions of the kernel's walk (KernelSpec::walk): the monomial tree's emission order, or the
+  // Horner forest's units. NodeRanges index it.
+  std::size_t walk_length() const;
+  // Multiply-add every term of the walk's `range` into the slots. Monomials: ancestors of the first
+  // node are recomputed, so ranges can be emitted in separate functions; Horner: each unit adds
+  // its monomial times its subtree's value to its output's slot.
   void accumulate(llvm::IRBuilder<>& b, std::span<llvm::Value* const> u, NodeRange range, CoefficientSource& c,
                   std::vector<llvm::Value*>& slots) const;
   // The two halves of accumulate() for the many-paths kernel: the monomial values of `range`
@@ -126,6 +130,14 @@ public:
   llvm::Value* multiply_add(llvm::IRBuilder<>& b, llvm::Value* x, llvm::Value* y, llvm::Value* z) const;
 
 private:
+  // Horner: the value of node `id`'s subtree (its coefficient plus each child's input times the
+  // child's value; children with children of their own first), and one unit added to `sum`.
+  llvm::Value* horner_value(llvm::IRBuilder<>& b, std::span<llvm::Value* const> u, int id, CoefficientSource& c) const;
+  using Products = std::vector<std::pair<poly::Exponents, llvm::Value*>>; // a range's monomials
+  llvm::Value* horner_unit(llvm::IRBuilder<>& b, std::span<llvm::Value* const> u, const HornerUnit& unit,
+                           CoefficientSource& c, Products& products, llvm::Value* sum) const;
+  void emit_tiled_horner_chunk(llvm::IRBuilder<>& b, llvm::Function* f, NodeRange range, bool first, bool last) const;
+
   TargetDescription target_;
   const KernelSpec& kernel_;
   unsigned accumulators_;

@@ -125,8 +125,11 @@ unsigned auto_accumulators(int num_outputs) {
 }
 
 unsigned flops_per_ray(const KernelSpec& k) {
+  const std::size_t normalization = 2 * static_cast<std::size_t>(k.pattern.num_inputs);
+  if (k.walk == Walk::horner) // a multiply-add per node, plain multiplies counted once
+    return static_cast<unsigned>(normalization + 2 * k.horner.operations() - k.horner.multiplies());
   const unsigned acc = k.accumulators;
-  std::size_t flops = 2 * static_cast<std::size_t>(k.pattern.num_inputs) + k.tree.multiplies();
+  std::size_t flops = normalization + k.tree.multiplies();
   for (const MonomialNode& node : k.tree.nodes())
     if (node.degree > 0) flops += 2 * node.uses.size();
   if (acc > 1) flops += (acc - 1) * k.pattern.outputs.size();
@@ -146,9 +149,14 @@ std::string kernel_line(const KernelSpec& k) {
                      " inputs, " + std::to_string(p.outputs.size()) + " outputs, degree " + std::to_string(p.degree) +
                      ", " + std::to_string(p.num_terms()) + " terms [";
   for (std::size_t o = 0; o < p.outputs.size(); ++o) line += (o ? " " : "") + std::to_string(p.outputs[o].size());
-  line += "], " + std::to_string(k.tree.monomials()) + " monomials, " + std::to_string(k.tree.multiplies()) +
-          " multiplies, " + std::to_string(flops_per_ray(k)) + " FLOPs/ray, " + count(k.accumulators, "accumulator") +
-          ", " + count(k.paths.size(), "path");
+  if (k.walk == Walk::horner)
+    line += "], Horner: " + std::to_string(k.horner.operations()) + " operations (" +
+            std::to_string(k.horner.multiplies()) + " multiplies), ";
+  else
+    line += "], " + std::to_string(k.tree.monomials()) + " monomials, " + std::to_string(k.tree.multiplies()) +
+            " multiplies, ";
+  line += std::to_string(flops_per_ray(k)) + " FLOPs/ray, " + count(k.accumulators, "accumulator") + ", " +
+          count(k.paths.size(), "path");
   if (k.multi_path) line += ", multi-path entry";
   return line;
 }

@@ -2,6 +2,7 @@
 // coefficient table of every path in its kernel's term order. LLVM-free: the IR builder, the C
 // header writer and the OpenCL back end all read the same plan.
 #pragma once
+#include "compiler/codegen/horner_forest.h"
 #include "compiler/codegen/monomial_tree.h"
 #include "compiler/poly/poly_system.h"
 
@@ -28,10 +29,16 @@ Pattern pattern_of(const poly::PolySystem& system);
 std::size_t union_terms(const Pattern& a, const Pattern& b);
 Pattern pattern_union(const Pattern& a, const Pattern& b);
 
+// How a kernel walks its terms: the shared monomial tree (a multiply per monomial, a multiply-add
+// per term into one sum per output) or nested Horner tries per output (a multiply-add per node).
+enum class Walk { monomials, horner };
+
 struct KernelSpec {
   std::string name; // symbol-safe: "k0", "k1", ... or the path name when folded
   Pattern pattern;
   MonomialTree tree;
+  Walk walk = Walk::monomials; // set by the code generator after planning
+  HornerForest horner;         // built when walk is horner
   std::vector<int> paths;    // indices into the system list
   bool folded = false;       // coefficients are constants (exactly one path)
   unsigned accumulators = 1; // partial sums per output (set by the code generator)

@@ -151,6 +151,32 @@ struct Pipeline::Item {
   std::function<void(llvm::Module&)> emit;
 };
 
+void choose_walk(const TargetDescription& t, const Options& options, KernelSpec& k) {
+  if (options.walk == WalkChoice::monomials) return;
+  const unsigned max_ops = function_ops(t, options.max_function_ops);
+  // Subtrees above a quarter of a chunk (a node costs about 2 operations) are split into their
+  // children's, so that chunks can be cut near their size.
+  const int unit_nodes = static_cast<int>(std::max(16u, max_ops / 4));
+  if (options.walk == WalkChoice::automatic) {
+    // Where the kernel is tiled, has no many-paths entry (which walks the monomials and must give
+    // the same bits), and the nested walk is no more operations and still tiled.
+    if (k.multi_path || !tiles_chunks(t, k, KernelBody(t, k, k.accumulators).chunks(max_ops).size())) return;
+    KernelSpec nested = k;
+    nested.walk = Walk::horner;
+    nested.horner = HornerForest(k.pattern, unit_nodes);
+    nested.accumulators = 1;
+    if (nested.horner.operations() > k.tree.multiplies() + k.pattern.num_terms() ||
+        !tiles_chunks(t, nested, KernelBody(t, nested, 1).chunks(max_ops).size()))
+      return;
+    k = std::move(nested);
+    return;
+  }
+  k.walk = Walk::horner;
+  k.horner = HornerForest(k.pattern, unit_nodes);
+  k.accumulators = 1;  // the subtrees are the independent chains
+  k.multi_path = false; // its entry walks the monomials
+}
+
 Pipeline::Pipeline(std::span<const poly::PolySystem> systems, const Options& options, CompileReport* report)
     : systems_(systems), options_(options), report_(report ? report : &own_report_) {
   *report_ = CompileReport{};
@@ -164,6 +190,7 @@ Pipeline::Pipeline(std::span<const poly::PolySystem> systems, const Options& opt
     // function (the entry is about as large as the kernel itself).
     KernelBody body(target_.description, k, k.accumulators);
     k.multi_path = options_.multi_path && !k.folded && body.chunks(options_.max_function_ops).size() == 1;
+    choose_walk(target_.description, options_, k);
   }
   report_->times.plan = cpu_seconds_since(t0);
   report_->paths = systems.size();

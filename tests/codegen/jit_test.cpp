@@ -98,17 +98,40 @@ TEST_CASE("optimization levels and instruction selectors agree", "[codegen][jit]
 
 TEST_CASE("large kernels split into chunk functions stay exact", "[codegen][jit]") {
   auto systems = std::vector{testing::optics_system({6, 7, 9}, 5, "image")};
-  for (unsigned max_ops : {100u, 2500u}) {
-    INFO("max ops " << max_ops);
-    Options o = options(Precision::f64);
-    o.max_function_ops = max_ops;
-    CompileReport report;
-    runtime::Module m = compile_jit(systems, o, &report);
-    if (max_ops == 100) CHECK(report.functions > 20);
-    auto rays = testing::random_rays(systems[0], 77, 3);
-    auto got = testing::run_path<double>(m, m.paths()[0], rays);
-    CHECK(testing::compare<double>(systems[0], rays, got).worst < 1e-12);
-  }
+  for (WalkChoice walk : {WalkChoice::automatic, WalkChoice::monomials, WalkChoice::horner})
+    for (unsigned max_ops : {100u, 2500u}) {
+      // Horner at 100 operations: subtrees above 25 nodes split into their children's.
+      INFO("max ops " << max_ops << ", walk " << static_cast<int>(walk));
+      Options o = options(Precision::f64);
+      o.max_function_ops = max_ops;
+      o.walk = walk;
+      CompileReport report;
+      runtime::Module m = compile_jit(systems, o, &report);
+      if (max_ops == 100) CHECK(report.functions > 20);
+      auto rays = testing::random_rays(systems[0], 77, 3);
+      auto got = testing::run_path<double>(m, m.paths()[0], rays);
+      CHECK(testing::compare<double>(systems[0], rays, got).worst < 1e-12);
+    }
+}
+
+TEST_CASE("the Horner walk is exact on sparse and many-output patterns, scalar and vector", "[codegen][jit]") {
+  // Pruned ghosts (nodes without a term of their own), one output (a single trie), 1 and W lanes.
+  const std::vector<std::vector<poly::PolySystem>> modules = {
+      testing::ghost_family(3, {5, 5, 9}, 31, 0.5),
+      {testing::optics_system({6, 5, 9}, 8, "sparse", 0.3)},
+      {testing::optics_system({4, 6, 1}, 9, "one")},
+  };
+  for (const auto& systems : modules)
+    for (unsigned width : {1u, 0u}) {
+      INFO(systems[0].name << ", width " << width);
+      Options o = options(Precision::f64);
+      o.walk = WalkChoice::horner;
+      o.vector_width = width;
+      const std::string plan = describe_plan(systems, o);
+      CHECK(plan.find("Horner: ") != std::string::npos);
+      CHECK(plan.find("multi-path entry") == std::string::npos); // it walks the monomials
+      CHECK(check_module<double>(systems, o, 45).worst < 1e-12);
+    }
 }
 
 TEST_CASE("accumulator count does not change results beyond rounding", "[codegen][jit]") {
@@ -363,16 +386,27 @@ TEST_CASE("16-register shapes give the same bits as the scalar kernel", "[codege
   // shape (the scalar kernel, the table broadcast per call, the tiled chunks, eval_paths on two
   // ray vectors), and every multiply-add is fused: the float results must be equal, not close.
   if (!__builtin_cpu_supports("avx2") || !__builtin_cpu_supports("fma")) return; // AVX2 code cannot run here
-  std::vector<std::vector<poly::PolySystem>> modules = {
-      testing::ghost_family(4, {5, 3, 9}, 77, 0.3),    // table broadcast, eval_paths paired
-      {testing::optics_system({6, 5, 9}, 5, "image")}, // tiled chunks
+  // The tiled kernel walks Horner tries by default there (the scalar kernel is told to), and the
+  // monomials when asked.
+  struct Case {
+    std::vector<poly::PolySystem> systems;
+    WalkChoice walk;
   };
-  for (const auto& systems : modules) {
+  const Case cases[] = {
+      {testing::ghost_family(4, {5, 3, 9}, 77, 0.3), WalkChoice::automatic},    // table broadcast, eval_paths paired
+      {{testing::optics_system({6, 5, 9}, 5, "image")}, WalkChoice::automatic}, // tiled chunks, Horner
+      {{testing::optics_system({6, 5, 9}, 5, "image")}, WalkChoice::monomials}, // tiled chunks, monomials
+  };
+  for (const auto& [systems, walk] : cases) {
     Options wide = options(Precision::f32);
     wide.features = "+avx2,+fma,-avx512f";
     wide.block_monomials = 1000; // one block: the paired eval_paths
+    wide.walk = walk;
+    const bool horner = describe_plan(systems, wide).find("Horner: ") != std::string::npos;
+    CHECK(horner == (systems.size() == 1 && walk == WalkChoice::automatic));
     Options scalar = wide;
     scalar.vector_width = 1;
+    if (horner) scalar.walk = WalkChoice::horner;
     runtime::Module mw = compile_jit(systems, wide);
     runtime::Module ms = compile_jit(systems, scalar);
     const std::size_t n = 66 * mw.info().vector_width + 5; // two tiles (64 vectors), pairs, a tail
@@ -427,7 +461,7 @@ TEST_CASE("16-register kernels take any count with the scalar kernel's bits", "[
   const Case cases[] = {
       {testing::ghost_family(2, {5, 3, 9}, 78, 0.3), false},    // table broadcast per call
       {testing::ghost_family(2, {5, 3, 9}, 78, 0.3), true},     // and its direct form
-      {{testing::optics_system({6, 5, 9}, 5, "image")}, false}, // tiled chunks
+      {{testing::optics_system({6, 5, 9}, 5, "image")}, false}, // tiled chunks (Horner)
       {{testing::optics_system({6, 5, 9}, 5, "image")}, true},  // and their direct form
   };
   for (const Case& c : cases) {
@@ -437,6 +471,7 @@ TEST_CASE("16-register kernels take any count with the scalar kernel's bits", "[
     wide.small_calls = c.small_calls;
     Options scalar = wide;
     scalar.vector_width = 1;
+    if (describe_plan(systems, wide).find("Horner: ") != std::string::npos) scalar.walk = WalkChoice::horner;
     runtime::Module mw = compile_jit(systems, wide);
     runtime::Module ms = compile_jit(systems, scalar);
     REQUIRE(mw.info().vector_width == 8);

@@ -1,0 +1,148 @@
+// Building the per-output Horner tries: the variable order (greedy, fewest nodes), the tries, and
+// the walk's units.
+#include "compiler/codegen/horner_forest.h"
+
+#include "compiler/codegen/kernel_plan.h"
+
+#include <algorithm>
+#include <cstdint>
+#include <unordered_map>
+#include <unordered_set>
+
+namespace polyc::codegen {
+
+namespace {
+
+std::uint64_t key_of(const poly::Exponents& e) {
+  std::uint64_t k = 0;
+  for (int v = 0; v < poly::kMaxVariables; ++v) k |= static_cast<std::uint64_t>(e[v]) << (8 * v);
+  return k;
+}
+
+// Calls `visit(prefix, variable)` for the prefixes of e of degree >= 1 when its variables are
+// taken in `order` (the path from the root to e's node).
+template <class Visit> void for_each_prefix(const poly::Exponents& e, const std::vector<int>& order, Visit visit) {
+  poly::Exponents p{};
+  for (int v : order)
+    for (int k = 0; k < e[v]; ++k) {
+      ++p[v];
+      visit(p, v);
+    }
+}
+
+// Nodes of all the outputs' tries under `order`: what a node costs is one multiply-add.
+std::size_t trie_nodes(const Pattern& pattern, const std::vector<int>& order) {
+  std::size_t total = 0;
+  std::unordered_set<std::uint64_t> seen;
+  for (const auto& output : pattern.outputs) {
+    seen.clear();
+    for (const poly::Exponents& e : output) for_each_prefix(e, order, [&](const poly::Exponents& p, int) {
+        seen.insert(key_of(p));
+      });
+    total += seen.size();
+  }
+  return total;
+}
+
+// Greedy: each position takes the input that, with the rest in index order after it, gives the
+// fewest nodes. On the optics patterns (parity in x, dx and in y, dy) it puts each pair together
+// and the free inputs (wavelength, zoom) innermost: 1335 nodes at image degree 5 against 1419 in
+// index order and 1983 at worst.
+std::vector<int> choose_order(const Pattern& pattern) {
+  std::vector<int> chosen, rest;
+  for (int v = 0; v < pattern.num_inputs; ++v) rest.push_back(v);
+  while (!rest.empty()) {
+    std::size_t best = 0, best_nodes = 0;
+    for (std::size_t i = 0; i < rest.size(); ++i) {
+      std::vector<int> order = chosen;
+      order.push_back(rest[i]);
+      for (std::size_t j = 0; j < rest.size(); ++j)
+        if (j != i) order.push_back(rest[j]);
+      const std::size_t nodes = trie_nodes(pattern, order);
+      if (i == 0 || nodes < best_nodes) best = i, best_nodes = nodes;
+    }
+    chosen.push_back(rest[best]);
+    rest.erase(rest.begin() + static_cast<std::ptrdiff_t>(best));
+  }
+  return chosen;
+}
+
+} // namespace
+
+HornerForest::HornerForest(const Pattern& pattern, int max_unit_nodes) : order_(choose_order(pattern)) {
+  const int n = pattern.num_inputs;
+  std::vector<int> position(static_cast<std::size_t>(n));
+  for (int i = 0; i < n; ++i) position[static_cast<std::size_t>(order_[static_cast<std::size_t>(i)])] = i;
+  int term = 0;
+  for (const auto& output : pattern.outputs) {
+    const int root = static_cast<int>(nodes_.size());
+    roots_.push_back(root);
+    nodes_.push_back(HornerNode{});
+    std::unordered_map<std::uint64_t, int> index{{key_of(poly::Exponents{}), root}};
+    for (const poly::Exponents& e : output) {
+      int parent = root;
+      for_each_prefix(e, order_, [&](const poly::Exponents& p, int v) {
+        auto [it, fresh] = index.emplace(key_of(p), static_cast<int>(nodes_.size()));
+        if (fresh) {
+          HornerNode node;
+          node.exponents = p;
+          node.variable = v;
+          nodes_.push_back(std::move(node));
+          nodes_[static_cast<std::size_t>(parent)].children.push_back(it->second);
+        }
+        parent = it->second;
+      });
+      nodes_[static_cast<std::size_t>(parent)].term = term++;
+    }
+  }
+  for (HornerNode& node : nodes_)
+    std::sort(node.children.begin(), node.children.end(), [&](int a, int b) {
+      return position[static_cast<std::size_t>(nodes_[static_cast<std::size_t>(a)].variable)] <
+             position[static_cast<std::size_t>(nodes_[static_cast<std::size_t>(b)].variable)];
+    });
+  // Subtree sizes: children are created after their parents, so a reverse sweep sees them first.
+  for (std::size_t i = nodes_.size(); i-- > 0;)
+    for (int c : nodes_[i].children) nodes_[i].size += nodes_[static_cast<std::size_t>(c)].size;
+
+  const int limit = std::max(1, max_unit_nodes);
+  auto make_units = [&](auto&& self, int output, int id) -> void {
+    const HornerNode& node = nodes_[static_cast<std::size_t>(id)];
+    if (node.size <= limit) {
+      units_.push_back({output, id, false});
+      return;
+    }
+    if (node.term >= 0) units_.push_back({output, id, true});
+    for (int c : node.children) self(self, output, c);
+  };
+  for (int o = 0; o < static_cast<int>(roots_.size()); ++o)
+    for (int c : nodes_[static_cast<std::size_t>(roots_[static_cast<std::size_t>(o)])].children) make_units(make_units, o, c);
+}
+
+std::size_t HornerForest::unit_operations(const HornerUnit& u) const {
+  const HornerNode& node = nodes_[static_cast<std::size_t>(u.node)];
+  int degree = 0;
+  for (int v = 0; v < poly::kMaxVariables; ++v) degree += node.exponents[v];
+  return static_cast<std::size_t>((u.own_term_only ? 1 : node.size) + degree - 1);
+}
+
+std::size_t HornerForest::operations() const {
+  std::size_t ops = 0;
+  for (const HornerUnit& u : units_) ops += unit_operations(u);
+  return ops;
+}
+
+std::size_t HornerForest::multiplies() const {
+  std::size_t muls = 0;
+  auto count = [&](auto&& self, int id) -> void {
+    const HornerNode& node = nodes_[static_cast<std::size_t>(id)];
+    if (node.term < 0 && !node.children.empty()) ++muls; // its first child's fold
+    for (int c : node.children) self(self, c);
+  };
+  for (const HornerUnit& u : units_) {
+    muls += unit_operations({u.output, u.node, true}) - 1; // the monomial's products
+    if (!u.own_term_only) count(count, u.node);
+  }
+  return muls;
+}
+
+} // namespace polyc::codegen
