@@ -144,10 +144,19 @@ std::vector<Timing> time_round_robin(const std::vector<std::function<void()>>& f
 
 template <class F> Timing time_per_ray(F&& fn) { return time_round_robin({std::function<void()>(fn)})[0]; }
 
-// Vector operations on the FMA pipes per ray: normalization, products, multiply-adds.
-double fma_ops_per_ray(const polyc_kernel& k, unsigned lanes) {
+// Operations of a kernel that walks Horner tries, from its plan line ("Horner: 1335 operations"),
+// or 0 when it walks the monomial tree.
+double horner_operations(const std::vector<poly::PolySystem>& systems, const codegen::Options& o) {
+  const std::string plan = codegen::describe_plan(systems, o);
+  const std::size_t at = plan.find("Horner: ");
+  return at == std::string::npos ? 0 : std::strtod(plan.c_str() + at + 8, nullptr);
+}
+
+// Vector operations on the FMA pipes per ray: normalization, products, multiply-adds (or, Horner,
+// a multiply-add per node).
+double fma_ops_per_ray(const polyc_kernel& k, unsigned lanes, double horner = 0) {
   // flops = 2 n_in + products + 2 terms (+ combining adds): products count once, the rest twice.
-  double ops = k.num_inputs + k.num_monomials + k.num_terms;
+  double ops = k.num_inputs + (horner > 0 ? horner : k.num_monomials + k.num_terms);
   return ops / lanes;
 }
 
@@ -353,7 +362,9 @@ void image_table() {
   std::printf(
       "Products count 1 FLOP and multiply-adds 2, so even the FMA limit (every vector operation at the measured FMA rate) is below 100 %% of the FLOP peak: its column says how far.\n\n");
   std::printf(
-      "| degree | terms | monomials | FLOPs/ray | JIT lanes | JIT ns/ray | of FMA peak | FMA-limit ns/ray (of FMA peak) | ratio | interpreted ns/ray | speed-up |\n|---|---|---|---|---|---|---|---|---|---|---|\n");
+      "The walk: the shared monomial tree (its monomials) or Horner tries (their operations); the C rows compile the same walk.\n\n");
+  std::printf(
+      "| degree | terms | walk | FLOPs/ray | JIT lanes | JIT ns/ray | of FMA peak | FMA-limit ns/ray (of FMA peak) | ratio | interpreted ns/ray | speed-up |\n|---|---|---|---|---|---|---|---|---|---|---|\n");
   for (int degree : {3, 5, 7}) {
     std::vector<poly::PolySystem> one{testing::optics_system({6, degree, 9}, 99, "image")};
     codegen::Options o = options();
@@ -375,9 +386,12 @@ void image_table() {
     unsigned lanes = m.info().vector_width;
     const double peak_gflops = t.gflops(lanes);
     // The FMA limit as in the ghost table: normalization, products and multiply-adds at the FMA rate.
-    const double ops = fma_ops_per_ray(m.kernel_of(path), lanes), limit = ops / t.rate(lanes);
-    std::printf("| %d | %d | %u | %u | %u | %.2f | %.0f %% | %.2f (%.0f %%) | %.2f× | %.0f | %.0f× |\n", degree,
-                one[0].total_terms(), m.kernel_of(path).num_monomials, path.flops_per_ray, lanes, ns,
+    const double horner = horner_operations(one, o);
+    const double ops = fma_ops_per_ray(m.kernel_of(path), lanes, horner), limit = ops / t.rate(lanes);
+    const std::string walk = horner > 0 ? "Horner, " + std::to_string(static_cast<int>(horner)) + " operations"
+                                        : "monomials, " + std::to_string(m.kernel_of(path).num_monomials);
+    std::printf("| %d | %d | %s | %u | %u | %.2f | %.0f %% | %.2f (%.0f %%) | %.2f× | %.0f | %.0f× |\n", degree,
+                one[0].total_terms(), walk.c_str(), path.flops_per_ray, lanes, ns,
                 100 * path.flops_per_ray / ns / peak_gflops, limit, 100 * path.flops_per_ray / limit / peak_gflops,
                 ns / limit, ns_ref, ns_ref / ns);
     std::fflush(stdout);
@@ -386,7 +400,10 @@ void image_table() {
       for (const char* cc : {"gcc", "clang-15"}) {
         if (!have_program(cc)) continue;
         const std::string flags = "-O3 -march=native" + compiler_feature_flags(config.features);
-        SourceCompile sc = compile_c(codegen::c_source(one, o), cc, flags, "image" + std::to_string(degree) + "_" + cc);
+        codegen::Options same = o;
+        same.walk = horner > 0 ? codegen::WalkChoice::horner : codegen::WalkChoice::monomials;
+        SourceCompile sc = compile_c(codegen::c_source(one, same), cc, flags,
+                                     "image" + std::to_string(degree) + "_" + cc);
         if (!sc.ok) continue;
         CModule cm = load_c(sc.so);
         if (!cm.kernels) continue;

@@ -1,4 +1,5 @@
-// Equivalent C for the benchmark's source path: straight-line bodies from the monomial tree.
+// Equivalent C for the benchmark's source path: straight-line bodies from the monomial tree (or,
+// with Options::walk horner, the Horner tries).
 #include "compiler/codegen/c_source.h"
 
 #include "compiler/codegen/kernel_plan.h"
@@ -50,6 +51,44 @@ std::string c_source(std::span<const poly::PolySystem> systems, const Options& o
       c << "    const " << T << " u" << i << " = in" << i << "[r] * " << coef(2 * i) << " + " << coef(2 * i + 1)
         << ";\n";
     const std::size_t header = 2 * static_cast<std::size_t>(n_in);
+    if (options.walk == WalkChoice::horner) { // KernelBody's Horner walk, whole subtrees per unit
+      const HornerForest forest(k.pattern, 1 << 30);
+      const auto& hn = forest.nodes();
+      int temp = 0;
+      auto value = [&](auto&& self, int id) -> std::string {
+        const HornerNode& node = hn[static_cast<std::size_t>(id)];
+        if (node.children.empty()) return coef(header + static_cast<std::size_t>(node.term));
+        std::string sum;
+        for (bool leaves : {false, true})
+          for (int child : node.children) {
+            if (hn[static_cast<std::size_t>(child)].children.empty() != leaves) continue;
+            const std::string v = self(self, child);
+            const std::string x = "u" + std::to_string(hn[static_cast<std::size_t>(child)].variable);
+            const std::string h = "h" + std::to_string(temp++);
+            c << "    const " << T << " " << h << " = "
+              << (!sum.empty()     ? sum + " + "
+                  : node.term >= 0 ? coef(header + static_cast<std::size_t>(node.term)) + " + "
+                                   : "")
+              << x << " * " << v << ";\n";
+            sum = h;
+          }
+        return sum;
+      };
+      for (int o = 0; o < n_out; ++o) {
+        const int root = forest.roots()[static_cast<std::size_t>(o)];
+        const int term = hn[static_cast<std::size_t>(root)].term;
+        c << "    " << T << " a" << o << " = " << (term >= 0 ? coef(header + static_cast<std::size_t>(term)) : "0")
+          << ";\n";
+      }
+      for (const HornerUnit& unit : forest.units()) {
+        const std::string v = value(value, unit.node);
+        c << "    a" << unit.output << " = a" << unit.output << " + u"
+          << hn[static_cast<std::size_t>(unit.node)].variable << " * " << v << ";\n";
+      }
+      for (int o = 0; o < n_out; ++o) c << "    out" << o << "[r] = a" << o << ";\n";
+      c << "  }\n}\n\n";
+      continue;
+    }
     std::vector<std::string> slot(n_out * acc, "0");
     for (const MonomialNode::Use& use : k.tree.nodes()[0].uses) slot[use.output * acc] = coef(header + use.term);
     for (std::size_t s = 0; s < slot.size(); ++s) c << "    " << T << " a" << s << " = " << slot[s] << ";\n";

@@ -1,6 +1,7 @@
 // The "source path" this design avoids, kept for comparison: the same kernels (same plan, same
-// monomial walk in the tree's emission order) written as C for a C compiler. bench/ measures compile time and
-// speed against the IR path; no polyc target depends on it.
+// monomial walk in the tree's emission order, or with Options::walk horner the same Horner tries)
+// written as C for a C compiler. bench/ measures compile time and speed against the IR path; no
+// polyc target depends on it.
 #pragma once
 #include "compiler/codegen/codegen.h"
 

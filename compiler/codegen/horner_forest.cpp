@@ -36,9 +36,8 @@ std::size_t trie_nodes(const Pattern& pattern, const std::vector<int>& order) {
   std::unordered_set<std::uint64_t> seen;
   for (const auto& output : pattern.outputs) {
     seen.clear();
-    for (const poly::Exponents& e : output) for_each_prefix(e, order, [&](const poly::Exponents& p, int) {
-        seen.insert(key_of(p));
-      });
+    for (const poly::Exponents& e : output)
+      for_each_prefix(e, order, [&](const poly::Exponents& p, int) { seen.insert(key_of(p)); });
     total += seen.size();
   }
   return total;
@@ -115,7 +114,8 @@ HornerForest::HornerForest(const Pattern& pattern, int max_unit_nodes) : order_(
     for (int c : node.children) self(self, output, c);
   };
   for (int o = 0; o < static_cast<int>(roots_.size()); ++o)
-    for (int c : nodes_[static_cast<std::size_t>(roots_[static_cast<std::size_t>(o)])].children) make_units(make_units, o, c);
+    for (int c : nodes_[static_cast<std::size_t>(roots_[static_cast<std::size_t>(o)])].children)
+      make_units(make_units, o, c);
 }
 
 std::size_t HornerForest::unit_operations(const HornerUnit& u) const {

@@ -298,8 +298,8 @@ std::vector<NodeRange> KernelBody::chunks(unsigned max_ops) const {
     for (std::size_t k = 0; k < units.size(); ++k) {
       // A multiply-add and (at most) a coefficient load per node, and the monomial's products.
       const HornerNode& node = kernel_.horner.nodes()[static_cast<std::size_t>(units[k].node)];
-      const std::size_t cost =
-          kernel_.horner.unit_operations(units[k]) + (units[k].own_term_only ? 1 : static_cast<std::size_t>(node.size));
+      const std::size_t cost = kernel_.horner.unit_operations(units[k]) +
+                               (units[k].own_term_only ? 1 : static_cast<std::size_t>(node.size));
       if (ops > 0 && ops + cost > max_ops) {
         ranges.push_back({begin, k});
         begin = k;

@@ -39,10 +39,10 @@ struct KernelSpec {
   MonomialTree tree;
   Walk walk = Walk::monomials; // set by the code generator after planning
   HornerForest horner;         // built when walk is horner
-  std::vector<int> paths;    // indices into the system list
-  bool folded = false;       // coefficients are constants (exactly one path)
-  unsigned accumulators = 1; // partial sums per output (set by the code generator)
-  bool multi_path = false;   // a many-paths entry (polyc_paths_fn) is compiled too
+  std::vector<int> paths;      // indices into the system list
+  bool folded = false;         // coefficients are constants (exactly one path)
+  unsigned accumulators = 1;   // partial sums per output (set by the code generator)
+  bool multi_path = false;     // a many-paths entry (polyc_paths_fn) is compiled too
 };
 
 struct PathPlan {

@@ -173,7 +173,7 @@ void choose_walk(const TargetDescription& t, const Options& options, KernelSpec&
   }
   k.walk = Walk::horner;
   k.horner = HornerForest(k.pattern, unit_nodes);
-  k.accumulators = 1;  // the subtrees are the independent chains
+  k.accumulators = 1;   // the subtrees are the independent chains
   k.multi_path = false; // its entry walks the monomials
 }
 
