@@ -3,7 +3,7 @@
 // busy host moves every module alike. Prints each module's ns/ray, its ratio to the first, and
 // whether its float outputs equal the first's.
 //
-//   bench_walk DEGREE ROUNDS SETTING...   SETTING: monomials | horner | auto, then ,KEY=VALUE...
+//   bench_walk DEGREE ROUNDS [--rays N] SETTING...   SETTING: monomials | horner | auto, then ,KEY=VALUE...
 //   taskset -c 1 build/release/bench/bench_codegen/bench_walk 5 40 monomials horner monomials horner
 #include "bench_codegen_support.h"
 #include "compiler/codegen/codegen.h"
@@ -16,7 +16,6 @@ using namespace polyc;
 
 namespace {
 
-constexpr std::size_t kRays = 1024; // per call, as bench_eval
 
 struct Setting {
   std::string text;
@@ -49,15 +48,20 @@ Setting parse(const std::string& text) {
 
 int main(int argc, char** argv) try {
   if (argc < 4) {
-    std::fprintf(stderr, "usage: bench_walk DEGREE ROUNDS SETTING...  (SETTING: monomials|horner|auto[,KEY=VALUE...])\n");
+    std::fprintf(stderr,
+                 "usage: bench_walk DEGREE ROUNDS SETTING...  (SETTING: monomials|horner|auto[,KEY=VALUE...])\n");
     return 2;
   }
   const int degree = std::atoi(argv[1]), rounds = std::atoi(argv[2]);
+  std::size_t kRays = 1024; // per call, as bench_eval
+  int first = 3;
+  if (argc > 4 && std::strcmp(argv[3], "--rays") == 0) kRays = std::strtoul(argv[4], nullptr, 10), first = 5;
+  if (kRays < 1 || kRays > (1u << 20)) throw std::runtime_error("--rays is 1 to 1048576");
   if (degree < 1 || degree > 9 || rounds < 1) throw std::runtime_error("DEGREE is 1..9, ROUNDS at least 1");
   std::vector<poly::PolySystem> one{testing::optics_system({6, degree, 9}, 99, "image")};
   std::vector<runtime::Module> modules;
   std::vector<Setting> settings;
-  for (int i = 3; i < argc; ++i) {
+  for (int i = first; i < argc; ++i) {
     settings.push_back(parse(argv[i]));
     for (const auto& [k, v] : settings.back().env) setenv(k.c_str(), v.c_str(), 1);
     codegen::Options o;
@@ -72,7 +76,8 @@ int main(int argc, char** argv) try {
     for (std::size_t r = 0; r < kRays; ++r) in[v][r] = static_cast<float>(rays[v][r]);
     in_ptr.push_back(in[v].data());
   }
-  std::vector<std::vector<std::vector<float>>> out(modules.size(), std::vector<std::vector<float>>(9, std::vector<float>(kRays)));
+  std::vector<std::vector<std::vector<float>>> out(modules.size(),
+                                                   std::vector<std::vector<float>>(9, std::vector<float>(kRays)));
   std::vector<std::vector<void*>> out_ptr(modules.size());
   for (std::size_t m = 0; m < modules.size(); ++m)
     for (auto& o : out[m]) out_ptr[m].push_back(o.data());
@@ -96,7 +101,8 @@ int main(int argc, char** argv) try {
     for (std::size_t o = 0; o < 9; ++o)
       for (std::size_t r = 0; r < kRays; ++r) differ += out[m][o][r] != out[0][o][r];
     std::printf("%-40s %8.2f ns/ray  %.3f of the first  %s\n", settings[m].text.c_str(), best[m] * 1e9,
-                best[m] / best[0], differ ? (std::to_string(differ) + " outputs differ from the first").c_str() : "same bits");
+                best[m] / best[0],
+                differ ? (std::to_string(differ) + " outputs differ from the first").c_str() : "same bits");
   }
 } catch (const std::exception& e) {
   std::fprintf(stderr, "bench_walk: %s\n", e.what());

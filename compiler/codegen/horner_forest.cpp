@@ -30,26 +30,21 @@ template <class Visit> void for_each_prefix(const poly::Exponents& e, const std:
     }
 }
 
-// Nodes of all the outputs' tries under `order`: what a node costs is one multiply-add.
-std::size_t trie_nodes(const Pattern& pattern, const std::vector<int>& order) {
-  std::size_t total = 0;
+// Nodes of an output's trie under `order`: what a node costs is one multiply-add.
+std::size_t trie_nodes(const std::vector<poly::Exponents>& output, const std::vector<int>& order) {
   std::unordered_set<std::uint64_t> seen;
-  for (const auto& output : pattern.outputs) {
-    seen.clear();
-    for (const poly::Exponents& e : output)
-      for_each_prefix(e, order, [&](const poly::Exponents& p, int) { seen.insert(key_of(p)); });
-    total += seen.size();
-  }
-  return total;
+  for (const poly::Exponents& e : output)
+    for_each_prefix(e, order, [&](const poly::Exponents& p, int) { seen.insert(key_of(p)); });
+  return seen.size();
 }
 
-// Greedy: each position takes the input that, with the rest in index order after it, gives the
-// fewest nodes. On the optics patterns (parity in x, dx and in y, dy) it puts each pair together
-// and the free inputs (wavelength, zoom) innermost: 1335 nodes at image degree 5 against 1419 in
-// index order and 1983 at worst.
-std::vector<int> choose_order(const Pattern& pattern) {
+// Greedy, per output: each position takes the input that, with the rest in index order after it,
+// gives the fewest nodes. On the optics patterns (parity in x, dx and in y, dy) it puts a parity
+// pair first and the free inputs (wavelength, zoom) innermost: 1335 nodes at image degree 5,
+// against 1419 in index order and 1983 at worst (the best order per output: 1323).
+std::vector<int> choose_order(const std::vector<poly::Exponents>& output, int num_inputs) {
   std::vector<int> chosen, rest;
-  for (int v = 0; v < pattern.num_inputs; ++v) rest.push_back(v);
+  for (int v = 0; v < num_inputs; ++v) rest.push_back(v);
   while (!rest.empty()) {
     std::size_t best = 0, best_nodes = 0;
     for (std::size_t i = 0; i < rest.size(); ++i) {
@@ -57,7 +52,7 @@ std::vector<int> choose_order(const Pattern& pattern) {
       order.push_back(rest[i]);
       for (std::size_t j = 0; j < rest.size(); ++j)
         if (j != i) order.push_back(rest[j]);
-      const std::size_t nodes = trie_nodes(pattern, order);
+      const std::size_t nodes = trie_nodes(output, order);
       if (i == 0 || nodes < best_nodes) best = i, best_nodes = nodes;
     }
     chosen.push_back(rest[best]);
@@ -68,19 +63,19 @@ std::vector<int> choose_order(const Pattern& pattern) {
 
 } // namespace
 
-HornerForest::HornerForest(const Pattern& pattern, int max_unit_nodes) : order_(choose_order(pattern)) {
+HornerForest::HornerForest(const Pattern& pattern, int max_unit_nodes) {
   const int n = pattern.num_inputs;
-  std::vector<int> position(static_cast<std::size_t>(n));
-  for (int i = 0; i < n; ++i) position[static_cast<std::size_t>(order_[static_cast<std::size_t>(i)])] = i;
   int term = 0;
   for (const auto& output : pattern.outputs) {
+    orders_.push_back(choose_order(output, n));
+    const std::vector<int>& order = orders_.back();
     const int root = static_cast<int>(nodes_.size());
     roots_.push_back(root);
     nodes_.push_back(HornerNode{});
     std::unordered_map<std::uint64_t, int> index{{key_of(poly::Exponents{}), root}};
     for (const poly::Exponents& e : output) {
       int parent = root;
-      for_each_prefix(e, order_, [&](const poly::Exponents& p, int v) {
+      for_each_prefix(e, order, [&](const poly::Exponents& p, int v) {
         auto [it, fresh] = index.emplace(key_of(p), static_cast<int>(nodes_.size()));
         if (fresh) {
           HornerNode node;
@@ -93,12 +88,14 @@ HornerForest::HornerForest(const Pattern& pattern, int max_unit_nodes) : order_(
       });
       nodes_[static_cast<std::size_t>(parent)].term = term++;
     }
+    std::vector<int> position(static_cast<std::size_t>(n));
+    for (int i = 0; i < n; ++i) position[static_cast<std::size_t>(order[static_cast<std::size_t>(i)])] = i;
+    for (std::size_t id = static_cast<std::size_t>(root); id < nodes_.size(); ++id)
+      std::sort(nodes_[id].children.begin(), nodes_[id].children.end(), [&](int a, int b) {
+        return position[static_cast<std::size_t>(nodes_[static_cast<std::size_t>(a)].variable)] <
+               position[static_cast<std::size_t>(nodes_[static_cast<std::size_t>(b)].variable)];
+      });
   }
-  for (HornerNode& node : nodes_)
-    std::sort(node.children.begin(), node.children.end(), [&](int a, int b) {
-      return position[static_cast<std::size_t>(nodes_[static_cast<std::size_t>(a)].variable)] <
-             position[static_cast<std::size_t>(nodes_[static_cast<std::size_t>(b)].variable)];
-    });
   // Subtree sizes: children are created after their parents, so a reverse sweep sees them first.
   for (std::size_t i = nodes_.size(); i-- > 0;)
     for (int c : nodes_[i].children) nodes_[i].size += nodes_[static_cast<std::size_t>(c)].size;

@@ -44,8 +44,8 @@ public:
   const std::vector<int>& roots() const { return roots_; }
   // The walk: every unit of output 0, then of output 1, ...
   const std::vector<HornerUnit>& units() const { return units_; }
-  // Inputs from the outermost (the roots' children) to the innermost variable.
-  const std::vector<int>& variable_order() const { return order_; }
+  // Output o's inputs from the outermost (its root's children) to the innermost variable.
+  const std::vector<int>& variable_order(std::size_t o) const { return orders_[o]; }
 
   // Vector operations a unit costs: one multiply-add per node, one multiply per degree of its
   // monomial beyond the first (chunks cache these products).
@@ -58,7 +58,7 @@ private:
   std::vector<HornerNode> nodes_;
   std::vector<int> roots_;
   std::vector<HornerUnit> units_;
-  std::vector<int> order_;
+  std::vector<std::vector<int>> orders_;
 };
 
 } // namespace polyc::codegen

@@ -139,7 +139,7 @@ llvm::Value* KernelBody::horner_unit(llvm::IRBuilder<>& b, std::span<llvm::Value
                                           : horner_value(b, u, unit.node, c);
   // The unit's monomial: for the roots' children an input; deeper (split subtrees) a product,
   // formed innermost variable last and shared within the range.
-  const std::vector<int>& order = kernel_.horner.variable_order();
+  const std::vector<int>& order = kernel_.horner.variable_order(static_cast<std::size_t>(unit.output));
   auto monomial = [&](auto&& self, const poly::Exponents& e) -> llvm::Value* {
     int last = -1, degree = 0;
     for (int v : order)

@@ -159,6 +159,69 @@ TEST_CASE("FLOPs per ray count normalization, products and multiply-adds", "[cod
   CHECK(flops_per_ray(k) == 2 * 5 + k.tree.multiplies() + 2 * (144 - constant_terms));
 }
 
+TEST_CASE("Horner forest: one trie per output, every term a node, a multiply-add per node", "[codegen][plan][horner]") {
+  for (int degree : {3, 5, 7}) {
+    INFO("image path, degree " << degree);
+    auto systems = std::vector{testing::optics_system({6, degree, 9}, 99, "image")};
+    ModulePlan plan = plan_module(systems, false, 0.25);
+    const Pattern& pattern = plan.kernels[0].pattern;
+    const HornerForest forest(pattern, 1 << 30);
+    REQUIRE(forest.roots().size() == 9);
+    // Every term is exactly one node of its output's trie, each node its parent times one input.
+    std::set<int> terms;
+    for (std::size_t o = 0; o < 9; ++o) {
+      std::vector<int> stack{forest.roots()[o]};
+      while (!stack.empty()) {
+        const HornerNode& node = forest.nodes()[static_cast<std::size_t>(stack.back())];
+        stack.pop_back();
+        if (node.term >= 0) CHECK(terms.insert(node.term).second);
+        if (node.children.empty()) CHECK(node.term >= 0); // no leaf without a coefficient
+        for (int c : node.children) {
+          const HornerNode& child = forest.nodes()[static_cast<std::size_t>(c)];
+          poly::Exponents e = child.exponents;
+          --e[static_cast<std::size_t>(child.variable)];
+          CHECK(e == node.exponents);
+          stack.push_back(c);
+        }
+      }
+    }
+    CHECK(terms.size() == pattern.num_terms());
+    // Unsplit, the units are the roots' children and the walk costs one operation per node
+    // (counted on the pattern: 267, 1335 and 4631 nodes besides the roots; the monomial walk
+    // does 269, 1449 and 5301).
+    const std::size_t want[] = {267, 1335, 4631};
+    CHECK(forest.operations() == want[(degree - 3) / 2]);
+    CHECK(forest.operations() <= plan.kernels[0].tree.multiplies() + pattern.num_terms());
+    // The free inputs (wavelength 4, zoom 5) innermost in every output's order.
+    for (std::size_t o = 0; o < 9; ++o) {
+      const auto& order = forest.variable_order(o);
+      CHECK(std::set<int>(order.end() - 2, order.end()) == std::set<int>{4, 5});
+    }
+    // Split into subtrees of at most 5 nodes: the same terms, plus the split units' products.
+    const HornerForest split(pattern, 5);
+    CHECK(split.units().size() > forest.units().size());
+    std::size_t own = 0;
+    for (const HornerUnit& u : split.units()) {
+      own += u.own_term_only;
+      if (!u.own_term_only) CHECK(split.nodes()[static_cast<std::size_t>(u.node)].size <= 5);
+    }
+    CHECK(own > 0);
+    CHECK(split.operations() > forest.operations());
+  }
+}
+
+TEST_CASE("Horner FLOPs count a multiply-add per node and plain multiplies once", "[codegen][plan][horner]") {
+  auto systems = std::vector{testing::optics_system({6, 5, 9}, 99, "image")};
+  ModulePlan plan = plan_module(systems, false, 0.25);
+  KernelSpec& k = plan.kernels[0];
+  k.walk = Walk::horner;
+  k.horner = HornerForest(k.pattern, 1 << 30);
+  k.accumulators = 1;
+  CHECK(flops_per_ray(k) == 2 * 6 + 2 * k.horner.operations() - k.horner.multiplies());
+  CHECK(k.horner.multiplies() > 0); // prefixes without a term of their own (parity)
+  CHECK_THAT(to_text(plan), Catch::Contains("Horner: 1335 operations ("));
+}
+
 namespace {
 // The lines of `text` that start with `prefix`.
 std::vector<std::string> lines_starting(const std::string& text, const std::string& prefix) {
