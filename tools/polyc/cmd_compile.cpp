@@ -30,7 +30,7 @@ using namespace polyc;
 struct CompileArgs {
   std::string lens, from_poly, output, emit = "so", target = "native", precision = "float", shape = "tables",
                                        cpu = "native", features, name, linker = "cc", jacobian_of, jacobian_wrt,
-                                       max_error, field_map;
+                                       max_error, field_map, walk = "auto";
   int opt = 2, ir_passes = 0, degree = -1, jacobian_order = 0, max_error_rays = 256;
   unsigned width = 0, threads = 2, max_ops = 2500;
   double union_slack = 0.25, max_error_domain = 1.0, camera_focus_shift = 0.0, camera_focus_range = 0.0;
@@ -109,6 +109,11 @@ void add_compile_options(CLI::App& sub, CompileArgs& a) {
       "--small-calls", a.small_calls,
       "also a direct form of the AVX2 kernels for calls of fewer than 4 ray vectors, e.g. a camera called per ray: "
       "calls of 1-8 rays 1.7-2.8x faster, for about 1.5-1.8x the machine-code time");
+  sub.add_option("--walk", a.walk,
+                 "how kernels walk their terms: auto (Horner tries where a kernel is tiled on an AVX2 target, the "
+                 "shared monomial tree elsewhere), monomials, horner")
+      ->check(CLI::IsMember({"auto", "monomials", "horner"}))
+      ->capture_default_str();
   cli::add_stage_hook_options(sub, a.hook, true);
   sub.add_option("--max-error", a.max_error,
                  "choose per path the lowest degree (up to --degree, default 9) and the precision whose "
@@ -249,6 +254,9 @@ codegen::Options codegen_options(const CompileArgs& a, const std::string& output
   o.ir_opt_level = a.ir_passes;
   o.fast_isel = a.fast_isel;
   o.small_calls = a.small_calls;
+  o.walk = a.walk == "horner"      ? codegen::WalkChoice::horner
+           : a.walk == "monomials" ? codegen::WalkChoice::monomials
+                                   : codegen::WalkChoice::automatic;
   o.threads = std::max(1u, a.threads);
   o.cpu = a.cpu;
   o.features = a.features;
