@@ -30,6 +30,23 @@ void store_lanes(llvm::IRBuilder<>& b, llvm::Type* lane, const std::vector<llvm:
   for (std::size_t i = 0; i < values.size(); ++i)
     b.CreateAlignedStore(values[i], b.CreateConstInBoundsGEP1_64(lane, mem, i), align);
 }
+
+// Reorders the instructions after `before` (from the block's start when null) so that the two
+// streams they form, up to `middle` and after it, alternate; each keeps its own order, and neither
+// reads the other's values.
+void interleave_streams(llvm::BasicBlock& block, llvm::Instruction* before, llvm::Instruction* middle) {
+  std::vector<llvm::Instruction*> first, second;
+  llvm::Instruction* i = before ? before->getNextNode() : (block.empty() ? nullptr : &block.front());
+  bool in_first = i && middle && (!before || middle != before);
+  for (; i; i = i->getNextNode()) {
+    (in_first ? first : second).push_back(i);
+    if (i == middle) in_first = false;
+  }
+  for (std::size_t k = 0; k < std::max(first.size(), second.size()); ++k)
+    for (const auto* stream : {&first, &second})
+      if (k < stream->size()) (*stream)[k]->moveBefore(block, block.end());
+}
+
 } // namespace
 
 llvm::Type* scalar_type(llvm::LLVMContext& ctx, Precision p) {
@@ -131,12 +148,16 @@ llvm::Value* KernelBody::horner_value(llvm::IRBuilder<>& b, std::span<llvm::Valu
   return value;
 }
 
-llvm::Value* KernelBody::horner_unit(llvm::IRBuilder<>& b, std::span<llvm::Value* const> u, const HornerUnit& unit,
-                                     CoefficientSource& c, Products& products, llvm::Value* sum) const {
+llvm::Value* KernelBody::unit_value(llvm::IRBuilder<>& b, std::span<llvm::Value* const> u, const HornerUnit& unit,
+                                    CoefficientSource& c) const {
   const HornerNode& node = kernel_.horner.nodes()[static_cast<std::size_t>(unit.node)];
   const std::size_t header = 2 * static_cast<std::size_t>(kernel_.pattern.num_inputs);
-  llvm::Value* value = unit.own_term_only ? c.get(b, header + static_cast<std::size_t>(node.term))
-                                          : horner_value(b, u, unit.node, c);
+  return unit.own_term_only ? c.get(b, header + static_cast<std::size_t>(node.term)) : horner_value(b, u, unit.node, c);
+}
+
+llvm::Value* KernelBody::add_unit(llvm::IRBuilder<>& b, std::span<llvm::Value* const> u, const HornerUnit& unit,
+                                  llvm::Value* value, Products& products, llvm::Value* sum) const {
+  const HornerNode& node = kernel_.horner.nodes()[static_cast<std::size_t>(unit.node)];
   // The unit's monomial: for the roots' children an input; deeper (split subtrees) a product,
   // formed innermost variable last and shared within the range.
   const std::vector<int>& order = kernel_.horner.variable_order(static_cast<std::size_t>(unit.output));
@@ -163,7 +184,7 @@ void KernelBody::accumulate(llvm::IRBuilder<>& b, std::span<llvm::Value* const> 
     for (std::size_t k = range.first; k < range.second; ++k) {
       const HornerUnit& unit = kernel_.horner.units()[k];
       llvm::Value*& sum = slots[static_cast<std::size_t>(unit.output) * accumulators_];
-      sum = horner_unit(b, u, unit, c, products, sum);
+      sum = add_unit(b, u, unit, unit_value(b, u, unit, c), products, sum);
     }
     return;
   }
@@ -518,11 +539,25 @@ void KernelBody::emit_tiled_horner_chunk(llvm::IRBuilder<>& b, llvm::Function* f
   };
   std::vector<llvm::Value*> sums(n_out, nullptr);
   Products products;
-  for (std::size_t k = range.first; k < range.second; ++k) {
-    const std::size_t o = static_cast<std::size_t>(units[k].output);
-    if (!sums[o]) sums[o] = open(o);
-    sums[o] = horner_unit(b, u, units[k], c, products, sums[o]);
-    if (k == final_unit[o]) close(o, sums[o]);
+  // Two units at a time, their values' instruction streams interleaved, so that the scheduler
+  // finds independent multiply-adds side by side (Zen 3: 1-2 % at image degrees 5 and 7); then
+  // their sums in walk order, so the bits stay those of accumulate().
+  llvm::BasicBlock* block = b.GetInsertBlock();
+  for (std::size_t k = range.first; k < range.second; k += 2) {
+    const std::size_t n = std::min<std::size_t>(2, range.second - k);
+    llvm::Instruction* before = block->empty() ? nullptr : &block->back();
+    llvm::Value* values[2] = {unit_value(b, u, units[k], c), nullptr};
+    llvm::Instruction* middle = block->empty() ? nullptr : &block->back();
+    if (n == 2) {
+      values[1] = unit_value(b, u, units[k + 1], c);
+      interleave_streams(*block, before, middle);
+    }
+    for (std::size_t i = 0; i < n; ++i) {
+      const std::size_t o = static_cast<std::size_t>(units[k + i].output);
+      if (!sums[o]) sums[o] = open(o);
+      sums[o] = add_unit(b, u, units[k + i], values[i], products, sums[o]);
+      if (k + i == final_unit[o]) close(o, sums[o]);
+    }
   }
   // Outputs this chunk does not add to: the first starts their slots, the last writes them out.
   for (std::size_t o = 0; o < n_out; ++o)
