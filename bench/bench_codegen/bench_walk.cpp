@@ -61,12 +61,15 @@ int main(int argc, char** argv) try {
   std::vector<poly::PolySystem> one{testing::optics_system({6, degree, 9}, 99, "image")};
   std::vector<runtime::Module> modules;
   std::vector<Setting> settings;
+  std::vector<std::pair<double, double>> compile_ms; // plan; IR and machine code (CPU ms)
   for (int i = first; i < argc; ++i) {
     settings.push_back(parse(argv[i]));
     for (const auto& [k, v] : settings.back().env) setenv(k.c_str(), v.c_str(), 1);
     codegen::Options o;
     o.walk = settings.back().walk;
-    modules.push_back(codegen::compile_jit(one, o));
+    codegen::CompileReport report;
+    modules.push_back(codegen::compile_jit(one, o, &report));
+    compile_ms.push_back({1e3 * report.times.plan, 1e3 * (report.times.ir_build + report.times.machine_code)});
     for (const auto& [k, v] : settings.back().env) unsetenv(k.c_str());
   }
   auto rays = testing::random_rays(one[0], kRays, 7);
@@ -100,9 +103,10 @@ int main(int argc, char** argv) try {
     std::size_t differ = 0;
     for (std::size_t o = 0; o < 9; ++o)
       for (std::size_t r = 0; r < kRays; ++r) differ += out[m][o][r] != out[0][o][r];
-    std::printf("%-40s %8.2f ns/ray  %.3f of the first  %s\n", settings[m].text.c_str(), best[m] * 1e9,
-                best[m] / best[0],
-                differ ? (std::to_string(differ) + " outputs differ from the first").c_str() : "same bits");
+    const std::string bits = differ ? std::to_string(differ) + " outputs differ from the first" : "same bits";
+    std::printf("%-32s %8.2f ns/ray  %.3f of the first  %-34s compile: plan %.1f ms, IR + machine code %.0f ms\n",
+                settings[m].text.c_str(), best[m] * 1e9, best[m] / best[0], bits.c_str(), compile_ms[m].first,
+                compile_ms[m].second);
   }
 } catch (const std::exception& e) {
   std::fprintf(stderr, "bench_walk: %s\n", e.what());
