@@ -312,41 +312,30 @@ std::vector<llvm::Value*> KernelBody::finish(llvm::IRBuilder<>& b, const std::ve
 }
 
 std::vector<NodeRange> KernelBody::chunks(unsigned max_ops) const {
+  std::vector<std::size_t> cost; // operations per position of the walk
   if (kernel_.walk == Walk::horner) {
-    const auto& units = kernel_.horner.units();
-    std::vector<NodeRange> ranges;
-    std::size_t begin = 0, ops = 0;
-    for (std::size_t k = 0; k < units.size(); ++k) {
-      // A multiply-add and (at most) a coefficient load per node, and the monomial's products.
-      const HornerNode& node = kernel_.horner.nodes()[static_cast<std::size_t>(units[k].node)];
-      const std::size_t cost = kernel_.horner.unit_operations(units[k]) +
-                               (units[k].own_term_only ? 1 : static_cast<std::size_t>(node.size));
-      if (ops > 0 && ops + cost > max_ops) {
-        ranges.push_back({begin, k});
-        begin = k;
-        ops = 0;
-      }
-      ops += cost;
+    // A multiply-add and (at most) a coefficient load per node, and the monomial's products.
+    for (const HornerUnit& unit : kernel_.horner.units())
+      cost.push_back(kernel_.horner.unit_operations(unit) +
+                     (unit.own_term_only ? 1 : static_cast<std::size_t>(kernel_.horner.nodes()[unit.node].size)));
+  } else {
+    // A multiply for the monomial, a load (or constant) and a multiply-add per term.
+    for (int id : kernel_.tree.emission_order()) {
+      const MonomialNode& node = kernel_.tree.nodes()[id];
+      cost.push_back((node.degree >= 2) + 2 * node.uses.size());
     }
-    ranges.push_back({begin, units.size()});
-    return ranges;
   }
-  const auto& nodes = kernel_.tree.nodes();
-  const auto& order = kernel_.tree.emission_order();
   std::vector<NodeRange> ranges;
   std::size_t begin = 0, ops = 0;
-  for (std::size_t k = 0; k < order.size(); ++k) {
-    const MonomialNode& node = nodes[order[k]];
-    // A multiply for the monomial, a load (or constant) and a multiply-add per term.
-    std::size_t cost = (node.degree >= 2) + 2 * node.uses.size();
-    if (ops > 0 && ops + cost > max_ops) {
+  for (std::size_t k = 0; k < cost.size(); ++k) {
+    if (ops > 0 && ops + cost[k] > max_ops) {
       ranges.push_back({begin, k});
       begin = k;
       ops = 0;
     }
-    ops += cost;
+    ops += cost[k];
   }
-  ranges.push_back({begin, order.size()});
+  ranges.push_back({begin, cost.size()});
   return ranges;
 }
 
