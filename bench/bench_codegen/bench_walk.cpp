@@ -3,10 +3,14 @@
 // busy host moves every module alike. Prints each module's ns/ray, its ratio to the first, and
 // whether its float outputs equal the first's.
 //
-//   bench_walk DEGREE ROUNDS [--rays N] SETTING...   SETTING: monomials | horner | auto, then ,KEY=VALUE...
+//   bench_walk DEGREE ROUNDS [--rays N] [--camera LENS] SETTING...
+//   SETTING: monomials | horner | auto, then ,KEY=VALUE...; --camera: the lens's camera path
+//   (compiler/camera) of that degree instead of the synthetic image path
 //   taskset -c 1 build/release/bench/bench_codegen/bench_walk 5 40 monomials horner monomials horner
 #include "bench_codegen_support.h"
+#include "compiler/camera/camera.h"
 #include "compiler/codegen/codegen.h"
+#include "frontend/load.h"
 #include "synthetic_systems.h"
 
 #include <cstring>
@@ -55,10 +59,21 @@ int main(int argc, char** argv) try {
   const int degree = std::atoi(argv[1]), rounds = std::atoi(argv[2]);
   std::size_t kRays = 1024; // per call, as bench_eval
   int first = 3;
-  if (argc > 4 && std::strcmp(argv[3], "--rays") == 0) kRays = std::strtoul(argv[4], nullptr, 10), first = 5;
+  std::string camera_lens;
+  for (; first + 1 < argc && argv[first][0] == '-'; first += 2) {
+    if (std::strcmp(argv[first], "--rays") == 0) kRays = std::strtoul(argv[first + 1], nullptr, 10);
+    else if (std::strcmp(argv[first], "--camera") == 0) camera_lens = argv[first + 1];
+    else throw std::runtime_error(std::string("unknown option ") + argv[first]);
+  }
   if (kRays < 1 || kRays > (1u << 20)) throw std::runtime_error("--rays is 1 to 1048576");
   if (degree < 1 || degree > 9 || rounds < 1) throw std::runtime_error("DEGREE is 1..9, ROUNDS at least 1");
   std::vector<poly::PolySystem> one{testing::optics_system({6, degree, 9}, 99, "image")};
+  if (!camera_lens.empty()) {
+    camera::CameraOptions co;
+    co.degree = degree;
+    one = {camera::build_camera(frontend::load_lens(camera_lens).lens, co).system};
+  }
+  const std::size_t n_out = one[0].outputs.size();
   std::vector<runtime::Module> modules;
   std::vector<Setting> settings;
   std::vector<std::pair<double, double>> compile_ms; // plan; IR and machine code (CPU ms)
@@ -80,7 +95,7 @@ int main(int argc, char** argv) try {
     in_ptr.push_back(in[v].data());
   }
   std::vector<std::vector<std::vector<float>>> out(modules.size(),
-                                                   std::vector<std::vector<float>>(9, std::vector<float>(kRays)));
+                                                   std::vector<std::vector<float>>(n_out, std::vector<float>(kRays)));
   std::vector<std::vector<void*>> out_ptr(modules.size());
   for (std::size_t m = 0; m < modules.size(); ++m)
     for (auto& o : out[m]) out_ptr[m].push_back(o.data());
@@ -97,11 +112,12 @@ int main(int argc, char** argv) try {
     }
     peak = std::max(peak, bench::fma_per_ns_ymm(250'000, 1));
   }
-  std::printf("image path degree %d, %zu rays per call, best of %d rounds x 3 x 8 calls; FMA peak %.2f ymm FMA/ns\n",
-              degree, kRays, rounds, peak);
+  std::printf("%s degree %d, %zu rays per call, best of %d rounds x 3 x 8 calls; FMA peak %.2f ymm FMA/ns\n",
+              camera_lens.empty() ? "image path" : (camera_lens + ", camera path,").c_str(), degree, kRays, rounds,
+              peak);
   for (std::size_t m = 0; m < modules.size(); ++m) {
     std::size_t differ = 0;
-    for (std::size_t o = 0; o < 9; ++o)
+    for (std::size_t o = 0; o < n_out; ++o)
       for (std::size_t r = 0; r < kRays; ++r) differ += out[m][o][r] != out[0][o][r];
     const std::string bits = differ ? std::to_string(differ) + " outputs differ from the first" : "same bits";
     std::printf("%-32s %8.2f ns/ray  %.3f of the first  %-34s compile: plan %.1f ms, IR + machine code %.0f ms\n",

@@ -63,7 +63,9 @@ std::string c_source(std::span<const poly::PolySystem> systems, const Options& o
           for (int child : node.children) {
             if (hn[static_cast<std::size_t>(child)].children.empty() != leaves) continue;
             const std::string v = self(self, child);
-            const std::string x = "u" + std::to_string(hn[static_cast<std::size_t>(child)].variable);
+            const HornerNode& ch = hn[static_cast<std::size_t>(child)];
+            std::string x = "u" + std::to_string(ch.variable);
+            if (ch.variable2 >= 0) x = "(u" + std::to_string(ch.variable2) + " * " + x + ")"; // a prefix skipped
             const std::string h = "h" + std::to_string(temp++);
             c << "    const " << T << " " << h << " = "
               << (!sum.empty()     ? sum + " + "
@@ -80,10 +82,12 @@ std::string c_source(std::span<const poly::PolySystem> systems, const Options& o
         c << "    " << T << " a" << o << " = " << (term >= 0 ? coef(header + static_cast<std::size_t>(term)) : "0")
           << ";\n";
       }
-      for (const HornerUnit& unit : forest.units()) {
+      for (const HornerUnit& unit : forest.units()) { // whole subtrees: a root's child, by one input or two
+        const HornerNode& node = hn[static_cast<std::size_t>(unit.node)];
         const std::string v = value(value, unit.node);
-        c << "    a" << unit.output << " = a" << unit.output << " + u"
-          << hn[static_cast<std::size_t>(unit.node)].variable << " * " << v << ";\n";
+        c << "    a" << unit.output << " = a" << unit.output << " + "
+          << (node.variable2 >= 0 ? "u" + std::to_string(node.variable2) + " * " : "") << "u" << node.variable << " * "
+          << v << ";\n";
       }
       for (int o = 0; o < n_out; ++o) c << "    out" << o << "[r] = a" << o << ";\n";
       c << "  }\n}\n\n";

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cstdint>
+#include <set>
 #include <unordered_map>
 #include <unordered_set>
 
@@ -96,6 +97,28 @@ HornerForest::HornerForest(const Pattern& pattern, int max_unit_nodes) {
                position[static_cast<std::size_t>(nodes_[static_cast<std::size_t>(b)].variable)];
       });
   }
+  // A prefix without a term of its own (parity: x^2 on the way to x^3 in an x-like output) costs a
+  // multiply and a multiply-add for no coefficient; skipped, its children hang from its parent
+  // through the product of the two inputs, formed once per chunk. The image path of degree 5:
+  // 1335 -> 1131 operations (the tessar's 4-input camera path at degree 7: 1801 -> 1111).
+  for (HornerNode& node : nodes_) {
+    std::vector<int> kept;
+    for (int c : node.children) {
+      HornerNode& child = nodes_[static_cast<std::size_t>(c)];
+      bool skip = child.term < 0 && !child.children.empty() && child.variable2 < 0;
+      for (int g : child.children) skip = skip && nodes_[static_cast<std::size_t>(g)].variable2 < 0;
+      if (!skip) {
+        kept.push_back(c);
+        continue;
+      }
+      for (int g : child.children) {
+        nodes_[static_cast<std::size_t>(g)].variable2 = child.variable;
+        kept.push_back(g);
+      }
+      child.children.clear(); // no longer in any trie
+    }
+    node.children = std::move(kept);
+  }
   // Subtree sizes: children are created after their parents, so a reverse sweep sees them first.
   for (std::size_t i = nodes_.size(); i-- > 0;)
     for (int c : nodes_[i].children) nodes_[i].size += nodes_[static_cast<std::size_t>(c)].size;
@@ -129,7 +152,7 @@ std::size_t HornerForest::operations() const {
 }
 
 std::size_t HornerForest::multiplies() const {
-  std::size_t muls = 0;
+  std::size_t muls = pair_products().size();
   auto count = [&](auto&& self, int id) -> void {
     const HornerNode& node = nodes_[static_cast<std::size_t>(id)];
     if (node.term < 0 && !node.children.empty()) ++muls; // its first child's fold
@@ -140,6 +163,18 @@ std::size_t HornerForest::multiplies() const {
     if (!u.own_term_only) count(count, u.node);
   }
   return muls;
+}
+
+std::vector<poly::Exponents> HornerForest::pair_products() const {
+  std::set<poly::Exponents> pairs;
+  for (const HornerNode& node : nodes_)
+    if (node.variable2 >= 0) {
+      poly::Exponents e{};
+      ++e[static_cast<std::size_t>(node.variable)];
+      ++e[static_cast<std::size_t>(node.variable2)];
+      pairs.insert(e);
+    }
+  return {pairs.begin(), pairs.end()};
 }
 
 } // namespace polyc::codegen

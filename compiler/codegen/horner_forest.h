@@ -1,9 +1,10 @@
 // HornerForest: each output's terms nested Horner-fashion, one trie per output. A node is its
-// parent times one input; its value is its own coefficient plus, for each child, the input times
-// the child's value, so every node costs one multiply-add and no product is formed on its own.
+// parent times one input (or, where a prefix without a term is skipped, two); its value is its own
+// coefficient plus, for each child, the input times the child's value, so every node costs one
+// multiply-add and no product is formed on its own.
 // Against the shared monomial tree (one multiply per monomial, one multiply-add per term) it does
-// fewer operations where the outputs' patterns are dense (image path of degree 5: 1335 against
-// 1449), and its working set is the chain of open nodes, not one accumulator per output: on 16
+// fewer operations (image path of degree 5: 1131 against 1449; the tessar's camera path at degree
+// 7: 1111 against 1288), and its working set is the chain of open nodes, not one accumulator per output: on 16
 // vector registers that is what the tiled AVX2 kernels lack (docs/BENCHMARKS.md, seventh pass).
 #pragma once
 #include "compiler/poly/poly_system.h"
@@ -18,6 +19,7 @@ struct Pattern;
 struct HornerNode {
   poly::Exponents exponents{};
   int variable = -1;         // this = parent * u[variable]; -1 for an output's root
+  int variable2 = -1;        // >= 0: this = parent * u[variable2] * u[variable] (a prefix skipped)
   int term = -1;             // this monomial's term in the kernel's table order, -1 if it has none
   int size = 1;              // nodes in the subtree rooted here
   std::vector<int> children; // by the forest's variable order
@@ -52,7 +54,10 @@ public:
   std::size_t unit_operations(const HornerUnit& u) const;
   // Multiply-adds and multiplies per ray of the whole walk, products of split units included.
   std::size_t operations() const;
-  std::size_t multiplies() const; // of those, plain multiplies (a node without a term of its own)
+  // Of those, plain multiplies (a node without a term of its own), and the products of two inputs
+  // that skipped prefixes need (pair_products(), counted once; chunks form those they use).
+  std::size_t multiplies() const;
+  std::vector<poly::Exponents> pair_products() const;
 
 private:
   std::vector<HornerNode> nodes_;

@@ -31,6 +31,14 @@ void store_lanes(llvm::IRBuilder<>& b, llvm::Type* lane, const std::vector<llvm:
     b.CreateAlignedStore(values[i], b.CreateConstInBoundsGEP1_64(lane, mem, i), align);
 }
 
+// A product already formed for the monomial `e`, or null.
+llvm::Value* find_product(const std::vector<std::pair<poly::Exponents, llvm::Value*>>& products,
+                          const poly::Exponents& e) {
+  for (const auto& [have, m] : products)
+    if (have == e) return m;
+  return nullptr;
+}
+
 // Reorders the instructions after `before` (from the block's start when null) so that the two
 // streams they form, up to `middle` and after it, alternate; each keeps its own order, and neither
 // reads the other's values.
@@ -126,7 +134,7 @@ std::size_t KernelBody::walk_length() const {
 }
 
 llvm::Value* KernelBody::horner_value(llvm::IRBuilder<>& b, std::span<llvm::Value* const> u, int id,
-                                      CoefficientSource& c) const {
+                                      CoefficientSource& c, const Products& products) const {
   const auto& nodes = kernel_.horner.nodes();
   const HornerNode& node = nodes[static_cast<std::size_t>(id)];
   const std::size_t header = 2 * static_cast<std::size_t>(kernel_.pattern.num_inputs);
@@ -134,8 +142,14 @@ llvm::Value* KernelBody::horner_value(llvm::IRBuilder<>& b, std::span<llvm::Valu
   llvm::Value* value = nullptr;
   auto fold = [&](int child) {
     const HornerNode& ch = nodes[static_cast<std::size_t>(child)];
-    llvm::Value* v = horner_value(b, u, child, c);
+    llvm::Value* v = horner_value(b, u, child, c, products);
     llvm::Value* x = u[static_cast<std::size_t>(ch.variable)];
+    if (ch.variable2 >= 0) { // through a skipped prefix: the product of both inputs
+      poly::Exponents e{};
+      ++e[static_cast<std::size_t>(ch.variable)];
+      ++e[static_cast<std::size_t>(ch.variable2)];
+      x = find_product(products, e);
+    }
     if (value) value = multiply_add(b, x, v, value);
     else if (node.term >= 0) value = multiply_add(b, x, v, c.get(b, header + static_cast<std::size_t>(node.term)));
     else value = b.CreateFMul(x, v);
@@ -148,11 +162,23 @@ llvm::Value* KernelBody::horner_value(llvm::IRBuilder<>& b, std::span<llvm::Valu
   return value;
 }
 
+KernelBody::Products KernelBody::pair_products(llvm::IRBuilder<>& b, std::span<llvm::Value* const> u) const {
+  Products products;
+  for (const poly::Exponents& e : kernel_.horner.pair_products()) {
+    int first = -1, second = -1;
+    for (int v = 0; v < kernel_.pattern.num_inputs; ++v)
+      for (int k = 0; k < e[static_cast<std::size_t>(v)]; ++k) (first < 0 ? first : second) = v;
+    products.emplace_back(e, b.CreateFMul(u[static_cast<std::size_t>(first)], u[static_cast<std::size_t>(second)]));
+  }
+  return products;
+}
+
 llvm::Value* KernelBody::unit_value(llvm::IRBuilder<>& b, std::span<llvm::Value* const> u, const HornerUnit& unit,
-                                    CoefficientSource& c) const {
+                                    CoefficientSource& c, const Products& products) const {
   const HornerNode& node = kernel_.horner.nodes()[static_cast<std::size_t>(unit.node)];
   const std::size_t header = 2 * static_cast<std::size_t>(kernel_.pattern.num_inputs);
-  return unit.own_term_only ? c.get(b, header + static_cast<std::size_t>(node.term)) : horner_value(b, u, unit.node, c);
+  return unit.own_term_only ? c.get(b, header + static_cast<std::size_t>(node.term))
+                            : horner_value(b, u, unit.node, c, products);
 }
 
 llvm::Value* KernelBody::add_unit(llvm::IRBuilder<>& b, std::span<llvm::Value* const> u, const HornerUnit& unit,
@@ -166,8 +192,7 @@ llvm::Value* KernelBody::add_unit(llvm::IRBuilder<>& b, std::span<llvm::Value* c
     for (int v : order)
       if (e[static_cast<std::size_t>(v)] > 0) last = v, degree += e[static_cast<std::size_t>(v)];
     if (degree == 1) return u[static_cast<std::size_t>(last)];
-    for (const auto& [have, m] : products)
-      if (have == e) return m;
+    if (llvm::Value* m = find_product(products, e)) return m;
     poly::Exponents p = e;
     --p[static_cast<std::size_t>(last)];
     llvm::Value* m = b.CreateFMul(self(self, p), u[static_cast<std::size_t>(last)]);
@@ -180,11 +205,11 @@ llvm::Value* KernelBody::add_unit(llvm::IRBuilder<>& b, std::span<llvm::Value* c
 void KernelBody::accumulate(llvm::IRBuilder<>& b, std::span<llvm::Value* const> u, NodeRange range,
                             CoefficientSource& c, std::vector<llvm::Value*>& slots) const {
   if (kernel_.walk == Walk::horner) {
-    Products products;
+    Products products = pair_products(b, u);
     for (std::size_t k = range.first; k < range.second; ++k) {
       const HornerUnit& unit = kernel_.horner.units()[k];
       llvm::Value*& sum = slots[static_cast<std::size_t>(unit.output) * accumulators_];
-      sum = add_unit(b, u, unit, unit_value(b, u, unit, c), products, sum);
+      sum = add_unit(b, u, unit, unit_value(b, u, unit, c, products), products, sum);
     }
     return;
   }
@@ -527,7 +552,9 @@ void KernelBody::emit_tiled_horner_chunk(llvm::IRBuilder<>& b, llvm::Function* f
     b.CreateAlignedStore(sum, b.CreateInBoundsGEP(t, out, f->getArg(4)), llvm::Align(scalar_bytes(target_.precision)));
   };
   std::vector<llvm::Value*> sums(n_out, nullptr);
-  Products products;
+  // The products of two inputs first: the interleaved streams below must not define values that
+  // the other one reads.
+  Products products = pair_products(b, u);
   // Two units at a time, their values' instruction streams interleaved, so that the scheduler
   // finds independent multiply-adds side by side (Zen 3: 1-2 % at image degrees 5 and 7); then
   // their sums in walk order, so the bits stay those of accumulate().
@@ -535,10 +562,10 @@ void KernelBody::emit_tiled_horner_chunk(llvm::IRBuilder<>& b, llvm::Function* f
   for (std::size_t k = range.first; k < range.second; k += 2) {
     const std::size_t n = std::min<std::size_t>(2, range.second - k);
     llvm::Instruction* before = block->empty() ? nullptr : &block->back();
-    llvm::Value* values[2] = {unit_value(b, u, units[k], c), nullptr};
+    llvm::Value* values[2] = {unit_value(b, u, units[k], c, products), nullptr};
     llvm::Instruction* middle = block->empty() ? nullptr : &block->back();
     if (n == 2) {
-      values[1] = unit_value(b, u, units[k + 1], c);
+      values[1] = unit_value(b, u, units[k + 1], c, products);
       interleave_streams(*block, before, middle);
     }
     for (std::size_t i = 0; i < n; ++i) {

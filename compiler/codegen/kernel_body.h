@@ -134,10 +134,13 @@ private:
   // child's value; children with children of their own first); a unit's value (its subtree's, or
   // its own coefficient), and sum + its monomial times that value (the monomial an input, or for
   // a split subtree a product shared within the range).
-  llvm::Value* horner_value(llvm::IRBuilder<>& b, std::span<llvm::Value* const> u, int id, CoefficientSource& c) const;
-  llvm::Value* unit_value(llvm::IRBuilder<>& b, std::span<llvm::Value* const> u, const HornerUnit& unit,
-                          CoefficientSource& c) const;
   using Products = std::vector<std::pair<poly::Exponents, llvm::Value*>>; // a range's monomials
+  llvm::Value* horner_value(llvm::IRBuilder<>& b, std::span<llvm::Value* const> u, int id, CoefficientSource& c,
+                            const Products& products) const;
+  llvm::Value* unit_value(llvm::IRBuilder<>& b, std::span<llvm::Value* const> u, const HornerUnit& unit,
+                          CoefficientSource& c, const Products& products) const;
+  // The forest's products of two inputs (HornerForest::pair_products), formed where a range starts.
+  Products pair_products(llvm::IRBuilder<>& b, std::span<llvm::Value* const> u) const;
   llvm::Value* add_unit(llvm::IRBuilder<>& b, std::span<llvm::Value* const> u, const HornerUnit& unit,
                         llvm::Value* value, Products& products, llvm::Value* sum) const;
   void emit_tiled_horner_chunk(llvm::IRBuilder<>& b, llvm::Function* f, NodeRange range, bool first, bool last) const;

@@ -158,13 +158,17 @@ void choose_walk(const TargetDescription& t, const Options& options, KernelSpec&
   // children's, so that chunks can be cut near their size.
   const int unit_nodes = static_cast<int>(std::max(16u, max_ops / 4));
   if (options.walk == WalkChoice::automatic) {
-    // Where the kernel is tiled, has no many-paths entry (which walks the monomials and must give
-    // the same bits), and the nested walk is no more operations and still tiled.
-    if (k.multi_path || !tiles_chunks(t, k, KernelBody(t, k, k.accumulators).chunks(max_ops).size())) return;
+    // Where the kernel is tiled, the nested walk is no more operations and still tiled, and the
+    // kernel has no many-paths entry to keep (it walks the monomials and must give the same bits;
+    // for a kernel of one path it is the path's own entry, so it is dropped).
+    if ((k.multi_path && k.paths.size() > 1) ||
+        !tiles_chunks(t, k, KernelBody(t, k, k.accumulators).chunks(max_ops).size()))
+      return;
     KernelSpec nested = k;
     nested.walk = Walk::horner;
     nested.horner = HornerForest(k.pattern, unit_nodes);
     nested.accumulators = 1;
+    nested.multi_path = false;
     if (nested.horner.operations() > k.tree.multiplies() + k.pattern.num_terms() ||
         !tiles_chunks(t, nested, KernelBody(t, nested, 1).chunks(max_ops).size()))
       return;

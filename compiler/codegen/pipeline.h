@@ -26,8 +26,8 @@ struct ResolvedTarget {
 
 ResolvedTarget resolve_target(const Options& options);
 // Sets k.walk (and its Horner forest) from Options::walk for a planned kernel: automatic takes the
-// Horner walk where the kernel is tiled on `t`, has no many-paths entry, and nesting is no more
-// operations; forced Horner drops the many-paths entry, which walks the monomials.
+// Horner walk where the kernel is tiled on `t`, nesting is no more operations, and no many-paths
+// entry for several paths is at stake; Horner drops the many-paths entry, which walks the monomials.
 void choose_walk(const TargetDescription& t, const Options& options, KernelSpec& k);
 std::unique_ptr<llvm::TargetMachine> make_target_machine(const ResolvedTarget& target, const Options& options);
 

@@ -5,6 +5,7 @@
 
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <set>
@@ -180,16 +181,22 @@ TEST_CASE("Horner forest: one trie per output, every term a node, a multiply-add
           const HornerNode& child = forest.nodes()[static_cast<std::size_t>(c)];
           poly::Exponents e = child.exponents;
           --e[static_cast<std::size_t>(child.variable)];
+          if (child.variable2 >= 0) { // through a skipped prefix, which has no term of its own
+            --e[static_cast<std::size_t>(child.variable2)];
+            poly::Exponents skipped = node.exponents;
+            ++skipped[static_cast<std::size_t>(child.variable2)];
+            CHECK(std::find(pattern.outputs[o].begin(), pattern.outputs[o].end(), skipped) == pattern.outputs[o].end());
+          }
           CHECK(e == node.exponents);
           stack.push_back(c);
         }
       }
     }
     CHECK(terms.size() == pattern.num_terms());
-    // Unsplit, the units are the roots' children and the walk costs one operation per node
-    // (counted on the pattern: 267, 1335 and 4631 nodes besides the roots; the monomial walk
-    // does 269, 1449 and 5301).
-    const std::size_t want[] = {267, 1335, 4631};
+    // Unsplit, the units are the roots' children and the walk costs one operation per node: 267,
+    // 1335 and 4631 trie nodes besides the roots, of which the prefixes without a term are
+    // skipped (the monomial walk does 269, 1449 and 5301).
+    const std::size_t want[] = {233, 1131, 4033};
     CHECK(forest.operations() == want[(degree - 3) / 2]);
     CHECK(forest.operations() <= plan.kernels[0].tree.multiplies() + pattern.num_terms());
     // The free inputs (wavelength 4, zoom 5) innermost in every output's order.
@@ -219,7 +226,7 @@ TEST_CASE("Horner FLOPs count a multiply-add per node and plain multiplies once"
   k.accumulators = 1;
   CHECK(flops_per_ray(k) == 2 * 6 + 2 * k.horner.operations() - k.horner.multiplies());
   CHECK(k.horner.multiplies() > 0); // prefixes without a term of their own (parity)
-  CHECK_THAT(to_text(plan), Catch::Contains("Horner: 1335 operations ("));
+  CHECK_THAT(to_text(plan), Catch::Contains("Horner: 1131 operations ("));
 }
 
 namespace {
