@@ -28,8 +28,9 @@ enum class CodeShape {
 
 // How kernels walk their terms (KernelSpec::walk): `automatic` nests them Horner-fashion in the
 // kernels that are tiled on targets without broadcast operands (AVX2: 16 vector registers), where
-// it is fewer operations and fits the registers (image path degree 5/7: about 0.9/0.85 of the
-// time, docs/BENCHMARKS.md, seventh pass), and walks the shared monomial tree elsewhere.
+// it is fewer operations and fits the registers (image paths of degree 5/7 in 0.84/0.79 of the
+// time, camera paths of degree 7 in 0.49-0.73: docs/BENCHMARKS.md, seventh pass), and walks the
+// shared monomial tree elsewhere.
 enum class WalkChoice { automatic, monomials, horner };
 
 struct Options {
