@@ -20,6 +20,7 @@
 #include <cstring>
 #include <fstream>
 #include <functional>
+#include <optional>
 #include <vector>
 
 using namespace polyc;
@@ -362,7 +363,7 @@ void image_table() {
   std::printf(
       "Products count 1 FLOP and multiply-adds 2, so even the FMA limit (every vector operation at the measured FMA rate) is below 100 %% of the FLOP peak: its column says how far.\n\n");
   std::printf(
-      "The walk: the shared monomial tree (its monomials) or Horner tries (their operations); the C rows compile the same walk.\n\n");
+      "The walk: the shared monomial tree (its monomials) or Horner tries (their operations, each FLOP count the kernel's own); where the default is Horner the monomial walk of the same path is timed beside it, and the C rows compile the default walk.\n\n");
   std::printf(
       "| degree | terms | walk | FLOPs/ray | JIT lanes | JIT ns/ray | of FMA peak | FMA-limit ns/ray (of FMA peak) | ratio | interpreted ns/ray | speed-up |\n|---|---|---|---|---|---|---|---|---|---|---|\n");
   for (int degree : {3, 5, 7}) {
@@ -372,7 +373,20 @@ void image_table() {
     emit_asm(one, o, "image_degree" + std::to_string(degree));
     const polyc_path& path = m.paths()[0];
     Buffers b(one[0], false);
-    const Timing t = time_per_ray([&] { path.eval(b.in.data(), b.out.data(), kBatch, path.table); });
+    // Where the default walk is Horner, the monomial walk of the same path beside it, timed round
+    // robin with it: the same polynomial in fewer operations, and the FLOPs of both.
+    const double horner = horner_operations(one, o);
+    codegen::Options mono = o;
+    mono.walk = codegen::WalkChoice::monomials;
+    std::optional<runtime::Module> m_mono;
+    if (horner > 0) m_mono.emplace(codegen::compile_jit(one, mono));
+    std::vector<std::function<void()>> fns{[&] { path.eval(b.in.data(), b.out.data(), kBatch, path.table); }};
+    if (m_mono) {
+      const polyc_path& q = m_mono->paths()[0];
+      fns.push_back([&] { q.eval(b.in.data(), b.out.data(), kBatch, q.table); });
+    }
+    const std::vector<Timing> timed = time_round_robin(fns);
+    const Timing t = timed[0];
     const double ns = t.ns;
     std::vector<double> p(6), out(9);
     double ns_ref = time_per_ray([&] {
@@ -386,7 +400,6 @@ void image_table() {
     unsigned lanes = m.info().vector_width;
     const double peak_gflops = t.gflops(lanes);
     // The FMA limit as in the ghost table: normalization, products and multiply-adds at the FMA rate.
-    const double horner = horner_operations(one, o);
     const double ops = fma_ops_per_ray(m.kernel_of(path), lanes, horner), limit = ops / t.rate(lanes);
     const std::string walk = horner > 0 ? "Horner, " + std::to_string(static_cast<int>(horner)) + " operations"
                                         : "monomials, " + std::to_string(m.kernel_of(path).num_monomials);
@@ -394,6 +407,17 @@ void image_table() {
                 one[0].total_terms(), walk.c_str(), path.flops_per_ray, lanes, ns,
                 100 * path.flops_per_ray / ns / peak_gflops, limit, 100 * path.flops_per_ray / limit / peak_gflops,
                 ns / limit, ns_ref, ns_ref / ns);
+    if (m_mono) {
+      const polyc_path& q = m_mono->paths()[0];
+      const Timing& tm = timed[1];
+      const double ops_m = fma_ops_per_ray(m_mono->kernel_of(q), lanes), limit_m = ops_m / tm.rate(lanes);
+      std::printf("| %d | the monomial walk (%u monomials), same run | | %u | %u | %.2f | %.0f %% | %.2f (%.0f %%) | "
+                  "%.2f× | | Horner %.2f× faster; in these FLOPs Horner at %.0f %% |\n",
+                  degree, m_mono->kernel_of(q).num_monomials, q.flops_per_ray, lanes, tm.ns,
+                  100 * q.flops_per_ray / tm.ns / tm.gflops(lanes), limit_m,
+                  100 * q.flops_per_ray / limit_m / tm.gflops(lanes), tm.ns / limit_m, tm.ns / ns,
+                  100 * q.flops_per_ray / ns / peak_gflops);
+    }
     std::fflush(stdout);
     // The same kernel as C (the source path), for what the C compilers make of it on this target.
     if (degree <= 5)
