@@ -142,11 +142,14 @@ std::size_t HornerForest::unit_operations(const HornerUnit& u) const {
   const HornerNode& node = nodes_[static_cast<std::size_t>(u.node)];
   int degree = 0;
   for (int v = 0; v < poly::kMaxVariables; ++v) degree += node.exponents[v];
-  return static_cast<std::size_t>((u.own_term_only ? 1 : node.size) + degree - 1);
+  // The monomial's products beyond its inputs; hung through a skipped prefix, its last product is
+  // one of pair_products(), counted there.
+  const int products = std::max(0, degree - 1 - (node.variable2 >= 0 ? 1 : 0));
+  return static_cast<std::size_t>((u.own_term_only ? 1 : node.size) + products);
 }
 
 std::size_t HornerForest::operations() const {
-  std::size_t ops = 0;
+  std::size_t ops = pair_products().size();
   for (const HornerUnit& u : units_) ops += unit_operations(u);
   return ops;
 }

@@ -52,10 +52,11 @@ public:
   // Vector operations a unit costs: one multiply-add per node, one multiply per degree of its
   // monomial beyond the first (chunks cache these products).
   std::size_t unit_operations(const HornerUnit& u) const;
-  // Multiply-adds and multiplies per ray of the whole walk, products of split units included.
+  // Multiply-adds and multiplies per ray of the whole walk: the units', and the products of two
+  // inputs that skipped prefixes need (pair_products(), counted once, as the monomial walk counts
+  // its products once: chunks form again those they use).
   std::size_t operations() const;
-  // Of those, plain multiplies (a node without a term of its own), and the products of two inputs
-  // that skipped prefixes need (pair_products(), counted once; chunks form those they use).
+  // Of those, the plain multiplies (a node without a term of its own, the products).
   std::size_t multiplies() const;
   std::vector<poly::Exponents> pair_products() const;
 

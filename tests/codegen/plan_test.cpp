@@ -196,7 +196,7 @@ TEST_CASE("Horner forest: one trie per output, every term a node, a multiply-add
     // Unsplit, the units are the roots' children and the walk costs one operation per node: 267,
     // 1335 and 4631 trie nodes besides the roots, of which the prefixes without a term are
     // skipped (the monomial walk does 269, 1449 and 5301).
-    const std::size_t want[] = {233, 1131, 4033};
+    const std::size_t want[] = {221, 1119, 4021};
     CHECK(forest.operations() == want[(degree - 3) / 2]);
     CHECK(forest.operations() <= plan.kernels[0].tree.multiplies() + pattern.num_terms());
     // The free inputs (wavelength 4, zoom 5) innermost in every output's order.
@@ -226,7 +226,7 @@ TEST_CASE("Horner FLOPs count a multiply-add per node and plain multiplies once"
   k.accumulators = 1;
   CHECK(flops_per_ray(k) == 2 * 6 + 2 * k.horner.operations() - k.horner.multiplies());
   CHECK(k.horner.multiplies() > 0); // prefixes without a term of their own (parity)
-  CHECK_THAT(to_text(plan), Catch::Contains("Horner: 1131 operations ("));
+  CHECK_THAT(to_text(plan), Catch::Contains("Horner: 1119 operations ("));
 }
 
 namespace {
