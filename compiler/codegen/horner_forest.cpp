@@ -100,7 +100,7 @@ HornerForest::HornerForest(const Pattern& pattern, int max_unit_nodes) {
   // A prefix without a term of its own (parity: x^2 on the way to x^3 in an x-like output) costs a
   // multiply and a multiply-add for no coefficient; skipped, its children hang from its parent
   // through the product of the two inputs, formed once per chunk. The image path of degree 5:
-  // 1335 -> 1131 operations (the tessar's 4-input camera path at degree 7: 1801 -> 1111).
+  // 1335 -> 1119 operations (the tessar's 4-input camera path at degree 7: 1801 -> 1057).
   for (HornerNode& node : nodes_) {
     std::vector<int> kept;
     for (int c : node.children) {

@@ -3,9 +3,10 @@
 // coefficient plus, for each child, the input times the child's value, so every node costs one
 // multiply-add and no product is formed on its own.
 // Against the shared monomial tree (one multiply per monomial, one multiply-add per term) it does
-// fewer operations (image path of degree 5: 1131 against 1449; the tessar's camera path at degree
-// 7: 1111 against 1288), and its working set is the chain of open nodes, not one accumulator per output: on 16
-// vector registers that is what the tiled AVX2 kernels lack (docs/BENCHMARKS.md, seventh pass).
+// fewer operations (image path of degree 5: 1119 against 1449; the tessar's camera path at degree
+// 7: 1057 against 1288), and its working set is the chain of open nodes, not one accumulator per
+// output: on 16 vector registers that is what the tiled AVX2 kernels lack (docs/BENCHMARKS.md,
+// seventh pass).
 #pragma once
 #include "compiler/poly/poly_system.h"
 
