@@ -115,23 +115,25 @@ TEST_CASE("large kernels split into chunk functions stay exact", "[codegen][jit]
 }
 
 TEST_CASE("the Horner walk is exact on sparse and many-output patterns, scalar and vector", "[codegen][jit]") {
-  // Pruned ghosts (nodes without a term of their own), one output (a single trie), 1 and W lanes.
+  // Pruned ghosts (nodes without a term of their own), one output (a single trie), 1 and W lanes,
+  // coefficient tables and folded constants.
   const std::vector<std::vector<poly::PolySystem>> modules = {
       testing::ghost_family(3, {5, 5, 9}, 31, 0.5),
       {testing::optics_system({6, 5, 9}, 8, "sparse", 0.3)},
       {testing::optics_system({4, 6, 1}, 9, "one")},
   };
   for (const auto& systems : modules)
-    for (unsigned width : {1u, 0u}) {
-      INFO(systems[0].name << ", width " << width);
-      Options o = options(Precision::f64);
-      o.walk = WalkChoice::horner;
-      o.vector_width = width;
-      const std::string plan = describe_plan(systems, o);
-      CHECK(plan.find("Horner: ") != std::string::npos);
-      CHECK(plan.find("multi-path entry") == std::string::npos); // it walks the monomials
-      CHECK(check_module<double>(systems, o, 45).worst < 1e-12);
-    }
+    for (unsigned width : {1u, 0u})
+      for (CodeShape shape : {CodeShape::shared_tables, CodeShape::folded_constants}) {
+        INFO(systems[0].name << ", width " << width << (shape == CodeShape::folded_constants ? ", folded" : ""));
+        Options o = options(Precision::f64, shape);
+        o.walk = WalkChoice::horner;
+        o.vector_width = width;
+        const std::string plan = describe_plan(systems, o);
+        CHECK(plan.find("Horner: ") != std::string::npos);
+        CHECK(plan.find("multi-path entry") == std::string::npos); // it walks the monomials
+        CHECK(check_module<double>(systems, o, 45).worst < 1e-12);
+      }
 }
 
 TEST_CASE("accumulator count does not change results beyond rounding", "[codegen][jit]") {
