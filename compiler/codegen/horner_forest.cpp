@@ -168,16 +168,26 @@ std::size_t HornerForest::multiplies() const {
   return muls;
 }
 
-std::vector<poly::Exponents> HornerForest::pair_products() const {
-  std::set<poly::Exponents> pairs;
+poly::Exponents HornerForest::pair_exponents(const HornerNode& node) {
+  poly::Exponents e{};
+  ++e[static_cast<std::size_t>(node.variable)];
+  ++e[static_cast<std::size_t>(node.variable2)];
+  return e;
+}
+
+std::vector<HornerForest::PairProduct> HornerForest::pair_products() const {
+  std::set<std::pair<int, int>> pairs;
   for (const HornerNode& node : nodes_)
-    if (node.variable2 >= 0) {
-      poly::Exponents e{};
-      ++e[static_cast<std::size_t>(node.variable)];
-      ++e[static_cast<std::size_t>(node.variable2)];
-      pairs.insert(e);
-    }
-  return {pairs.begin(), pairs.end()};
+    if (node.variable2 >= 0)
+      pairs.insert({std::min(node.variable, node.variable2), std::max(node.variable, node.variable2)});
+  std::vector<PairProduct> products;
+  for (const auto& [first, second] : pairs) {
+    PairProduct p{first, second, {}};
+    ++p.exponents[static_cast<std::size_t>(first)];
+    ++p.exponents[static_cast<std::size_t>(second)];
+    products.push_back(p);
+  }
+  return products;
 }
 
 } // namespace polyc::codegen

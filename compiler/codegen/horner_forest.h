@@ -59,7 +59,13 @@ public:
   std::size_t operations() const;
   // Of those, the plain multiplies (a node without a term of its own, the products).
   std::size_t multiplies() const;
-  std::vector<poly::Exponents> pair_products() const;
+  struct PairProduct {
+    int first, second;           // inputs, first <= second
+    poly::Exponents exponents{}; // u[first] * u[second]
+  };
+  std::vector<PairProduct> pair_products() const;
+  // The pair product a node hangs from its parent by (node.variable2 >= 0).
+  static poly::Exponents pair_exponents(const HornerNode& node);
 
 private:
   std::vector<HornerNode> nodes_;

@@ -144,32 +144,23 @@ llvm::Value* KernelBody::horner_value(llvm::IRBuilder<>& b, std::span<llvm::Valu
     const HornerNode& ch = nodes[static_cast<std::size_t>(child)];
     llvm::Value* v = horner_value(b, u, child, c, products);
     llvm::Value* x = u[static_cast<std::size_t>(ch.variable)];
-    if (ch.variable2 >= 0) { // through a skipped prefix: the product of both inputs
-      poly::Exponents e{};
-      ++e[static_cast<std::size_t>(ch.variable)];
-      ++e[static_cast<std::size_t>(ch.variable2)];
-      x = find_product(products, e);
-    }
+    if (ch.variable2 >= 0) x = find_product(products, HornerForest::pair_exponents(ch)); // a prefix skipped
     if (value) value = multiply_add(b, x, v, value);
     else if (node.term >= 0) value = multiply_add(b, x, v, c.get(b, header + static_cast<std::size_t>(node.term)));
     else value = b.CreateFMul(x, v);
   };
   // Subtrees first, then the leaves: a leaf's coefficient is a memory operand of its multiply-add.
-  for (int child : node.children)
-    if (!nodes[static_cast<std::size_t>(child)].children.empty()) fold(child);
-  for (int child : node.children)
-    if (nodes[static_cast<std::size_t>(child)].children.empty()) fold(child);
+  for (bool leaves : {false, true})
+    for (int child : node.children)
+      if (nodes[static_cast<std::size_t>(child)].children.empty() == leaves) fold(child);
   return value;
 }
 
 KernelBody::Products KernelBody::pair_products(llvm::IRBuilder<>& b, std::span<llvm::Value* const> u) const {
   Products products;
-  for (const poly::Exponents& e : kernel_.horner.pair_products()) {
-    int first = -1, second = -1;
-    for (int v = 0; v < kernel_.pattern.num_inputs; ++v)
-      for (int k = 0; k < e[static_cast<std::size_t>(v)]; ++k) (first < 0 ? first : second) = v;
-    products.emplace_back(e, b.CreateFMul(u[static_cast<std::size_t>(first)], u[static_cast<std::size_t>(second)]));
-  }
+  for (const HornerForest::PairProduct& p : kernel_.horner.pair_products())
+    products.emplace_back(p.exponents,
+                          b.CreateFMul(u[static_cast<std::size_t>(p.first)], u[static_cast<std::size_t>(p.second)]));
   return products;
 }
 
